@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.22)
+project(handforge VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: generation and fitting are throughput-bound.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HANDFORGE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HANDFORGE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(HANDFORGE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
+if(HANDFORGE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Every dependency is a Debian package (DESIGN.md §2, scripts/install-deps.sh).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(assimp REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+
+# One library target per module folder; sources are every .cpp below it (DESIGN.md §1).
+function(handforge_module name)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  add_library(handforge_${name} STATIC ${sources})
+  add_library(handforge::${name} ALIAS handforge_${name})
+  target_include_directories(handforge_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(handforge_${name} ${ARGN})
+endfunction()
+
+configure_file(render/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/handforge/version.h @ONLY)
+
+handforge_module(render
+  PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json ${OpenCV_LIBS}
+  PRIVATE assimp::assimp CGAL::CGAL embree OpenImageIO::OpenImageIO)
+target_include_directories(handforge_render PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(handforge_render PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
+add_executable(handforge ${app_sources})
+target_link_libraries(handforge PRIVATE handforge::render CLI11::CLI11 spdlog::spdlog)
+target_compile_definitions(handforge PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+if(HANDFORGE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HANDFORGE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

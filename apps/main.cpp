@@ -1,0 +1,41 @@
+// handforge: the command line. Verbs register themselves (apps/verb.h); main() only parses,
+// dispatches and maps errors to one line on stderr and a non-zero exit (DESIGN.md §3).
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <exception>
+#include <iostream>
+
+#include "apps/verb.h"
+#include "handforge/version.h"
+#include "render/error.h"
+
+namespace handforge::apps {
+std::vector<VerbEntry>& verb_registry() {
+  static std::vector<VerbEntry> registry;
+  return registry;
+}
+}  // namespace handforge::apps
+
+int main(int argc, char** argv) {
+  using namespace handforge;
+  CLI::App app{"handforge: 3D hand pose from depth: render, generate, annotate, train, evaluate.\n"
+               "Run 'handforge <verb> --help' for the options of a verb."};
+  app.set_version_flag("--version", std::string("handforge ") + kVersion);
+  app.require_subcommand(1);
+  auto& registry = apps::verb_registry();
+  std::sort(registry.begin(), registry.end(),
+            [](const apps::VerbEntry& a, const apps::VerbEntry& b) { return a.name < b.name; });
+  for (auto& verb : registry) verb.setup(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const Error& e) {
+    std::cerr << "handforge: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "handforge: unexpected error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

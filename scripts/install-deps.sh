@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs every build, test and tool dependency of handforge from Debian's packages (DESIGN.md §2).
+# Safe to run repeatedly; skips apt-get when everything is already present.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config git
+  libassimp-dev libembree-dev libopenexr-dev libopenimageio-dev libeigen3-dev libopencv-dev
+  libtbb-dev libcgal-dev libgmp-dev libmpfr-dev openimageio-tools
+  libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcpp-httplib-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo_cmd=""
+  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo_cmd apt-get update -qq
+  $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "install-deps: all ${#packages[@]} packages present"
+fi

@@ -1,0 +1,14 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# One test binary per module folder, mirroring the library layout (DESIGN.md §1).
+foreach(module render)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  add_executable(test_${module} ${sources})
+  target_link_libraries(test_${module} PRIVATE handforge::${module} GTest::gtest_main)
+  target_compile_definitions(test_${module} PRIVATE
+    HANDFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HANDFORGE_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets"
+    HANDFORGE_CLI="$<TARGET_FILE:handforge>")
+  add_dependencies(test_${module} handforge)
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
