@@ -29,7 +29,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // One line, like every other error (CLI11's own printer adds a second line).
+    std::cerr << "handforge: " << e.what() << " (see --help)\n";
+    return e.get_exit_code();
   } catch (const Error& e) {
     std::cerr << "handforge: " << e.what() << "\n";
     return 1;

@@ -3,8 +3,10 @@ include(GoogleTest)
 # One test binary per module folder, mirroring the library layout (DESIGN.md §1).
 foreach(module render)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  # tests/support holds header-only helpers shared by every test binary (CLI runner, temp dirs).
   add_executable(test_${module} ${sources})
   target_link_libraries(test_${module} PRIVATE handforge::${module} GTest::gtest_main)
+  target_include_directories(test_${module} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(test_${module} PRIVATE
     HANDFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HANDFORGE_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets"

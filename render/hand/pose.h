@@ -13,6 +13,8 @@
 #include <string>
 #include <string_view>
 
+#include "render/hand/skeleton.h"
+
 namespace handforge::render {
 
 enum Angle : int {
