@@ -11,6 +11,12 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# ccache, when present, shares object files between build trees (developers keep several).
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
 option(HANDFORGE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HANDFORGE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HANDFORGE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
@@ -36,7 +42,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 # One library target per module folder; sources are every .cpp below it (DESIGN.md §1).
 function(handforge_module name)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
-  add_library(handforge_${name} STATIC ${sources})
+  add_library(handforge_${name} STATIC ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/render/error.h)
   add_library(handforge::${name} ALIAS handforge_${name})
   target_include_directories(handforge_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(handforge_${name} ${ARGN})
@@ -50,9 +56,13 @@ handforge_module(render
 target_include_directories(handforge_render PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(handforge_render PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# Dependencies point one way: render <- generator <- {annotator, estimator} (DESIGN.md §1).
+handforge_module(generator PUBLIC handforge::render PRIVATE OpenImageIO::OpenImageIO)
+target_compile_definitions(handforge_generator PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(handforge ${app_sources})
-target_link_libraries(handforge PRIVATE handforge::render CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(handforge PRIVATE handforge::generator handforge::render CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(handforge PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 if(HANDFORGE_BUILD_TESTS)

@@ -1,0 +1,162 @@
+// The render loop per frame: pose -> FK -> skin -> BVH refit -> camera rays -> labels, one core,
+// varying poses (issue "Embree renderer": >= 500 frames/s at 320x240 with the ~20K-triangle default
+// mesh), against the naive baseline (full BVH rebuild, every pixel, one rtcIntersect1 per ray).
+//   build/<dir>/bench/bench_render [--benchmark_filter=...]
+// Uses the default model when assets/models/default_hand.glb (or $HANDFORGE_MODEL) loads, else a
+// synthetic 20 736-triangle capsule hand of the reference size (primitive_meshes.h).
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <iostream>
+
+#include "render/bench/render_benchmark.h"
+#include "render/error.h"
+#include "render/hand/default_model.h"
+#include "render/hand/skinning.h"
+#include "render/raycast/hand_renderer.h"
+#include "render/raycast/primitive_meshes.h"
+
+namespace {
+
+using namespace handforge;
+using namespace handforge::render;
+
+const HandModel& model() {
+  static const HandModel m = [] {
+    try {
+      return load_model_or_default("", Side::kRight);
+    } catch (const Error& e) {
+      std::cerr << "bench_render: " << e.what() << "; using the synthetic capsule hand\n";
+      return make_capsule_hand_model();
+    }
+  }();
+  return m;
+}
+
+CameraIntrinsics camera_of(int width) {
+  return width == 320 ? CameraIntrinsics{320, 240, 240.99, 240.96, 160.0, 120.0}
+                      : CameraIntrinsics{640, 480, 588.03, 587.07, 320.0, 240.0};
+}
+
+constexpr int kPoseCount = 64;
+const std::vector<HandPose>& poses() {
+  // Palm centre at 0.4 .. 0.6 m, varying articulation and view (render_benchmark.h).
+  static const std::vector<HandPose> p = [] {
+    std::vector<HandPose> out;
+    for (int i = 0; i < kPoseCount; ++i) out.push_back(benchmark_pose(i, 0.4 + 0.2 * (i % 5) / 4.0));
+    return out;
+  }();
+  return p;
+}
+
+void set_counters(benchmark::State& state, long cast_pixels) {
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["rays/frame"] = static_cast<double>(cast_pixels) / std::max<int64_t>(1, state.iterations());
+  state.counters["triangles"] = model().mesh.triangle_count();
+}
+
+// The whole frame through HandRenderer. Args: image width (320 / 640), trace mode.
+void BM_RenderFrame(benchmark::State& state) {
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const CameraIntrinsics camera = camera_of(static_cast<int>(state.range(0)));
+  HandRenderer renderer(model());
+  HandRenderOptions options;
+  options.render.mode = static_cast<TraceMode>(state.range(1));
+  renderer.render(poses()[0], std::nullopt, camera, options);  // builds the BVH once
+  long cast = 0;
+  size_t i = 0;
+  for (auto _ : state) {
+    const HandRenderResult r = renderer.render(poses()[i++ % poses().size()], std::nullopt, camera, options);
+    cast += r.image.region.area();
+    benchmark::DoNotOptimize(r.image.depth.data);
+  }
+  set_counters(state, cast);
+}
+BENCHMARK(BM_RenderFrame)
+    ->ArgNames({"width", "mode"})
+    ->Args({320, static_cast<int>(TraceMode::kPacket8)})
+    ->Args({320, static_cast<int>(TraceMode::kPacket16)})
+    ->Args({320, static_cast<int>(TraceMode::kStream)})
+    ->Args({320, static_cast<int>(TraceMode::kSingle)})
+    ->Args({640, static_cast<int>(TraceMode::kPacket8)})
+    ->Args({640, static_cast<int>(TraceMode::kStream)})
+    ->Unit(benchmark::kMicrosecond);
+
+// Naive baseline: full BVH rebuild every frame, every pixel cast, single rays (rtcIntersect1).
+void BM_RenderNaive(benchmark::State& state) {
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const CameraIntrinsics camera = camera_of(static_cast<int>(state.range(0)));
+  HandRenderer renderer(model());
+  renderer.ray_caster().set_refit(false);
+  HandRenderOptions options;
+  options.render.cull_to_bounds = false;
+  options.render.mode = TraceMode::kSingle;
+  long cast = 0;
+  size_t i = 0;
+  for (auto _ : state) {
+    const HandRenderResult r = renderer.render(poses()[i++ % poses().size()], std::nullopt, camera, options);
+    cast += r.image.region.area();
+    benchmark::DoNotOptimize(r.image.depth.data);
+  }
+  set_counters(state, cast);
+}
+BENCHMARK(BM_RenderNaive)->ArgName("width")->Arg(320)->Arg(640)->Unit(benchmark::kMicrosecond);
+
+// The pieces of one frame, to see where the time goes.
+void BM_PoseAndSkin(benchmark::State& state) {
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  VerticesF v;
+  size_t i = 0;
+  for (auto _ : state) {
+    const PosedSkeleton posed = forward_kinematics(model().skeleton, poses()[i++ % poses().size()]);
+    skin(model().mesh, skin_matrices(model(), posed), v);
+    benchmark::DoNotOptimize(v.data());
+  }
+}
+BENCHMARK(BM_PoseAndSkin)->Unit(benchmark::kMicrosecond);
+
+// Vertex update + commit, refit (arg 1) or full rebuild (arg 0).
+void BM_BvhUpdate(benchmark::State& state) {
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  std::vector<VerticesF> posed;
+  for (int k = 0; k < 8; ++k) posed.push_back(pose_mesh(model(), poses()[k]));
+  RayCaster caster;
+  caster.set_refit(state.range(0) != 0);
+  caster.set_mesh(GeometryRole::kHand, posed[0], model().mesh.triangles, model().mesh.triangle_part);
+  size_t i = 0;
+  for (auto _ : state) caster.update_vertices(GeometryRole::kHand, posed[i++ % posed.size()]);
+}
+BENCHMARK(BM_BvhUpdate)->ArgName("refit")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+
+// Rays only (culled box, 320x240) against a fixed pose. Args: trace mode, refit-quality BVH (1) or
+// a full-quality build (0).
+void BM_RaysOnly(benchmark::State& state) {
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  RayCaster caster;
+  caster.set_refit(state.range(1) != 0);
+  caster.set_mesh(GeometryRole::kHand, pose_mesh(model(), poses()[3]), model().mesh.triangles,
+                  model().mesh.triangle_part);
+  RenderOptions options;
+  options.mode = static_cast<TraceMode>(state.range(0));
+  const CameraIntrinsics camera = camera_of(320);
+  long cast = 0;
+  for (auto _ : state) {
+    const RenderOutput out = handforge::render::render(caster, camera, options);
+    cast += out.region.area();
+    benchmark::DoNotOptimize(out.depth.data);
+  }
+  set_counters(state, cast);
+}
+BENCHMARK(BM_RaysOnly)
+    ->ArgNames({"mode", "refit"})
+    ->Args({static_cast<int>(TraceMode::kPacket8), 1})
+    ->Args({static_cast<int>(TraceMode::kPacket16), 1})
+    ->Args({static_cast<int>(TraceMode::kStream), 1})
+    ->Args({static_cast<int>(TraceMode::kSingle), 1})
+    ->Args({static_cast<int>(TraceMode::kPacket8), 0})
+    ->Args({static_cast<int>(TraceMode::kSingle), 0})
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,19 @@
+#include "render/energy/render_compare.h"
+
+#include "render/error.h"
+
+namespace handforge::render {
+
+HypothesisEnergy hypothesis_energy(HandRenderer& renderer, const ObservedDepth& observed,
+                                   const CameraIntrinsics& camera, const HandPose& pose,
+                                   const std::optional<HandShape>& shape, double tau) {
+  if (observed.depth().cols != camera.width || observed.depth().rows != camera.height)
+    throw Error("golden energy: observed depth is " + std::to_string(observed.depth().cols) + "x" +
+                std::to_string(observed.depth().rows) + ", expected the camera's " +
+                std::to_string(camera.width) + "x" + std::to_string(camera.height));
+  HandRenderOptions options;  // culled to the projected box: only that region is cast
+  const HandRenderResult r = renderer.render(pose, shape, camera, options);
+  return {golden_energy(observed, r.image.depth, r.image.region, tau), r.image.region};
+}
+
+}  // namespace handforge::render

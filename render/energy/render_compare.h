@@ -1,0 +1,23 @@
+#pragma once
+// Render-and-compare: the golden energy (eq. 7.2) of one pose hypothesis against an observed frame,
+// rendering only the hypothesis' projected box at the observed camera. This is the call PSO
+// fitting and HSO make thousands of times per frame.
+#include <optional>
+
+#include "render/camera/camera.h"
+#include "render/energy/golden_energy.h"
+#include "render/raycast/hand_renderer.h"
+
+namespace handforge::render {
+
+struct HypothesisEnergy {
+  double energy = 0.0;  // m, eq. 7.2
+  cv::Rect region;      // pixels that were ray cast
+};
+
+// `observed` must have the camera's image size.
+HypothesisEnergy hypothesis_energy(HandRenderer& renderer, const ObservedDepth& observed,
+                                   const CameraIntrinsics& camera, const HandPose& pose,
+                                   const std::optional<HandShape>& shape, double tau = kGoldenTau);
+
+}  // namespace handforge::render

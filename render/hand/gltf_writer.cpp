@@ -1,0 +1,242 @@
+#include "render/hand/gltf_writer.h"
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "render/error.h"
+#include "render/hand/part_palette.h"
+
+namespace handforge::render {
+namespace {
+
+using nlohmann::json;
+
+// glTF constants (glTF 2.0 spec §3.6, §5).
+constexpr int kFloat = 5126, kUnsignedByte = 5121, kUnsignedInt = 5125;
+constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
+constexpr uint32_t kGlbMagic = 0x46546C67, kChunkJson = 0x4E4F534A, kChunkBin = 0x004E4942;
+
+class BinaryBuilder {
+ public:
+  // Appends raw bytes as a new buffer view (4-byte aligned) and returns its index.
+  int add_view(const void* data, size_t bytes, int target, json& gltf) {
+    while (bin_.size() % 4) bin_.push_back(0);
+    const size_t offset = bin_.size();
+    bin_.resize(offset + bytes);
+    std::memcpy(bin_.data() + offset, data, bytes);
+    json view = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}};
+    if (target) view["target"] = target;
+    gltf["bufferViews"].push_back(view);
+    return static_cast<int>(gltf["bufferViews"].size()) - 1;
+  }
+  std::vector<uint8_t>& bytes() { return bin_; }
+
+ private:
+  std::vector<uint8_t> bin_;
+};
+
+int add_accessor(json& gltf, int view, int component, size_t count, const char* type,
+                 bool normalized = false) {
+  json a = {{"bufferView", view}, {"componentType", component}, {"count", count}, {"type", type}};
+  if (normalized) a["normalized"] = true;
+  gltf["accessors"].push_back(a);
+  return static_cast<int>(gltf["accessors"].size()) - 1;
+}
+
+void validate_model(const HandModel& model, const std::string& path) {
+  const HandMesh& m = model.mesh;
+  const auto nv = m.vertices.rows();
+  if (nv == 0 || m.triangles.rows() == 0) throw Error(path + ": model has no triangles to write");
+  if (m.bone_index.rows() != nv || m.bone_weight.rows() != nv ||
+      static_cast<Eigen::Index>(m.vertex_part.size()) != nv)
+    throw Error(path + ": model arrays disagree: " + std::to_string(nv) + " vertices but " +
+                std::to_string(m.bone_index.rows()) + " bone index rows, " +
+                std::to_string(m.bone_weight.rows()) + " weight rows, " +
+                std::to_string(m.vertex_part.size()) + " vertex parts");
+  for (Eigen::Index i = 0; i < m.triangles.size(); ++i)
+    if (m.triangles.data()[i] < 0 || m.triangles.data()[i] >= nv)
+      throw Error(path + ": triangle index " + std::to_string(m.triangles.data()[i]) +
+                  ", expected 0 .. " + std::to_string(nv - 1));
+  for (Eigen::Index i = 0; i < m.bone_index.size(); ++i)
+    if (m.bone_index.data()[i] >= kBoneCount)
+      throw Error(path + ": bone index " + std::to_string(m.bone_index.data()[i]) +
+                  ", expected 0 .. 15");
+  for (uint8_t p : m.vertex_part)
+    if (p < 1 || p > kPartCount)
+      throw Error(path + ": vertex part " + std::to_string(p) + ", expected 1 .. 17");
+}
+
+std::vector<float> vertex_normals(const HandMesh& m) {
+  std::vector<Eigen::Vector3d> n(m.vertices.rows(), Eigen::Vector3d::Zero());
+  for (Eigen::Index t = 0; t < m.triangles.rows(); ++t) {
+    const Eigen::Vector3d a = m.vertices.row(m.triangles(t, 0)).cast<double>().transpose();
+    const Eigen::Vector3d b = m.vertices.row(m.triangles(t, 1)).cast<double>().transpose();
+    const Eigen::Vector3d c = m.vertices.row(m.triangles(t, 2)).cast<double>().transpose();
+    const Eigen::Vector3d area_normal = (b - a).cross(c - a);  // |.| = 2 x area
+    for (int k = 0; k < 3; ++k) n[m.triangles(t, k)] += area_normal;
+  }
+  std::vector<float> out;
+  out.reserve(n.size() * 3);
+  for (const auto& v : n) {
+    const Eigen::Vector3d u = v.norm() > 0.0 ? v.normalized() : Eigen::Vector3d::UnitZ();
+    for (int k = 0; k < 3; ++k) out.push_back(static_cast<float>(u[k]));
+  }
+  return out;
+}
+
+json trs(const Eigen::Isometry3d& local) {
+  const Eigen::Quaterniond q(local.rotation());
+  const Eigen::Vector3d t = local.translation();
+  return {{"translation", {t.x(), t.y(), t.z()}}, {"rotation", {q.x(), q.y(), q.z(), q.w()}}};
+}
+
+}  // namespace
+
+void write_glb(const HandModel& model, const std::string& path) {
+  validate_model(model, path);
+  const HandMesh& m = model.mesh;
+  const size_t nv = static_cast<size_t>(m.vertices.rows());
+  const size_t nf = static_cast<size_t>(m.triangles.rows());
+
+  json gltf;
+  gltf["asset"] = {{"version", "2.0"}, {"generator", "handforge"}};
+  gltf["buffers"] = json::array();
+  gltf["bufferViews"] = json::array();
+  gltf["accessors"] = json::array();
+  BinaryBuilder bin;
+
+  // POSITION with its bounds (required by the spec).
+  Eigen::Vector3f lo = m.vertices.colwise().minCoeff(), hi = m.vertices.colwise().maxCoeff();
+  const int position = add_accessor(
+      gltf, bin.add_view(m.vertices.data(), nv * 3 * sizeof(float), kArrayBuffer, gltf), kFloat,
+      nv, "VEC3");
+  gltf["accessors"][position]["min"] = {lo.x(), lo.y(), lo.z()};
+  gltf["accessors"][position]["max"] = {hi.x(), hi.y(), hi.z()};
+  const std::vector<float> normals = vertex_normals(m);
+  const int normal = add_accessor(
+      gltf, bin.add_view(normals.data(), normals.size() * sizeof(float), kArrayBuffer, gltf),
+      kFloat, nv, "VEC3");
+  const int joints = add_accessor(
+      gltf, bin.add_view(m.bone_index.data(), nv * 4, kArrayBuffer, gltf), kUnsignedByte, nv,
+      "VEC4");
+  const int weights = add_accessor(
+      gltf, bin.add_view(m.bone_weight.data(), nv * 4 * sizeof(float), kArrayBuffer, gltf), kFloat,
+      nv, "VEC4");
+  std::vector<uint8_t> colours(nv * 4);
+  for (size_t v = 0; v < nv; ++v) {
+    const Rgb8 c = kPartPalette[m.vertex_part[v]];
+    colours[4 * v] = c.r;
+    colours[4 * v + 1] = c.g;
+    colours[4 * v + 2] = c.b;
+    colours[4 * v + 3] = 255;
+  }
+  const int colour = add_accessor(
+      gltf, bin.add_view(colours.data(), colours.size(), kArrayBuffer, gltf), kUnsignedByte, nv,
+      "VEC4", true);
+  std::vector<uint32_t> indices(nf * 3);
+  for (size_t i = 0; i < nf * 3; ++i) indices[i] = static_cast<uint32_t>(m.triangles.data()[i]);
+  const int index = add_accessor(
+      gltf, bin.add_view(indices.data(), indices.size() * 4, kElementArrayBuffer, gltf),
+      kUnsignedInt, nf * 3, "SCALAR");
+
+  // Skeleton: rigid joint frames of the bind skeleton at the zero pose.
+  const PosedSkeleton rest = forward_kinematics(model.skeleton, HandPose{});
+  std::vector<float> ibm;
+  ibm.reserve(kBoneCount * 16);
+  for (int b = 0; b < kBoneCount; ++b) {
+    const Eigen::Matrix4f inv = rest.frames[bone_joint(b)].inverse().matrix().cast<float>();
+    for (int k = 0; k < 16; ++k) ibm.push_back(inv.data()[k]);  // column-major, as glTF
+  }
+  const int inverse_bind = add_accessor(
+      gltf, bin.add_view(ibm.data(), ibm.size() * sizeof(float), 0, gltf), kFloat, kBoneCount,
+      "MAT4");
+
+  // Nodes: bones 0..15, fingertips 16..20, mesh node 21.
+  json nodes = json::array();
+  std::array<int, kJointCount> node_of_joint;
+  node_of_joint.fill(-1);
+  for (int b = 0; b < kBoneCount; ++b) node_of_joint[bone_joint(b)] = b;
+  for (int f = 0; f < kFingerCount; ++f) node_of_joint[finger_root_joint(f) + 3] = kBoneCount + f;
+  std::vector<int> joint_of_node(kBoneCount + kFingerCount);
+  for (int j = 0; j < kJointCount; ++j) joint_of_node[node_of_joint[j]] = j;
+  for (int node = 0; node < kBoneCount + kFingerCount; ++node) {
+    const int j = joint_of_node[node];
+    const int parent = joint_parent(j);
+    const Eigen::Isometry3d local =
+        parent < 0 ? rest.frames[j] : Eigen::Isometry3d(rest.frames[parent].inverse() * rest.frames[j]);
+    json n = trs(local);
+    n["name"] = std::string(joint_name(j));
+    json children = json::array();
+    for (int c = 0; c < kJointCount; ++c)
+      if (joint_parent(c) == j) children.push_back(node_of_joint[c]);
+    if (!children.empty()) n["children"] = children;
+    nodes.push_back(n);
+  }
+  const int mesh_node = static_cast<int>(nodes.size());
+  nodes.push_back({{"name", "hand_mesh"}, {"mesh", 0}, {"skin", 0}});
+  gltf["nodes"] = nodes;
+  json skin_joints = json::array();
+  for (int b = 0; b < kBoneCount; ++b) skin_joints.push_back(b);
+  gltf["skins"] = json::array({{{"name", "hand_skeleton"}, {"joints", skin_joints},
+                                {"inverseBindMatrices", inverse_bind}, {"skeleton", 0}}});
+  gltf["materials"] = json::array({{{"name", "skin_parts"},
+                                    {"pbrMetallicRoughness",
+                                     {{"baseColorFactor", {1.0, 1.0, 1.0, 1.0}},
+                                      {"metallicFactor", 0.0},
+                                      {"roughnessFactor", 0.8}}}}});
+  gltf["meshes"] = json::array(
+      {{{"name", "hand"},
+        {"primitives", json::array({{{"attributes",
+                                      {{"POSITION", position}, {"NORMAL", normal},
+                                       {"JOINTS_0", joints}, {"WEIGHTS_0", weights},
+                                       {"COLOR_0", colour}}},
+                                     {"indices", index}, {"material", 0}, {"mode", 4}}})},
+        {"extras", {{"side", model.skeleton.side == Side::kRight ? "right" : "left"},
+                    {"part_encoding", "COLOR_0 rgb = handforge part palette colour of part 1..17"}}}}});
+  gltf["scenes"] = json::array({{{"nodes", {mesh_node, 0}}}});
+  gltf["scene"] = 0;
+
+  std::vector<uint8_t>& data = bin.bytes();
+  while (data.size() % 4) data.push_back(0);
+  gltf["buffers"].push_back({{"byteLength", data.size()}});
+  std::string text = gltf.dump();
+  while (text.size() % 4) text.push_back(' ');  // JSON chunk padded with spaces (spec §4.4.3)
+
+  const uint32_t total = 12 + 8 + static_cast<uint32_t>(text.size()) + 8 +
+                         static_cast<uint32_t>(data.size());
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(path + ": cannot open " + tmp + " for writing");
+    auto put32 = [&](uint32_t v) {  // glb is little-endian, as is every platform we build on
+      out.write(reinterpret_cast<const char*>(&v), 4);
+    };
+    put32(kGlbMagic);
+    put32(2);
+    put32(total);
+    put32(static_cast<uint32_t>(text.size()));
+    put32(kChunkJson);
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    put32(static_cast<uint32_t>(data.size()));
+    put32(kChunkBin);
+    out.write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size()));
+    out.flush();
+    if (!out) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw Error(path + ": write failed (disk full?)");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw Error(path + ": cannot rename " + tmp + " into place (" + ec.message() + ")");
+  }
+}
+
+}  // namespace handforge::render

@@ -1,0 +1,268 @@
+#include "render/image/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <system_error>
+#include <vector>
+
+#include "render/error.h"
+
+namespace handforge::render {
+
+namespace OIIO = OIIO_NAMESPACE;
+
+namespace {
+
+// OpenImageIO messages may span lines; errors here are one line (DESIGN.md §3).
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s.empty() ? "unknown error" : s;
+}
+
+// Writes an image with `format_name` to path.tmp and renames it over `path`, so that a crash or an
+// error leaves either the old file or the new one (DESIGN.md §3).
+void write_atomic(const std::string& path, const char* format_name, const OIIO::ImageSpec& spec,
+                  OIIO::TypeDesc data_type, const void* data, OIIO::stride_t ystride) {
+  const std::string tmp = path + ".tmp";
+  auto out = OIIO::ImageOutput::create(format_name);
+  if (!out) throw Error(path + ": cannot create a " + format_name + " writer (" + one_line(OIIO::geterror()) + ")");
+  auto fail = [&](const std::string& what) {
+    const std::string message = one_line(out->geterror());
+    out.reset();
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw Error(path + ": " + what + " (" + message + ")");
+  };
+  if (!out->open(tmp, spec)) fail("cannot write");
+  if (!out->write_image(data_type, data, OIIO::AutoStride, ystride)) fail("write failed");
+  if (!out->close()) fail("write failed");
+  out.reset();
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw Error(path + ": cannot rename " + tmp + " into place (" + ec.message() + ")");
+  }
+}
+
+OIIO::ImageSpec png_spec(int width, int height, int channels, OIIO::TypeDesc type) {
+  OIIO::ImageSpec spec(width, height, channels, type);
+  spec.attribute("png:compressionLevel", 1);
+  spec.attribute("png:filter", 8);  // PNG_FILTER_NONE (OpenImageIO PNG plugin documentation)
+  return spec;
+}
+
+std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path, const char* expected_format) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(path + ": no such file");
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw Error(path + ": cannot read, corrupt or not an image (" + one_line(OIIO::geterror()) + ")");
+  if (std::string(in->format_name()) != expected_format)
+    throw Error(path + ": " + in->format_name() + " file, expected " + expected_format);
+  return in;
+}
+
+std::string bits(const OIIO::ImageSpec& spec) {
+  return std::to_string(8 * spec.format.size()) + "-bit" +
+         (spec.format.is_floating_point() ? " float" : "");
+}
+
+void require_png(const OIIO::ImageSpec& spec, const std::string& path, OIIO::TypeDesc type,
+                 const char* expected) {
+  if (spec.format != type)
+    throw Error(path + ": " + bits(spec) + " image, expected " + expected);
+  if (spec.nchannels != 1)
+    throw Error(path + ": " + std::to_string(spec.nchannels) + " channels, expected 1 (" + expected + ")");
+}
+
+void read_pixels(OIIO::ImageInput& in, const std::string& path, int chbegin, int chend,
+                 OIIO::TypeDesc type, void* data) {
+  if (!in.read_image(0, 0, chbegin, chend, type, data))
+    throw Error(path + ": truncated or corrupt image data (" + one_line(in.geterror()) + ")");
+}
+
+void require_size(const cv::Mat& m, const CameraIntrinsics& camera, const char* what,
+                  const std::string& path) {
+  if (m.cols != camera.width || m.rows != camera.height)
+    throw Error(path + ": " + what + " is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                ", expected the camera size " + std::to_string(camera.width) + "x" +
+                std::to_string(camera.height));
+}
+
+void require_image(const cv::Mat& m, const std::string& path, const char* what) {
+  if (m.empty()) throw Error(path + ": empty " + std::string(what) + " image, expected W x H pixels");
+}
+
+}  // namespace
+
+cv::Mat_<uint16_t> depth_to_millimetres(const cv::Mat1f& depth_m, const std::string& what) {
+  cv::Mat_<uint16_t> mm(depth_m.rows, depth_m.cols);
+  for (int v = 0; v < depth_m.rows; ++v) {
+    const float* d = depth_m.ptr<float>(v);
+    uint16_t* o = mm.ptr<uint16_t>(v);
+    for (int u = 0; u < depth_m.cols; ++u) {
+      const float z = d[u];
+      if (!std::isfinite(z) || z < 0.0f)
+        throw Error(what + ": depth " + std::to_string(z) + " at pixel (" + std::to_string(u) + ", " +
+                    std::to_string(v) + "), expected finite >= 0 m (0 = missing)");
+      if (z == 0.0f) {
+        o[u] = 0;
+        continue;
+      }
+      const double r = std::round(static_cast<double>(z) * 1000.0);
+      o[u] = static_cast<uint16_t>(std::clamp(r, 1.0, 65535.0));
+    }
+  }
+  return mm;
+}
+
+void write_depth_png(const std::string& path, const cv::Mat1f& depth_m) {
+  require_image(depth_m, path, "depth");
+  const cv::Mat_<uint16_t> mm = depth_to_millimetres(depth_m, path);
+  write_atomic(path, "png", png_spec(mm.cols, mm.rows, 1, OIIO::TypeDesc::UINT16),
+               OIIO::TypeDesc::UINT16, mm.ptr(), static_cast<OIIO::stride_t>(mm.step[0]));
+}
+
+cv::Mat1f read_depth_png(const std::string& path) {
+  auto in = open_input(path, "png");
+  const OIIO::ImageSpec& spec = in->spec();
+  require_png(spec, path, OIIO::TypeDesc::UINT16, "16-bit millimetres");
+  cv::Mat_<uint16_t> mm(spec.height, spec.width);
+  read_pixels(*in, path, 0, 1, OIIO::TypeDesc::UINT16, mm.ptr());
+  cv::Mat1f depth;
+  mm.convertTo(depth, CV_32F, 0.001);
+  return depth;
+}
+
+void write_label_png(const std::string& path, const cv::Mat1b& labels) {
+  require_image(labels, path, "label");
+  write_atomic(path, "png", png_spec(labels.cols, labels.rows, 1, OIIO::TypeDesc::UINT8),
+               OIIO::TypeDesc::UINT8, labels.ptr(), static_cast<OIIO::stride_t>(labels.step[0]));
+}
+
+cv::Mat1b read_label_png(const std::string& path) {
+  auto in = open_input(path, "png");
+  const OIIO::ImageSpec& spec = in->spec();
+  require_png(spec, path, OIIO::TypeDesc::UINT8, "8-bit labels");
+  cv::Mat1b labels(spec.height, spec.width);
+  read_pixels(*in, path, 0, 1, OIIO::TypeDesc::UINT8, labels.ptr());
+  return labels;
+}
+
+void write_rgb_png(const std::string& path, const cv::Mat3b& rgb) {
+  require_image(rgb, path, "RGB");
+  write_atomic(path, "png", png_spec(rgb.cols, rgb.rows, 3, OIIO::TypeDesc::UINT8),
+               OIIO::TypeDesc::UINT8, rgb.ptr(), static_cast<OIIO::stride_t>(rgb.step[0]));
+}
+
+void write_exr(const std::string& path, const ExrFrame& frame) {
+  require_image(frame.depth, path, "depth");
+  frame.camera.validate();
+  require_size(frame.depth, frame.camera, "depth", path);
+  require_size(frame.labels, frame.camera, "labels", path);
+  require_size(frame.mask, frame.camera, "mask", path);
+  const int w = frame.camera.width, h = frame.camera.height;
+  depth_to_millimetres(frame.depth, path);  // the same finite, non-negative check as the PNG
+  std::vector<float> pixels(3 * static_cast<size_t>(w) * h);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      float* p = &pixels[3 * (static_cast<size_t>(v) * w + u)];
+      p[0] = frame.depth(v, u);
+      p[1] = frame.labels(v, u);
+      p[2] = frame.mask(v, u);
+    }
+  OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::FLOAT);
+  spec.channelnames = {"Z", "label", "mask"};
+  // Half floats hold the integers 0..2048 exactly; OpenImageIO converts float -> half without
+  // scaling (integer channel types would be treated as normalised [0, 1] values).
+  spec.channelformats = {OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::HALF, OIIO::TypeDesc::HALF};
+  spec.z_channel = 0;
+  spec.attribute("compression", "zip");
+  for (const auto& [name, value] : {std::pair{"handforge:fx", frame.camera.fx},
+                                    std::pair{"handforge:fy", frame.camera.fy},
+                                    std::pair{"handforge:cx", frame.camera.cx},
+                                    std::pair{"handforge:cy", frame.camera.cy}})
+    spec.attribute(name, OIIO::TypeDesc::DOUBLE, &value);
+  spec.attribute("handforge:width", frame.camera.width);
+  spec.attribute("handforge:height", frame.camera.height);
+  spec.attribute("handforge:frame", frame.frame_json);
+  write_atomic(path, "openexr", spec, OIIO::TypeDesc::FLOAT, pixels.data(),
+               static_cast<OIIO::stride_t>(3 * sizeof(float) * w));
+}
+
+namespace {
+
+double number_attribute(const OIIO::ImageSpec& spec, const char* name, const std::string& path) {
+  const OIIO::ParamValue* p = spec.find_attribute(name);
+  if (!p) throw Error(path + ": no " + name + " attribute, expected handforge EXR intrinsics");
+  if (p->type() == OIIO::TypeDesc::DOUBLE) return p->get<double>();
+  if (p->type() == OIIO::TypeDesc::FLOAT) return p->get<float>();
+  if (p->type() == OIIO::TypeDesc::INT) return p->get<int>();
+  throw Error(path + ": attribute " + name + " has type " + p->type().c_str() + ", expected a number");
+}
+
+int channel_index(const OIIO::ImageSpec& spec, const char* name, const std::string& path) {
+  for (int c = 0; c < spec.nchannels; ++c)
+    if (spec.channel_name(c) == name) {
+      const OIIO::TypeDesc t = spec.channelformat(c);
+      if (!t.is_floating_point())
+        throw Error(path + ": channel " + name + " is " + t.c_str() + ", expected half or float");
+      return c;
+    }
+  throw Error(path + ": no channel '" + name + "', expected channels Z, label, mask");
+}
+
+}  // namespace
+
+ExrFrame read_exr(const std::string& path) {
+  auto in = open_input(path, "openexr");
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.nchannels != 3)
+    throw Error(path + ": " + std::to_string(spec.nchannels) + " channels, expected 3 (Z, label, mask)");
+  const int cz = channel_index(spec, "Z", path);
+  const int cl = channel_index(spec, "label", path);
+  const int cm = channel_index(spec, "mask", path);
+  ExrFrame frame;
+  frame.camera.fx = number_attribute(spec, "handforge:fx", path);
+  frame.camera.fy = number_attribute(spec, "handforge:fy", path);
+  frame.camera.cx = number_attribute(spec, "handforge:cx", path);
+  frame.camera.cy = number_attribute(spec, "handforge:cy", path);
+  frame.camera.width = static_cast<int>(number_attribute(spec, "handforge:width", path));
+  frame.camera.height = static_cast<int>(number_attribute(spec, "handforge:height", path));
+  if (frame.camera.width != spec.width || frame.camera.height != spec.height)
+    throw Error(path + ": intrinsics for " + std::to_string(frame.camera.width) + "x" +
+                std::to_string(frame.camera.height) + " but a " + std::to_string(spec.width) + "x" +
+                std::to_string(spec.height) + " image, expected equal sizes");
+  try {
+    frame.camera.validate();
+  } catch (const Error& e) {
+    throw Error(path + ": " + e.what());
+  }
+  frame.frame_json = spec.get_string_attribute("handforge:frame");
+  std::vector<float> pixels(3 * static_cast<size_t>(spec.width) * spec.height);
+  read_pixels(*in, path, 0, 3, OIIO::TypeDesc::FLOAT, pixels.data());
+  frame.depth.create(spec.height, spec.width);
+  frame.labels.create(spec.height, spec.width);
+  frame.mask.create(spec.height, spec.width);
+  for (int v = 0; v < spec.height; ++v)
+    for (int u = 0; u < spec.width; ++u) {
+      const float* p = &pixels[3 * (static_cast<size_t>(v) * spec.width + u)];
+      const float z = p[cz];
+      if (!std::isfinite(z) || z < 0.0f)
+        throw Error(path + ": depth " + std::to_string(z) + " at pixel (" + std::to_string(u) + ", " +
+                    std::to_string(v) + "), expected finite >= 0 m");
+      frame.depth(v, u) = z;
+      frame.labels(v, u) = cv::saturate_cast<uint8_t>(p[cl]);
+      frame.mask(v, u) = cv::saturate_cast<uint8_t>(p[cm]);
+    }
+  return frame;
+}
+
+}  // namespace handforge::render

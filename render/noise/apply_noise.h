@@ -1,0 +1,45 @@
+#pragma once
+// Sensor noise on a clean render (DESIGN.md §5; thesis §5.2 "Sensor noise", §4.2.2): the entry point
+// that dispatches on NoiseModel::kind, plus the pieces both models share. Formulas and sources:
+// docs/noise.md.
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+
+#include "render/camera/camera.h"
+#include "render/noise/noise_model.h"
+#include "render/raycast/scene_query.h"
+
+namespace handforge::render {
+
+// Noisy depth (m, 0 = missing, never NaN) of the clean render, same size as `clean_depth`.
+//   clean_depth  camera.height x camera.width, depth z in m, 0 = no hit. Non-finite or negative
+//                values are treated as missing.
+//   labels       empty or the same size: part labels of the clean render. The current models derive
+//                everything from depth and geometry; labels are checked for shape only, so callers
+//                keep them as the clean ground truth.
+//   normals      empty or the same size: unit camera-frame surface normals (zero = none). Needed for
+//                the time-of-flight grazing-angle dropout; skipped when empty.
+//   scene        the scene the clean image was rendered from, for ray-based effects (structured-light
+//                emitter shadows, time-of-flight supersampled flying pixels); null skips those.
+// Every random draw is a function of (seed, frame_index, pixel) only (frame_rng.h), so the result is
+// the same bytes at any thread count. Throws Error for mismatched shapes or invalid parameters.
+cv::Mat1f apply_noise(const NoiseModel& model, const CameraIntrinsics& camera,
+                      const cv::Mat1f& clean_depth, const cv::Mat1b& labels, const cv::Mat3f& normals,
+                      const SceneQuery* scene, uint64_t seed, uint64_t frame_index);
+
+// Throws Error unless depth is camera-sized and labels / normals are empty or the same size.
+void check_noise_inputs(const CameraIntrinsics& camera, const cv::Mat1f& depth,
+                        const cv::Mat1b& labels, const cv::Mat3f& normals);
+
+// Copy of `depth` with non-finite and negative values set to 0 (missing).
+cv::Mat1f sanitize_depth(const cv::Mat1f& depth);
+
+// 255 where a pixel lies on a depth edge: one of its 8 neighbours differs by more than `jump_m`, or
+// exactly one of the two is missing. Both sides of an edge are marked.
+cv::Mat1b depth_edge_mask(const cv::Mat1f& depth, double jump_m);
+
+// 0 outside [min_m, max_m] (the sensor's working range), in place.
+void apply_working_range(cv::Mat1f& depth, double min_m, double max_m);
+
+}  // namespace handforge::render

@@ -1,0 +1,36 @@
+#pragma once
+// Deterministic random numbers for one frame (DESIGN.md §3 "Determinism"): every draw is a pure
+// function of (run seed, frame index, stream, index), so a noise model can draw pixel (i, j)'s
+// values in any order, on any thread, and get the same bytes. Counter-based (SplitMix64 finaliser
+// of a keyed counter) rather than a sequential engine for exactly that reason; the normal draw is
+// our own Box-Muller because std::normal_distribution differs between standard libraries.
+#include <cstdint>
+
+namespace handforge::render {
+
+// SplitMix64 finaliser (Steele, Lea & Flood 2014): a bijection of 64-bit words with full avalanche.
+constexpr uint64_t mix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+class FrameRng {
+ public:
+  FrameRng(uint64_t seed, uint64_t frame_index);
+
+  // 64 random bits for draw `index` of `stream` (a model's named purpose, e.g. "axial noise").
+  uint64_t bits(uint64_t stream, uint64_t index) const;
+  // Uniform in [0, 1), 53 bits.
+  double uniform(uint64_t stream, uint64_t index) const;
+  // Standard normal N(0, 1) by Box-Muller from two independent uniforms of the same (stream, index).
+  double normal(uint64_t stream, uint64_t index) const;
+
+  uint64_t key() const { return key_; }
+
+ private:
+  uint64_t key_;
+};
+
+}  // namespace handforge::render

@@ -1,0 +1,39 @@
+#pragma once
+// Time-of-flight sensor noise, Kinect v2 / Senz3D class (DESIGN.md §5; the explicitly modelled
+// flying pixels of MSHD, thesis §4.2.2 / §5.2, Sharp et al. 2015; Lefloch et al. 2013;
+// Sarbolandi et al. 2015). Stages, in order (docs/noise.md has the formulas and sources):
+//   1. flying pixels: on depth edges, supersample x supersample sub-pixel rays are cast and their
+//      returns mixed (1 / t^2 weighted mean of the hits); too few returns -> missing;
+//   2. grazing-angle dropout from the normals (skipped when they are empty);
+//   3. axial Gaussian noise sigma(z) = base + lin * z + quad * z^2;
+//   4. working range.
+// All images are camera.height x camera.width; depth in m, 0 = missing.
+#include <opencv2/core.hpp>
+
+#include "render/camera/camera.h"
+#include "render/noise/frame_rng.h"
+#include "render/noise/noise_model.h"
+#include "render/raycast/scene_query.h"
+
+namespace handforge::render {
+
+// Axial standard deviation at depth z (m).
+double tof_sigma(const TofParams& params, double z);
+
+// Depth with every edge pixel (depth_edge_mask) replaced by the mix of its sub-pixel returns: sub-ray
+// (a, b) of pixel (x, y) goes through (x + (a + 0.5) / S - 0.5, y + (b + 0.5) / S - 0.5) from the
+// camera centre with z = 1, so its hit distance is depth. One batched scene query.
+cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& camera,
+                            const cv::Mat1f& depth, const SceneQuery& scene);
+
+// 255 where the angle between the surface normal and the viewing ray exceeds grazing_dropout_deg.
+// Zero or non-finite normals are never dropped.
+cv::Mat1b grazing_mask(const TofParams& params, const CameraIntrinsics& camera,
+                       const cv::Mat3f& normals);
+
+// The whole model on a sanitized clean depth (see apply_noise.h for the arguments).
+cv::Mat1f apply_time_of_flight(const TofParams& params, const CameraIntrinsics& camera,
+                               const cv::Mat1f& depth, const cv::Mat3f& normals,
+                               const SceneQuery* scene, const FrameRng& rng);
+
+}  // namespace handforge::render

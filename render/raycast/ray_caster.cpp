@@ -1,0 +1,398 @@
+// Embree 3 behind the RayCaster pimpl: the whole Embree API use of handforge is in this file
+// (pattern of Embree's tutorials/minimal and Open3D's RaycastingScene).
+#include "render/raycast/ray_caster.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <string>
+
+#include "render/error.h"
+
+namespace handforge::render {
+
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+uint8_t default_label(GeometryRole role) {
+  return role == GeometryRole::kForearm ? static_cast<uint8_t>(kPartForearm) : kLabelSceneObject;
+}
+
+const char* role_name(GeometryRole role) {
+  switch (role) {
+    case GeometryRole::kHand: return "hand";
+    case GeometryRole::kForearm: return "forearm";
+    case GeometryRole::kScene: return "scene";
+  }
+  return "?";
+}
+
+const char* embree_error_name(RTCError code) {
+  switch (code) {
+    case RTC_ERROR_NONE: return "no error";
+    case RTC_ERROR_UNKNOWN: return "unknown error";
+    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
+    case RTC_ERROR_CANCELLED: return "cancelled";
+  }
+  return "unknown error";
+}
+
+// One geometry of the scene. Vertex and index buffers are ours and shared with Embree
+// (rtcSetSharedGeometryBuffer): a per-frame vertex update is a copy into `vertices` plus
+// rtcUpdateGeometryBuffer, with no Embree allocation.
+struct Slot {
+  RTCGeometry geometry = nullptr;
+  // 3 floats per vertex plus one float of padding: Embree reads vertices with 16-byte loads, so
+  // the last vertex needs 4 readable bytes after it (rtcSetSharedGeometryBuffer documentation).
+  std::vector<float> vertices;
+  std::vector<uint32_t> indices;  // 3 per triangle
+  std::vector<uint8_t> labels;    // 1 per triangle
+  Eigen::AlignedBox3f bounds;
+  int vertex_count = 0;
+};
+
+}  // namespace
+
+struct RayCaster::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  std::array<Slot, kGeometryRoleCount> slots;
+  bool refit = true;
+  std::mutex error_mutex;
+  std::string error_message;  // the last message of Embree's error callback
+
+  Impl() {
+    device = rtcNewDevice(nullptr);
+    if (!device)
+      throw Error(std::string("embree: cannot create a device: ") +
+                  embree_error_name(rtcGetDeviceError(nullptr)));
+    rtcSetDeviceErrorFunction(device, &Impl::on_error, this);
+    scene = rtcNewScene(device);
+    check("rtcNewScene");
+    // Dynamic scene with low build quality: the top level over <= 3 geometries is rebuilt at every
+    // commit, so it should be cheap; the hand geometry below it is refit (RTC_BUILD_QUALITY_REFIT;
+    // Embree refits only in a DYNAMIC scene). COMPACT makes the leaves index the shared vertex
+    // buffer instead of copying the triangles, so a refit only recomputes bounds: measured 130 us
+    // instead of 410 us for a 20K-triangle mesh on one core, at the same ray cost (bench_render).
+    rtcSetSceneFlags(scene, static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_COMPACT));
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
+    check("rtcSetSceneFlags");
+  }
+
+  ~Impl() {
+    for (Slot& s : slots)
+      if (s.geometry) rtcReleaseGeometry(s.geometry);
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+
+  static void on_error(void* user, RTCError code, const char* message) {
+    auto* self = static_cast<Impl*>(user);
+    std::lock_guard<std::mutex> lock(self->error_mutex);
+    self->error_message = std::string(embree_error_name(code)) + (message ? std::string(": ") + message : "");
+  }
+
+  // Embree reports errors through a callback and a sticky code; turn them into handforge::Error.
+  void check(const char* what) {
+    const RTCError code = rtcGetDeviceError(device);
+    if (code == RTC_ERROR_NONE) return;
+    std::string message;
+    {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      message = error_message.empty() ? embree_error_name(code) : error_message;
+      error_message.clear();
+    }
+    throw Error(std::string("embree: ") + what + ": " + message);
+  }
+
+  RTCBuildQuality quality(GeometryRole role) const {
+    return role == GeometryRole::kHand && refit ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_MEDIUM;
+  }
+
+  void release(GeometryRole role) {
+    Slot& s = slots[static_cast<int>(role)];
+    if (!s.geometry) return;
+    rtcDetachGeometry(scene, static_cast<unsigned>(role));
+    rtcReleaseGeometry(s.geometry);
+    s = Slot{};
+  }
+
+  void copy_vertices(Slot& s, const VerticesF& v) {
+    s.vertex_count = static_cast<int>(v.rows());
+    s.vertices.resize(3 * static_cast<size_t>(v.rows()) + 1);
+    std::copy(v.data(), v.data() + 3 * v.rows(), s.vertices.begin());
+    s.vertices.back() = 0.0f;
+    s.bounds.setEmpty();
+    for (Eigen::Index i = 0; i < v.rows(); ++i) s.bounds.extend(v.row(i).transpose());
+  }
+
+  void commit_scene(const char* what) {
+    rtcCommitScene(scene);
+    check(what);
+  }
+};
+
+namespace {
+
+void require_finite(const VerticesF& v, GeometryRole role) {
+  if (!v.allFinite())
+    for (Eigen::Index i = 0; i < v.rows(); ++i)
+      if (!v.row(i).allFinite())
+        throw Error(std::string("ray caster ") + role_name(role) + " mesh: vertex " +
+                    std::to_string(i) + " is not finite, expected finite coordinates in m");
+}
+
+void fill_hit(const RTCRayHit& rh, const std::array<Slot, kGeometryRoleCount>& slots, RayHit& out) {
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+    out = RayHit{};
+    return;
+  }
+  out.t = rh.ray.tfar;
+  out.triangle = static_cast<int32_t>(rh.hit.primID);
+  out.role = static_cast<int8_t>(rh.hit.geomID);
+  out.label = slots[rh.hit.geomID].labels[rh.hit.primID];
+  out.normal = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+}
+
+// A packet of N camera rays along one image row (RTCRayHit8 / RTCRayHit16).
+template <int N, typename Packet, void (*Intersect)(const int*, RTCScene, RTCIntersectContext*, Packet*)>
+void trace_packets(RTCScene scene, const std::array<Slot, kGeometryRoleCount>& slots,
+                   const CameraIntrinsics& camera, int v, int u0, int n, RayHit* out) {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  const float dir_y = static_cast<float>((v - camera.cy) / camera.fy);
+  for (int k = 0; k < n; k += N) {
+    alignas(64) Packet p;
+    alignas(64) int valid[N];
+    for (int lane = 0; lane < N; ++lane) {
+      const int i = k + lane;
+      valid[lane] = i < n ? -1 : 0;
+      p.ray.org_x[lane] = p.ray.org_y[lane] = p.ray.org_z[lane] = 0.0f;
+      p.ray.dir_x[lane] = static_cast<float>((u0 + i - camera.cx) / camera.fx);
+      p.ray.dir_y[lane] = dir_y;
+      p.ray.dir_z[lane] = 1.0f;
+      p.ray.tnear[lane] = 0.0f;
+      p.ray.tfar[lane] = kInfinity;
+      p.ray.time[lane] = 0.0f;
+      p.ray.mask[lane] = ~0u;
+      p.ray.id[lane] = static_cast<unsigned>(lane);
+      p.ray.flags[lane] = 0;
+      p.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+      p.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+    }
+    Intersect(valid, scene, &context, &p);
+    for (int lane = 0; lane < N && k + lane < n; ++lane) {
+      RayHit& o = out[k + lane];
+      const unsigned g = p.hit.geomID[lane];
+      if (g == RTC_INVALID_GEOMETRY_ID) {
+        o = RayHit{};
+        continue;
+      }
+      o.t = p.ray.tfar[lane];
+      o.triangle = static_cast<int32_t>(p.hit.primID[lane]);
+      o.role = static_cast<int8_t>(g);
+      o.label = slots[g].labels[p.hit.primID[lane]];
+      o.normal = {p.hit.Ng_x[lane], p.hit.Ng_y[lane], p.hit.Ng_z[lane]};
+    }
+  }
+}
+
+void init_ray(RTCRayHit& rh, const Eigen::Vector3f& org, const Eigen::Vector3f& dir, float t_near,
+              float t_far) {
+  rh.ray.org_x = org.x();
+  rh.ray.org_y = org.y();
+  rh.ray.org_z = org.z();
+  rh.ray.dir_x = dir.x();
+  rh.ray.dir_y = dir.y();
+  rh.ray.dir_z = dir.z();
+  rh.ray.tnear = t_near;
+  rh.ray.tfar = t_far;
+  rh.ray.time = 0.0f;
+  rh.ray.mask = ~0u;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
+
+}  // namespace
+
+RayCaster::RayCaster() : impl_(std::make_unique<Impl>()) {}
+RayCaster::~RayCaster() = default;
+RayCaster::RayCaster(RayCaster&&) noexcept = default;
+RayCaster& RayCaster::operator=(RayCaster&&) noexcept = default;
+
+void RayCaster::set_mesh(GeometryRole role, const VerticesF& vertices, const TrianglesI& triangles,
+                         const std::vector<uint8_t>& labels) {
+  const int r = static_cast<int>(role);
+  const std::string what = std::string("ray caster ") + role_name(role) + " mesh";
+  if (triangles.rows() == 0) {
+    clear(role);
+    return;
+  }
+  if (!labels.empty() && labels.size() != static_cast<size_t>(triangles.rows()))
+    throw Error(what + ": " + std::to_string(labels.size()) + " labels for " +
+                std::to_string(triangles.rows()) + " triangles, expected one per triangle");
+  if (labels.empty() && role == GeometryRole::kHand)
+    throw Error(what + ": no triangle labels, expected one part label per triangle");
+  for (size_t i = 0; i < labels.size(); ++i)
+    if (labels[i] == 0)
+      throw Error(what + ": triangle " + std::to_string(i) + " has label 0, expected 1..255 (0 is background)");
+  if (triangles.minCoeff() < 0 || triangles.maxCoeff() >= vertices.rows())
+    throw Error(what + ": triangle index out of range, expected 0.." +
+                std::to_string(vertices.rows() - 1));
+  require_finite(vertices, role);
+
+  Slot& s = impl_->slots[r];
+  // Same topology: refit (or rebuild) in place.
+  if (s.geometry && s.vertex_count == vertices.rows() &&
+      s.indices.size() == 3 * static_cast<size_t>(triangles.rows()) &&
+      std::equal(s.indices.begin(), s.indices.end(), triangles.data(),
+                 [](uint32_t a, int32_t b) { return a == static_cast<uint32_t>(b); })) {
+    s.labels = labels.empty() ? std::vector<uint8_t>(triangles.rows(), default_label(role)) : labels;
+    update_vertices(role, vertices);
+    return;
+  }
+
+  impl_->release(role);
+  Slot& slot = impl_->slots[r];
+  impl_->copy_vertices(slot, vertices);
+  slot.indices.assign(triangles.data(), triangles.data() + 3 * triangles.rows());
+  slot.labels = labels.empty() ? std::vector<uint8_t>(triangles.rows(), default_label(role)) : labels;
+
+  RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  impl_->check("rtcNewGeometry");
+  slot.geometry = g;
+  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, slot.vertices.data(), 0,
+                             3 * sizeof(float), static_cast<size_t>(slot.vertex_count));
+  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, slot.indices.data(), 0,
+                             3 * sizeof(uint32_t), static_cast<size_t>(triangles.rows()));
+  rtcSetGeometryBuildQuality(g, impl_->quality(role));
+  rtcCommitGeometry(g);
+  rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(r));
+  impl_->check("rtcAttachGeometryByID");
+  impl_->commit_scene("rtcCommitScene");
+}
+
+void RayCaster::update_vertices(GeometryRole role, const VerticesF& vertices) {
+  Slot& s = impl_->slots[static_cast<int>(role)];
+  const std::string what = std::string("ray caster ") + role_name(role) + " mesh";
+  if (!s.geometry) throw Error(what + ": no mesh to update, expected set_mesh first");
+  if (vertices.rows() != s.vertex_count)
+    throw Error(what + ": " + std::to_string(vertices.rows()) + " vertices, expected " +
+                std::to_string(s.vertex_count) + " (a new topology needs set_mesh)");
+  require_finite(vertices, role);
+  impl_->copy_vertices(s, vertices);
+  // REFIT quality: Embree keeps the tree topology and only recomputes the node bounds. Other
+  // qualities rebuild the BVH of this geometry from scratch on commit.
+  rtcSetGeometryBuildQuality(s.geometry, impl_->quality(role));
+  rtcUpdateGeometryBuffer(s.geometry, RTC_BUFFER_TYPE_VERTEX, 0);
+  rtcCommitGeometry(s.geometry);
+  impl_->commit_scene("rtcCommitScene (vertex update)");
+}
+
+void RayCaster::clear(GeometryRole role) {
+  if (!impl_->slots[static_cast<int>(role)].geometry) return;
+  impl_->release(role);
+  impl_->commit_scene("rtcCommitScene (clear)");
+}
+
+bool RayCaster::has(GeometryRole role) const {
+  return impl_->slots[static_cast<int>(role)].geometry != nullptr;
+}
+
+void RayCaster::set_refit(bool refit) { impl_->refit = refit; }
+bool RayCaster::refit() const { return impl_->refit; }
+
+Eigen::AlignedBox3f RayCaster::bounds() const {
+  Eigen::AlignedBox3f box;
+  box.setEmpty();
+  for (const Slot& s : impl_->slots)
+    if (s.geometry) box.extend(s.bounds);
+  return box;
+}
+
+void RayCaster::trace_row(const CameraIntrinsics& camera, int v, int u0, int n, TraceMode mode,
+                          RayHit* out) const {
+  const RTCScene scene = impl_->scene;
+  const auto& slots = impl_->slots;
+  switch (mode) {
+    case TraceMode::kPacket8:
+      trace_packets<8, RTCRayHit8, rtcIntersect8>(scene, slots, camera, v, u0, n, out);
+      return;
+    case TraceMode::kPacket16:
+      trace_packets<16, RTCRayHit16, rtcIntersect16>(scene, slots, camera, v, u0, n, out);
+      return;
+    case TraceMode::kStream:
+    case TraceMode::kSingle: {
+      RTCIntersectContext context;
+      rtcInitIntersectContext(&context);
+      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      const float dir_y = static_cast<float>((v - camera.cy) / camera.fy);
+      constexpr int kChunk = 64;
+      RTCRayHit rays[kChunk];
+      for (int k = 0; k < n; k += kChunk) {
+        const int m = std::min(kChunk, n - k);
+        for (int i = 0; i < m; ++i)
+          init_ray(rays[i], Eigen::Vector3f::Zero(),
+                   {static_cast<float>((u0 + k + i - camera.cx) / camera.fx), dir_y, 1.0f}, 0.0f,
+                   kInfinity);
+        if (mode == TraceMode::kStream)
+          rtcIntersect1M(scene, &context, rays, static_cast<unsigned>(m), sizeof(RTCRayHit));
+        else
+          for (int i = 0; i < m; ++i) rtcIntersect1(scene, &context, &rays[i]);
+        for (int i = 0; i < m; ++i) fill_hit(rays[i], slots, out[k + i]);
+      }
+      return;
+    }
+  }
+}
+
+void RayCaster::intersect(const std::vector<Eigen::Vector3f>& origins,
+                          const std::vector<Eigen::Vector3f>& directions, float t_near, float t_far,
+                          std::vector<float>& t, std::vector<uint8_t>& label) const {
+  if (origins.size() != directions.size())
+    throw Error("scene query: " + std::to_string(origins.size()) + " origins and " +
+                std::to_string(directions.size()) + " directions, expected equal counts");
+  if (!(t_near >= 0.0f) || !(t_far >= t_near))
+    throw Error("scene query: t range (" + std::to_string(t_near) + ", " + std::to_string(t_far) +
+                "), expected 0 <= t_near <= t_far");
+  const size_t n = origins.size();
+  t.assign(n, kInfinity);
+  label.assign(n, 0);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  constexpr size_t kChunk = 256;
+  std::vector<RTCRayHit> rays(std::min(n, kChunk));
+  for (size_t k = 0; k < n; k += kChunk) {
+    const size_t m = std::min(kChunk, n - k);
+    for (size_t i = 0; i < m; ++i) init_ray(rays[i], origins[k + i], directions[k + i], t_near, t_far);
+    rtcIntersect1M(impl_->scene, &context, rays.data(), static_cast<unsigned>(m), sizeof(RTCRayHit));
+    for (size_t i = 0; i < m; ++i) {
+      const RTCRayHit& rh = rays[i];
+      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+      t[k + i] = rh.ray.tfar;
+      label[k + i] = impl_->slots[rh.hit.geomID].labels[rh.hit.primID];
+    }
+  }
+}
+
+void make_depth_plane(double z_m, double half_size_m, VerticesF& vertices, TrianglesI& triangles) {
+  const float z = static_cast<float>(z_m), h = static_cast<float>(half_size_m);
+  vertices.resize(4, 3);
+  vertices << -h, -h, z, h, -h, z, h, h, z, -h, h, z;
+  triangles.resize(2, 3);
+  // (v1 - v0) x (v2 - v0) points to -z, towards the camera: counter-clockwise seen from it.
+  triangles << 0, 3, 2, 0, 2, 1;
+}
+
+}  // namespace handforge::render

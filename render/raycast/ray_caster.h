@@ -1,0 +1,98 @@
+#pragma once
+// Embree 3 ray caster over the hand and optional static geometry (DESIGN.md §5; thesis §4.1.1: "we
+// simply modify the ray casting algorithm [Roth, 1982] to render with z-value for every pixel").
+//
+// Embree is hidden behind a pimpl: no Embree type appears here. One Embree device and scene per
+// RayCaster; make one per worker thread. Changing geometry is not thread-safe; casting rays against a
+// committed scene (trace_row, intersect) is, from any number of threads.
+//
+// Geometry roles and their labels (DESIGN.md §4 "Parts"):
+//   kHand     the skinned hand mesh, labels = the mesh's triangle_part (1..16, 17 for forearm
+//             triangles of the mesh). Dynamic: the BVH is refit when only vertices change.
+//   kForearm  an optional separate static forearm mesh, label 17 (kPartForearm) on every triangle.
+//   kScene    optional static scene objects (e.g. a background plane), label kLabelSceneObject.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "render/camera/camera.h"
+#include "render/hand/hand_mesh.h"
+#include "render/raycast/scene_query.h"
+
+namespace handforge::render {
+
+// Label of scene objects (the first id above the hand's parts, DESIGN.md §4).
+inline constexpr uint8_t kLabelSceneObject = kPartCount + 1;  // 18
+
+enum class GeometryRole : int { kHand = 0, kForearm = 1, kScene = 2 };
+inline constexpr int kGeometryRoleCount = 3;
+
+// How camera rays are handed to Embree: rtcIntersect8 / rtcIntersect16 packets along a row, an
+// rtcIntersect1M stream, or one rtcIntersect1 per ray (the naive baseline). On the 2-core development
+// machine (AVX-512, 20K-triangle hand, 320x240) whole frames ran within 5% of each other in all
+// four modes (590-620 frames/s, bench/bench_render.cpp), below the noise of that shared machine;
+// kPacket8 is the default. Labels are identical in every mode; depth agrees to 1e-6 m.
+enum class TraceMode { kPacket8, kPacket16, kStream, kSingle };
+
+// First hit of one ray.
+struct RayHit {
+  float t = 0.0f;              // distance along the ray direction (depth for z = 1 rays); 0 = none
+  int32_t triangle = -1;       // triangle index within its geometry, -1 = none
+  uint8_t label = 0;           // 0 = none, else the triangle's label
+  int8_t role = -1;            // GeometryRole of the hit, -1 = none
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // geometric normal, unnormalised (Embree Ng)
+};
+
+class RayCaster : public SceneQuery {
+ public:
+  RayCaster();
+  ~RayCaster() override;
+  RayCaster(const RayCaster&) = delete;
+  RayCaster& operator=(const RayCaster&) = delete;
+  RayCaster(RayCaster&&) noexcept;
+  RayCaster& operator=(RayCaster&&) noexcept;
+
+  // Sets the mesh of a role and commits the scene. vertices: #V x 3 (m, camera frame); triangles:
+  // #F x 3 indices into vertices; labels: #F labels (1..255), or empty for the role's default label
+  // (kHand requires them). For kHand with the same triangles as before only the vertices are
+  // updated and the BVH refit (unless refit is disabled); new triangles rebuild it. Throws Error on
+  // out-of-range indices, non-finite vertices or a label count mismatch.
+  void set_mesh(GeometryRole role, const VerticesF& vertices, const TrianglesI& triangles,
+                const std::vector<uint8_t>& labels = {});
+  // Updates the vertices of a role's mesh (same count, #V x 3, m) and refits its BVH (kHand) or
+  // rebuilds it (static roles, or refit disabled), then commits.
+  void update_vertices(GeometryRole role, const VerticesF& vertices);
+  void clear(GeometryRole role);
+  bool has(GeometryRole role) const;
+
+  // When false, every vertex update rebuilds the hand BVH from scratch instead of refitting it (the
+  // naive baseline; images are identical either way). Default true.
+  void set_refit(bool refit);
+  bool refit() const;
+
+  // Axis-aligned bounds of all geometry (m, camera frame); empty when there is none.
+  Eigen::AlignedBox3f bounds() const;
+
+  // Traces the camera rays through the pixel centres (u, v) = (u0 + k, v), k = 0..n-1 (camera.h
+  // convention), direction ray(u, v) with z = 1 so that t = depth; out has n entries.
+  void trace_row(const CameraIntrinsics& camera, int v, int u0, int n, TraceMode mode,
+                 RayHit* out) const;
+
+  // SceneQuery: arbitrary rays (camera frame, m), t in (t_near, t_far), +infinity when no hit.
+  void intersect(const std::vector<Eigen::Vector3f>& origins,
+                 const std::vector<Eigen::Vector3f>& directions, float t_near, float t_far,
+                 std::vector<float>& t, std::vector<uint8_t>& label) const override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// A square of two triangles perpendicular to the optical axis at depth z (m), centred on the axis,
+// with the given half size (m): a background plane for RayCaster role kScene. Counter-clockwise
+// seen from the camera.
+void make_depth_plane(double z_m, double half_size_m, VerticesF& vertices, TrianglesI& triangles);
+
+}  // namespace handforge::render

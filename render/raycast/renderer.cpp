@@ -1,0 +1,120 @@
+#include "render/raycast/renderer.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "render/error.h"
+
+namespace handforge::render {
+
+void RenderOptions::validate() const {
+  if (threads < 0)
+    throw Error("render.threads: " + std::to_string(threads) + ", expected 0 (all cores) or >= 1");
+  if (margin_px < 0)
+    throw Error("render.margin_px: " + std::to_string(margin_px) + ", expected >= 0");
+}
+
+cv::Rect projected_box(const CameraIntrinsics& camera, const Eigen::AlignedBox3f& box, int margin_px) {
+  const cv::Rect image(0, 0, camera.width, camera.height);
+  if (box.isEmpty()) return {};
+  // A corner at or behind the camera plane projects to infinity (or flips side): the geometry may
+  // then cover any pixel. 1 mm keeps the division well away from zero.
+  constexpr double kMinZ = 1e-3;
+  double u_lo = INFINITY, u_hi = -INFINITY, v_lo = INFINITY, v_hi = -INFINITY;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d p = box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(c)).cast<double>();
+    if (p.z() <= kMinZ) return image;
+    const Eigen::Vector2d uv = camera.project(p);
+    u_lo = std::min(u_lo, uv.x());
+    u_hi = std::max(u_hi, uv.x());
+    v_lo = std::min(v_lo, uv.y());
+    v_hi = std::max(v_hi, uv.y());
+  }
+  // The projection of a box in front of the camera is the convex hull of its projected corners, so
+  // every pixel centre whose ray meets the geometry lies in [u_lo, u_hi] x [v_lo, v_hi].
+  const double lo_u = std::floor(u_lo) - margin_px, hi_u = std::ceil(u_hi) + margin_px;
+  const double lo_v = std::floor(v_lo) - margin_px, hi_v = std::ceil(v_hi) + margin_px;
+  const int x0 = static_cast<int>(std::clamp(lo_u, 0.0, static_cast<double>(camera.width)));
+  const int x1 = static_cast<int>(std::clamp(hi_u + 1.0, 0.0, static_cast<double>(camera.width)));
+  const int y0 = static_cast<int>(std::clamp(lo_v, 0.0, static_cast<double>(camera.height)));
+  const int y1 = static_cast<int>(std::clamp(hi_v + 1.0, 0.0, static_cast<double>(camera.height)));
+  if (x1 <= x0 || y1 <= y0) return {};
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+namespace {
+
+// Writes one traced row segment into the images.
+void store_row(const std::vector<RayHit>& hits, int v, const cv::Rect& region, RenderOutput& out,
+               const CameraIntrinsics& camera, bool normals, bool triangle_ids) {
+  float* depth = out.depth.ptr<float>(v);
+  uint8_t* labels = out.labels.ptr<uint8_t>(v);
+  uint8_t* mask = out.mask.ptr<uint8_t>(v);
+  for (int k = 0; k < region.width; ++k) {
+    const RayHit& h = hits[k];
+    if (h.label == 0) continue;
+    const int u = region.x + k;
+    depth[u] = h.t;
+    labels[u] = h.label;
+    mask[u] = (h.label >= 1 && h.label < kPartForearm) ? 255 : 0;
+    if (normals) {
+      Eigen::Vector3f n = h.normal.normalized();
+      const Eigen::Vector3f dir = camera.ray(u, v).cast<float>();
+      if (n.dot(dir) > 0.0f) n = -n;  // face the camera: winding-independent
+      out.normals(v, u) = cv::Vec3f(n.x(), n.y(), n.z());
+    }
+    if (triangle_ids && h.role == static_cast<int8_t>(GeometryRole::kHand))
+      out.triangle_ids(v, u) = h.triangle;
+  }
+}
+
+}  // namespace
+
+RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
+                    const RenderOptions& options) {
+  camera.validate();
+  options.validate();
+  RenderOutput out;
+  out.depth = cv::Mat1f::zeros(camera.height, camera.width);
+  out.labels = cv::Mat1b::zeros(camera.height, camera.width);
+  out.mask = cv::Mat1b::zeros(camera.height, camera.width);
+  if (options.normals) out.normals = cv::Mat3f(camera.height, camera.width, cv::Vec3f(0, 0, 0));
+  if (options.triangle_ids) out.triangle_ids = cv::Mat1i(camera.height, camera.width, -1);
+  out.region = options.cull_to_bounds ? projected_box(camera, caster.bounds(), options.margin_px)
+                                      : cv::Rect(0, 0, camera.width, camera.height);
+  const cv::Rect region = out.region;
+  if (region.empty()) return out;
+
+  auto rows = [&](int row_begin, int row_end) {
+    std::vector<RayHit> hits(region.width);
+    for (int v = row_begin; v < row_end; ++v) {
+      caster.trace_row(camera, v, region.x, region.width, options.mode, hits.data());
+      store_row(hits, v, region, out, camera, options.normals, options.triangle_ids);
+    }
+  };
+  const int y0 = region.y, y1 = region.y + region.height;
+  if (options.threads == 1) {
+    rows(y0, y1);
+    return out;
+  }
+  // Rows are independent and each pixel is written by exactly one task, so the partition (and the
+  // thread count) cannot change the image.
+  auto parallel = [&] {
+    tbb::parallel_for(tbb::blocked_range<int>(y0, y1, 4),
+                      [&](const tbb::blocked_range<int>& r) { rows(r.begin(), r.end()); });
+  };
+  if (options.threads == 0) {
+    parallel();
+  } else {
+    tbb::task_arena arena(options.threads);
+    arena.execute(parallel);
+  }
+  return out;
+}
+
+}  // namespace handforge::render

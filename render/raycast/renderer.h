@@ -1,0 +1,47 @@
+#pragma once
+// Depth, part-label and mask images from a RayCaster (DESIGN.md §5, thesis §4.1.1: ray casting with
+// the z-value per pixel, labels "rendered without illumination" = the part id of the hit triangle).
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "render/camera/camera.h"
+#include "render/raycast/ray_caster.h"
+
+namespace handforge::render {
+
+struct RenderOptions {
+  // Worker threads over image rows: 1 = the calling thread only, 0 = TBB's default (all cores),
+  // n = at most n. Images are identical at any thread count (each pixel is its own ray).
+  int threads = 1;
+  // Cast only the pixels inside the projected bounding box of the geometry (plus margin); others
+  // cannot be hit. false casts every pixel (for tests and the naive baseline).
+  bool cull_to_bounds = true;
+  int margin_px = 2;  // added on each side of the projected box, covers rounding
+  bool normals = false;       // fill RenderOutput::normals
+  bool triangle_ids = false;  // fill RenderOutput::triangle_ids
+  TraceMode mode = TraceMode::kPacket8;
+
+  void validate() const;  // throws Error naming the field
+};
+
+struct RenderOutput {
+  cv::Mat1f depth;         // H x W, z in m, 0 = no return
+  cv::Mat1b labels;        // H x W, 0 background, 1-16 hand parts, 17 forearm, 18 scene objects
+  cv::Mat1b mask;          // H x W, 255 where the label is a hand part 1..16, else 0
+  cv::Mat3f normals;       // H x W unit geometric normals facing the camera (camera frame), 0 = none;
+                           // empty unless RenderOptions::normals
+  cv::Mat1i triangle_ids;  // H x W index of the hit hand-mesh triangle, -1 elsewhere (forearm
+                           // mesh, scene, no hit); empty unless RenderOptions::triangle_ids
+  cv::Rect region;         // the pixels that were cast (the culled box, or the whole image)
+};
+
+// Pixel rectangle that contains the projection of `box` (m, camera frame), grown by margin_px and
+// clipped to the image. Projects the 8 corners: when any corner has z <= 0 the projection is
+// unbounded and the whole image is returned; an empty box gives an empty rectangle.
+cv::Rect projected_box(const CameraIntrinsics& camera, const Eigen::AlignedBox3f& box, int margin_px);
+
+// Renders the committed scene of `caster` through `camera` (validated first).
+RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
+                    const RenderOptions& options = {});
+
+}  // namespace handforge::render

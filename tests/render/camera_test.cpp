@@ -1,0 +1,112 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <set>
+
+#include "render/camera/camera.h"
+#include "render/camera/camera_presets.h"
+#include "render/error.h"
+
+namespace handforge::render {
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CameraValidate, AcceptsTheDefaultAndRejectsBadFields) {
+  EXPECT_NO_THROW(CameraIntrinsics{}.validate());
+  CameraIntrinsics k;
+  k.fx = 0.0;
+  EXPECT_NE(error_of([&] { k.validate(); }).find("camera.fx: 0"), std::string::npos);
+  k = {};
+  k.fy = -240.0;
+  EXPECT_NE(error_of([&] { k.validate(); }).find("camera.fy"), std::string::npos);
+  k = {};
+  k.fx = NAN;
+  EXPECT_THROW(k.validate(), Error);
+  k = {};
+  k.width = 0;
+  EXPECT_NE(error_of([&] { k.validate(); }).find("camera.width: 0"), std::string::npos);
+  k = {};
+  k.height = 0;
+  EXPECT_NE(error_of([&] { k.validate(); }).find("camera.height"), std::string::npos);
+  k = {};
+  k.cx = 1e6;  // far outside any image: a unit mistake
+  EXPECT_NE(error_of([&] { k.validate(); }).find("camera.cx"), std::string::npos);
+  k = {};
+  k.cy = INFINITY;
+  EXPECT_THROW(k.validate(), Error);
+}
+
+TEST(CameraValidate, ProjectAndRayAreInverse) {
+  const CameraIntrinsics k;
+  const Eigen::Vector3d p(0.03, -0.02, 0.45);
+  const Eigen::Vector2d uv = k.project(p);
+  EXPECT_NEAR((k.unproject(uv.x(), uv.y(), p.z()) - p).norm(), 0.0, 1e-12);
+  EXPECT_EQ(k.ray(k.cx, k.cy), Eigen::Vector3d(0, 0, 1));
+}
+
+TEST(CameraPresets, AllValidUniqueAndWithARange) {
+  std::set<std::string> names;
+  for (const CameraPreset& p : camera_presets()) {
+    EXPECT_NO_THROW(p.intrinsics.validate()) << p.name;
+    EXPECT_TRUE(names.insert(p.name).second) << "duplicate " << p.name;
+    EXPECT_GT(p.min_range_m, 0.0) << p.name;
+    EXPECT_GT(p.max_range_m, p.min_range_m) << p.name;
+    EXPECT_NE(p.noise.kind, NoiseKind::kNone) << p.name;
+    EXPECT_FALSE(p.description.empty()) << p.name;
+  }
+  for (const char* n : {"icvl", "nyu", "msra", "primesense", "kinect-v1", "xtion", "kinect-v2",
+                        "sr300", "d415", "d435", "senz3d", "azure-kinect-nfov"})
+    EXPECT_TRUE(names.count(n)) << n;
+}
+
+TEST(CameraPresets, DatasetIntrinsicsAreThePublishedOnes) {
+  const CameraIntrinsics icvl{320, 240, 240.99, 240.96, 160.0, 120.0};
+  EXPECT_EQ(camera_preset("icvl").intrinsics, icvl);
+  const CameraIntrinsics nyu{640, 480, 588.03, 587.07, 320.0, 240.0};
+  EXPECT_EQ(camera_preset("nyu").intrinsics, nyu);
+  const CameraIntrinsics msra{320, 240, 241.42, 241.42, 160.0, 120.0};
+  EXPECT_EQ(camera_preset("msra").intrinsics, msra);
+  EXPECT_EQ(camera_preset("msra").noise.kind, NoiseKind::kTimeOfFlight);
+  EXPECT_EQ(camera_preset("kinect-v2").noise.kind, NoiseKind::kTimeOfFlight);
+  EXPECT_EQ(camera_preset("kinect-v1").noise.kind, NoiseKind::kStructuredLight);
+  EXPECT_DOUBLE_EQ(camera_preset("d415").noise.structured_light.baseline_m, 0.055);
+  EXPECT_DOUBLE_EQ(camera_preset("d435").noise.structured_light.baseline_m, 0.050);
+  // The working range is the noise model's range.
+  const CameraPreset& v2 = camera_preset("kinect-v2");
+  EXPECT_DOUBLE_EQ(v2.min_range_m, v2.noise.tof.min_range_m);
+  EXPECT_DOUBLE_EQ(v2.max_range_m, v2.noise.tof.max_range_m);
+}
+
+TEST(CameraPresets, UnknownNameListsTheKnownOnes) {
+  const std::string e = error_of([] { camera_preset("kinect-v9"); });
+  EXPECT_NE(e.find("kinect-v9"), std::string::npos);
+  EXPECT_NE(e.find("icvl"), std::string::npos);
+  EXPECT_NE(e.find("azure-kinect-nfov"), std::string::npos);
+  EXPECT_EQ(e.find('\n'), std::string::npos);
+}
+
+TEST(CameraPresets, OverridesReplaceOnlyTheGivenFields) {
+  IntrinsicsOverrides o;
+  EXPECT_FALSE(o.any());
+  o.fx = 500.0;
+  o.cy = 100.0;
+  const CameraIntrinsics k = apply_overrides(camera_preset("nyu").intrinsics, o);
+  EXPECT_EQ(k.fx, 500.0);
+  EXPECT_EQ(k.fy, 587.07);
+  EXPECT_EQ(k.cx, 320.0);
+  EXPECT_EQ(k.cy, 100.0);
+  o.fy = -1.0;
+  EXPECT_THROW(apply_overrides(k, o), Error);
+}
+
+}  // namespace
+}  // namespace handforge::render

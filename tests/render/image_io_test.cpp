@@ -1,0 +1,208 @@
+// Image files: exact round trips, and one clear line for every bad file.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <unistd.h>
+
+#include "render/error.h"
+#include "render/image/image_io.h"
+#include "render/image/preview.h"
+
+namespace handforge::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ImageIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("handforge_image_io_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+cv::Mat1f random_depth(int w, int h, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> z(0.2f, 3.0f);
+  cv::Mat1f d(h, w);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) d(v, u) = (u + v) % 7 == 0 ? 0.0f : z(rng);
+  return d;
+}
+
+bool no_tmp_left(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".tmp") return false;
+  return true;
+}
+
+TEST_F(ImageIo, DepthPngRoundTripsAtMillimetrePrecision) {
+  cv::Mat1f depth = random_depth(37, 23, 1);
+  depth(0, 1) = 70.0f;       // beyond 65.535 m: clamps
+  depth(0, 2) = 0.0001f;     // positive but below 0.5 mm: stays a return (1 mm)
+  depth(0, 3) = 1.2345f;     // exactly half a mm: rounds to nearest (1.2345 is 1.23449993 in float)
+  write_depth_png(path("d.png"), depth);
+  EXPECT_TRUE(no_tmp_left(dir_));
+  const cv::Mat1f back = read_depth_png(path("d.png"));
+  ASSERT_EQ(back.size(), depth.size());
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) {
+      const float d = depth(v, u);
+      if (d == 0.0f) {
+        ASSERT_EQ(back(v, u), 0.0f);
+      } else if (d > 65.535f) {
+        ASSERT_FLOAT_EQ(back(v, u), 65.535f);
+      } else if (d < 0.0005f) {
+        ASSERT_FLOAT_EQ(back(v, u), 0.001f);
+      } else {
+        ASSERT_NEAR(back(v, u), d, 0.0005f + 1e-6f);
+        ASSERT_EQ(std::lround(back(v, u) * 1000.0), std::lround(d * 1000.0));
+      }
+    }
+  // A second round trip is exact.
+  write_depth_png(path("d2.png"), back);
+  const cv::Mat1f again = read_depth_png(path("d2.png"));
+  EXPECT_EQ(cv::norm(again, back, cv::NORM_INF), 0.0);
+}
+
+TEST_F(ImageIo, DepthPngRejectsNanAndNegative) {
+  cv::Mat1f depth = random_depth(8, 8, 2);
+  depth(3, 4) = NAN;
+  std::string e = error_of([&] { write_depth_png(path("n.png"), depth); });
+  EXPECT_NE(e.find("n.png"), std::string::npos);
+  EXPECT_NE(e.find("(4, 3)"), std::string::npos);
+  depth(3, 4) = -0.5f;
+  EXPECT_THROW(write_depth_png(path("n.png"), depth), Error);
+  EXPECT_FALSE(fs::exists(path("n.png")));
+  EXPECT_TRUE(no_tmp_left(dir_));
+}
+
+TEST_F(ImageIo, LabelPngRoundTripsExactly) {
+  cv::Mat1b labels(31, 17);
+  for (int v = 0; v < labels.rows; ++v)
+    for (int u = 0; u < labels.cols; ++u) labels(v, u) = static_cast<uint8_t>((u * 7 + v * 3) % 19);
+  write_label_png(path("l.png"), labels);
+  const cv::Mat1b back = read_label_png(path("l.png"));
+  EXPECT_EQ(cv::norm(back, labels, cv::NORM_INF), 0.0);
+}
+
+TEST_F(ImageIo, ReadersRejectWrongBitDepthAndChannels) {
+  write_label_png(path("depth.png"), cv::Mat1b(4, 4, uint8_t{3}));
+  EXPECT_EQ(error_of([&] { read_depth_png(path("depth.png")); }),
+            path("depth.png") + ": 8-bit image, expected 16-bit millimetres");
+  write_depth_png(path("labels.png"), random_depth(4, 4, 3));
+  EXPECT_EQ(error_of([&] { read_label_png(path("labels.png")); }),
+            path("labels.png") + ": 16-bit image, expected 8-bit labels");
+  write_rgb_png(path("rgb.png"), cv::Mat3b(4, 4, cv::Vec3b(1, 2, 3)));
+  EXPECT_NE(error_of([&] { read_label_png(path("rgb.png")); }).find("3 channels"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_exr(path("rgb.png")); }).find("expected openexr"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_depth_png(path("missing.png")); }).find("no such file"), std::string::npos);
+}
+
+TEST_F(ImageIo, TruncatedAndCorruptFilesAreErrors) {
+  write_depth_png(path("t.png"), random_depth(64, 48, 4));
+  const auto size = fs::file_size(path("t.png"));
+  fs::resize_file(path("t.png"), size / 2);
+  std::string e = error_of([&] { read_depth_png(path("t.png")); });
+  EXPECT_NE(e.find(path("t.png")), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos);
+  {
+    std::ofstream junk(path("junk.png"), std::ios::binary);
+    junk << "this is not a png at all";
+  }
+  e = error_of([&] { read_depth_png(path("junk.png")); });
+  EXPECT_NE(e.find(path("junk.png")), std::string::npos) << e;
+
+  ExrFrame frame;
+  frame.camera = {32, 24, 30.0, 30.0, 16.0, 12.0};
+  frame.depth = random_depth(32, 24, 5);
+  frame.labels = cv::Mat1b(24, 32, uint8_t{4});
+  frame.mask = cv::Mat1b(24, 32, uint8_t{255});
+  write_exr(path("t.exr"), frame);
+  fs::resize_file(path("t.exr"), fs::file_size(path("t.exr")) * 2 / 3);
+  e = error_of([&] { read_exr(path("t.exr")); });
+  EXPECT_NE(e.find(path("t.exr")), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos);
+}
+
+TEST_F(ImageIo, UnwritablePathIsAnError) {
+  const std::string bad = path("no_such_dir/sub/d.png");
+  const std::string e = error_of([&] { write_depth_png(bad, random_depth(4, 4, 6)); });
+  EXPECT_EQ(e.rfind(bad + ":", 0), 0u) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos);
+  EXPECT_THROW(write_label_png(bad, cv::Mat1b(4, 4, uint8_t{1})), Error);
+}
+
+TEST_F(ImageIo, ExrRoundTripIsBitExactWithIntrinsicsAndMetadata) {
+  ExrFrame frame;
+  frame.camera = {40, 30, 240.99, 240.96, 19.5, 14.25};
+  frame.depth = random_depth(40, 30, 7);
+  frame.depth(2, 2) = 0.123456789f;
+  frame.labels.create(30, 40);
+  frame.mask.create(30, 40);
+  for (int v = 0; v < 30; ++v)
+    for (int u = 0; u < 40; ++u) {
+      frame.labels(v, u) = static_cast<uint8_t>((u + 2 * v) % 19);
+      frame.mask(v, u) = frame.labels(v, u) >= 1 && frame.labels(v, u) <= 16 ? 255 : 0;
+    }
+  frame.frame_json = R"({"pose":{"translation_m":[0,0,0.5]},"note":"ü"})";
+  write_exr(path("f.exr"), frame);
+  EXPECT_TRUE(no_tmp_left(dir_));
+  const ExrFrame back = read_exr(path("f.exr"));
+  EXPECT_EQ(back.camera, frame.camera);
+  EXPECT_EQ(back.frame_json, frame.frame_json);
+  ASSERT_EQ(back.depth.size(), frame.depth.size());
+  EXPECT_EQ(std::memcmp(back.depth.ptr(), frame.depth.ptr(), 40 * 30 * sizeof(float)), 0);
+  EXPECT_EQ(cv::norm(back.labels, frame.labels, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(back.mask, frame.mask, cv::NORM_INF), 0.0);
+}
+
+TEST_F(ImageIo, ExrRejectsMismatchedSizes) {
+  ExrFrame frame;
+  frame.camera = {40, 30, 30.0, 30.0, 20.0, 15.0};
+  frame.depth = random_depth(40, 30, 8);
+  frame.labels = cv::Mat1b(29, 40, uint8_t{0});
+  frame.mask = cv::Mat1b(30, 40, uint8_t{0});
+  EXPECT_NE(error_of([&] { write_exr(path("s.exr"), frame); }).find("labels is 40x29"), std::string::npos);
+}
+
+TEST_F(ImageIo, PreviewHasThreePanelsWithPaletteLabels) {
+  cv::Mat1f depth = cv::Mat1f::zeros(20, 30);
+  cv::Mat1b labels = cv::Mat1b::zeros(20, 30);
+  depth(cv::Rect(5, 5, 10, 10)) = 0.5f;
+  labels(cv::Rect(5, 5, 10, 10)) = 7;
+  std::array<Eigen::Vector2d, kJointCount> uv;
+  std::array<bool, kJointCount> visible{};
+  for (int j = 0; j < kJointCount; ++j) uv[j] = {10.0 + 0.5 * j, 10.0};
+  uv[20] = {NAN, NAN};  // not drawn
+  const cv::Mat3b p = make_preview(depth, labels, uv, visible);
+  ASSERT_EQ(p.cols, 90);
+  ASSERT_EQ(p.rows, 20);
+  EXPECT_EQ(p(0, 0), cv::Vec3b(0, 0, 0));  // missing depth is black
+  EXPECT_NE(p(7, 7), cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(p(7, 30 + 7), cv::Vec3b(255, 210, 90));  // part 7 (I3) in kPartPalette
+  write_preview_png(path("p.png"), depth, labels, uv, visible);
+  EXPECT_TRUE(fs::exists(path("p.png")));
+}
+
+}  // namespace
+}  // namespace handforge::render
