@@ -177,7 +177,9 @@ void write_glb(const HandModel& model, const std::string& path) {
     nodes.push_back(n);
   }
   const int mesh_node = static_cast<int>(nodes.size());
-  nodes.push_back({{"name", "hand_mesh"}, {"mesh", 0}, {"skin", 0}});
+  // The mesh node names the side, which the rig loader reads back (rig_loader.cpp).
+  nodes.push_back({{"name", model.skeleton.side == Side::kLeft ? "left_hand" : "right_hand"},
+                   {"mesh", 0}, {"skin", 0}});
   gltf["nodes"] = nodes;
   json skin_joints = json::array();
   for (int b = 0; b < kBoneCount; ++b) skin_joints.push_back(b);

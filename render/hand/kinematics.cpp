@@ -22,14 +22,14 @@ constexpr double kPhalanx[kFingerCount][3] = {
 // Finger root (thumb CMC, long-finger MCP) in the palm: x as a fraction of hand width, y as a
 // fraction of hand length (the middle MCP sits so that its fingertip is at the hand length), z in
 // metres at the reference size.
-constexpr double kRootX[kFingerCount] = {0.26, 0.32, 0.10, -0.12, -0.33};
+constexpr double kRootX[kFingerCount] = {0.26, 0.35, 0.115, -0.12, -0.355};
 constexpr double kRootY[kFingerCount] = {-0.10, -0.440, -0.456, -0.432, -0.392};
 constexpr double kRootZ[kFingerCount] = {-0.012, 0.0, 0.0, 0.0, 0.0};
 // Rest fan-out of the long fingers about the palm normal (deg, > 0 towards the thumb); the thumb's
 // rest frame points it up and out, tilted to the palm side and pronated so that its flexion curls it
 // across the palm.
 constexpr double kRestFanDeg[kFingerCount] = {0.0, 3.0, 0.0, -3.0, -8.0};
-constexpr double kThumbRestDeg[3] = {52.0, 20.0, 70.0};  // Rz, Rx, Ry (twist about the bone)
+constexpr double kThumbRestDeg[3] = {38.0, 12.0, 70.0};  // Rz, Rx, Ry (twist about the bone)
 // Abduction sign so that > 0 moves a finger away from the middle finger (pose.h).
 constexpr double kAbductionSign[kFingerCount] = {1.0, 1.0, 1.0, -1.0, -1.0};
 // Flesh radius at each joint at the reference width (m): palm depth at the wrist, then per finger

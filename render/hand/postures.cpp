@@ -18,8 +18,10 @@ struct PostureDef {
 
 constexpr FingerDeg kStraight{0, 0, 0, 0};
 constexpr FingerDeg kCurled{80, 0, 100, 66.67};
-constexpr FingerDeg kThumbOverFingers{45, 35, 40, 40};
-constexpr FingerDeg kThumbTucked{30, 20, 30, 30};
+// Thumb postures were fitted on the reference skeleton so that the thumb touches, but does not
+// enter, the fingers it rests on (tip-to-target search over the four thumb angles).
+constexpr FingerDeg kThumbOverFingers{5, 27.5, 55, 55};
+constexpr FingerDeg kThumbTucked{22.5, 32.5, 50, 55};
 
 constexpr std::array<PostureDef, 14> kPostures = {{
     {"open", {kStraight, kStraight, kStraight, kStraight, kStraight}},
@@ -27,15 +29,15 @@ constexpr std::array<PostureDef, 14> kPostures = {{
                   {22, 5, 32, 21.33}}}},
     {"fist", {{kThumbOverFingers, kCurled, kCurled, kCurled, kCurled}}},
     {"point", {{kThumbOverFingers, kStraight, kCurled, kCurled, kCurled}}},
-    {"pinch", {{{35, 40, 20, 25}, {40, 0, 45, 30}, kStraight, kStraight, kStraight}}},
-    {"ok", {{{35, 40, 20, 25}, {40, 0, 45, 30}, {5, 5, 5, 3.33}, {5, 6, 5, 3.33},
+    {"pinch", {{{22.5, 22.5, -5, 50}, {40, 0, 45, 30}, kStraight, kStraight, kStraight}}},
+    {"ok", {{{22.5, 22.5, -5, 50}, {40, 0, 45, 30}, {5, 5, 5, 3.33}, {5, 6, 5, 3.33},
              {5, 10, 5, 3.33}}}},
     {"victory", {{kThumbTucked, {0, 12, 0, 0}, {0, -10, 0, 0}, kCurled, kCurled}}},
-    {"thumbs_up", {{{-15, 10, 0, 0}, kCurled, kCurled, kCurled, kCurled}}},
-    {"claw", {{{20, 30, 30, 50}, {-5, 5, 80, 53.33}, {-5, 0, 80, 53.33}, {-5, 5, 80, 53.33},
+    {"thumbs_up", {{{5, -10, 5, 0}, kCurled, kCurled, kCurled, kCurled}}},
+    {"claw", {{{10, 25, 30, 40}, {-5, 5, 80, 53.33}, {-5, 0, 80, 53.33}, {-5, 5, 80, 53.33},
                {-5, 8, 80, 53.33}}}},
     {"spread", {{{-15, 0, 0, 0}, {0, 15, 0, 0}, {0, 0, 0, 0}, {0, 12, 0, 0}, {0, 15, 0, 0}}}},
-    {"grasp", {{{30, 40, 20, 20}, {45, 0, 50, 33.33}, {45, 0, 50, 33.33}, {45, 0, 50, 33.33},
+    {"grasp", {{{22.5, 35, 10, 20}, {45, 0, 50, 33.33}, {45, 0, 50, 33.33}, {45, 0, 50, 33.33},
                 {45, 0, 50, 33.33}}}},
     {"rock", {{kThumbOverFingers, kStraight, kCurled, kCurled, {0, 8, 0, 0}}}},
     {"call", {{{-15, 10, 0, 0}, kCurled, kCurled, kCurled, {0, 12, 0, 0}}}},

@@ -78,6 +78,18 @@ struct MeshInstance {
   int node;
 };
 
+// The side named by the nodes that carry the meshes (e.g. "left_hand"), when they agree.
+std::optional<Side> side_of_mesh_nodes(const std::vector<SceneNode>& nodes,
+                                       const std::vector<MeshInstance>& meshes) {
+  std::optional<Side> side;
+  for (const MeshInstance& m : meshes) {
+    const auto s = side_from_name(nodes[m.node].name);
+    if (!s || (side && *side != *s)) return std::nullopt;
+    side = s;
+  }
+  return side;
+}
+
 std::vector<MeshInstance> mesh_instances(const aiScene* scene, const std::vector<SceneNode>& nodes) {
   std::vector<MeshInstance> out;
   for (int i = 0; i < (int)nodes.size(); ++i)
@@ -383,6 +395,10 @@ HandModel load_hand_model(const std::string& path, const RigLoadOptions& options
   } else if (mapping.side_from_names) {
     side = *mapping.side_from_names;
     side_reason = "bone names";
+  } else if (auto s = side_of_mesh_nodes(nodes, meshes)) {
+    // handforge's own files name their mesh node "right_hand" / "left_hand" (gltf_writer.cpp).
+    side = *s;
+    side_reason = "mesh node name";
   } else {
     // Fingers and thumb of a bind pose curl towards the palm: -z of a right hand's frame.
     double curl = 0.0;

@@ -108,13 +108,15 @@ TEST(Collision, FingerCurledThroughThePalmIsRejected) {
 
 TEST(Collision, ThumbThroughAFingerIsRejected) {
   const RestSkeleton skeleton = make_rest_skeleton(HandShape{});
-  // The fist's thumb pressed onto the curled fingers is accepted; brought nearer the palm plane
-  // (CMC abduction 20 instead of 35 deg) and flexed more, it passes through the middle finger.
+  // The fist's thumb resting on the curled fingers is accepted; brought nearer the palm plane
+  // (CMC abduction 10 instead of 27.5 deg) and flexed more, its tip sits inside the middle finger.
   HandPose fist = posture("fist");
   Contact c;
   EXPECT_FALSE(self_intersects(skeleton, fist, {}, &c)) << c.what;
-  fist.angles[kThumbCmcAbd] = 20.0 * kDeg;
-  fist.angles[kThumbMcpFlex] = 50.0 * kDeg;
+  fist.angles[kThumbCmcFlex] = 0.0;
+  fist.angles[kThumbCmcAbd] = 10.0 * kDeg;
+  fist.angles[kThumbMcpFlex] = 60.0 * kDeg;
+  fist.angles[kThumbIpFlex] = 75.0 * kDeg;
   ASSERT_TRUE(within_limits(fist));
   ASSERT_TRUE(self_intersects(skeleton, fist, {}, &c));
   EXPECT_EQ(c.what.rfind("thumb", 0), 0u) << c.what;
