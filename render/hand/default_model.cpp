@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 
+#include "render/error.h"
 #include "render/hand/rig_loader.h"
 
 #ifndef HANDFORGE_SOURCE_DIR
@@ -15,9 +16,28 @@ std::string default_model_path() {
   return std::string(HANDFORGE_SOURCE_DIR) + "/assets/models/default_hand.glb";
 }
 
+bool adopt_parametric_skeleton(HandModel& model, double tolerance_m) {
+  if (model.shape) return true;
+  HandShape reference;
+  reference.side = model.skeleton.side;
+  const RestSkeleton parametric = make_rest_skeleton(reference);
+  const auto a = forward_kinematics(model.skeleton, HandPose{}).joints;
+  const auto b = forward_kinematics(parametric, HandPose{}).joints;
+  for (int j = 0; j < kJointCount; ++j)
+    if ((a[j] - b[j]).norm() > tolerance_m) return false;
+  model.skeleton = parametric;
+  model.shape = reference;
+  model.bind();
+  return true;
+}
+
 HandModel load_model_or_default(const std::string& path_or_empty, Side side) {
   const std::string path = path_or_empty.empty() ? default_model_path() : path_or_empty;
   HandModel model = load_hand_model(path);
+  const bool is_default = path_or_empty.empty() || path == default_model_path();
+  if (!adopt_parametric_skeleton(model) && is_default)
+    throw Error(path + ": its rest joints do not match the parametric hand skeleton, expected the "
+                "output of 'handforge model build' (rebuild it)");
   if (model.skeleton.side != side) model = mirrored(model);
   return model;
 }

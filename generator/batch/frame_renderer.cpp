@@ -1,0 +1,83 @@
+#include "generator/batch/frame_renderer.h"
+
+#include "generator/sampling/scene_sampler.h"
+#include "render/hand/kinematics.h"
+#include "render/noise/apply_noise.h"
+#include "render/raycast/primitive_meshes.h"
+
+namespace handforge::generator {
+
+using namespace handforge::render;
+
+namespace {
+constexpr double kForearmStart = 0.03;        // m below the wrist, inside the mesh's 5 cm stub
+constexpr double kForearmRadiusPerWidth = 0.25;
+}  // namespace
+
+FrameRenderer::FrameRenderer(const HandModel& right, const HandModel& left,
+                             const CameraIntrinsics& camera, const NoiseModel& noise)
+    : right_(right), left_(left), camera_(camera), noise_(noise) {
+  options_.render.threads = 1;  // parallelism is over frames
+  // The time-of-flight grazing-angle dropout needs surface normals (apply_noise.h).
+  options_.render.normals = noise_.kind == NoiseKind::kTimeOfFlight;
+}
+
+void FrameRenderer::set_forearm(HandRenderer& renderer, const FrameSpec& spec) {
+  RayCaster& caster = renderer.ray_caster();
+  if (!spec.forearm || spec.forearm_params.length_m <= kForearmStart) {
+    if (caster.has(GeometryRole::kForearm)) caster.clear(GeometryRole::kForearm);
+    return;
+  }
+  const PosedSkeleton posed =
+      forward_kinematics(renderer.model().skeleton_for(
+          renderer.model().shape ? std::optional<HandShape>(spec.shape) : std::nullopt), spec.pose);
+  const Eigen::Vector3d wrist = posed.joints[kWrist];
+  const Eigen::Vector3d dir = spec.pose.rotation * forearm_direction(spec.forearm_params, spec.shape.side);
+  VerticesF v;
+  TrianglesI f;
+  append_capsule((wrist + dir * kForearmStart).cast<float>(),
+                 (wrist + dir * spec.forearm_params.length_m).cast<float>(),
+                 static_cast<float>(kForearmRadiusPerWidth * spec.shape.hand_width), 24, 6, 8, v, f);
+  caster.set_mesh(GeometryRole::kForearm, v, f);
+}
+
+void FrameRenderer::render(const FrameSpec& spec, uint64_t index, FrameImages& images, DatasetFrame& frame) {
+  HandRenderer& renderer = spec.shape.side == Side::kLeft ? left_ : right_;
+  set_forearm(renderer, spec);
+  HandRenderOptions options = options_;
+  options.background_depth_m = spec.background_depth_m;
+  const std::optional<HandShape> shape =
+      renderer.model().shape ? std::optional<HandShape>(spec.shape) : std::nullopt;
+  HandRenderResult r = renderer.render(spec.pose, shape, camera_, options);
+
+  images.depth = r.image.depth;
+  images.labels = r.image.labels;
+  images.mask = r.image.mask;
+  images.noisy_depth = noise_.kind == NoiseKind::kNone
+                           ? cv::Mat1f()
+                           : apply_noise(noise_, camera_, r.image.depth, r.image.labels, r.image.normals,
+                                         &renderer.scene(), spec.noise_seed, index);
+
+  frame.id = frame_id(index);
+  frame.index = index;
+  frame.xyz_m = r.joints;
+  frame.uvd = r.uvd;
+  frame.visible = r.visible;
+  frame.pose = spec.pose;
+  frame.shape = spec.shape;
+  frame.view = {spec.view_class, spec.roll_deg, spec.pitch_deg, spec.yaw_deg, spec.inplane_deg};
+  frame.palm_u = spec.palm_u;
+  frame.palm_v = spec.palm_v;
+  frame.palm_depth_m = spec.palm_depth_m;
+  frame.forearm.reset();
+  if (spec.forearm)
+    frame.forearm = FrameForearm{spec.forearm_params.length_m, spec.forearm_params.flexion_deg,
+                                 spec.forearm_params.deviation_deg};
+  frame.background_depth_m = spec.background_depth_m;
+  frame.noise = std::string(noise_kind_name(noise_.kind));
+  frame.noise_seed = spec.noise_seed;
+  frame.sequence = spec.sequence_id;
+  frame.frame_in_sequence = spec.frame_in_sequence;
+}
+
+}  // namespace handforge::generator

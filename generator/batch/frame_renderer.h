@@ -1,0 +1,41 @@
+#pragma once
+// One worker's frame pipeline (DESIGN.md §6: sample -> skin -> render -> noise): a FrameSpec to
+// its clean depth, labels, mask, noisy depth and the frames.jsonl record. Each worker thread owns
+// one FrameRenderer (two HandRenderers: the right-hand model and its mirror for left hands), so no
+// state is shared; every pixel is a function of the FrameSpec and the frame index only.
+//
+// Forearm (FrameSpec::forearm): the default mesh ends in a 5 cm forearm stub (label 17) that always
+// follows the wrist. A sampled forearm adds a capsule (label 17, RayCaster role kForearm) along
+// forearm_direction() in the hand's frame, from 3 cm below the wrist (inside the stub) to
+// forearm_params.length_m, of radius 0.25 x hand width (the stub's mean half-thickness). Lengths
+// under 3 cm show the stub only.
+#include <memory>
+
+#include "generator/dataset/dataset_frame.h"
+#include "generator/dataset/dataset_writer.h"
+#include "generator/sampling/frame_sampler.h"
+#include "render/hand/hand_mesh.h"
+#include "render/noise/noise_model.h"
+#include "render/raycast/hand_renderer.h"
+
+namespace handforge::generator {
+
+class FrameRenderer {
+ public:
+  FrameRenderer(const render::HandModel& right, const render::HandModel& left,
+                const render::CameraIntrinsics& camera, const render::NoiseModel& noise);
+
+  // Renders frame `index` described by `spec`; fills images (noisy_depth empty for noise none) and
+  // every field of `frame` except `files`.
+  void render(const FrameSpec& spec, uint64_t index, FrameImages& images, DatasetFrame& frame);
+
+ private:
+  void set_forearm(render::HandRenderer& renderer, const FrameSpec& spec);
+
+  render::HandRenderer right_, left_;
+  render::CameraIntrinsics camera_;
+  render::NoiseModel noise_;
+  render::HandRenderOptions options_;
+};
+
+}  // namespace handforge::generator

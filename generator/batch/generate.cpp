@@ -1,0 +1,178 @@
+#include "generator/batch/generate.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <regex>
+
+#include "generator/batch/frame_renderer.h"
+#include "generator/batch/progress.h"
+#include "generator/dataset/dataset_writer.h"
+#include "render/error.h"
+#include "render/hand/default_model.h"
+
+namespace handforge::generator {
+
+namespace {
+// floor(frames * k / n) without overflow: frames = q n + r, and r k < n^2 fits in 64 bits.
+uint64_t split_point(uint64_t frames, uint64_t k, uint64_t n) {
+  return frames / n * k + frames % n * k / n;
+}
+}  // namespace
+
+uint64_t ShardSpec::first(uint64_t frames) const { return split_point(frames, index, count); }
+uint64_t ShardSpec::end(uint64_t frames) const { return split_point(frames, index + 1, count); }
+
+ShardSpec parse_shard(const std::string& text) {
+  static const std::regex pattern(R"(^\s*(\d{1,9})\s*/\s*(\d{1,9})\s*$)");
+  std::smatch m;
+  const std::string expected = ": expected K/N with 0 <= K < N (K is 0-based, e.g. 0/4 .. 3/4)";
+  if (!std::regex_match(text, m, pattern)) throw Error("--shard '" + text + "'" + expected);
+  ShardSpec s{std::stoi(m[1]), std::stoi(m[2])};
+  if (s.count < 1 || s.index >= s.count) throw Error("--shard '" + text + "'" + expected);
+  return s;
+}
+
+void GenerateOptions::validate() const {
+  if (out.empty()) throw Error("--out: missing, expected an output folder");
+  if (threads < 0) throw Error("--threads: " + std::to_string(threads) + ", expected >= 0 (0 = all cores)");
+  if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count)
+    throw Error("--shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
+                ": expected K/N with 0 <= K < N (K is 0-based)");
+  if (count && *count < 0) throw Error("--count: " + std::to_string(*count) + ", expected >= 0 frames");
+  if (frames_per_shard && *frames_per_shard < 1)
+    throw Error("--frames-per-shard: " + std::to_string(*frames_per_shard) + ", expected >= 1");
+}
+
+GeneratorConfig GenerateOptions::resolve() const {
+  GeneratorConfig c = !config_path.empty() ? read_generator_config(config_path)
+                      : config             ? *config
+                                           : GeneratorConfig{};
+  if (count) c.count = *count;
+  if (camera) c.camera = *camera;
+  if (intrinsics.width) c.intrinsics.width = intrinsics.width;
+  if (intrinsics.height) c.intrinsics.height = intrinsics.height;
+  if (intrinsics.fx) c.intrinsics.fx = intrinsics.fx;
+  if (intrinsics.fy) c.intrinsics.fy = intrinsics.fy;
+  if (intrinsics.cx) c.intrinsics.cx = intrinsics.cx;
+  if (intrinsics.cy) c.intrinsics.cy = intrinsics.cy;
+  if (noise) c.noise = *noise;
+  if (seed) c.seed = *seed;
+  if (format) c.format = layout_from_name(*format, "--format");
+  if (exr) c.exr = *exr;
+  if (frames_per_shard) c.frames_per_shard = *frames_per_shard;
+  c.validate();
+  return c;
+}
+
+DatasetInfo dataset_info_for(const GeneratorConfig& c, const ShardSpec& shard) {
+  DatasetInfo info;
+  info.camera_name = c.camera_name();
+  info.camera = c.intrinsics_used();
+  info.noise = c.noise_model();
+  info.generator = generator_config_to_json(c);
+  info.count = static_cast<uint64_t>(c.count);
+  info.layout = c.format;
+  info.exr = c.exr;
+  info.frames_per_shard = c.frames_per_shard;
+  if (shard.count > 1) {
+    const uint64_t n = info.count;
+    info.shard = ShardRange{shard.index, shard.count, shard.first(n), shard.end(n)};
+    // Tars hold frames [t F, (t + 1) F): a shard must not split one, so merged shards are the tars
+    // of one run.
+    if (c.format == DatasetLayout::kWebDataset) {
+      const uint64_t per = static_cast<uint64_t>(c.frames_per_shard);
+      for (uint64_t b : {info.shard->first, info.shard->end})
+        if (b % per != 0 && b != n)
+          throw Error("--shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
+                      ": frame " + std::to_string(b) + " splits a tar of " + std::to_string(per) +
+                      " frames; with --format webdataset choose count / N as a multiple of "
+                      "frames_per_shard");
+    }
+  }
+  return info;
+}
+
+GenerateSummary generate(const GenerateOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  options.validate();
+  const GeneratorConfig config = options.resolve();
+  const DatasetInfo info = dataset_info_for(config, options.shard);
+  GenerateSummary s;
+  s.out = options.out;
+  s.count = info.count;
+  s.first = info.first();
+  s.end = info.end();
+  s.fingerprint = info.fingerprint();
+  s.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+
+  DatasetWriter writer(options.out, info);
+  if (writer.state() == DatasetWriter::State::kComplete) {
+    s.already_complete = s.complete = true;
+    s.counts = writer.finish();
+    s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return s;
+  }
+
+  const render::CameraIntrinsics camera = config.intrinsics_used();
+  const render::NoiseModel noise = config.noise_model();
+  const FrameSampler sampler(config.sampling, camera);
+  // The parametric default hand (assets/models/default_hand.glb, rebound to the parametric
+  // skeleton by load_model_or_default): sampled shapes, collision tests and placement all use
+  // make_rest_skeleton(shape), so the rendered hand is posed on that skeleton too.
+  static const render::HandModel right = render::load_model_or_default("", render::Side::kRight);
+  static const render::HandModel left = render::mirrored(right);
+
+  // Complete frames of an interrupted run are kept: count them first for the progress bar.
+  const bool resume = writer.state() == DatasetWriter::State::kResume;
+  uint64_t kept = 0;
+  if (resume)
+    for (uint64_t i = s.first; i < s.end; ++i) kept += writer.frame_complete(i);
+  s.kept = kept;
+
+  Progress progress("generate", s.end - s.first, kept, options.progress);
+  std::atomic<uint64_t> rendered{0};
+  std::atomic<bool> stopped{false};
+  const auto t_render = std::chrono::steady_clock::now();
+  tbb::enumerable_thread_specific<std::unique_ptr<FrameRenderer>> workers;
+  tbb::task_arena arena(s.threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<uint64_t>(s.first, s.end, 1), [&](const tbb::blocked_range<uint64_t>& r) {
+      auto& worker = workers.local();
+      if (!worker) worker = std::make_unique<FrameRenderer>(right, left, camera, noise);
+      FrameImages images;
+      DatasetFrame frame;
+      for (uint64_t i = r.begin(); i != r.end(); ++i) {
+        if (options.cancel && options.cancel->load()) {
+          stopped = true;
+          return;
+        }
+        if (resume && writer.frame_complete(i)) continue;
+        const FrameSpec spec = sampler.frame(config.seed, i);
+        worker->render(spec, i, images, frame);
+        frame.files = writer.paths(i);
+        writer.write_frame(frame, images);
+        rendered.fetch_add(1, std::memory_order_relaxed);
+        progress.add();
+      }
+    });
+  });
+  const double render_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count();
+  progress.finish();
+  s.rendered = rendered.load();
+  s.frames_per_second = render_seconds > 0 ? static_cast<double>(s.rendered) / render_seconds : 0.0;
+  if (stopped) {
+    s.stopped = "interrupted";
+  } else {
+    s.counts = writer.finish();
+    s.complete = true;
+  }
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+}  // namespace handforge::generator

@@ -1,0 +1,57 @@
+#pragma once
+// A generator config file (issue 4 "Batch engine"; examples in assets/configs/): everything that
+// defines the frames of a run. The dataset's bytes are a function of this config only, so it is
+// stored complete in dataset.json and its fingerprint identifies the run.
+//   {"count": 1000,                      frames in the run, >= 0
+//    "seed": 0,                          run seed: frame i = f(seed, i)
+//    "camera": {"preset": "icvl",        camera preset (handforge cameras), or just "icvl"
+//               "width": 320, "height": 240, "fx": ..., "fy": ..., "cx": ..., "cy": ...},
+//                                        optional intrinsics overrides (px)
+//    "noise": "preset",                  preset (the camera preset's model), none,
+//                                        structured-light or tof (preset's parameters)
+//    "model": "",                        "" or "default": the parametric default hand (the only
+//                                        model the generator supports, see generate.h)
+//    "output": {"format": "native",      native | webdataset
+//               "exr": false,            also write exr/<id>.exr (native only)
+//               "frames_per_shard": 1000},  frames per tar (webdataset)
+//    "sampling": {...}}                  generator/sampling/sampling_config.h
+// Every key is optional (defaults above); unknown keys are errors.
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "generator/dataset/dataset_info.h"
+#include "generator/sampling/sampling_config.h"
+#include "render/camera/camera_presets.h"
+
+namespace handforge::generator {
+
+struct GeneratorConfig {
+  int64_t count = 1000;
+  uint64_t seed = 0;
+  std::string camera = "icvl";
+  render::IntrinsicsOverrides intrinsics;
+  std::string noise = "preset";
+  std::string model;
+  DatasetLayout format = DatasetLayout::kNative;
+  bool exr = false;
+  int frames_per_shard = 1000;
+  SamplingConfig sampling;
+
+  // Throws Error naming the field: count >= 0, a known camera preset and valid intrinsics, a known
+  // noise name, frames_per_shard >= 1, exr only with the native format, a valid sampling section.
+  void validate() const;
+  // The camera preset, intrinsics (with overrides) and the noise model actually used.
+  const render::CameraPreset& preset() const;
+  render::CameraIntrinsics intrinsics_used() const;
+  render::NoiseModel noise_model() const;
+  std::string camera_name() const;  // preset name, "+overrides" when intrinsics were overridden
+};
+
+// `source` names the file in errors: "icvl.json: output.format: ...".
+GeneratorConfig generator_config_from_json(const nlohmann::json& j, const std::string& source);
+GeneratorConfig read_generator_config(const std::string& path);
+// Every field written (canonical form); from_json(to_json(c)) == c.
+nlohmann::json generator_config_to_json(const GeneratorConfig& config);
+
+}  // namespace handforge::generator

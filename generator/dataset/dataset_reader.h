@@ -1,0 +1,37 @@
+#pragma once
+// Reads a finished native dataset folder (format v1, docs/formats.md): dataset.json up front, then
+// frames.jsonl streamed one line at a time (memory does not grow with the frame count). Errors name
+// the file and line: "out/frames.jsonl:17: joints.uvd: expected 21 [x, y, z] triples".
+#include <cstdint>
+#include <fstream>
+#include <string>
+
+#include "generator/dataset/dataset_frame.h"
+#include "generator/dataset/dataset_info.h"
+
+namespace handforge::generator {
+
+class DatasetReader {
+ public:
+  // Throws Error when dir/dataset.json is missing or invalid, or the layout is not native (tar
+  // shards are read with read_tar()).
+  explicit DatasetReader(std::string dir);
+
+  const DatasetInfo& info() const { return info_; }
+  const std::string& dir() const { return dir_; }
+  // Next frame of frames.jsonl; false at the end of the file.
+  bool next(DatasetFrame& frame);
+  // 1-based number of the line next() returned last.
+  uint64_t line() const { return line_; }
+  // Absolute path of a file named in a frame record.
+  std::string path(const std::string& relative) const { return dir_ + "/" + relative; }
+  std::string frames_path() const { return dir_ + "/frames.jsonl"; }
+
+ private:
+  std::string dir_;
+  DatasetInfo info_;
+  std::ifstream in_;
+  uint64_t line_ = 0;
+};
+
+}  // namespace handforge::generator

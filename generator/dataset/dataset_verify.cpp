@@ -1,0 +1,244 @@
+#include "generator/dataset/dataset_verify.h"
+
+#include <unistd.h>
+
+#include <array>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "generator/dataset/dataset_reader.h"
+#include "generator/dataset/tar_archive.h"
+#include "render/error.h"
+#include "render/image/image_io.h"
+#include "render/raycast/ray_caster.h"
+
+namespace handforge::generator {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void check_size(const cv::Mat& m, const render::CameraIntrinsics& k, const std::string& path) {
+  if (m.cols != k.width || m.rows != k.height)
+    throw Error(path + ": " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                " image, expected the dataset's camera size " + std::to_string(k.width) + "x" +
+                std::to_string(k.height));
+}
+
+void check_labels(const cv::Mat1b& labels, const std::string& path) {
+  double lo, hi;
+  cv::Point at_hi;
+  cv::minMaxLoc(labels, &lo, &hi, nullptr, &at_hi);
+  if (hi > render::kLabelSceneObject)
+    throw Error(path + ": label " + std::to_string(static_cast<int>(hi)) + " at pixel (" +
+                std::to_string(at_hi.x) + ", " + std::to_string(at_hi.y) + "), expected 0..18");
+}
+
+uint32_t crc32(const unsigned char* p, size_t n) {
+  static const auto table = [] {
+    std::array<uint32_t, 256> t{};
+    for (uint32_t i = 0; i < 256; ++i) {
+      uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = c & 1 ? 0xedb88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  uint32_t c = 0xffffffffu;
+  for (size_t i = 0; i < n; ++i) c = table[(c ^ p[i]) & 0xff] ^ (c >> 8);
+  return c ^ 0xffffffffu;
+}
+
+uint32_t be32(const unsigned char* p) {
+  return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3];
+}
+
+// The chunk structure of a PNG (ISO/IEC 15948: signature, chunks of length + type + data + CRC-32,
+// IHDR first, IEND last) and its IHDR against the expected size and bit depth. Checked before the
+// decoder sees the file: it finds truncation and corruption with a precise one-line message (the PNG
+// library would print its own messages to stderr).
+void check_png_structure(const std::string& bytes, const std::string& path, int width, int height, int bit_depth) {
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
+  if (bytes.size() < 8 || std::memcmp(b, kSignature, 8) != 0) throw Error(path + ": not a PNG file");
+  size_t at = 8;
+  bool first = true;
+  while (true) {
+    if (at + 12 > bytes.size()) throw Error(path + ": truncated PNG at byte " + std::to_string(at) + " (no IEND chunk)");
+    const uint32_t length = be32(b + at);
+    if (length > bytes.size() - at - 12)
+      throw Error(path + ": truncated PNG: chunk at byte " + std::to_string(at) + " of " + std::to_string(length) +
+                  " bytes runs past the end of the file");
+    const std::string type(bytes, at + 4, 4);
+    if (crc32(b + at + 4, length + 4) != be32(b + at + 8 + length))
+      throw Error(path + ": corrupt PNG: CRC mismatch in the " + type + " chunk at byte " + std::to_string(at));
+    if (first) {
+      if (type != "IHDR" || length != 13) throw Error(path + ": corrupt PNG: first chunk is not IHDR");
+      const int w = static_cast<int>(be32(b + at + 8)), h = static_cast<int>(be32(b + at + 12));
+      const int depth = b[at + 16], colour = b[at + 17];
+      if (w != width || h != height)
+        throw Error(path + ": " + std::to_string(w) + "x" + std::to_string(h) +
+                    " image, expected the dataset's camera size " + std::to_string(width) + "x" + std::to_string(height));
+      if (depth != bit_depth || colour != 0)
+        throw Error(path + ": " + std::to_string(depth) + "-bit image of PNG colour type " + std::to_string(colour) +
+                    ", expected " + std::to_string(bit_depth) + "-bit greyscale");
+      first = false;
+    }
+    at += 12 + length;
+    if (type == "IEND") break;
+  }
+}
+
+// Checks one image file; `kind` is depth, label or exr.
+uint64_t check_file(const std::string& path, const std::string& kind, const render::CameraIntrinsics& k) {
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (ec) throw Error(path + ": missing (" + ec.message() + ")");
+  if (kind != "exr") {
+    std::ifstream in(path, std::ios::binary);
+    std::string bytes(size, '\0');
+    if (!in.read(bytes.data(), static_cast<std::streamsize>(size))) throw Error(path + ": cannot read file");
+    check_png_structure(bytes, path, k.width, k.height, kind == "depth" ? 16 : 8);
+  }
+  if (kind == "depth") check_size(render::read_depth_png(path), k, path);
+  else if (kind == "label") {
+    const cv::Mat1b labels = render::read_label_png(path);
+    check_size(labels, k, path);
+    check_labels(labels, path);
+  } else {
+    const render::ExrFrame exr = render::read_exr(path);
+    check_size(exr.depth, k, path);
+    check_labels(exr.labels, path);
+  }
+  return size;
+}
+
+void check_frame(const DatasetFrame& f, const DatasetInfo& info, uint64_t expected, const std::string& where) {
+  if (f.index != expected)
+    throw Error(where + ": frame index " + std::to_string(f.index) + ", expected " + std::to_string(expected));
+  if (f.id != frame_id(f.index)) throw Error(where + ": id '" + f.id + "', expected '" + frame_id(f.index) + "'");
+  if (f.files != frame_paths(info, f.index))
+    throw Error(where + ": files differ from the layout of dataset.json (expected " +
+                frame_paths(info, f.index).depth + ", ...)");
+  if (f.noise != render::noise_kind_name(info.noise.kind))
+    throw Error(where + ": noise '" + f.noise + "', dataset.json says '" +
+                std::string(render::noise_kind_name(info.noise.kind)) + "'");
+}
+
+void check_counts(const DatasetCounts& c, const DatasetInfo& info, const std::string& where) {
+  if (c.frames != info.end() - info.first())
+    throw Error(where + ": " + std::to_string(c.frames) + " frames, expected " +
+                std::to_string(info.end() - info.first()) + " (dataset.json frames [" +
+                std::to_string(info.first()) + ", " + std::to_string(info.end()) + "))");
+  if (!(c == info.counts)) throw Error(where + ": counts differ from dataset.json counts");
+}
+
+VerifySummary verify_native(const std::string& dir) {
+  DatasetReader reader(dir);
+  const DatasetInfo& info = reader.info();
+  VerifySummary s;
+  DatasetCounts counts;
+  DatasetFrame f;
+  uint64_t expected = info.first();
+  while (reader.next(f)) {
+    const std::string where = reader.frames_path() + ":" + std::to_string(reader.line());
+    if (expected >= info.end())
+      throw Error(where + ": more frames than dataset.json's " + std::to_string(info.end() - info.first()));
+    check_frame(f, info, expected, where);
+    s.bytes += check_file(reader.path(f.files.depth), "depth", info.camera);
+    if (f.files.depth_noisy) s.bytes += check_file(reader.path(*f.files.depth_noisy), "depth", info.camera);
+    s.bytes += check_file(reader.path(f.files.label), "label", info.camera);
+    if (f.files.exr) s.bytes += check_file(reader.path(*f.files.exr), "exr", info.camera);
+    s.files += 2 + f.files.depth_noisy.has_value() + f.files.exr.has_value();
+    counts.add(f);
+    ++expected;
+  }
+  check_counts(counts, info, reader.frames_path());
+  s.frames = counts.frames;
+  return s;
+}
+
+// Images inside a tar are checked through a temporary file (the image readers take paths).
+uint64_t check_member(const TarMember& m, const std::string& kind, const render::CameraIntrinsics& k,
+                      const std::string& tar, const std::string& tmp) {
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(m.data.data(), static_cast<std::streamsize>(m.data.size()));
+    if (!out) throw Error(tmp + ": cannot write a temporary file");
+  }
+  try {
+    check_file(tmp, kind, k);
+  } catch (const Error& e) {
+    std::string what = e.what();
+    if (what.rfind(tmp, 0) == 0) what = what.substr(tmp.size());
+    throw Error(tar + ": " + m.name + what);
+  }
+  return m.data.size();
+}
+
+VerifySummary verify_webdataset(const std::string& dir, const DatasetInfo& info) {
+  VerifySummary s;
+  DatasetCounts counts;
+  const uint64_t per = static_cast<uint64_t>(info.frames_per_shard);
+  const std::string tmp = (fs::temp_directory_path() / ("handforge_verify_" + std::to_string(::getpid()) + ".png")).string();
+  struct Cleanup {
+    std::string p;
+    ~Cleanup() { std::error_code ec; fs::remove(p, ec); }
+  } cleanup{tmp};
+  if (info.end() > info.first())
+    for (uint64_t t = info.first() / per; t <= (info.end() - 1) / per; ++t) {
+      char name[32];
+      std::snprintf(name, sizeof name, "shard-%06llu.tar", static_cast<unsigned long long>(t));
+      const std::string tar = dir + "/" + name;
+      const std::vector<TarMember> members = read_tar(tar);
+      size_t m = 0;
+      for (uint64_t i = std::max(info.first(), t * per); i < std::min(info.end(), (t + 1) * per); ++i) {
+        const FramePaths p = frame_paths(info, i);
+        std::vector<std::pair<std::string, std::string>> want = {{p.depth, "depth"}};
+        if (p.depth_noisy) want.push_back({*p.depth_noisy, "depth"});
+        want.push_back({p.label, "label"});
+        want.push_back({frame_id(i) + ".json", "json"});
+        for (const auto& [member, kind] : want) {
+          if (m >= members.size() || members[m].name != member)
+            throw Error(tar + ": member " + std::to_string(m) + " is '" +
+                        (m < members.size() ? members[m].name : std::string("<end>")) + "', expected '" + member + "'");
+          if (kind == "json") {
+            const std::string where = tar + ": " + member;
+            nlohmann::json j;
+            try {
+              j = nlohmann::json::parse(members[m].data);
+            } catch (const nlohmann::json::parse_error& e) {
+              throw Error(where + ": invalid JSON (" + std::string(e.what()) + ")");
+            }
+            const DatasetFrame f = frame_from_json(j, where);
+            check_frame(f, info, i, where);
+            counts.add(f);
+            s.bytes += members[m].data.size();
+          } else {
+            s.bytes += check_member(members[m], kind, info.camera, tar, tmp);
+          }
+          ++s.files;
+          ++m;
+        }
+      }
+      if (m != members.size()) throw Error(tar + ": " + std::to_string(members.size() - m) + " unexpected extra members");
+    }
+  check_counts(counts, info, dir);
+  s.frames = counts.frames;
+  return s;
+}
+
+}  // namespace
+
+VerifySummary verify_dataset(const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(dir + "/.parts", ec))
+    throw Error(dir + "/.parts: unfinished run (run the same generate command again to finish it)");
+  const std::string info_path = dir + "/dataset.json";
+  if (!fs::exists(info_path, ec)) throw Error(info_path + ": no such file (not a finished handforge dataset)");
+  const DatasetInfo info = read_dataset_info(info_path);
+  return info.layout == DatasetLayout::kNative ? verify_native(dir) : verify_webdataset(dir, info);
+}
+
+}  // namespace handforge::generator

@@ -1,0 +1,101 @@
+// Bad input to `handforge generate` and `handforge dataset verify`: one line naming the problem,
+// a non-zero exit, and nothing corrupted.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "render/hand/pose_io.h"
+#include "tests/generator/batch_support.h"
+
+namespace handforge::generator {
+namespace {
+
+using handforge::testing::CliResult;
+using handforge::testing::run_cli;
+using handforge::testing::TempDir;
+
+void expect_error(const CliResult& r, const std::string& needle) {
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(r.error_is_one_line()) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+}
+
+TEST(BatchErrors, BadConfigAndOptionsAreOneLineErrors) {
+  TempDir tmp;
+  {
+    std::ofstream(tmp / "typo.json") << R"({"count": 10, "sampling": {"view": {"mdoe": "grid"}}})";
+    std::ofstream(tmp / "top.json") << R"({"cuont": 10})";
+    std::ofstream(tmp / "neg.json") << R"({"count": -5})";
+  }
+  expect_error(run_cli("generate --config " + tmp / "typo.json" + " --out " + tmp / "a"), "view.mdoe");
+  expect_error(run_cli("generate --config " + tmp / "top.json" + " --out " + tmp / "a"), "cuont");
+  expect_error(run_cli("generate --config " + tmp / "neg.json" + " --out " + tmp / "a"), "count");
+  expect_error(run_cli("generate --count -3 --out " + tmp / "a"), "count");
+  expect_error(run_cli("generate --count 3 --shard 4/4 --out " + tmp / "a"), "--shard");
+  expect_error(run_cli("generate --count 3 --shard 1/0 --out " + tmp / "a"), "--shard");
+  expect_error(run_cli("generate --count 3 --camera nope --out " + tmp / "a"), "nope");
+  EXPECT_FALSE(std::filesystem::exists(tmp / "a"));  // nothing written for a bad command
+}
+
+TEST(BatchErrors, AFolderHoldingAnotherDatasetIsRefusedAndUntouched) {
+  TempDir tmp;
+  const std::string out = tmp / "d";
+  ASSERT_EQ(run_cli("generate --count 3 --seed 1 --quiet --out " + out).exit_code, 0);
+  const auto before = testing::folder_bytes(out);
+  expect_error(run_cli("generate --count 3 --seed 2 --out " + out), "different dataset");
+  expect_error(run_cli("generate --count 4 --seed 1 --out " + out), "different dataset");
+  expect_error(run_cli("generate --count 3 --seed 1 --noise none --out " + out), "different dataset");
+  EXPECT_EQ(testing::folder_bytes(out), before);
+  // An unrelated non-empty folder is not written into either.
+  std::filesystem::create_directories(tmp / "other");
+  std::ofstream(tmp / "other/notes.txt") << "mine";
+  expect_error(run_cli("generate --count 3 --out " + tmp / "other"), "not empty");
+  EXPECT_EQ(testing::folder_bytes(tmp.path / "other").size(), 1u);
+  // Also the interrupted (unfinished) state: .parts/run.json of another run.
+  std::filesystem::remove_all(tmp / "half");
+  std::filesystem::create_directories(tmp / "half/.parts");
+  std::filesystem::copy_file(out + "/dataset.json", tmp / "half/.parts/run.json");
+  expect_error(run_cli("generate --count 3 --seed 5 --out " + tmp / "half"), "different dataset");
+}
+
+TEST(BatchErrors, VerifyNamesTheBadFile) {
+  TempDir tmp;
+  const std::string out = tmp / "d";
+  ASSERT_EQ(run_cli("generate --count 4 --quiet --out " + out).exit_code, 0);
+  const CliResult ok = run_cli("dataset verify " + out);
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("OK, 4 frames"), std::string::npos) << ok.out;
+
+  // Truncated depth PNG.
+  const std::string depth = out + "/depth/00000002.png";
+  const std::string bytes = handforge::testing::slurp(depth);
+  std::ofstream(depth, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
+  expect_error(run_cli("dataset verify " + out), "00000002.png");
+  std::ofstream(depth, std::ios::binary | std::ios::trunc) << bytes;
+  EXPECT_EQ(run_cli("dataset verify " + out).exit_code, 0);
+
+  // A missing label file.
+  std::filesystem::rename(out + "/label/00000001.png", tmp / "saved.png");
+  expect_error(run_cli("dataset verify " + out), "label/00000001.png");
+  std::filesystem::rename(tmp / "saved.png", out + "/label/00000001.png");
+
+  // A frames.jsonl line that lost a joint.
+  std::string frames = handforge::testing::slurp(out + "/frames.jsonl");
+  const std::string saved = frames;
+  const size_t at = frames.find("\"visible\":[") + 11;
+  frames.erase(at, frames.find(',', at) - at + 1);
+  std::ofstream(out + "/frames.jsonl", std::ios::binary | std::ios::trunc) << frames;
+  expect_error(run_cli("dataset verify " + out), "frames.jsonl:1: joints.visible");
+  std::ofstream(out + "/frames.jsonl", std::ios::binary | std::ios::trunc) << saved;
+
+  // An edited dataset.json (count) no longer matches its frames.
+  std::string info = handforge::testing::slurp(out + "/dataset.json");
+  const size_t c = info.find("\"frames\": 4");
+  ASSERT_NE(c, std::string::npos);
+  info = info.substr(0, c) + "\"frames\": 5" + info.substr(c + 11);
+  std::ofstream(out + "/dataset.json", std::ios::binary | std::ios::trunc) << info;
+  expect_error(run_cli("dataset verify " + out), "frames");
+}
+
+}  // namespace
+}  // namespace handforge::generator
