@@ -232,6 +232,18 @@ TEST(MeshBuilder, BuildingTwiceGivesByteIdenticalGlb) {
   fs::remove_all(dir);
 }
 
+// The committed asset is what `handforge model build` makes from this source: a change to the
+// skeleton, the mesher or the writer without a rebuilt asset fails here.
+TEST(MeshBuilder, CommittedDefaultAssetIsUpToDate) {
+  const fs::path dir = temp_dir();
+  write_glb(default_model(), (dir / "default.glb").string());
+  const std::string built = read_bytes(dir / "default.glb");
+  const std::string committed =
+      read_bytes(fs::path(HANDFORGE_SOURCE_DIR) / "assets/models/default_hand.glb");
+  EXPECT_TRUE(built == committed) << "assets/models/default_hand.glb is stale: run 'handforge model build'";
+  fs::remove_all(dir);
+}
+
 TEST(MeshBuilder, GlbReadsBackThroughAssimp) {
   const HandModel& model = coarse_model();
   const fs::path dir = temp_dir();
