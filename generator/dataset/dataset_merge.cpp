@@ -7,6 +7,7 @@
 #include "generator/dataset/dataset_writer.h"
 #include "render/error.h"
 #include "render/hand/pose_io.h"
+#include "render/io/atomic_file.h"
 
 namespace handforge::generator {
 
@@ -18,15 +19,6 @@ struct Shard {
   std::string dir;
   DatasetInfo info;
 };
-
-void copy_atomic(const std::string& from, const std::string& to) {
-  const std::string tmp = to + ".tmp";
-  std::error_code ec;
-  fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
-  if (ec) throw Error(from + ": cannot copy to " + to + " (" + ec.message() + ")");
-  fs::rename(tmp, to, ec);
-  if (ec) throw Error(to + ": cannot move the file into place (" + ec.message() + ")");
-}
 
 }  // namespace
 
@@ -110,7 +102,7 @@ MergeSummary merge_datasets(const std::string& out, const std::vector<std::strin
       for (uint64_t t = s.info.first() / per; t <= (s.info.end() - 1) / per; ++t) {
         char name[32];
         std::snprintf(name, sizeof name, "shard-%06llu.tar", static_cast<unsigned long long>(t));
-        copy_atomic(s.dir + "/" + name, out + "/" + name);
+        render::copy_atomic(s.dir + "/" + name, out + "/" + name);
       }
     const DatasetCounts& c = s.info.counts;
     counts.frames += c.frames;

@@ -1,4 +1,5 @@
 #include "generator/dataset/dataset_writer.h"
+#include "render/io/atomic_file.h"
 
 #include <filesystem>
 #include <fstream>
@@ -153,18 +154,8 @@ void DatasetWriter::adopt_frame(const DatasetFrame& frame, const std::string& so
   if (frame.files.depth_noisy) names.push_back(*frame.files.depth_noisy);
   if (frame.files.exr) names.push_back(*frame.files.exr);
   for (const std::string& name : names) {
-    const std::string from = source_dir + "/" + name, to = file(name), tmp = to + ".tmp";
-    std::error_code ec;
-    fs::remove(tmp, ec);
     // A hard link shares the bytes at no cost; across file systems, copy.
-    fs::create_hard_link(from, tmp, ec);
-    if (ec) {
-      ec.clear();
-      fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
-      if (ec) throw Error(from + ": cannot copy to " + to + " (" + ec.message() + ")");
-    }
-    fs::rename(tmp, to, ec);
-    if (ec) throw Error(to + ": cannot move the file into place (" + ec.message() + ")");
+    render::copy_atomic(source_dir + "/" + name, file(name), /*hard_link=*/true);
   }
   render::write_json_file(frame_to_json(frame), part(frame.id + ".json"), -1);
 }
@@ -205,9 +196,7 @@ void DatasetWriter::finish_native(DatasetCounts& counts) const {
     }
     if (!out.flush()) throw Error(path + ": write failed (disk full?)");
   }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw Error(path + ": cannot move the finished file into place (" + ec.message() + ")");
+  render::commit_temporary(tmp, path);
 }
 
 void DatasetWriter::finish_webdataset(DatasetCounts& counts) const {

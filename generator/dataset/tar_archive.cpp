@@ -1,4 +1,5 @@
 #include "generator/dataset/tar_archive.h"
+#include "render/io/atomic_file.h"
 
 #include <array>
 #include <cstdio>
@@ -99,9 +100,7 @@ void TarWriter::close() {
   out_.write(zeros.data(), kBlock);
   out_.close();
   if (!out_) throw Error(path_ + ": write failed (disk full?)");
-  std::error_code ec;
-  std::filesystem::rename(tmp_, path_, ec);
-  if (ec) throw Error(path_ + ": cannot move the finished file into place (" + ec.message() + ")");
+  render::commit_temporary(tmp_, path_);
   closed_ = true;
 }
 

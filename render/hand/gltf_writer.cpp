@@ -1,4 +1,5 @@
 #include "render/hand/gltf_writer.h"
+#include "render/io/atomic_file.h"
 
 #include <cstdio>
 #include <cstring>
@@ -233,12 +234,7 @@ void write_glb(const HandModel& model, const std::string& path) {
       throw Error(path + ": write failed (disk full?)");
     }
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw Error(path + ": cannot rename " + tmp + " into place (" + ec.message() + ")");
-  }
+  commit_temporary(tmp, path);
 }
 
 }  // namespace handforge::render

@@ -1,4 +1,5 @@
 #include "render/hand/mesh_snapshot.h"
+#include "render/io/atomic_file.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -120,12 +121,7 @@ void write_png(const cv::Mat& bgr, const std::string& path) {
       throw Error(path + ": cannot write PNG (" + out->geterror() + ")");
     }
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw Error(path + ": cannot rename " + tmp + " into place (" + ec.message() + ")");
-  }
+  commit_temporary(tmp, path);
 }
 
 }  // namespace handforge::render

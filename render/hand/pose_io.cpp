@@ -1,4 +1,5 @@
 #include "render/hand/pose_io.h"
+#include "render/io/atomic_file.h"
 
 #include <cmath>
 #include <filesystem>
@@ -163,12 +164,7 @@ void write_json_file(const json& j, const std::string& path, int indent) {
     out << j.dump(indent) << "\n";
     if (!out.flush()) throw Error(path + ": write failed");
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw Error(path + ": cannot move the finished file into place");
-  }
+  commit_temporary(tmp, path);
 }
 
 void require_within_limits(const HandPose& pose, const std::string& source,

@@ -1,4 +1,5 @@
 #include "render/image/image_io.h"
+#include "render/io/atomic_file.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -43,13 +44,7 @@ void write_atomic(const std::string& path, const char* format_name, const OIIO::
   if (!out->write_image(data_type, data, OIIO::AutoStride, ystride)) fail("write failed");
   if (!out->close()) fail("write failed");
   out.reset();
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw Error(path + ": cannot rename " + tmp + " into place (" + ec.message() + ")");
-  }
+  commit_temporary(tmp, path);
 }
 
 OIIO::ImageSpec png_spec(int width, int height, int channels, OIIO::TypeDesc type) {

@@ -1,0 +1,35 @@
+#include "render/io/atomic_file.h"
+
+#include <filesystem>
+
+#include "render/error.h"
+
+namespace handforge::render {
+
+namespace fs = std::filesystem;
+
+void commit_temporary(const std::string& tmp, const std::string& path) {
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw Error(path + ": cannot move the finished file into place (" + ec.message() + ")");
+  }
+}
+
+void copy_atomic(const std::string& from, const std::string& to, bool hard_link) {
+  const std::string tmp = temporary_path(to);
+  std::error_code ec;
+  fs::remove(tmp, ec);
+  ec.clear();
+  if (hard_link) fs::create_hard_link(from, tmp, ec);
+  if (!hard_link || ec) {
+    ec.clear();
+    fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
+    if (ec) throw Error(from + ": cannot copy to " + to + " (" + ec.message() + ")");
+  }
+  commit_temporary(tmp, to);
+}
+
+}  // namespace handforge::render

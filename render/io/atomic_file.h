@@ -1,0 +1,18 @@
+#pragma once
+// Atomic writes (DESIGN.md §3): every file is written to `<path>.tmp` and renamed into place, so a
+// crash leaves either the old file or the new one, never half of one. These helpers do the last
+// step the same way everywhere.
+#include <string>
+
+namespace handforge::render {
+
+inline std::string temporary_path(const std::string& path) { return path + ".tmp"; }
+
+// Renames the finished `tmp` onto `path`. On failure removes `tmp` and throws Error naming `path`.
+void commit_temporary(const std::string& tmp, const std::string& path);
+
+// Places a copy of `from` at `to` atomically; with `hard_link`, links instead of copying where the
+// file system allows it (same bytes, no copy). Throws Error naming the file.
+void copy_atomic(const std::string& from, const std::string& to, bool hard_link = false);
+
+}  // namespace handforge::render
