@@ -2,6 +2,8 @@
 // per-frame contract the batch engine relies on.
 #include <gtest/gtest.h>
 
+#include "tests/support/error_of.h"
+
 #include "render/error.h"
 
 #include <chrono>
@@ -23,14 +25,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 CameraIntrinsics icvl() { return CameraIntrinsics{320, 240, 240.99, 240.96, 160.0, 120.0}; }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using handforge::testing::error_of;
 
 TEST(FrameSampler, SameSeedAndIndexGiveTheSameFrame) {
   SamplingConfig c;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "tests/support/error_of.h"
+
 #include <cmath>
 #include <functional>
 #include <set>
@@ -11,14 +13,7 @@
 namespace handforge::render {
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using handforge::testing::error_of;
 
 TEST(CameraValidate, AcceptsTheDefaultAndRejectsBadFields) {
   EXPECT_NO_THROW(CameraIntrinsics{}.validate());

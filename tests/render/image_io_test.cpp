@@ -1,6 +1,8 @@
 // Image files: exact round trips, and one clear line for every bad file.
 #include <gtest/gtest.h>
 
+#include "tests/support/error_of.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -31,14 +33,7 @@ class ImageIo : public ::testing::Test {
   fs::path dir_;
 };
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using handforge::testing::error_of;
 
 cv::Mat1f random_depth(int w, int h, unsigned seed) {
   std::mt19937 rng(seed);
