@@ -31,6 +31,33 @@ HandRenderer::HandRenderer(HandModel model) : model_(std::move(model)) {
     throw Error(model_.source + ": " + std::to_string(model_.mesh.triangle_part.size()) +
                 " triangle part labels for " + std::to_string(model_.mesh.triangle_count()) +
                 " triangles, expected one each");
+  part_vertices_.resize(kPartCount + 1);
+  std::vector<std::vector<bool>> seen(kPartCount + 1);
+  for (int t = 0; t < model_.mesh.triangle_count(); ++t) {
+    const int part = std::min<int>(model_.mesh.triangle_part[t], kPartCount);
+    if (seen[part].empty()) seen[part].assign(model_.mesh.vertex_count(), false);
+    for (int k = 0; k < 3; ++k) {
+      const int32_t v = model_.mesh.triangles(t, k);
+      if (!seen[part][v]) seen[part][v] = true, part_vertices_[part].push_back(v);
+    }
+  }
+}
+
+RenderOptions HandRenderer::culled(const RenderOptions& options) const {
+  // One box per part, each around whole triangles of that part, so together they contain every
+  // hand triangle; only worth it (and only exact) when the hand is all there is in the scene.
+  if (!options.cull_to_bounds || !options.cull_boxes.empty() || caster_.has(GeometryRole::kScene) ||
+      caster_.has(GeometryRole::kForearm))
+    return options;
+  RenderOptions out = options;
+  for (const auto& vertices : part_vertices_) {
+    if (vertices.empty()) continue;
+    Eigen::AlignedBox3f box;
+    box.setEmpty();
+    for (const int32_t v : vertices) box.extend(vertices_.row(v).transpose());
+    out.cull_boxes.push_back(box);
+  }
+  return out;
 }
 
 void HandRenderer::set_background(const std::optional<double>& depth_m) {
@@ -69,7 +96,7 @@ HandRenderResult HandRenderer::render(const HandPose& pose, const std::optional<
   set_background(options.background_depth_m);
 
   HandRenderResult result;
-  result.image = render::render(caster_, camera, options.render);
+  result.image = render::render(caster_, camera, culled(options.render));
   result.joints = posed.joints;
   for (int j = 0; j < kJointCount; ++j) {
     const Eigen::Vector3d& p = posed.joints[j];

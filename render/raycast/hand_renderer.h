@@ -62,12 +62,16 @@ class HandRenderer {
 
  private:
   void set_background(const std::optional<double>& depth_m);
+  // `options` with per-part culling boxes of the posed hand added, when the hand is alone.
+  RenderOptions culled(const RenderOptions& options) const;
 
   HandModel model_;
   RayCaster caster_;
   VerticesF vertices_;
   bool hand_built_ = false;
   std::optional<double> background_depth_m_;
+  // Vertices of the triangles of each part label (0..17), for the per-part culling boxes.
+  std::vector<std::vector<int32_t>> part_vertices_;
 };
 
 }  // namespace handforge::render

@@ -2,6 +2,8 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -85,16 +87,36 @@ RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
   out.mask = cv::Mat1b::zeros(camera.height, camera.width);
   if (options.normals) out.normals = cv::Mat3f(camera.height, camera.width, cv::Vec3f(0, 0, 0));
   if (options.triangle_ids) out.triangle_ids = cv::Mat1i(camera.height, camera.width, -1);
-  out.region = options.cull_to_bounds ? projected_box(camera, caster.bounds(), options.margin_px)
-                                      : cv::Rect(0, 0, camera.width, camera.height);
+  // The rectangles to cast: one box of all geometry, the caller's finer boxes, or the image.
+  std::vector<cv::Rect> rects;
+  if (!options.cull_to_bounds) {
+    rects.emplace_back(0, 0, camera.width, camera.height);
+  } else if (options.cull_boxes.empty()) {
+    rects.push_back(projected_box(camera, caster.bounds(), options.margin_px));
+  } else {
+    for (const auto& box : options.cull_boxes) rects.push_back(projected_box(camera, box, options.margin_px));
+  }
+  std::erase_if(rects, [](const cv::Rect& r) { return r.empty(); });
+  out.region = cv::Rect();
+  for (const cv::Rect& r : rects) out.region = out.region.empty() ? r : (out.region | r);
   const cv::Rect region = out.region;
   if (region.empty()) return out;
 
   auto rows = [&](int row_begin, int row_end) {
     std::vector<RayHit> hits(region.width);
+    std::vector<std::pair<int, int>> spans;  // [x0, x1) of the rectangles covering one row, merged
     for (int v = row_begin; v < row_end; ++v) {
-      caster.trace_row(camera, v, region.x, region.width, options.mode, hits.data());
-      store_row(hits, v, region, out, camera, options.normals, options.triangle_ids);
+      spans.clear();
+      for (const cv::Rect& r : rects)
+        if (v >= r.y && v < r.y + r.height) spans.emplace_back(r.x, r.x + r.width);
+      std::sort(spans.begin(), spans.end());
+      for (size_t i = 0; i < spans.size();) {
+        int x0 = spans[i].first, x1 = spans[i].second;
+        for (++i; i < spans.size() && spans[i].first <= x1; ++i) x1 = std::max(x1, spans[i].second);
+        const cv::Rect span(x0, v, x1 - x0, 1);
+        caster.trace_row(camera, v, span.x, span.width, options.mode, hits.data());
+        store_row(hits, v, span, out, camera, options.normals, options.triangle_ids);
+      }
     }
   };
   const int y0 = region.y, y1 = region.y + region.height;

@@ -6,7 +6,9 @@
 
 #include <fstream>
 
+#include "render/bench/render_benchmark.h"
 #include "render/hand/postures.h"
+#include "render/raycast/hand_renderer.h"
 #include "render/hand/rig_loader.h"
 #include "render/hand/skinning.h"
 
@@ -27,6 +29,21 @@ TEST(DefaultModel, LoadsAsTheParametricHandOnBothSides) {
     shape.hand_length = kHandLengthRange.max;
     const VerticesF big = pose_mesh(m, HandPose{}, shape);
     EXPECT_LT(big.col(1).minCoeff(), pose_mesh(m, HandPose{}).col(1).minCoeff() - 0.01f);
+  }
+}
+
+// Per-part culling boxes cast a fraction of the single box's rays and give the same image.
+TEST(DefaultModel, PerPartCullingEqualsCastingEveryPixel) {
+  HandRenderer renderer(load_model_or_default("", Side::kRight));
+  const CameraIntrinsics camera;  // ICVL 320x240
+  HandRenderOptions full;
+  full.render.cull_to_bounds = false;
+  for (int i = 0; i < 40; ++i) {
+    const HandPose pose = benchmark_pose(i * 7, 0.3 + 0.01 * i);
+    const HandRenderResult a = renderer.render(pose, std::nullopt, camera);
+    const HandRenderResult b = renderer.render(pose, std::nullopt, camera, full);
+    ASSERT_EQ(cv::norm(a.image.depth, b.image.depth, cv::NORM_INF), 0.0) << i;
+    ASSERT_EQ(cv::norm(a.image.labels, b.image.labels, cv::NORM_INF), 0.0) << i;
   }
 }
 
