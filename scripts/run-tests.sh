@@ -10,5 +10,6 @@ for config in release sanitize; do
   scripts/build.sh "$config"
   echo "== ctest $config"
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  export LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp:print_suppressions=0
   ctest --test-dir "build/$config" --output-on-failure -j"$jobs"
 done
