@@ -59,10 +59,11 @@ target_compile_definitions(handforge_render PRIVATE HANDFORGE_SOURCE_DIR="${CMAK
 # Dependencies point one way: render <- generator <- {annotator, estimator} (DESIGN.md §1).
 handforge_module(generator PUBLIC handforge::render PRIVATE OpenImageIO::OpenImageIO)
 target_compile_definitions(handforge_generator PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+handforge_module(estimator PUBLIC handforge::generator PRIVATE OpenImageIO::OpenImageIO)
 
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(handforge ${app_sources})
-target_link_libraries(handforge PRIVATE handforge::generator handforge::render CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(handforge PRIVATE handforge::estimator handforge::generator handforge::render CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(handforge PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 if(HANDFORGE_BUILD_TESTS)

@@ -1,0 +1,33 @@
+#pragma once
+// One interface for every pose estimator (issue 7 "Estimators"): a depth frame and its camera in,
+// the 21 canonical joints (render/hand/skeleton.h order) with a confidence each out. Baselines,
+// the segmentation-gated live runner and the evaluation all talk to estimators through this.
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "render/camera/camera.h"
+#include "render/hand/skeleton.h"
+
+namespace handforge::estimator {
+
+struct JointEstimate {
+  bool found = false;  // false: no hand in the frame (joints undefined)
+  std::array<Eigen::Vector3d, render::kJointCount> xyz_m{};  // camera frame, m
+  std::array<double, render::kJointCount> confidence{};      // 0..1, higher = more certain
+};
+
+class Estimator {
+ public:
+  virtual ~Estimator() = default;
+  // Short kind name as stored in model files and printed in reports ("holistic", "patch", ...).
+  virtual std::string kind() const = 0;
+  // depth: H x W, m, 0 = missing (DESIGN.md §3); camera: intrinsics of that frame. Thread-safe:
+  // const and free of shared mutable state, so several frames may be estimated concurrently.
+  virtual JointEstimate estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const = 0;
+};
+
+}  // namespace handforge::estimator
