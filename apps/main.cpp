@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <exception>
 #include <iostream>
+#include <string_view>
 
 #include "apps/verb.h"
 #include "handforge/version.h"
@@ -25,7 +26,16 @@ int main(int argc, char** argv) {
   auto& registry = apps::verb_registry();
   std::sort(registry.begin(), registry.end(),
             [](const apps::VerbEntry& a, const apps::VerbEntry& b) { return a.name < b.name; });
-  for (auto& verb : registry) verb.setup(app);
+  // Sorted, so a group ("dataset") is set up before its sub-verbs ("dataset merge").
+  for (auto& verb : registry) {
+    CLI::App* parent = &app;
+    for (std::string_view rest = verb.name; rest.find(' ') != std::string_view::npos;) {
+      const auto space = rest.find(' ');
+      parent = parent->get_subcommand(std::string(rest.substr(0, space)));
+      rest.remove_prefix(space + 1);
+    }
+    verb.setup(*parent);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -10,6 +10,8 @@ namespace handforge::apps {
 
 // Adds the verb's subcommand to `app`; the subcommand's callback does the work and may throw
 // handforge::Error, which main() prints as one line and turns into exit code 1.
+// A name with spaces is a sub-verb: "dataset stats" is set up inside the subcommand "dataset"
+// (which its own file registers as the verb "dataset"), so each sub-verb has a file of its own.
 using VerbSetup = std::function<void(CLI::App& app)>;
 
 struct VerbEntry {
