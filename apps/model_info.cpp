@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "apps/model_command.h"
 #include "apps/verb.h"
 #include "render/error.h"
 #include "render/hand/mesh_checks.h"
@@ -116,8 +115,7 @@ void run_info(const InfoArgs& args) {
   std::cout << o.str();
 }
 
-const Verb verb("model", [](CLI::App& app) {
-  CLI::App& model = model_command(app);
+const Verb verb("model info", [](CLI::App& model) {
   auto args = std::make_shared<InfoArgs>();
   auto* cmd = model.add_subcommand(
       "info",
