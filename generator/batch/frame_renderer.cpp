@@ -60,15 +60,11 @@ void FrameRenderer::render(const FrameSpec& spec, uint64_t index, FrameImages& i
 
   frame.id = frame_id(index);
   frame.index = index;
-  frame.xyz_m = r.joints;
-  frame.uvd = r.uvd;
-  frame.visible = r.visible;
+  frame.joints = FrameJoints{r.joints, r.uvd, r.visible};
   frame.pose = spec.pose;
   frame.shape = spec.shape;
-  frame.view = {spec.view_class, spec.roll_deg, spec.pitch_deg, spec.yaw_deg, spec.inplane_deg};
-  frame.palm_u = spec.palm_u;
-  frame.palm_v = spec.palm_v;
-  frame.palm_depth_m = spec.palm_depth_m;
+  frame.view = FrameView{spec.view_class, spec.roll_deg, spec.pitch_deg, spec.yaw_deg, spec.inplane_deg};
+  frame.palm = FramePalm{spec.palm_u, spec.palm_v, spec.palm_depth_m};
   frame.forearm.reset();
   if (spec.forearm)
     frame.forearm = FrameForearm{spec.forearm_params.length_m, spec.forearm_params.flexion_deg,

@@ -59,6 +59,56 @@ void read_points(const json& j, const std::string& source, const std::string& na
   }
 }
 
+json optional_json(const std::optional<std::string>& s) { return s ? json(*s) : json(nullptr); }
+
+json vectors_json(const std::vector<Eigen::Vector3d>& p) {
+  if (p.empty()) return nullptr;
+  json a = json::array();
+  for (const auto& x : p) a.push_back({x.x(), x.y(), x.z()});
+  return a;
+}
+
+json source_to_json(const FrameSource& s) {
+  return {{"format", s.format},
+          {"file", s.file},
+          {"joint_set", s.joint_set.empty() ? json(nullptr) : json(s.joint_set)},
+          {"uvd", vectors_json(s.uvd)},
+          {"xyz", vectors_json(s.xyz)},
+          {"box", s.box ? json(*s.box) : json(nullptr)}};
+}
+
+std::vector<Eigen::Vector3d> read_vectors(const json& j, const std::string& source, const std::string& name) {
+  std::vector<Eigen::Vector3d> out;
+  if (j.is_null()) return out;
+  if (!j.is_array()) fail(source, name, "expected an array of [a, b, c] triples or null");
+  for (const json& p : j) {
+    if (!p.is_array() || p.size() != 3) fail(source, name, "expected an array of [a, b, c] triples or null");
+    out.emplace_back(number(p[0], source, name), number(p[1], source, name), number(p[2], source, name));
+  }
+  return out;
+}
+
+FrameSource source_from_json(const json& j, const std::string& source) {
+  FrameSource s;
+  s.format = string_of(field(j, "format", source, "source"), source, "source.format");
+  s.file = string_of(field(j, "file", source, "source"), source, "source.file");
+  if (const json& set = field(j, "joint_set", source, "source"); !set.is_null())
+    s.joint_set = string_of(set, source, "source.joint_set");
+  s.uvd = read_vectors(field(j, "uvd", source, "source"), source, "source.uvd");
+  s.xyz = read_vectors(field(j, "xyz", source, "source"), source, "source.xyz");
+  if (const json& box = field(j, "box", source, "source"); !box.is_null()) {
+    if (!box.is_array() || box.size() != 4) fail(source, "source.box", "expected [left, top, right, bottom]");
+    std::array<uint32_t, 4> b{};
+    for (int i = 0; i < 4; ++i) {
+      if (!box[i].is_number_unsigned() || box[i].get<uint64_t>() > 0xffffffffULL)
+        fail(source, "source.box", "expected 4 integers in 0..2^32-1, got " + box.dump());
+      b[i] = box[i].get<uint32_t>();
+    }
+    s.box = b;
+  }
+  return s;
+}
+
 }  // namespace
 
 std::string frame_id(uint64_t index) {
@@ -69,20 +119,29 @@ std::string frame_id(uint64_t index) {
 
 json frame_to_json(const DatasetFrame& f) {
   json files = {{"depth", f.files.depth},
-                {"depth_noisy", f.files.depth_noisy ? json(*f.files.depth_noisy) : json(nullptr)},
-                {"label", f.files.label},
-                {"exr", f.files.exr ? json(*f.files.exr) : json(nullptr)}};
-  json visible = json::array();
-  for (bool v : f.visible) visible.push_back(v);
+                {"depth_noisy", optional_json(f.files.depth_noisy)},
+                {"label", optional_json(f.files.label)},
+                {"exr", optional_json(f.files.exr)}};
+  json joints = nullptr;
+  if (f.joints) {
+    json visible = nullptr;
+    if (f.joints->visible) {
+      visible = json::array();
+      for (bool v : *f.joints->visible) visible.push_back(v);
+    }
+    joints = {{"xyz_m", points_json(f.joints->xyz_m)}, {"uvd", points_json(f.joints->uvd)}, {"visible", visible}};
+  }
   json j = {{"id", f.id},
             {"index", f.index},
             {"files", files},
-            {"joints", {{"xyz_m", points_json(f.xyz_m)}, {"uvd", points_json(f.uvd)}, {"visible", visible}}},
-            {"pose", render::pose_to_json(f.pose)},
-            {"shape", render::shape_to_json(f.shape)},
-            {"view", {{"class", f.view.view_class}, {"roll", f.view.roll_deg}, {"pitch", f.view.pitch_deg},
-                      {"yaw", f.view.yaw_deg}, {"inplane", f.view.inplane_deg}}},
-            {"palm", {{"u", f.palm_u}, {"v", f.palm_v}, {"depth_m", f.palm_depth_m}}},
+            {"joints", joints},
+            {"pose", f.pose ? render::pose_to_json(*f.pose) : json(nullptr)},
+            {"shape", f.shape ? render::shape_to_json(*f.shape) : json(nullptr)},
+            {"view", f.view ? json{{"class", f.view->view_class}, {"roll", f.view->roll_deg},
+                                   {"pitch", f.view->pitch_deg}, {"yaw", f.view->yaw_deg},
+                                   {"inplane", f.view->inplane_deg}}
+                            : json(nullptr)},
+            {"palm", f.palm ? json{{"u", f.palm->u}, {"v", f.palm->v}, {"depth_m", f.palm->depth_m}} : json(nullptr)},
             {"forearm", f.forearm ? json{{"length_m", f.forearm->length_m},
                                          {"flexion_deg", f.forearm->flexion_deg},
                                          {"deviation_deg", f.forearm->deviation_deg}}
@@ -94,6 +153,7 @@ json frame_to_json(const DatasetFrame& f) {
     j["sequence"] = f.sequence;
     j["frame_in_sequence"] = f.frame_in_sequence;
   }
+  if (f.source) j["source"] = source_to_json(*f.source);
   return j;
 }
 
@@ -105,33 +165,47 @@ DatasetFrame frame_from_json(const json& j, const std::string& source) {
   f.index = index.get<uint64_t>();
   const json& files = field(j, "files", source, "");
   f.files.depth = string_of(field(files, "depth", source, "files"), source, "files.depth");
-  f.files.label = string_of(field(files, "label", source, "files"), source, "files.label");
+  f.files.label = optional_string(files, "label", source);
   f.files.depth_noisy = optional_string(files, "depth_noisy", source);
   f.files.exr = optional_string(files, "exr", source);
-  const json& joints = field(j, "joints", source, "");
-  read_points(field(joints, "xyz_m", source, "joints"), source, "joints.xyz_m", f.xyz_m);
-  read_points(field(joints, "uvd", source, "joints"), source, "joints.uvd", f.uvd);
-  const json& visible = field(joints, "visible", source, "joints");
-  if (!visible.is_array() || visible.size() != render::kJointCount)
-    fail(source, "joints.visible", "expected 21 booleans");
-  for (int i = 0; i < render::kJointCount; ++i) {
-    if (!visible[i].is_boolean()) fail(source, "joints.visible", "expected 21 booleans");
-    f.visible[i] = visible[i].get<bool>();
+  if (const json& joints = field(j, "joints", source, ""); !joints.is_null()) {
+    FrameJoints fj;
+    read_points(field(joints, "xyz_m", source, "joints"), source, "joints.xyz_m", fj.xyz_m);
+    read_points(field(joints, "uvd", source, "joints"), source, "joints.uvd", fj.uvd);
+    if (const json& visible = field(joints, "visible", source, "joints"); !visible.is_null()) {
+      if (!visible.is_array() || visible.size() != render::kJointCount)
+        fail(source, "joints.visible", "expected 21 booleans or null");
+      std::array<bool, render::kJointCount> v{};
+      for (int i = 0; i < render::kJointCount; ++i) {
+        if (!visible[i].is_boolean()) fail(source, "joints.visible", "expected 21 booleans or null");
+        v[i] = visible[i].get<bool>();
+      }
+      fj.visible = v;
+    }
+    f.joints = fj;
   }
-  f.pose = render::pose_from_json(field(j, "pose", source, ""), source + ": pose");
-  f.shape = render::shape_from_json(field(j, "shape", source, ""), source + ": shape");
-  const json& view = field(j, "view", source, "");
-  const json& cls = field(view, "class", source, "view");
-  if (!cls.is_number_integer()) fail(source, "view.class", "expected an integer, got " + cls.dump());
-  f.view.view_class = cls.get<int>();
-  f.view.roll_deg = number(field(view, "roll", source, "view"), source, "view.roll");
-  f.view.pitch_deg = number(field(view, "pitch", source, "view"), source, "view.pitch");
-  f.view.yaw_deg = number(field(view, "yaw", source, "view"), source, "view.yaw");
-  f.view.inplane_deg = number(field(view, "inplane", source, "view"), source, "view.inplane");
-  const json& palm = field(j, "palm", source, "");
-  f.palm_u = number(field(palm, "u", source, "palm"), source, "palm.u");
-  f.palm_v = number(field(palm, "v", source, "palm"), source, "palm.v");
-  f.palm_depth_m = number(field(palm, "depth_m", source, "palm"), source, "palm.depth_m");
+  if (const json& pose = field(j, "pose", source, ""); !pose.is_null())
+    f.pose = render::pose_from_json(pose, source + ": pose");
+  if (const json& shape = field(j, "shape", source, ""); !shape.is_null())
+    f.shape = render::shape_from_json(shape, source + ": shape");
+  if (const json& view = field(j, "view", source, ""); !view.is_null()) {
+    FrameView fv;
+    const json& cls = field(view, "class", source, "view");
+    if (!cls.is_number_integer()) fail(source, "view.class", "expected an integer, got " + cls.dump());
+    fv.view_class = cls.get<int>();
+    fv.roll_deg = number(field(view, "roll", source, "view"), source, "view.roll");
+    fv.pitch_deg = number(field(view, "pitch", source, "view"), source, "view.pitch");
+    fv.yaw_deg = number(field(view, "yaw", source, "view"), source, "view.yaw");
+    fv.inplane_deg = number(field(view, "inplane", source, "view"), source, "view.inplane");
+    f.view = fv;
+  }
+  if (const json& palm = field(j, "palm", source, ""); !palm.is_null()) {
+    FramePalm fp;
+    fp.u = number(field(palm, "u", source, "palm"), source, "palm.u");
+    fp.v = number(field(palm, "v", source, "palm"), source, "palm.v");
+    fp.depth_m = number(field(palm, "depth_m", source, "palm"), source, "palm.depth_m");
+    f.palm = fp;
+  }
   if (auto it = j.find("forearm"); it != j.end() && !it->is_null()) {
     FrameForearm fa;
     fa.length_m = number(field(*it, "length_m", source, "forearm"), source, "forearm.length_m");
@@ -153,6 +227,7 @@ DatasetFrame frame_from_json(const json& j, const std::string& source) {
     if (!k.is_number_integer()) fail(source, "frame_in_sequence", "expected an integer, got " + k.dump());
     f.frame_in_sequence = k.get<int64_t>();
   }
+  if (auto it = j.find("source"); it != j.end() && !it->is_null()) f.source = source_from_json(*it, source);
   return f;
 }
 

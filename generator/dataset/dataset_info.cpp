@@ -26,10 +26,13 @@ DatasetLayout layout_from_name(std::string_view name, const std::string& source)
 
 void DatasetCounts::add(const DatasetFrame& f) {
   ++frames;
-  (f.shape.side == render::Side::kLeft ? left : right) += 1;
+  if (f.shape) (f.shape->side == render::Side::kLeft ? left : right) += 1;
+  else ++without_shape;
+  without_joints += !f.joints.has_value();
+  without_labels += !f.files.label.has_value();
   with_forearm += f.forearm.has_value();
   with_background += f.background_depth_m.has_value();
-  if (f.view.view_class >= 0 && f.view.view_class < kViewClassCount) ++view_classes[f.view.view_class];
+  if (f.view && f.view->view_class >= 0 && f.view->view_class < kViewClassCount) ++view_classes[f.view->view_class];
   else ++outside_grid;
 }
 
@@ -51,12 +54,12 @@ FramePaths frame_paths(const DatasetInfo& info, uint64_t index) {
   if (info.layout == DatasetLayout::kNative) {
     p.depth = "depth/" + id + ".png";
     if (noisy) p.depth_noisy = "depth/" + id + ".noisy.png";
-    p.label = "label/" + id + ".png";
+    if (info.labels) p.label = "label/" + id + ".png";
     if (info.exr) p.exr = "exr/" + id + ".exr";
   } else {
     p.depth = id + ".depth.png";
     if (noisy) p.depth_noisy = id + ".noisy.png";
-    p.label = id + ".label.png";
+    if (info.labels) p.label = id + ".label.png";
   }
   return p;
 }
@@ -88,11 +91,18 @@ json labels_json() {
   return parts;
 }
 
-json counts_json(const DatasetCounts& c) {
-  return {{"frames", c.frames},         {"right", c.right},
-          {"left", c.left},             {"with_forearm", c.with_forearm},
-          {"with_background", c.with_background}, {"outside_grid", c.outside_grid},
-          {"view_classes", c.view_classes}};
+// The without_* counts only in imported datasets: generated datasets keep their bytes.
+json counts_json(const DatasetCounts& c, bool imported) {
+  json j = {{"frames", c.frames},         {"right", c.right},
+            {"left", c.left},             {"with_forearm", c.with_forearm},
+            {"with_background", c.with_background}, {"outside_grid", c.outside_grid},
+            {"view_classes", c.view_classes}};
+  if (imported) {
+    j["without_joints"] = c.without_joints;
+    j["without_labels"] = c.without_labels;
+    j["without_shape"] = c.without_shape;
+  }
+  return j;
 }
 
 json layout_json(const DatasetInfo& info) {
@@ -103,7 +113,7 @@ json layout_json(const DatasetInfo& info) {
             {"depth", "depth/<id>.png"},
             {"depth_noisy", info.noise.kind == render::NoiseKind::kNone ? json(nullptr)
                                                                         : json("depth/<id>.noisy.png")},
-            {"label", "label/<id>.png"},
+            {"label", info.labels ? json("label/<id>.png") : json(nullptr)},
             {"exr", info.exr ? json("exr/<id>.exr") : json(nullptr)}};
   return {{"kind", "webdataset"},
           {"shards", "shard-%06d.tar"},
@@ -160,7 +170,8 @@ json dataset_info_to_json(const DatasetInfo& info) {
                                   {"first", info.shard->first}, {"end", info.shard->end}}
                            : json(nullptr)},
       {"layout", layout_json(info)},
-      {"counts", counts_json(info.counts)}};
+      {"counts", counts_json(info.counts, info.imported())}};
+  if (info.imported()) j["source"] = info.source;
   return j;
 }
 
@@ -173,6 +184,12 @@ DatasetInfo dataset_info_from_json(const json& j, const std::string& source) {
   if (version != kDatasetFormatVersion)
     bad(source, "version", version.dump() + ", expected " + std::to_string(kDatasetFormatVersion));
   DatasetInfo info;
+  if (auto it = j.find("source"); it != j.end()) {
+    const std::string prefix = kSourceImportedPrefix;
+    if (!it->is_string() || it->get<std::string>().rfind(prefix, 0) != 0 || it->get<std::string>().size() == prefix.size())
+      bad(source, "source", it->dump() + ", expected \"imported:<format>\" (generated datasets have no source key)");
+    info.source = it->get<std::string>();
+  }
   const json& cam = need(j, "camera", source);
   if (!need(cam, "preset", source, "camera").is_string()) bad(source, "camera.preset", "expected a string");
   info.camera_name = cam["preset"].get<std::string>();
@@ -194,6 +211,7 @@ DatasetInfo dataset_info_from_json(const json& j, const std::string& source) {
   info.layout = layout_from_name(need(layout, "kind", source, "layout").get<std::string>(), source);
   if (info.layout == DatasetLayout::kNative) {
     info.exr = !need(layout, "exr", source, "layout").is_null();
+    info.labels = !need(layout, "label", source, "layout").is_null();
   } else {
     info.frames_per_shard = static_cast<int>(need_u64(layout, "frames_per_shard", source, "layout"));
     if (info.frames_per_shard < 1) bad(source, "layout.frames_per_shard", "expected >= 1");
@@ -224,6 +242,9 @@ DatasetInfo dataset_info_from_json(const json& j, const std::string& source) {
     if (!vc[i].is_number_unsigned()) bad(source, "counts.view_classes", "expected 135 integers >= 0");
     c.view_classes[i] = vc[i].get<uint64_t>();
   }
+  for (auto [key, value] : {std::pair{"without_joints", &c.without_joints}, std::pair{"without_labels", &c.without_labels},
+                            std::pair{"without_shape", &c.without_shape}})
+    if (counts.contains(key)) *value = need_u64(counts, key, source, "counts");
   const json& fp = need(j, "fingerprint", source);
   if (fp != info.fingerprint())
     bad(source, "fingerprint", fp.dump() + " does not match the generator config (" + info.fingerprint() +

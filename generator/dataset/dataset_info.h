@@ -32,6 +32,9 @@ struct DatasetCounts {
   uint64_t with_forearm = 0, with_background = 0;
   uint64_t outside_grid = 0;                                  // view class -1
   std::array<uint64_t, kViewClassCount> view_classes{};       // frames per view class 0..134
+  // Frames lacking ground truth (imported datasets; always 0 for generated ones). A frame without
+  // a shape counts as neither right nor left; a frame without a view counts as outside_grid.
+  uint64_t without_joints = 0, without_labels = 0, without_shape = 0;
   bool operator==(const DatasetCounts&) const = default;
   void add(const DatasetFrame& frame);
 };
@@ -44,14 +47,23 @@ struct ShardRange {
   bool operator==(const ShardRange&) const = default;
 };
 
+inline constexpr const char* kSourceSynthetic = "synthetic";
+inline constexpr const char* kSourceImportedPrefix = "imported:";
+
 struct DatasetInfo {
+  // "synthetic" (handforge generate) or "imported:<format>" (handforge dataset import: icvl, nyu,
+  // msra). dataset.json has a "source" key only for imported datasets.
+  std::string source = kSourceSynthetic;
+  bool imported() const { return source != kSourceSynthetic; }
   std::string camera_name;              // preset name ("icvl"), "+overrides" when intrinsics changed
   render::CameraIntrinsics camera;
   render::NoiseModel noise;             // noise model of the noisy depth (kind none: no noisy files)
-  nlohmann::json generator;             // the complete generator config (count, seed, sampling, ...)
+  nlohmann::json generator;             // the complete generator config (count, seed, sampling, ...);
+                                        // for imported datasets {"import": the importer's options}
   uint64_t count = 0;                   // frames of the whole run, [0, count)
   DatasetLayout layout = DatasetLayout::kNative;
   bool exr = false;                     // exr/<id>.exr written (native layout)
+  bool labels = true;                   // label/<id>.png written (false for imported datasets)
   int frames_per_shard = 1000;          // frames per tar (webdataset layout)
   std::optional<ShardRange> shard;      // set in the output of one shard of a sharded run
   DatasetCounts counts;                 // of the frames this folder holds
@@ -72,7 +84,7 @@ DatasetInfo read_dataset_info(const std::string& path);
 std::string fnv1a64_hex(const std::string& bytes);
 
 // File names of frame `index` in a dataset of this layout: relative paths for native
-// (depth/<id>.png, depth/<id>.noisy.png when noisy, label/<id>.png, exr/<id>.exr when exr), tar
+// (depth/<id>.png, depth/<id>.noisy.png when noisy, label/<id>.png when labels, exr/<id>.exr when exr), tar
 // member names for webdataset (<id>.depth.png, <id>.noisy.png, <id>.label.png).
 FramePaths frame_paths(const DatasetInfo& info, uint64_t index);
 

@@ -124,6 +124,19 @@ void check_frame(const DatasetFrame& f, const DatasetInfo& info, uint64_t expect
   if (f.noise != render::noise_kind_name(info.noise.kind))
     throw Error(where + ": noise '" + f.noise + "', dataset.json says '" +
                 std::string(render::noise_kind_name(info.noise.kind)) + "'");
+  // Generated frames carry all ground truth; imported ones name their source format.
+  if (!info.imported()) {
+    for (auto [missing, name] : {std::pair{!f.joints, "joints"}, std::pair{f.joints && !f.joints->visible, "joints.visible"},
+                                 std::pair{!f.pose, "pose"}, std::pair{!f.shape, "shape"},
+                                 std::pair{!f.view, "view"}, std::pair{!f.palm, "palm"}})
+      if (missing) throw Error(where + ": " + name + ": null, expected a value in a generated dataset");
+    if (f.source) throw Error(where + ": source: present, expected none in a generated dataset");
+  } else {
+    const std::string format = info.source.substr(std::string(kSourceImportedPrefix).size());
+    if (!f.source || f.source->format != format)
+      throw Error(where + ": source.format: " + (f.source ? "'" + f.source->format + "'" : std::string("missing")) +
+                  ", expected '" + format + "' (dataset.json source " + info.source + ")");
+  }
 }
 
 void check_counts(const DatasetCounts& c, const DatasetInfo& info, const std::string& where) {
@@ -148,9 +161,9 @@ VerifySummary verify_native(const std::string& dir) {
     check_frame(f, info, expected, where);
     s.bytes += check_file(reader.path(f.files.depth), "depth", info.camera);
     if (f.files.depth_noisy) s.bytes += check_file(reader.path(*f.files.depth_noisy), "depth", info.camera);
-    s.bytes += check_file(reader.path(f.files.label), "label", info.camera);
+    if (f.files.label) s.bytes += check_file(reader.path(*f.files.label), "label", info.camera);
     if (f.files.exr) s.bytes += check_file(reader.path(*f.files.exr), "exr", info.camera);
-    s.files += 2 + f.files.depth_noisy.has_value() + f.files.exr.has_value();
+    s.files += 1 + f.files.depth_noisy.has_value() + f.files.label.has_value() + f.files.exr.has_value();
     counts.add(f);
     ++expected;
   }
@@ -197,7 +210,7 @@ VerifySummary verify_webdataset(const std::string& dir, const DatasetInfo& info)
         const FramePaths p = frame_paths(info, i);
         std::vector<std::pair<std::string, std::string>> want = {{p.depth, "depth"}};
         if (p.depth_noisy) want.push_back({*p.depth_noisy, "depth"});
-        want.push_back({p.label, "label"});
+        if (p.label) want.push_back({*p.label, "label"});
         want.push_back({frame_id(i) + ".json", "json"});
         for (const auto& [member, kind] : want) {
           if (m >= members.size() || members[m].name != member)

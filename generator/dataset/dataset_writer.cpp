@@ -119,7 +119,8 @@ bool DatasetWriter::frame_complete(uint64_t index) const {
   auto where = [&](const std::string& name) {
     return info_.layout == DatasetLayout::kNative ? file(name) : part(name);
   };
-  if (!exists(where(p.depth)) || !exists(where(p.label))) return false;
+  if (!exists(where(p.depth))) return false;
+  if (p.label && !exists(where(*p.label))) return false;
   if (p.depth_noisy && !exists(where(*p.depth_noisy))) return false;
   if (p.exr && !exists(where(*p.exr))) return false;
   return true;
@@ -136,8 +137,9 @@ void DatasetWriter::write_frame(const DatasetFrame& frame, const FrameImages& im
     if (images.noisy_depth.empty()) throw Error("frame " + frame.id + ": no noisy depth for " + *frame.files.depth_noisy);
     render::write_depth_png(where(*frame.files.depth_noisy), images.noisy_depth);
   }
-  render::write_label_png(where(frame.files.label), images.labels);
+  if (frame.files.label) render::write_label_png(where(*frame.files.label), images.labels);
   if (frame.files.exr) {
+    if (!frame.files.label) throw Error("frame " + frame.id + ": EXR files need part labels");
     const cv::Mat1f& depth = images.noisy_depth.empty() ? images.depth : images.noisy_depth;
     render::write_exr(file(*frame.files.exr),
                       render::ExrFrame{depth, images.labels, images.mask, info_.camera, record.dump()});
@@ -150,7 +152,8 @@ void DatasetWriter::adopt_frame(const DatasetFrame& frame, const std::string& so
   if (info_.layout != DatasetLayout::kNative) throw Error(dir_ + ": adopt_frame needs the native layout");
   if (frame.files != paths(frame.index))
     throw Error(source_dir + ": frame " + frame.id + ": file names differ from the dataset layout");
-  std::vector<std::string> names = {frame.files.depth, frame.files.label};
+  std::vector<std::string> names = {frame.files.depth};
+  if (frame.files.label) names.push_back(*frame.files.label);
   if (frame.files.depth_noisy) names.push_back(*frame.files.depth_noisy);
   if (frame.files.exr) names.push_back(*frame.files.exr);
   for (const std::string& name : names) {
@@ -211,7 +214,7 @@ void DatasetWriter::finish_webdataset(DatasetCounts& counts) const {
       counts.add(frame);
       tar.add(frame.files.depth, read_bytes(part(frame.files.depth)));
       if (frame.files.depth_noisy) tar.add(*frame.files.depth_noisy, read_bytes(part(*frame.files.depth_noisy)));
-      tar.add(frame.files.label, read_bytes(part(frame.files.label)));
+      if (frame.files.label) tar.add(*frame.files.label, read_bytes(part(*frame.files.label)));
       tar.add(id + ".json", record);
     }
     tar.close();

@@ -52,14 +52,15 @@ TEST(BatchDeterminism, FramesReadBackConsistently) {
     EXPECT_EQ(f.files.depth, "depth/" + f.id + ".png");
     ASSERT_TRUE(f.files.depth_noisy);
     // uvd is the pinhole projection of xyz (u, v px; d = z mm).
+    ASSERT_TRUE(f.joints && f.joints->visible && f.files.label);
     for (int j = 0; j < render::kJointCount; ++j) {
-      const Eigen::Vector2d uv = info.camera.project(f.xyz_m[j]);
-      EXPECT_NEAR(f.uvd[j].x(), uv.x(), 1e-9);
-      EXPECT_NEAR(f.uvd[j].y(), uv.y(), 1e-9);
-      EXPECT_NEAR(f.uvd[j].z(), f.xyz_m[j].z() * 1000.0, 1e-9);
+      const Eigen::Vector2d uv = info.camera.project(f.joints->xyz_m[j]);
+      EXPECT_NEAR(f.joints->uvd[j].x(), uv.x(), 1e-9);
+      EXPECT_NEAR(f.joints->uvd[j].y(), uv.y(), 1e-9);
+      EXPECT_NEAR(f.joints->uvd[j].z(), f.joints->xyz_m[j].z() * 1000.0, 1e-9);
     }
     const cv::Mat1f depth = render::read_depth_png(reader.path(f.files.depth));
-    const cv::Mat1b labels = render::read_label_png(reader.path(f.files.label));
+    const cv::Mat1b labels = render::read_label_png(reader.path(*f.files.label));
     // Clean depth exists exactly where something was hit.
     for (int v = 0; v < labels.rows; ++v)
       for (int u = 0; u < labels.cols; ++u) ASSERT_EQ(labels(v, u) != 0, depth(v, u) > 0.0f);
