@@ -60,6 +60,20 @@ target_compile_definitions(handforge_render PRIVATE HANDFORGE_SOURCE_DIR="${CMAK
 handforge_module(generator PUBLIC handforge::render PRIVATE OpenImageIO::OpenImageIO)
 target_compile_definitions(handforge_generator PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 handforge_module(estimator PUBLIC handforge::generator PRIVATE OpenImageIO::OpenImageIO)
+# Live depth sensors and .oni recordings through OpenNI2 (`handforge run --source openni2|oni:FILE`);
+# optional: on when libopenni2-dev is found, and the rest of handforge builds without it.
+find_path(OPENNI2_INCLUDE_DIR OpenNI.h PATH_SUFFIXES openni2)
+find_library(OPENNI2_LIBRARY OpenNI2)
+if(OPENNI2_INCLUDE_DIR AND OPENNI2_LIBRARY)
+  set(handforge_openni2_default ON)
+else()
+  set(handforge_openni2_default OFF)
+endif()
+option(HANDFORGE_OPENNI2 "Build the OpenNI2 live sources (needs libopenni2-dev)" ${handforge_openni2_default})
+if(HANDFORGE_OPENNI2)
+  if(NOT (OPENNI2_INCLUDE_DIR AND OPENNI2_LIBRARY))
+    message(FATAL_ERROR "HANDFORGE_OPENNI2=ON but OpenNI.h / libOpenNI2 not found (install libopenni2-dev)")
+  endif()
 
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(handforge ${app_sources})
