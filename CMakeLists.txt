@@ -38,6 +38,8 @@ find_package(CGAL REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(OpenImageIO REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # NYU joint_data.mat (generator/formats)
 
 # One library target per module folder; sources are every .cpp below it (DESIGN.md §1).
 function(handforge_module name)
@@ -57,7 +59,7 @@ target_include_directories(handforge_render PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/g
 target_compile_definitions(handforge_render PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # Dependencies point one way: render <- generator <- {annotator, estimator} (DESIGN.md §1).
-handforge_module(generator PUBLIC handforge::render PRIVATE OpenImageIO::OpenImageIO)
+handforge_module(generator PUBLIC handforge::render PRIVATE OpenImageIO::OpenImageIO PkgConfig::MATIO)
 target_compile_definitions(handforge_generator PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 handforge_module(estimator PUBLIC handforge::generator PRIVATE OpenImageIO::OpenImageIO)
 # Live depth sensors and .oni recordings through OpenNI2 (`handforge run --source openni2|oni:FILE`);

@@ -7,6 +7,7 @@ packages=(
   libassimp-dev libembree-dev libopenexr-dev libopenimageio-dev libeigen3-dev libopencv-dev
   libtbb-dev libcgal-dev libgmp-dev libmpfr-dev openimageio-tools
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcpp-httplib-dev
+  libmatio-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 missing=()

@@ -19,22 +19,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void check_size(const cv::Mat& m, const render::CameraIntrinsics& k, const std::string& path) {
-  if (m.cols != k.width || m.rows != k.height)
-    throw Error(path + ": " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
-                " image, expected the dataset's camera size " + std::to_string(k.width) + "x" +
-                std::to_string(k.height));
-}
-
-void check_labels(const cv::Mat1b& labels, const std::string& path) {
-  double lo, hi;
-  cv::Point at_hi;
-  cv::minMaxLoc(labels, &lo, &hi, nullptr, &at_hi);
-  if (hi > render::kLabelSceneObject)
-    throw Error(path + ": label " + std::to_string(static_cast<int>(hi)) + " at pixel (" +
-                std::to_string(at_hi.x) + ", " + std::to_string(at_hi.y) + "), expected 0..18");
-}
-
 uint32_t crc32(const unsigned char* p, size_t n) {
   static const auto table = [] {
     std::array<uint32_t, 256> t{};
@@ -54,11 +38,14 @@ uint32_t be32(const unsigned char* p) {
   return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3];
 }
 
+}  // namespace
+
 // The chunk structure of a PNG (ISO/IEC 15948: signature, chunks of length + type + data + CRC-32,
 // IHDR first, IEND last) and its IHDR against the expected size and bit depth. Checked before the
 // decoder sees the file: it finds truncation and corruption with a precise one-line message (the PNG
 // library would print its own messages to stderr).
-void check_png_structure(const std::string& bytes, const std::string& path, int width, int height, int bit_depth) {
+void check_png_structure(const std::string& bytes, const std::string& path, int width, int height, int bit_depth,
+                         int colour_type) {
   static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   const auto* b = reinterpret_cast<const unsigned char*>(bytes.data());
   if (bytes.size() < 8 || std::memcmp(b, kSignature, 8) != 0) throw Error(path + ": not a PNG file");
@@ -80,15 +67,35 @@ void check_png_structure(const std::string& bytes, const std::string& path, int 
       if (w != width || h != height)
         throw Error(path + ": " + std::to_string(w) + "x" + std::to_string(h) +
                     " image, expected the dataset's camera size " + std::to_string(width) + "x" + std::to_string(height));
-      if (depth != bit_depth || colour != 0)
+      if (depth != bit_depth || colour != colour_type)
         throw Error(path + ": " + std::to_string(depth) + "-bit image of PNG colour type " + std::to_string(colour) +
-                    ", expected " + std::to_string(bit_depth) + "-bit greyscale");
+                    ", expected " + std::to_string(bit_depth) + "-bit " + (colour_type == 2 ? "RGB" : "greyscale") +
+                    " (colour type " + std::to_string(colour_type) + ")");
       first = false;
     }
     at += 12 + length;
     if (type == "IEND") break;
   }
 }
+
+namespace {
+
+void check_size(const cv::Mat& m, const render::CameraIntrinsics& k, const std::string& path) {
+  if (m.cols != k.width || m.rows != k.height)
+    throw Error(path + ": " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                " image, expected the dataset's camera size " + std::to_string(k.width) + "x" +
+                std::to_string(k.height));
+}
+
+void check_labels(const cv::Mat1b& labels, const std::string& path) {
+  double lo, hi;
+  cv::Point at_hi;
+  cv::minMaxLoc(labels, &lo, &hi, nullptr, &at_hi);
+  if (hi > render::kLabelSceneObject)
+    throw Error(path + ": label " + std::to_string(static_cast<int>(hi)) + " at pixel (" +
+                std::to_string(at_hi.x) + ", " + std::to_string(at_hi.y) + "), expected 0..18");
+}
+
 
 // Checks one image file; `kind` is depth, label or exr.
 uint64_t check_file(const std::string& path, const std::string& kind, const render::CameraIntrinsics& k) {
@@ -99,7 +106,7 @@ uint64_t check_file(const std::string& path, const std::string& kind, const rend
     std::ifstream in(path, std::ios::binary);
     std::string bytes(size, '\0');
     if (!in.read(bytes.data(), static_cast<std::streamsize>(size))) throw Error(path + ": cannot read file");
-    check_png_structure(bytes, path, k.width, k.height, kind == "depth" ? 16 : 8);
+    check_png_structure(bytes, path, k.width, k.height, kind == "depth" ? 16 : 8, 0);
   }
   if (kind == "depth") check_size(render::read_depth_png(path), k, path);
   else if (kind == "label") {

@@ -21,4 +21,11 @@ struct VerifySummary {
 
 VerifySummary verify_dataset(const std::string& dir);
 
+// The chunk structure of a PNG file's `bytes` (signature, chunk lengths and CRCs, IHDR first, IEND
+// last) and its IHDR: width x height pixels, `bit_depth` bits per sample, PNG `colour_type` (0
+// greyscale, 2 RGB). Throws one Error naming `path` on truncation, corruption or another format:
+// checked before a decoder sees the file, which would print its own messages to stderr.
+void check_png_structure(const std::string& bytes, const std::string& path, int width, int height, int bit_depth,
+                         int colour_type);
+
 }  // namespace handforge::generator

@@ -38,22 +38,63 @@ std::vector<DatasetJoint> icvl_joints(bool thesis_codes) {
   return out;
 }
 
-// NYU (Tompson et al. 2014): the 14 of 36 joints used by public evaluations (indices
-// 0,3,6,9,12,15,18,21,24,25,27,30,31,32): pinky, ring, middle, index tip and mid; thumb tip, mid,
-// root; two wrist points and the palm centre. NYU's two wrist points lie on either side of the wrist
-// (ulnar W1, radial W2), expressed as the wrist moved along the knuckle line; C is the palm centre.
+// NYU (Tompson et al. 2014) joint_data.mat: 36 points, 6 per finger from the tip towards the palm
+// (F1 pinky, F2 ring, F3 middle, F4 index, TH thumb: KNU3_A, KNU3_B, KNU2_A, KNU2_B, KNU1_A, KNU1_B),
+// then PALM_1..6. The file names the points but not their anatomy; we place them as public NYU
+// loaders read them (tip, DIP, -, PIP, MCP, - along a long finger; the thumb shifted one joint
+// towards the wrist: tip, IP, -, MCP, CMC, -) and fill the points no loader uses:
+//   KNU3_A  tip                     KNU3_B  DIP (thumb: IP)
+//   KNU2_A  midway DIP-PIP (thumb: midway IP-MCP)
+//   KNU2_B  PIP (thumb: MCP)        KNU1_A  MCP (thumb: CMC)
+//   KNU1_B  on the metacarpal, a third of the way from the MCP (thumb: CMC) to the wrist
+//   PALM_1  W1, ulnar wrist point: the wrist moved 0.3 x the index-little knuckle span to the little side
+//   PALM_2  W2, radial wrist point: the same to the index side
+//   PALM_3  C, palm centre: halfway between the wrist and the mean of the four MCPs
+//   PALM_4  ulnar palm edge: midway wrist-little MCP;  PALM_5 radial palm edge: midway wrist-index MCP
+//   PALM_6  the wrist
+// Every canonical joint is one of the 36 points, so canonical21 -> nyu36 -> canonical21 is exact.
+JointSet nyu36() {
+  JointSet s{"nyu36", "NYU hand dataset, the 36 points of joint_data.mat", {}};
+  static constexpr std::string_view kNames[5][6] = {
+      {"F1_KNU3_A", "F1_KNU3_B", "F1_KNU2_A", "F1_KNU2_B", "F1_KNU1_A", "F1_KNU1_B"},
+      {"F2_KNU3_A", "F2_KNU3_B", "F2_KNU2_A", "F2_KNU2_B", "F2_KNU1_A", "F2_KNU1_B"},
+      {"F3_KNU3_A", "F3_KNU3_B", "F3_KNU2_A", "F3_KNU2_B", "F3_KNU1_A", "F3_KNU1_B"},
+      {"F4_KNU3_A", "F4_KNU3_B", "F4_KNU2_A", "F4_KNU2_B", "F4_KNU1_A", "F4_KNU1_B"},
+      {"TH_KNU3_A", "TH_KNU3_B", "TH_KNU2_A", "TH_KNU2_B", "TH_KNU1_A", "TH_KNU1_B"}};
+  const int fingers[5] = {kLittle, kRing, kMiddle, kIndex, kThumb};
+  for (int i = 0; i < 5; ++i) {
+    // Canonical joints root + 0..3: MCP, PIP, DIP, tip (thumb: CMC, MCP, IP, tip).
+    const int root = finger_root_joint(fingers[i]);
+    const int tip = root + 3, dip = root + 2, pip = root + 1, mcp = root;
+    s.joints.push_back(one(kNames[i][0], tip));
+    s.joints.push_back(one(kNames[i][1], dip));
+    s.joints.push_back({kNames[i][2], {{dip, 0.5}, {pip, 0.5}}});
+    s.joints.push_back(one(kNames[i][3], pip));
+    s.joints.push_back(one(kNames[i][4], mcp));
+    s.joints.push_back({kNames[i][5], {{mcp, 2.0 / 3.0}, {kWrist, 1.0 / 3.0}}});
+  }
+  s.joints.push_back({"PALM_1", {{kWrist, 1.0}, {kLittleMcp, 0.3}, {kIndexMcp, -0.3}}});
+  s.joints.push_back({"PALM_2", {{kWrist, 1.0}, {kIndexMcp, 0.3}, {kLittleMcp, -0.3}}});
+  s.joints.push_back({"PALM_3", {{kWrist, 0.5}, {kIndexMcp, 0.125}, {kMiddleMcp, 0.125},
+                                 {kRingMcp, 0.125}, {kLittleMcp, 0.125}}});
+  s.joints.push_back({"PALM_4", {{kWrist, 0.5}, {kLittleMcp, 0.5}}});
+  s.joints.push_back({"PALM_5", {{kWrist, 0.5}, {kIndexMcp, 0.5}}});
+  s.joints.push_back(one("PALM_6", kWrist));
+  return s;
+}
+
+// NYU: the 14 of the 36 points used by public evaluations (indices
+// 0,3,6,9,12,15,18,21,24,25,27,30,31,32 of nyu36): pinky, ring, middle, index tip and mid; thumb
+// tip, mid, root; the two wrist points W1 (ulnar), W2 (radial) and the palm centre C.
 JointSet nyu14() {
   JointSet s{"nyu14", "NYU hand dataset, 14 evaluation joints of joint_data.mat", {}};
-  s.joints = {one("P1 pinky tip", kLittleTip),   one("P2 pinky mid", kLittlePip),
-              one("R1 ring tip", kRingTip),      one("R2 ring mid", kRingPip),
-              one("M1 middle tip", kMiddleTip),  one("M2 middle mid", kMiddlePip),
-              one("I1 index tip", kIndexTip),    one("I2 index mid", kIndexPip),
-              one("T1 thumb tip", kThumbTip),    one("T2 thumb mid", kThumbIp),
-              one("T3 thumb root", kThumbMcp),
-              {"W1 wrist ulnar", {{kWrist, 1.0}, {kLittleMcp, 0.3}, {kIndexMcp, -0.3}}},
-              {"W2 wrist radial", {{kWrist, 1.0}, {kIndexMcp, 0.3}, {kLittleMcp, -0.3}}},
-              {"C palm centre", {{kWrist, 0.5}, {kIndexMcp, 0.125}, {kMiddleMcp, 0.125},
-                                 {kRingMcp, 0.125}, {kLittleMcp, 0.125}}}};
+  static constexpr int kIndices[14] = {0, 3, 6, 9, 12, 15, 18, 21, 24, 25, 27, 30, 31, 32};
+  static constexpr std::string_view kNames[14] = {
+      "P1 pinky tip", "P2 pinky mid", "R1 ring tip",  "R2 ring mid",   "M1 middle tip",
+      "M2 middle mid", "I1 index tip", "I2 index mid", "T1 thumb tip", "T2 thumb mid",
+      "T3 thumb root", "W1 wrist ulnar", "W2 wrist radial", "C palm centre"};
+  const JointSet all = nyu36();
+  for (int i = 0; i < 14; ++i) s.joints.push_back({kNames[i], all.joints[kIndices[i]].terms});
   return s;
 }
 
@@ -82,6 +123,7 @@ const std::vector<JointSet>& joint_sets() {
       {"thesis16", "the thesis' 16 joints (Fig. 5.4 codes; the ICVL order)", icvl_joints(true)},
       {"icvl16", "ICVL hand posture dataset, labels.txt order", icvl_joints(false)},
       nyu14(),
+      nyu36(),
       msra21()};
   return sets;
 }
