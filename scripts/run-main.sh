@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The main job on a fresh machine: install dependencies, build, author the default hand model and
-# pose it in a few postures. Output goes to out/ (override with HANDFORGE_OUT).
+# The main job on a fresh machine: install dependencies, build, author the default hand model, pose
+# and render it in a few postures, then generate a small default corpus and write its statistics
+# and preview sheet. Output goes to out/ (override with HANDFORGE_OUT).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -31,4 +32,16 @@ for posture in open fist point pinch; do
 done
 echo "== handforge bench render"
 "$hf" bench render --model "$out/default_hand.glb" --camera icvl --frames 500
+# A small default training corpus (200 frames, 320x240, ToF noise; well under a minute on two
+# cores), checked, summarised and previewed. Made afresh on every run: a corpus left by an older
+# build may have another fingerprint, which generate rightly refuses to overwrite.
+echo "== handforge generate --config assets/configs/default.json"
+rm -rf "$out/corpus" "$out/corpus_stats"
+"$hf" generate --config assets/configs/default.json --count 200 --out "$out/corpus"
+echo "== handforge dataset verify"
+"$hf" dataset verify "$out/corpus"
+echo "== handforge dataset stats"
+"$hf" dataset stats "$out/corpus" --out "$out/corpus_stats"
+echo "== handforge dataset preview"
+"$hf" dataset preview "$out/corpus" --out "$out/corpus_preview.png" --frames 12 --columns 3 --tile-height 160
 echo "main job done: outputs in $out/"
