@@ -1,0 +1,143 @@
+// handforge train: grows a forest estimator (or the mean-pose reference) from a native dataset
+// and writes it as one model file (estimator/model_file/); optionally reports held-out errors.
+#include <cstdio>
+#include <iostream>
+
+#include "apps/verb.h"
+#include "estimator/baselines/holistic_forest.h"
+#include "estimator/baselines/mean_pose.h"
+#include "estimator/training/heldout_error.h"
+#include "estimator/training/training_frames.h"
+#include "generator/batch/progress.h"
+#include "render/error.h"
+
+namespace handforge::apps {
+namespace {
+
+using namespace handforge::estimator;
+
+struct TrainArgs {
+  std::string kind, data, depth = "clean", out, validate;
+  size_t frames = 0;
+  std::optional<int> trees, max_depth, features, thresholds, min_leaf, node_reservoir, pixels;
+  std::optional<size_t> samples;
+  std::optional<double> radius, leaf_bandwidth, vote_bandwidth;
+  std::optional<int> modes;
+  int threads = 0;
+  uint64_t seed = 0;
+  bool quiet = false;
+};
+
+void apply(const TrainArgs& a, ForestOptions& f) {
+  if (a.trees) f.trees = *a.trees;
+  if (a.max_depth) f.tree.max_depth = *a.max_depth;
+  if (a.features) f.tree.search.candidate_features = *a.features;
+  if (a.thresholds) f.tree.search.candidate_thresholds = *a.thresholds;
+  if (a.min_leaf) f.tree.min_samples_leaf = *a.min_leaf;
+  if (a.node_reservoir) f.tree.node_reservoir = *a.node_reservoir;
+  if (a.samples) f.samples_per_tree = *a.samples;
+  if (a.radius) f.tree.search.offset_radius_m = *a.radius;
+  f.threads = a.threads;
+  f.seed = a.seed;
+  f.progress = !a.quiet;
+}
+
+void print_forest(const std::string& what, const ForestSummary& s, double read_seconds, size_t frames,
+                  size_t skipped) {
+  std::printf("trained %s: %d trees, %llu nodes, %llu leaves, max depth %u, from %zu frames%s (%llu samples, %llu "
+              "per tree); read %s, grown %s on %d threads\n",
+              what.c_str(), s.trees, static_cast<unsigned long long>(s.nodes),
+              static_cast<unsigned long long>(s.leaves), s.max_depth, frames,
+              skipped ? (" (" + std::to_string(skipped) + " without hand pixels skipped)").c_str() : "",
+              static_cast<unsigned long long>(s.samples), static_cast<unsigned long long>(s.samples_per_tree),
+              generator::format_duration(read_seconds).c_str(), generator::format_duration(s.seconds).c_str(),
+              s.threads);
+}
+
+void run(const TrainArgs& a) {
+  TrainingFrameOptions fo;
+  fo.depth = parse_depth_source(a.depth);
+  fo.max_frames = a.frames;
+  fo.progress = !a.quiet;
+  const TrainingFrames frames(a.data, fo);
+  std::unique_ptr<Estimator> model;
+  if (a.kind == "holistic") {
+    HolisticOptions o;
+    apply(a, o.forest);
+    if (a.pixels) throw Error("--pixels applies to patch and segmentation forests, not holistic (one sample per frame)");
+    if (a.leaf_bandwidth) o.leaf.mean_shift.bandwidth_m = static_cast<float>(*a.leaf_bandwidth);
+    if (a.modes) o.leaf.mean_shift.max_modes = *a.modes;
+    if (a.vote_bandwidth) o.votes.mean_shift.bandwidth_m = static_cast<float>(*a.vote_bandwidth);
+    HolisticSummary s;
+    auto m = train_holistic(frames, o, &s);
+    m->save(a.out);
+    if (!a.quiet) print_forest("holistic forest", s.forest, s.read_seconds, s.frames, s.skipped);
+    model = std::move(m);
+  } else if (a.kind == "mean-pose") {
+    MeanPoseSummary s;
+    auto m = train_mean_pose(frames, &s);
+    m->save(a.out);
+    if (!a.quiet) std::printf("mean pose of %zu frames (%s)\n", s.frames, generator::format_duration(s.seconds).c_str());
+    model = std::move(m);
+  } else {
+    throw Error("--kind " + a.kind + ": expected holistic, patch, segmentation or mean-pose");
+  }
+  if (!a.quiet) std::printf("wrote %s\n", a.out.c_str());
+  if (!a.validate.empty()) {
+    TrainingFrameOptions vo;
+    vo.depth = fo.depth;
+    vo.progress = false;
+    const TrainingFrames held_out(a.validate, vo);
+    std::printf("held-out %s (%s depth): %s\n", a.validate.c_str(), a.depth.c_str(),
+                brief(heldout_error(*model, held_out)).c_str());
+  }
+}
+
+const Verb verb("train", [](CLI::App& app) {
+  auto a = std::make_shared<TrainArgs>();
+  auto* cmd = app.add_subcommand(
+      "train",
+      "Train an estimator on a native dataset (handforge generate; frames need label maps and joints) and "
+      "write one model file (versioned, checksummed; load it with handforge eval / run / bench estimate). "
+      "Kinds: holistic (thesis §6.3.1: one sample per frame at the hand centroid, 63-D joint offsets), "
+      "patch (§6.3.2: per-pixel part classification + offset votes, mean shift), segmentation (§7.6.2: "
+      "hand vs non-hand per pixel), mean-pose (the training mean of the joint offsets from the centroid: "
+      "the reference a forest must beat). Pose estimators train on hand pixels (labels 1..16), as the "
+      "thesis' segmented inputs. The same --seed gives the same model bytes at any --threads.");
+  cmd->add_option("--kind", a->kind, "holistic, patch, segmentation or mean-pose")
+      ->required()
+      ->check(CLI::IsMember({"holistic", "patch", "segmentation", "mean-pose"}));
+  cmd->add_option("--data", a->data, "Training dataset folder (native format)")->required();
+  cmd->add_option("--depth", a->depth, "Train on clean depth (files.depth) or noisy depth (files.depth_noisy)")
+      ->check(CLI::IsMember({"clean", "noisy"}))
+      ->capture_default_str();
+  cmd->add_option("--frames", a->frames, "Use the first N frames of the dataset (0 = all)")->capture_default_str();
+  cmd->add_option("--trees", a->trees, "Trees T (default: holistic 16, patch 3, segmentation 3)");
+  cmd->add_option("--depth-max", a->max_depth, "Maximum tree depth, root = 0 (default: holistic 20, patch 20, segmentation 16)");
+  cmd->add_option("--features", a->features, "Candidate features per node (default: holistic 500, patch 200, segmentation 200)");
+  cmd->add_option("--thresholds", a->thresholds, "Candidate thresholds per feature (default 20)");
+  cmd->add_option("--min-leaf", a->min_leaf, "Fewest training samples in a child of a split (default: holistic 5, patch 20, segmentation 20)");
+  cmd->add_option("--samples", a->samples,
+                  "Training samples per tree, a reservoir sample of all samples (thesis §5.4.2.1); 0 = all (default 0)");
+  cmd->add_option("--node-reservoir", a->node_reservoir,
+                  "Samples a node's split search evaluates at most (reservoir; all samples are still partitioned); "
+                  "0 = all (default 20000)");
+  cmd->add_option("--pixels", a->pixels, "patch / segmentation: pixels sampled per training frame (default 200)");
+  cmd->add_option("--radius", a->radius, "Probe offsets uniform in [-r, r]^2 metres at the reference depth (default 0.12)");
+  cmd->add_option("--modes", a->modes, "holistic / patch: mean-shift modes kept per joint in a leaf (eq. 3.5; default 2)");
+  cmd->add_option("--leaf-bandwidth", a->leaf_bandwidth,
+                  "holistic / patch: mean-shift bandwidth (m) clustering a leaf's offsets (default 0.02)");
+  cmd->add_option("--vote-bandwidth", a->vote_bandwidth,
+                  "holistic / patch: mean-shift bandwidth (m) aggregating the votes at test time (default: holistic 0.1, patch 0.02)");
+  cmd->add_option("--threads", a->threads, "Worker threads, 0 = all cores (the model does not depend on it)")
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Training seed")->capture_default_str();
+  cmd->add_option("--out", a->out, "Model file to write (atomically)")->required();
+  cmd->add_option("--validate", a->validate,
+                  "Held-out dataset: print the mean and mean-max joint error on it after training (pose kinds; same --depth)");
+  cmd->add_flag("--quiet", a->quiet, "No progress and no summary");
+  cmd->callback([a] { run(*a); });
+});
+
+}  // namespace
+}  // namespace handforge::apps

@@ -1,0 +1,48 @@
+#include "estimator/model_file/load_estimator.h"
+
+#include "estimator/baselines/holistic_forest.h"
+#include "estimator/baselines/mean_pose.h"
+#include "estimator/model_file/binary_reader.h"
+#include "estimator/model_file/model_file.h"
+#include "render/error.h"
+
+namespace handforge::estimator {
+
+namespace {
+
+using Decoder = std::unique_ptr<Estimator> (*)(BinaryReader&);
+
+struct KindEntry {
+  const char* kind;
+  Decoder decode;
+};
+
+// Explicit table (not self-registration): static libraries drop unreferenced registrars.
+const KindEntry kKinds[] = {
+    {"holistic", [](BinaryReader& r) -> std::unique_ptr<Estimator> { return HolisticForest::decode(r); }},
+    {"mean-pose", [](BinaryReader& r) -> std::unique_ptr<Estimator> { return MeanPoseEstimator::decode(r); }},
+};
+
+}  // namespace
+
+std::vector<std::string> estimator_kinds() {
+  std::vector<std::string> k;
+  for (const KindEntry& e : kKinds) k.push_back(e.kind);
+  return k;
+}
+
+std::unique_ptr<Estimator> load_estimator(const std::string& path) {
+  const ModelFile file = read_model_file(path);
+  for (const KindEntry& e : kKinds)
+    if (file.kind == e.kind) {
+      BinaryReader r(file.payload, path);
+      return e.decode(r);
+    }
+  if (file.kind == "segmentation")
+    throw Error(path + ": a segmentation model, not a pose estimator (load it with load_segmenter)");
+  std::string known;
+  for (const KindEntry& e : kKinds) known += (known.empty() ? "" : ", ") + std::string(e.kind);
+  throw Error(path + ": model kind \"" + file.kind + "\", expected one of " + known);
+}
+
+}  // namespace handforge::estimator
