@@ -44,6 +44,9 @@ const Verb verb("dataset import", [](CLI::App& dataset) {
                   "Camera preset of the capture ('handforge cameras'); default the format's own: icvl, nyu, msra");
   cmd->add_option("--nyu-camera", o.nyu_camera, "NYU: which Kinect, 1..3 (depth_<k>_*.png and camera k of joint_data.mat)")
       ->default_val(1);
+  cmd->add_option("--side", o.side,
+                  "ICVL: right or left hands; places the thumb CMC, which ICVL does not label (default right)")
+      ->default_val("right");
   cmd->add_flag("--quiet", a->quiet, "No progress and no summary (errors are still printed)");
   cmd->callback([a] {
     a->options.progress = !a->quiet;

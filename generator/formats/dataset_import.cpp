@@ -19,6 +19,7 @@ void ImportOptions::validate() const {
   if (out.empty()) throw Error("--out: empty, expected an output folder");
   format_from_name(format, "--format");
   if (nyu_camera < 1 || nyu_camera > 3) throw Error("--nyu-camera " + std::to_string(nyu_camera) + ": expected 1, 2 or 3");
+  if (side != "right" && side != "left") throw Error("--side '" + side + "': expected right or left");
 }
 
 namespace {
@@ -56,6 +57,7 @@ ImportSummary import_dataset(const ImportOptions& o) {
   const render::CameraPreset& preset = render::camera_preset(camera_name);
   LayoutReaderOptions ro;
   ro.nyu_camera = o.nyu_camera;
+  ro.side = o.side == "left" ? render::Side::kLeft : render::Side::kRight;
   auto reader = make_layout_reader(format, o.source, preset.intrinsics, ro);
 
   DatasetInfo info;

@@ -23,9 +23,10 @@ struct ImportOptions {
   std::string out;     // the native dataset folder (new, empty, or an interrupted import of the same)
   std::string camera;  // camera preset of the capture; empty = the format's own (icvl, nyu, msra)
   int nyu_camera = 1;  // NYU: which Kinect's files (depth_<k>_*.png) and joints (camera k of joint_data.mat)
+  std::string side = "right";  // ICVL: right or left hands (places the interpolated thumb CMC)
   bool progress = true;
   const std::atomic<bool>* cancel = nullptr;  // set by a signal handler: stop after the current frame
-  // Throws Error naming the option: source, format, out set; nyu_camera in 1..3.
+  // Throws Error naming the option: source, format, out set; nyu_camera in 1..3; side right or left.
   void validate() const;
 };
 

@@ -66,7 +66,8 @@ class IcvlWriter : public LayoutWriter {
 
 class IcvlReader : public LayoutReader {
  public:
-  IcvlReader(std::string src, const render::CameraIntrinsics& camera) : src_(std::move(src)), camera_(camera) {
+  IcvlReader(std::string src, const render::CameraIntrinsics& camera, render::Side side)
+      : src_(std::move(src)), camera_(camera), side_(side) {
     std::error_code ec;
     if (!fs::is_directory(src_ + "/Depth", ec))
       throw Error(src_ + "/Depth: no such folder (an ICVL layout has Depth/<relpath>.png and labels.txt)");
@@ -92,7 +93,8 @@ class IcvlReader : public LayoutReader {
   uint64_t count() const override { return count_; }
   bool has_joints() const override { return labels_.is_open(); }
   nlohmann::json description() const override {
-    return {{"labels", has_joints() ? nlohmann::json("labels.txt") : nlohmann::json(nullptr)}, {"frames", count_}};
+    return {{"labels", has_joints() ? nlohmann::json("labels.txt") : nlohmann::json(nullptr)},
+            {"side", side_ == render::Side::kLeft ? "left" : "right"}, {"frames", count_}};
   }
 
   bool next(ImportedFrame& f, bool decode) override {
@@ -122,7 +124,7 @@ class IcvlReader : public LayoutReader {
         f.source.uvd.push_back(uvd);
         xyz.push_back(camera_.unproject(uvd.x(), uvd.y(), uvd.z() / 1000.0));
       }
-      f.xyz_m = canonical_joints(PublicFormat::kIcvl, xyz);
+      f.xyz_m = canonical_joints(PublicFormat::kIcvl, xyz, side_);
       f.source.joint_set = "icvl16";
     } else {
       if (position_ >= files_.size()) return false;
@@ -150,6 +152,7 @@ class IcvlReader : public LayoutReader {
  private:
   std::string src_;
   render::CameraIntrinsics camera_;
+  render::Side side_;
   std::string labels_path_;
   std::ifstream labels_;
   std::vector<std::string> files_;
@@ -165,8 +168,9 @@ std::unique_ptr<LayoutWriter> make_icvl_writer(const std::string& dir, const ren
   return std::make_unique<IcvlWriter>(dir, camera, with_joints);
 }
 
-std::unique_ptr<LayoutReader> make_icvl_reader(const std::string& src, const render::CameraIntrinsics& camera) {
-  return std::make_unique<IcvlReader>(src, camera);
+std::unique_ptr<LayoutReader> make_icvl_reader(const std::string& src, const render::CameraIntrinsics& camera,
+                                               render::Side side) {
+  return std::make_unique<IcvlReader>(src, camera, side);
 }
 
 }  // namespace handforge::generator

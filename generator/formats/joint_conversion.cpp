@@ -34,15 +34,18 @@ struct IcvlConstants {
   Vector3d cmc_in_palm;  // thumb CMC in the palm frame, in units of |wrist middle MCP|
 };
 
-// Orthonormal palm frame: x from the wrist towards the middle of the index and little MCPs, z normal
-// to the plane of wrist, index MCP and little MCP, y = z x x.
-Eigen::Matrix3d palm_frame(const Vector3d& wrist, const Vector3d& index_mcp, const Vector3d& little_mcp) {
+// Orthonormal palm frame: x from the wrist towards the middle of the index and little MCPs, y from
+// the little towards the index MCP (orthogonal to x), z = x cross y for a right hand and its opposite
+// for a left one (a left hand is a mirrored right hand: only the palm normal's handedness differs).
+Eigen::Matrix3d palm_frame(const Vector3d& wrist, const Vector3d& index_mcp, const Vector3d& little_mcp,
+                           render::Side side) {
   const Vector3d x = (0.5 * (index_mcp + little_mcp) - wrist).normalized();
-  const Vector3d z = (index_mcp - wrist).cross(little_mcp - wrist).normalized();
+  const Vector3d across = index_mcp - little_mcp;
+  const Vector3d y = (across - across.dot(x) * x).normalized();
   Eigen::Matrix3d r;
   r.col(0) = x;
-  r.col(1) = z.cross(x);
-  r.col(2) = z;
+  r.col(1) = y;
+  r.col(2) = (side == render::Side::kLeft ? -1.0 : 1.0) * x.cross(y);
   return r;
 }
 
@@ -56,7 +59,7 @@ const IcvlConstants& icvl_constants() {
       k.dip_ratio[f] = a / (a + b);
     }
     using namespace render;
-    const Eigen::Matrix3d r = palm_frame(rest[kWrist], rest[kIndexMcp], rest[kLittleMcp]);
+    const Eigen::Matrix3d r = palm_frame(rest[kWrist], rest[kIndexMcp], rest[kLittleMcp], Side::kRight);
     const double scale = (rest[kMiddleMcp] - rest[kWrist]).norm();
     k.cmc_in_palm = r.transpose() * (rest[kThumbCmc] - rest[kWrist]) / scale;
     return k;
@@ -64,14 +67,14 @@ const IcvlConstants& icvl_constants() {
   return c;
 }
 
-void interpolate_icvl(CanonicalJoints& j) {
+void interpolate_icvl(CanonicalJoints& j, render::Side side) {
   using namespace render;
   const IcvlConstants& k = icvl_constants();
   for (int f = 1; f < kFingerCount; ++f) {
     const int root = finger_root_joint(f);
     j[root + 2] = j[root + 1] + k.dip_ratio[f] * (j[root + 3] - j[root + 1]);
   }
-  const Eigen::Matrix3d r = palm_frame(j[kWrist], j[kIndexMcp], j[kLittleMcp]);
+  const Eigen::Matrix3d r = palm_frame(j[kWrist], j[kIndexMcp], j[kLittleMcp], side);
   j[kThumbCmc] = j[kWrist] + (j[kMiddleMcp] - j[kWrist]).norm() * (r * k.cmc_in_palm);
 }
 
@@ -89,7 +92,7 @@ std::vector<int> interpolated_joints(PublicFormat format) {
   return out;
 }
 
-CanonicalJoints canonical_joints(PublicFormat format, const std::vector<Vector3d>& format_xyz_m) {
+CanonicalJoints canonical_joints(PublicFormat format, const std::vector<Vector3d>& format_xyz_m, render::Side side) {
   const render::JointSet& set = set_of(format);
   if (format_xyz_m.size() != set.joints.size())
     throw Error(std::string(set.name) + ": " + std::to_string(format_xyz_m.size()) + " joints, expected " +
@@ -98,7 +101,7 @@ CanonicalJoints canonical_joints(PublicFormat format, const std::vector<Vector3d
   CanonicalJoints out{};
   for (int j = 0; j < render::kJointCount; ++j)
     if (index[j] >= 0) out[j] = format_xyz_m[index[j]];
-  if (format == PublicFormat::kIcvl) interpolate_icvl(out);
+  if (format == PublicFormat::kIcvl) interpolate_icvl(out, side);
   return out;
 }
 

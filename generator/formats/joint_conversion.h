@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "generator/formats/public_format.h"
+#include "render/hand/shape.h"
 #include "render/hand/skeleton.h"
 
 namespace handforge::generator {
@@ -28,8 +29,11 @@ std::vector<Eigen::Vector3d> format_joints(PublicFormat format, const CanonicalJ
 //     |PIP DIP| / (|PIP DIP| + |DIP tip|) (the DIP is flexed with the PIP, so the three are close to
 //     collinear; the error is the sagitta of that bend);
 //   thumb CMC: where the reference hand has it in the palm frame spanned by the wrist and the index
-//     and little MCPs, scaled by the frame's wrist-to-middle-MCP distance (the CMC is rigid in the palm).
-CanonicalJoints canonical_joints(PublicFormat format, const std::vector<Eigen::Vector3d>& format_xyz_m);
+//     and little MCPs, scaled by the frame's wrist-to-middle-MCP distance (the CMC is rigid in the
+//     palm). Its offset from the palm plane depends on the hand's side, which the labels do not say:
+//     `side` (ICVL's captures are right hands).
+CanonicalJoints canonical_joints(PublicFormat format, const std::vector<Eigen::Vector3d>& format_xyz_m,
+                                 render::Side side = render::Side::kRight);
 
 // Canonical joints a format does not label (interpolated on import): ICVL's DIPs and thumb CMC.
 std::vector<int> interpolated_joints(PublicFormat format);

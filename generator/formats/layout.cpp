@@ -6,7 +6,7 @@ namespace handforge::generator {
 std::unique_ptr<LayoutWriter> make_icvl_writer(const std::string&, const render::CameraIntrinsics&, bool);
 std::unique_ptr<LayoutWriter> make_nyu_writer(const std::string&, const render::CameraIntrinsics&, bool);
 std::unique_ptr<LayoutWriter> make_msra_writer(const std::string&, const render::CameraIntrinsics&, bool);
-std::unique_ptr<LayoutReader> make_icvl_reader(const std::string&, const render::CameraIntrinsics&);
+std::unique_ptr<LayoutReader> make_icvl_reader(const std::string&, const render::CameraIntrinsics&, render::Side);
 std::unique_ptr<LayoutReader> make_nyu_reader(const std::string&, const render::CameraIntrinsics&, int);
 std::unique_ptr<LayoutReader> make_msra_reader(const std::string&, const render::CameraIntrinsics&);
 
@@ -24,7 +24,7 @@ std::unique_ptr<LayoutReader> make_layout_reader(PublicFormat format, const std:
                                                  const render::CameraIntrinsics& camera,
                                                  const LayoutReaderOptions& options) {
   switch (format) {
-    case PublicFormat::kIcvl: return make_icvl_reader(src, camera);
+    case PublicFormat::kIcvl: return make_icvl_reader(src, camera, options.side);
     case PublicFormat::kNyu: return make_nyu_reader(src, camera, options.nyu_camera);
     case PublicFormat::kMsra: return make_msra_reader(src, camera);
   }

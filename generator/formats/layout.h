@@ -13,6 +13,7 @@
 #include "generator/dataset/dataset_frame.h"
 #include "generator/formats/joint_conversion.h"
 #include "generator/formats/public_format.h"
+#include "render/hand/shape.h"
 
 namespace handforge::generator {
 
@@ -60,6 +61,7 @@ class LayoutReader {
 
 struct LayoutReaderOptions {
   int nyu_camera = 1;  // NYU: which of the three Kinects (depth_<k>_*.png, joint_data.mat camera k)
+  render::Side side = render::Side::kRight;  // ICVL: the hand's side, for the thumb CMC (joint_conversion.h)
 };
 
 // Opens the source folder `src` of `format`; `camera` is the dataset camera the frames are read with
