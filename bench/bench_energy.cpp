@@ -30,7 +30,7 @@ void BM_GoldenEnergyHypothesis(benchmark::State& state) {
     hyp.translation.x() += 0.0002 * (i % 7);
     const HypothesisEnergy e = hypothesis_energy(renderer, observed, camera, hyp, std::nullopt);
     benchmark::DoNotOptimize(e.energy);
-    region += e.region.area();
+    region += e.cast_pixels;
     ++i;
   }
   state.counters["cast_pixels"] = region / std::max(i, 1);

@@ -67,7 +67,7 @@ void BM_RenderFrame(benchmark::State& state) {
   size_t i = 0;
   for (auto _ : state) {
     const HandRenderResult r = renderer.render(poses()[i++ % poses().size()], std::nullopt, camera, options);
-    cast += r.image.region.area();
+    cast += r.image.cast_pixels;
     benchmark::DoNotOptimize(r.image.depth.data);
   }
   set_counters(state, cast);
@@ -95,7 +95,7 @@ void BM_RenderNaive(benchmark::State& state) {
   size_t i = 0;
   for (auto _ : state) {
     const HandRenderResult r = renderer.render(poses()[i++ % poses().size()], std::nullopt, camera, options);
-    cast += r.image.region.area();
+    cast += r.image.cast_pixels;
     benchmark::DoNotOptimize(r.image.depth.data);
   }
   set_counters(state, cast);
@@ -142,7 +142,7 @@ void BM_RaysOnly(benchmark::State& state) {
   long cast = 0;
   for (auto _ : state) {
     const RenderOutput out = handforge::render::render(caster, camera, options);
-    cast += out.region.area();
+    cast += out.cast_pixels;
     benchmark::DoNotOptimize(out.depth.data);
   }
   set_counters(state, cast);

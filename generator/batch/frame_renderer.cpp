@@ -1,18 +1,11 @@
 #include "generator/batch/frame_renderer.h"
 
 #include "generator/sampling/scene_sampler.h"
-#include "render/hand/kinematics.h"
 #include "render/noise/apply_noise.h"
-#include "render/raycast/primitive_meshes.h"
 
 namespace handforge::generator {
 
 using namespace handforge::render;
-
-namespace {
-constexpr double kForearmStart = 0.03;        // m below the wrist, inside the mesh's 5 cm stub
-constexpr double kForearmRadiusPerWidth = 0.25;
-}  // namespace
 
 FrameRenderer::FrameRenderer(const HandModel& right, const HandModel& left,
                              const CameraIntrinsics& camera, const NoiseModel& noise)
@@ -22,30 +15,11 @@ FrameRenderer::FrameRenderer(const HandModel& right, const HandModel& left,
   options_.render.normals = noise_.kind == NoiseKind::kTimeOfFlight;
 }
 
-void FrameRenderer::set_forearm(HandRenderer& renderer, const FrameSpec& spec) {
-  RayCaster& caster = renderer.ray_caster();
-  if (!spec.forearm || spec.forearm_params.length_m <= kForearmStart) {
-    if (caster.has(GeometryRole::kForearm)) caster.clear(GeometryRole::kForearm);
-    return;
-  }
-  const PosedSkeleton posed =
-      forward_kinematics(renderer.model().skeleton_for(
-          renderer.model().shape ? std::optional<HandShape>(spec.shape) : std::nullopt), spec.pose);
-  const Eigen::Vector3d wrist = posed.joints[kWrist];
-  const Eigen::Vector3d dir = spec.pose.rotation * forearm_direction(spec.forearm_params, spec.shape.side);
-  VerticesF v;
-  TrianglesI f;
-  append_capsule((wrist + dir * kForearmStart).cast<float>(),
-                 (wrist + dir * spec.forearm_params.length_m).cast<float>(),
-                 static_cast<float>(kForearmRadiusPerWidth * spec.shape.hand_width), 24, 6, 8, v, f);
-  caster.set_mesh(GeometryRole::kForearm, v, f);
-}
-
 void FrameRenderer::render(const FrameSpec& spec, uint64_t index, FrameImages& images, DatasetFrame& frame) {
   HandRenderer& renderer = spec.shape.side == Side::kLeft ? left_ : right_;
-  set_forearm(renderer, spec);
   HandRenderOptions options = options_;
   options.background_depth_m = spec.background_depth_m;
+  if (spec.forearm) options.forearm = spec.forearm_params;
   const std::optional<HandShape> shape =
       renderer.model().shape ? std::optional<HandShape>(spec.shape) : std::nullopt;
   HandRenderResult r = renderer.render(spec.pose, shape, camera_, options);

@@ -2,13 +2,8 @@
 // One worker's frame pipeline (DESIGN.md §6: sample -> skin -> render -> noise): a FrameSpec to
 // its clean depth, labels, mask, noisy depth and the frames.jsonl record. Each worker thread owns
 // one FrameRenderer (two HandRenderers: the right-hand model and its mirror for left hands), so no
-// state is shared; every pixel is a function of the FrameSpec and the frame index only.
-//
-// Forearm (FrameSpec::forearm): the default mesh ends in a 5 cm forearm stub (label 17) that always
-// follows the wrist. A sampled forearm adds a capsule (label 17, RayCaster role kForearm) along
-// forearm_direction() in the hand's frame, from 3 cm below the wrist (inside the stub) to
-// forearm_params.length_m, of radius 0.25 x hand width (the stub's mean half-thickness). Lengths
-// under 3 cm show the stub only.
+// state is shared; every pixel is a function of the FrameSpec and the frame index only. The forearm
+// and the background plane are drawn by the HandRenderer (render/raycast/forearm.h).
 #include <memory>
 
 #include "generator/dataset/dataset_frame.h"
@@ -30,8 +25,6 @@ class FrameRenderer {
   void render(const FrameSpec& spec, uint64_t index, FrameImages& images, DatasetFrame& frame);
 
  private:
-  void set_forearm(render::HandRenderer& renderer, const FrameSpec& spec);
-
   render::HandRenderer right_, left_;
   render::CameraIntrinsics camera_;
   render::NoiseModel noise_;

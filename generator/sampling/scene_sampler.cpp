@@ -17,14 +17,6 @@ void BackgroundOptions::validate() const {
   check_range("background.gap_m", gap_m, 0.0, 20.0, "m");
 }
 
-Eigen::Vector3d forearm_direction(const ForearmParams& p, render::Side side) {
-  const double f = p.flexion_deg * std::numbers::pi / 180.0;
-  const double d = p.deviation_deg * std::numbers::pi / 180.0;
-  Eigen::Vector3d dir(std::cos(f) * std::sin(d), std::cos(f) * std::cos(d), -std::sin(f));
-  if (side == render::Side::kLeft) dir.x() = -dir.x();
-  return dir;
-}
-
 SceneParts draw_scene_parts(const ForearmOptions& fo, const BackgroundOptions& bo, Rng& rng) {
   SceneParts s;
   // Every draw is made whether or not the part is present, so toggling one probability does not

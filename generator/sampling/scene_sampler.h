@@ -7,6 +7,7 @@
 #include "generator/sampling/random.h"
 #include "generator/sampling/range.h"
 #include "render/hand/shape.h"
+#include "render/raycast/forearm.h"
 
 namespace handforge::generator {
 
@@ -22,19 +23,9 @@ struct ForearmOptions {
   void validate() const;
 };
 
-struct ForearmParams {
-  double length_m = 0.0;       // m
-  double flexion_deg = 0.0;    // deg
-  double deviation_deg = 0.0;  // deg
-  bool operator==(const ForearmParams&) const = default;
-};
-
-// Unit direction of the forearm axis from the wrist, in the model frame of `side` (fingers -y, palm
-// facing -z, thumb +x for a right hand, mirrored for a left one): +y turned towards the palm side
-// (-z) by the flexion and towards the thumb by the deviation, since a hand bent palmwards / radially
-// relative to the forearm sees its forearm tilted that way:
-//   right hand: (cos f sin d, cos f cos d, -sin f).
-Eigen::Vector3d forearm_direction(const ForearmParams& params, render::Side side);
+// The forearm's parameters and geometry belong to the renderer (render/raycast/forearm.h).
+using render::ForearmParams;
+using render::forearm_direction;
 
 struct BackgroundOptions {
   double probability = 0.0;   // chance of a background plane, [0, 1]

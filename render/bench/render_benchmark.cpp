@@ -57,7 +57,7 @@ RenderBenchmarkResult run_render_benchmark(const HandModel& model, const RenderB
       hyp.angles[kIndexPipFlex] += 0.1;
       hypothesis_energy(r, observed, o.camera, hyp, std::nullopt);
     }
-    cast_pixels += out.image.region.area();
+    cast_pixels += out.image.cast_pixels;
   };
   // Warm-up: build each worker's BVH once so the timed loop measures refits.
   tbb::parallel_for(0, o.threads * 4, [&](int i) { render_frame(i); });

@@ -26,7 +26,7 @@ struct RenderBenchmarkResult {
   double seconds = 0.0;
   double frames_per_second = 0.0;
   double ms_per_frame = 0.0;      // wall time / frames (so with 2 threads, half the latency)
-  double mean_cast_pixels = 0.0;  // pixels inside the culled box, per frame
+  double mean_cast_pixels = 0.0;  // rays cast per frame (pixels inside the coverage)
 };
 
 // The pose of benchmark frame i: postures blended pairwise and turned through views, deterministic.

@@ -11,9 +11,9 @@ HypothesisEnergy hypothesis_energy(HandRenderer& renderer, const ObservedDepth& 
     throw Error("golden energy: observed depth is " + std::to_string(observed.depth().cols) + "x" +
                 std::to_string(observed.depth().rows) + ", expected the camera's " +
                 std::to_string(camera.width) + "x" + std::to_string(camera.height));
-  HandRenderOptions options;  // culled to the projected box: only that region is cast
+  HandRenderOptions options;  // culled to the hand's coverage: only those pixels are cast
   const HandRenderResult r = renderer.render(pose, shape, camera, options);
-  return {golden_energy(observed, r.image.depth, r.image.region, tau), r.image.region};
+  return {golden_energy(observed, r.image.depth, r.image.region, tau), r.image.region, r.image.cast_pixels};
 }
 
 }  // namespace handforge::render

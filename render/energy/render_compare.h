@@ -12,7 +12,8 @@ namespace handforge::render {
 
 struct HypothesisEnergy {
   double energy = 0.0;  // m, eq. 7.2
-  cv::Rect region;      // pixels that were ray cast
+  cv::Rect region;      // bounding rectangle of the pixels that were ray cast
+  int cast_pixels = 0;  // rays cast
 };
 
 // `observed` must have the camera's image size.

@@ -43,24 +43,27 @@ cv::Mat1f sanitize_depth(const cv::Mat1f& depth) {
 cv::Mat1b depth_edge_mask(const cv::Mat1f& depth, double jump_m) {
   cv::Mat1b edge(depth.size(), uchar{0});
   const int w = depth.cols, h = depth.rows;
-  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
-    for (int y = rows.begin(); y < rows.end(); ++y)
-      for (int x = 0; x < w; ++x) {
-        const float z = depth(y, x);
-        bool is_edge = false;
-        for (int dy = -1; dy <= 1 && !is_edge; ++dy)
-          for (int dx = -1; dx <= 1 && !is_edge; ++dx) {
-            const int nx = x + dx, ny = y + dy;
-            if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-            const float n = depth(ny, nx);
-            if ((z > 0.0f) != (n > 0.0f))
-              is_edge = true;
-            else if (z > 0.0f && std::abs(static_cast<double>(n) - z) > jump_m)
-              is_edge = true;
-          }
-        edge(y, x) = is_edge ? 255 : 0;
-      }
-  });
+  const double jump = jump_m;
+  // An edge between a and b: exactly one of them valid, or both valid and further apart than jump.
+  auto differ = [jump](float a, float b) {
+    return (a > 0.0f) != (b > 0.0f) || (a > 0.0f && std::abs(static_cast<double>(b) - a) > jump);
+  };
+  // Each unordered neighbour pair is tested once and marks both pixels: right, down-left, down,
+  // down-right of every pixel cover all eight directions.
+  for (int y = 0; y < h; ++y) {
+    const float* row = depth[y];
+    const float* below = y + 1 < h ? depth[y + 1] : nullptr;
+    uchar* e = edge[y];
+    uchar* e_below = y + 1 < h ? edge[y + 1] : nullptr;
+    for (int x = 0; x < w; ++x) {
+      const float z = row[x];
+      if (x + 1 < w && differ(z, row[x + 1])) e[x] = e[x + 1] = 255;
+      if (below == nullptr) continue;
+      if (x > 0 && differ(z, below[x - 1])) e[x] = e_below[x - 1] = 255;
+      if (differ(z, below[x])) e[x] = e_below[x] = 255;
+      if (x + 1 < w && differ(z, below[x + 1])) e[x] = e_below[x + 1] = 255;
+    }
+  }
   return edge;
 }
 

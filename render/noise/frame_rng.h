@@ -3,7 +3,9 @@
 // function of (run seed, frame index, stream, index), so a noise model can draw pixel (i, j)'s
 // values in any order, on any thread, and get the same bytes. Counter-based (SplitMix64 finaliser
 // of a keyed counter) rather than a sequential engine for exactly that reason; the normal draw is
-// our own Box-Muller because std::normal_distribution differs between standard libraries.
+// our own ziggurat (Marsaglia & Tsang 2000) because std::normal_distribution differs between
+// standard libraries, and because Box-Muller's log and cos per pixel cost more than the rest of a
+// noise model (a background plane puts noise on all 76,800 pixels of a 320x240 frame).
 #include <cstdint>
 
 namespace handforge::render {
@@ -21,15 +23,17 @@ class FrameRng {
   FrameRng(uint64_t seed, uint64_t frame_index);
 
   // 64 random bits for draw `index` of `stream` (a model's named purpose, e.g. "axial noise").
-  uint64_t bits(uint64_t stream, uint64_t index) const;
+  uint64_t bits(uint64_t stream, uint64_t index) const { return mix64(stream_key(stream) + index); }
   // Uniform in [0, 1), 53 bits.
   double uniform(uint64_t stream, uint64_t index) const;
-  // Standard normal N(0, 1) by Box-Muller from two independent uniforms of the same (stream, index).
+  // Standard normal N(0, 1) by the ziggurat method from draws of (stream, index) only.
   double normal(uint64_t stream, uint64_t index) const;
 
   uint64_t key() const { return key_; }
 
  private:
+  uint64_t stream_key(uint64_t stream) const { return mix64(key_ ^ mix64(stream)); }
+
   uint64_t key_;
 };
 

@@ -66,10 +66,19 @@ cv::Mat1b emitter_shadow_mask(const StructuredLightParams& params, const CameraI
   const Eigen::Vector3f emitter(static_cast<float>(params.baseline_m), 0.0f, 0.0f);
   std::vector<Eigen::Vector3f> origins, directions;
   std::vector<int> pixel;
-  for (int y = 0; y < depth.rows; ++y)
+  const double b = params.baseline_m;
+  for (int y = 0; y < depth.rows; ++y) {
+    // The segment from the point seen at (x, y) to the emitter (b, 0, 0) projects onto row y, from
+    // u = x towards +u (b > 0) or -u (b < 0): u(s) = x + fx b s / ((1 - s) z). Only geometry crossing
+    // row y on that side can cast the shadow, so rows and pixels beyond the occluders' extent need
+    // no ray (exact: HandRenderer bounds every hand and forearm triangle, and the background plane,
+    // the farthest surface, occludes nothing).
+    float lo = -INFINITY, hi = INFINITY;
+    if (scene.occluder_row_extent(y, lo, hi) && lo > hi) continue;
     for (int x = 0; x < depth.cols; ++x) {
       const float z = depth(y, x);
       if (!(z > 0.0f)) continue;
+      if ((b > 0.0 && hi < x) || (b < 0.0 && lo > x) || (b == 0.0 && (lo > x || hi < x))) continue;
       const Eigen::Vector3f p = camera.unproject(x, y, z).cast<float>();
       const Eigen::Vector3f to_emitter = emitter - p;
       const float length = to_emitter.norm();
@@ -80,6 +89,7 @@ cv::Mat1b emitter_shadow_mask(const StructuredLightParams& params, const CameraI
       directions.push_back(emitter - origin);
       pixel.push_back(y * depth.cols + x);
     }
+  }
   cv::Mat1b shadow(depth.size(), uchar{0});
   if (origins.empty()) return shadow;
   std::vector<float> t;
@@ -97,6 +107,13 @@ cv::Mat1b thin_structure_mask(const StructuredLightParams& params, const cv::Mat
   const int w = depth.cols, h = depth.rows;
   const double jump = params.edge_jump_m;
   auto inside = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h; };
+  // Only pixels near an edge can fail the disc test below: a disc neighbour that is missing or more
+  // than `jump` behind, at most r 8-connected steps away, forces a step that changes validity or
+  // depth by more than jump / r on the way, and both pixels of such a step are in this mask. So the
+  // candidates are that mask grown by r (a square), and every other valid pixel is core and kept.
+  const int r = static_cast<int>(std::floor(0.5 * params.dot_spacing_px));
+  cv::Mat1b candidate = depth_edge_mask(depth, jump / std::max(r, 1));
+  if (r > 0) cv::dilate(candidate, candidate, cv::getStructuringElement(cv::MORPH_RECT, {2 * r + 1, 2 * r + 1}));
   // Erosion: a pixel is core if its whole disc is on its surface or in front of it. The image
   // border does not block: a structure cut by the border is not thin because of it.
   cv::Mat1b core(depth.size(), uchar{0});
@@ -105,21 +122,22 @@ cv::Mat1b thin_structure_mask(const StructuredLightParams& params, const cv::Mat
       const double z = depth(y, x);
       if (!(z > 0.0)) continue;
       bool blocked = false;
-      for (const cv::Point& o : disc) {
-        const int nx = x + o.x, ny = y + o.y;
-        if (!inside(nx, ny)) continue;
-        const double n = depth(ny, nx);
-        if (!(n > 0.0) || n > z + jump) { blocked = true; break; }
-      }
+      if (candidate(y, x))
+        for (const cv::Point& o : disc) {
+          const int nx = x + o.x, ny = y + o.y;
+          if (!inside(nx, ny)) continue;
+          const double n = depth(ny, nx);
+          if (!(n > 0.0) || n > z + jump) { blocked = true; break; }
+        }
       core(y, x) = blocked ? 0 : 255;
     }
   });
   // Dilation restricted to the surface: a pixel is kept if a core pixel of its own surface lies
-  // within its disc; the rest of the valid pixels form the thin structures.
+  // within its disc (a core pixel keeps itself); the rest of the valid pixels form the thin structures.
   for_rows(h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       const double z = depth(y, x);
-      if (!(z > 0.0)) continue;
+      if (!(z > 0.0) || core(y, x)) continue;
       bool supported = false;
       for (const cv::Point& o : disc) {
         const int nx = x + o.x, ny = y + o.y;

@@ -31,33 +31,46 @@ HandRenderer::HandRenderer(HandModel model) : model_(std::move(model)) {
     throw Error(model_.source + ": " + std::to_string(model_.mesh.triangle_part.size()) +
                 " triangle part labels for " + std::to_string(model_.mesh.triangle_count()) +
                 " triangles, expected one each");
-  part_vertices_.resize(kPartCount + 1);
-  std::vector<std::vector<bool>> seen(kPartCount + 1);
-  for (int t = 0; t < model_.mesh.triangle_count(); ++t) {
-    const int part = std::min<int>(model_.mesh.triangle_part[t], kPartCount);
-    if (seen[part].empty()) seen[part].assign(model_.mesh.vertex_count(), false);
-    for (int k = 0; k < 3; ++k) {
-      const int32_t v = model_.mesh.triangles(t, k);
-      if (!seen[part][v]) seen[part][v] = true, part_vertices_[part].push_back(v);
-    }
-  }
 }
 
-RenderOptions HandRenderer::culled(const RenderOptions& options) const {
-  // One box per part, each around whole triangles of that part, so together they contain every
-  // hand triangle; only worth it (and only exact) when the hand is all there is in the scene.
-  if (!options.cull_to_bounds || !options.cull_boxes.empty() || caster_.has(GeometryRole::kScene) ||
-      caster_.has(GeometryRole::kForearm))
-    return options;
-  RenderOptions out = options;
-  for (const auto& vertices : part_vertices_) {
-    if (vertices.empty()) continue;
-    Eigen::AlignedBox3f box;
-    box.setEmpty();
-    for (const int32_t v : vertices) box.extend(vertices_.row(v).transpose());
-    out.cull_boxes.push_back(box);
+bool HandRenderer::Scene::occluder_row_extent(int v, float& lo, float& hi) const {
+  if (v < 0 || v >= coverage_.mask().rows) return false;
+  lo = coverage_.row_min_u(v);
+  hi = coverage_.row_max_u(v);
+  return true;
+}
+
+void HandRenderer::set_forearm(const std::optional<ForearmParams>& forearm,
+                               const std::optional<HandShape>& shape, const HandPose& pose,
+                               const PosedSkeleton& posed) {
+  forearm_vertices_.resize(0, 3);
+  forearm_triangles_.resize(0, 3);
+  if (forearm) {
+    const HandShape s = shape ? *shape : model_.shape.value_or(HandShape{});
+    forearm_mesh(*forearm, s.side, s.hand_width, posed.joints[kWrist], pose.rotation, forearm_vertices_,
+                 forearm_triangles_);
   }
-  return out;
+  if (forearm_triangles_.rows() > 0)
+    caster_.set_mesh(GeometryRole::kForearm, forearm_vertices_, forearm_triangles_);
+  else if (caster_.has(GeometryRole::kForearm))
+    caster_.clear(GeometryRole::kForearm);
+}
+
+void HandRenderer::fill_background(RenderOutput& image, bool normals) const {
+  if (!background_depth_m_) return;
+  const auto z = static_cast<float>(*background_depth_m_);
+  for (int v = 0; v < image.depth.rows; ++v) {
+    float* depth = image.depth[v];
+    uint8_t* labels = image.labels[v];
+    for (int u = 0; u < image.depth.cols; ++u) {
+      if (labels[u] != 0 && labels[u] != kLabelSceneObject) continue;
+      // The plane is perpendicular to the optical axis: every pixel ray (z = 1) meets it at t = z.
+      // Pixels the rays did reach get the same exact value, so both agree to the bit.
+      depth[u] = z;
+      labels[u] = kLabelSceneObject;
+      if (normals) image.normals(v, u) = cv::Vec3f(0.0f, 0.0f, -1.0f);
+    }
+  }
 }
 
 void HandRenderer::set_background(const std::optional<double>& depth_m) {
@@ -94,9 +107,22 @@ HandRenderResult HandRenderer::render(const HandPose& pose, const std::optional<
     hand_built_ = true;
   }
   set_background(options.background_depth_m);
+  set_forearm(options.forearm, shape, pose, posed);
 
+  // Rays only where a hand or forearm triangle may cover the pixel centre; the background plane
+  // (perpendicular to the axis) is filled in analytically around them.
   HandRenderResult result;
-  result.image = render::render(caster_, camera, culled(options.render));
+  RenderOptions render_options = options.render;
+  coverage_.reset(camera);
+  if (render_options.cull_to_bounds && render_options.coverage == nullptr) {
+    coverage_.add(vertices_, model_.mesh.triangles);
+    coverage_.add(forearm_vertices_, forearm_triangles_);
+    render_options.coverage = &coverage_;
+  } else {
+    coverage_.cover_all();  // unknown to the scene's noise queries
+  }
+  result.image = render::render(caster_, camera, render_options);
+  if (render_options.coverage == &coverage_) fill_background(result.image, render_options.normals);
   result.joints = posed.joints;
   for (int j = 0; j < kJointCount; ++j) {
     const Eigen::Vector3d& p = posed.joints[j];

@@ -6,8 +6,11 @@
 
 #include "render/camera/camera.h"
 #include "render/hand/hand_mesh.h"
+#include "render/hand/kinematics.h"
 #include "render/hand/pose.h"
 #include "render/hand/shape.h"
+#include "render/raycast/coverage.h"
+#include "render/raycast/forearm.h"
 #include "render/raycast/ray_caster.h"
 #include "render/raycast/renderer.h"
 
@@ -22,6 +25,8 @@ struct HandRenderOptions {
   // Optional background plane perpendicular to the optical axis at this depth (m), label
   // kLabelSceneObject (18). Unset = no background (depth 0 around the hand).
   std::optional<double> background_depth_m;
+  // Optional forearm capsule beyond the mesh's stub (render/raycast/forearm.h), label 17.
+  std::optional<ForearmParams> forearm;
 };
 
 struct HandRenderResult {
@@ -48,30 +53,53 @@ std::array<bool, kJointCount> joint_visibility(const cv::Mat1f& depth, const Cam
 class HandRenderer {
  public:
   explicit HandRenderer(HandModel model);
+  // Not copyable or movable: the scene refers to the caster and the coverage it owns.
+  HandRenderer(const HandRenderer&) = delete;
+  HandRenderer& operator=(const HandRenderer&) = delete;
 
   // Renders `pose` (camera frame) with `shape` (parametric models only; nullopt = the bind shape).
   HandRenderResult render(const HandPose& pose, const std::optional<HandShape>& shape,
                           const CameraIntrinsics& camera, const HandRenderOptions& options = {});
 
   const HandModel& model() const { return model_; }
-  // The scene of the last render, for noise models' extra rays.
-  const SceneQuery& scene() const { return caster_; }
+  // The scene of the last render, for noise models' extra rays; knows the occluders' row extents
+  // in the last render's image.
+  const SceneQuery& scene() const { return scene_; }
   RayCaster& ray_caster() { return caster_; }
   // Skinned vertices of the last render, #V x 3, m, camera frame.
   const VerticesF& posed_vertices() const { return vertices_; }
 
  private:
+  // The caster plus the coverage of the last render (hand and forearm).
+  class Scene : public SceneQuery {
+   public:
+    Scene(const RayCaster& caster, const Coverage& coverage) : caster_(caster), coverage_(coverage) {}
+    void intersect(const std::vector<Eigen::Vector3f>& origins, const std::vector<Eigen::Vector3f>& directions,
+                   float t_near, float t_far, std::vector<float>& t, std::vector<uint8_t>& label) const override {
+      caster_.intersect(origins, directions, t_near, t_far, t, label);
+    }
+    bool occluder_row_extent(int v, float& lo, float& hi) const override;
+
+   private:
+    const RayCaster& caster_;
+    const Coverage& coverage_;
+  };
+
   void set_background(const std::optional<double>& depth_m);
-  // `options` with per-part culling boxes of the posed hand added, when the hand is alone.
-  RenderOptions culled(const RenderOptions& options) const;
+  void set_forearm(const std::optional<ForearmParams>& forearm, const std::optional<HandShape>& shape,
+                   const HandPose& pose, const PosedSkeleton& posed);
+  // Pixels the rays cannot reach show the background plane: the renderer only casts the coverage.
+  void fill_background(RenderOutput& image, bool normals) const;
 
   HandModel model_;
   RayCaster caster_;
   VerticesF vertices_;
   bool hand_built_ = false;
   std::optional<double> background_depth_m_;
-  // Vertices of the triangles of each part label (0..17), for the per-part culling boxes.
-  std::vector<std::vector<int32_t>> part_vertices_;
+  VerticesF forearm_vertices_;
+  TrianglesI forearm_triangles_;
+  Coverage coverage_{CameraIntrinsics{}};
+  Scene scene_{caster_, coverage_};
 };
 
 }  // namespace handforge::render

@@ -3,10 +3,10 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include <algorithm>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <vector>
 
@@ -87,41 +87,51 @@ RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
   out.mask = cv::Mat1b::zeros(camera.height, camera.width);
   if (options.normals) out.normals = cv::Mat3f(camera.height, camera.width, cv::Vec3f(0, 0, 0));
   if (options.triangle_ids) out.triangle_ids = cv::Mat1i(camera.height, camera.width, -1);
-  // The rectangles to cast: one box of all geometry, the caller's finer boxes, or the image.
-  std::vector<cv::Rect> rects;
+  // What to cast: every pixel, the projected box of all geometry, or the caller's exact coverage.
+  const cv::Mat1b* mask = nullptr;
   if (!options.cull_to_bounds) {
-    rects.emplace_back(0, 0, camera.width, camera.height);
-  } else if (options.cull_boxes.empty()) {
-    rects.push_back(projected_box(camera, caster.bounds(), options.margin_px));
+    out.region = cv::Rect(0, 0, camera.width, camera.height);
+  } else if (options.coverage == nullptr) {
+    out.region = projected_box(camera, caster.bounds(), options.margin_px);
   } else {
-    for (const auto& box : options.cull_boxes) rects.push_back(projected_box(camera, box, options.margin_px));
+    if (options.coverage->mask().cols != camera.width || options.coverage->mask().rows != camera.height)
+      throw Error("render.coverage: made for another image size, expected " + std::to_string(camera.width) +
+                  "x" + std::to_string(camera.height));
+    mask = &options.coverage->mask();
+    out.region = options.coverage->bounds();
   }
-  std::erase_if(rects, [](const cv::Rect& r) { return r.empty(); });
-  out.region = cv::Rect();
-  for (const cv::Rect& r : rects) out.region = out.region.empty() ? r : (out.region | r);
   const cv::Rect region = out.region;
   if (region.empty()) return out;
 
+  std::atomic<int> cast{0};
   auto rows = [&](int row_begin, int row_end) {
     std::vector<RayHit> hits(region.width);
-    std::vector<std::pair<int, int>> spans;  // [x0, x1) of the rectangles covering one row, merged
+    int n = 0;
     for (int v = row_begin; v < row_end; ++v) {
-      spans.clear();
-      for (const cv::Rect& r : rects)
-        if (v >= r.y && v < r.y + r.height) spans.emplace_back(r.x, r.x + r.width);
-      std::sort(spans.begin(), spans.end());
-      for (size_t i = 0; i < spans.size();) {
-        int x0 = spans[i].first, x1 = spans[i].second;
-        for (++i; i < spans.size() && spans[i].first <= x1; ++i) x1 = std::max(x1, spans[i].second);
+      const int x_end = region.x + region.width;
+      for (int x0 = region.x; x0 < x_end;) {
+        // The next run of pixels to cast on this row: the whole region row, or a run of the mask.
+        int x1 = x_end;
+        if (mask != nullptr) {
+          const uint8_t* m = mask->ptr<uint8_t>(v);
+          while (x0 < x_end && m[x0] == 0) ++x0;
+          if (x0 == x_end) break;
+          x1 = x0;
+          while (x1 < x_end && m[x1] != 0) ++x1;
+        }
         const cv::Rect span(x0, v, x1 - x0, 1);
         caster.trace_row(camera, v, span.x, span.width, options.mode, hits.data());
         store_row(hits, v, span, out, camera, options.normals, options.triangle_ids);
+        n += span.width;
+        x0 = x1;
       }
     }
+    cast += n;
   };
   const int y0 = region.y, y1 = region.y + region.height;
   if (options.threads == 1) {
     rows(y0, y1);
+    out.cast_pixels = cast;
     return out;
   }
   // Rows are independent and each pixel is written by exactly one task, so the partition (and the
@@ -136,6 +146,7 @@ RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
     tbb::task_arena arena(options.threads);
     arena.execute(parallel);
   }
+  out.cast_pixels = cast;
   return out;
 }
 

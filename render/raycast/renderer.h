@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "render/camera/camera.h"
+#include "render/raycast/coverage.h"
 #include "render/raycast/ray_caster.h"
 
 namespace handforge::render {
@@ -18,12 +19,10 @@ struct RenderOptions {
   // cannot be hit. false casts every pixel (for tests and the naive baseline).
   bool cull_to_bounds = true;
   int margin_px = 2;  // added on each side of the projected box, covers rounding
-  // Finer culling (with cull_to_bounds): boxes (m, camera frame) that together contain every
-  // triangle of the scene, e.g. one per hand part. Rays are then cast only inside the union of
-  // their projected rectangles, about a third of the single box for a hand. Empty = one box of
-  // all geometry. A caller passing boxes that miss geometry gets holes: HandRenderer builds them
-  // from whole triangles.
-  std::vector<Eigen::AlignedBox3f> cull_boxes;
+  // Exact culling (with cull_to_bounds): cast only the pixels this coverage covers. It must hold
+  // every triangle of the scene (HandRenderer builds it from the posed hand and forearm); pixels it
+  // leaves out stay empty. Null = the projected box of all geometry.
+  const Coverage* coverage = nullptr;
   bool normals = false;       // fill RenderOutput::normals
   bool triangle_ids = false;  // fill RenderOutput::triangle_ids
   TraceMode mode = TraceMode::kPacket8;
@@ -39,8 +38,9 @@ struct RenderOutput {
                            // empty unless RenderOptions::normals
   cv::Mat1i triangle_ids;  // H x W index of the hit hand-mesh triangle, -1 elsewhere (forearm
                            // mesh, scene, no hit); empty unless RenderOptions::triangle_ids
-  cv::Rect region;         // bounding rectangle of the pixels that were cast (the culled box or
-                           // boxes, or the whole image); no ray outside it hits anything
+  cv::Rect region;         // bounding rectangle of the pixels that were cast (the culled box, the
+                           // coverage's bounds, or the whole image); no ray outside it hits anything
+  int cast_pixels = 0;     // rays cast
 };
 
 // Pixel rectangle that contains the projection of `box` (m, camera frame), grown by margin_px and

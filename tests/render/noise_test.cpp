@@ -242,6 +242,21 @@ TEST(FrameRng, UniformAndNormalMoments) {
   EXPECT_NEAR(sn4 / n, 3.0, 0.1);  // Gaussian kurtosis, not just any unit-variance law
 }
 
+TEST(FrameRng, NormalTailsMatchTheGaussian) {
+  // The ziggurat's three paths: rectangles, wedges (|z| up to r = 3.44) and the tail beyond r.
+  const FrameRng rng(5, 1);
+  const int n = 400000;
+  int beyond1 = 0, beyond2 = 0, beyond3 = 0, beyond35 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double z = std::abs(rng.normal(11, i));
+    beyond1 += z > 1.0, beyond2 += z > 2.0, beyond3 += z > 3.0, beyond35 += z > 3.5;
+  }
+  EXPECT_NEAR(beyond1 / double(n), 0.31731, 0.004);
+  EXPECT_NEAR(beyond2 / double(n), 0.04550, 0.0015);
+  EXPECT_NEAR(beyond3 / double(n), 0.0026998, 0.0004);
+  EXPECT_NEAR(beyond35 / double(n), 0.00046527, 0.00015);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Emitter at +x: the background behind an occluder is shadowed on the side away from the emitter
 // (-x, smaller u), over exactly the pixels whose segment to the emitter crosses the bar. For a bar
@@ -686,6 +701,81 @@ TEST(NoiseOnHandRender, StructuredLightShadowsLieLeftOfTheHand) {
   // Only the flanks turned away from the emitter and the parts hidden behind other fingers go dark.
   EXPECT_GT(hand_lost, 0);
   EXPECT_LT(hand_lost, 0.3 * hand_px);
+}
+
+// The same scene without its knowledge of the occluders' row extents: every pixel gets a shadow ray.
+class UncheckedScene : public SceneQuery {
+ public:
+  explicit UncheckedScene(const SceneQuery& scene) : scene_(scene) {}
+  void intersect(const std::vector<Eigen::Vector3f>& o, const std::vector<Eigen::Vector3f>& d, float t0,
+                 float t1, std::vector<float>& t, std::vector<uint8_t>& label) const override {
+    scene_.intersect(o, d, t0, t1, t, label);
+  }
+
+ private:
+  const SceneQuery& scene_;
+};
+
+TEST(NoiseOnHandRender, ShadowRaysSkippedByRowExtentChangeNothing) {
+  const HandFixture f;
+  const UncheckedScene unchecked(f.renderer.scene());
+  for (double baseline : {0.075, -0.075}) {
+    StructuredLightParams p = quiet_structured_light().structured_light;
+    p.baseline_m = baseline;
+    const cv::Mat1b a = emitter_shadow_mask(p, f.cam, f.result.image.depth, f.renderer.scene());
+    const cv::Mat1b b = emitter_shadow_mask(p, f.cam, f.result.image.depth, unchecked);
+    EXPECT_GT(cv::countNonZero(b), 100);
+    EXPECT_EQ(cv::countNonZero(a != b), 0) << "baseline " << baseline;
+  }
+}
+
+// The opening of thin_structure_mask() evaluated at every pixel, without its edge pre-filter.
+cv::Mat1b thin_structures_brute_force(double diameter, double jump, const cv::Mat1f& depth) {
+  const int r = static_cast<int>(std::floor(0.5 * diameter));
+  std::vector<cv::Point> disc;
+  for (int dy = -r; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx)
+      if (dx * dx + dy * dy <= 0.25 * diameter * diameter) disc.emplace_back(dx, dy);
+  const cv::Rect image(0, 0, depth.cols, depth.rows);
+  cv::Mat1b core(depth.size(), uchar{0}), thin(depth.size(), uchar{0});
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x) {
+      const double z = depth(y, x);
+      bool blocked = !(z > 0.0);
+      for (const cv::Point& o : disc)
+        if (image.contains({x + o.x, y + o.y})) {
+          const double n = depth(y + o.y, x + o.x);
+          blocked |= !(n > 0.0) || n > z + jump;
+        }
+      core(y, x) = blocked ? 0 : 255;
+    }
+  for (int y = 0; y < depth.rows; ++y)
+    for (int x = 0; x < depth.cols; ++x) {
+      if (!(depth(y, x) > 0.0f)) continue;
+      bool supported = false;
+      for (const cv::Point& o : disc)
+        if (image.contains({x + o.x, y + o.y}) && core(y + o.y, x + o.x))
+          supported |= std::abs(depth(y + o.y, x + o.x) - depth(y, x)) <= jump;
+      thin(y, x) = supported ? 0 : 255;
+    }
+  return thin;
+}
+
+TEST(NoiseOnHandRender, ThinStructureMaskEqualsTheOpeningAtEveryPixel) {
+  const HandFixture f;
+  for (double diameter : {2.5, 4.0, 7.0}) {
+    StructuredLightParams p = quiet_structured_light().structured_light;
+    p.dot_spacing_px = diameter;
+    // Slanted surfaces too: a depth ramp along x added to the hand and wall.
+    cv::Mat1f depth = f.result.image.depth.clone();
+    for (int y = 0; y < depth.rows; ++y)
+      for (int x = 0; x < depth.cols; ++x)
+        if (depth(y, x) > 0.0f) depth(y, x) += 0.004f * x;
+    const cv::Mat1b fast = thin_structure_mask(p, depth);
+    const cv::Mat1b brute = thin_structures_brute_force(diameter, p.edge_jump_m, depth);
+    EXPECT_GT(cv::countNonZero(brute), 0) << diameter;
+    EXPECT_EQ(cv::countNonZero(fast != brute), 0) << "disc diameter " << diameter;
+  }
 }
 
 TEST(NoiseOnHandRender, TimeOfFlightMixesOnlyDepthsOfThePixelFootprint) {

@@ -281,6 +281,52 @@ TEST(RayCaster, BoxCullingAndEveryTraceModeGiveTheSameImage) {
   }
 }
 
+TEST(RayCaster, CoverageCullingWithForearmAndBackgroundEqualsCastingEveryPixel) {
+  HandRenderer renderer(make_capsule_hand_model({}, 16));
+  int frame = 0;
+  for (const HandPose& pose : test_poses()) {
+    HandRenderOptions culled;
+    culled.render.normals = true;
+    culled.background_depth_m = 0.6 + 0.05 * frame;
+    if (frame++ % 2 == 0) culled.forearm = ForearmParams{0.2, 20.0, -10.0};
+    HandRenderOptions full = culled;
+    full.render.cull_to_bounds = false;
+    const HandRenderResult a = renderer.render(pose, std::nullopt, CameraIntrinsics{}, culled);
+    const HandRenderResult b = renderer.render(pose, std::nullopt, CameraIntrinsics{}, full);
+    // The plane fills the image, yet only the hand's and forearm's pixels are cast.
+    EXPECT_LT(a.image.cast_pixels, b.image.cast_pixels / 4);
+    EXPECT_EQ(cv::countNonZero(b.image.labels == kLabelSceneObject) + cv::countNonZero(b.image.mask) +
+                  cv::countNonZero(b.image.labels == kPartForearm),
+              CameraIntrinsics{}.width * CameraIntrinsics{}.height);
+    EXPECT_TRUE(same_bits(a.image.depth, b.image.depth));
+    EXPECT_TRUE(same(a.image.labels, b.image.labels));
+    EXPECT_LE(cv::norm(a.image.normals, b.image.normals, cv::NORM_INF), 1e-6);
+  }
+}
+
+TEST(Coverage, HoldsEveryHitPixelAndBoundsEachRowsOccluders) {
+  HandRenderer renderer(make_capsule_hand_model({}, 12));
+  HandPose pose;
+  pose.translation = {0.02, 0.0, 0.5};
+  HandRenderOptions options;
+  options.forearm = ForearmParams{0.15, 0.0, 0.0};
+  const HandRenderResult r = renderer.render(pose, std::nullopt, CameraIntrinsics{}, options);
+  const SceneQuery& scene = renderer.scene();
+  for (int v = 0; v < r.image.depth.rows; ++v) {
+    float lo = 0, hi = 0;
+    ASSERT_TRUE(scene.occluder_row_extent(v, lo, hi));
+    for (int u = 0; u < r.image.depth.cols; ++u)
+      if (r.image.depth(v, u) > 0.0f) {
+        EXPECT_LE(lo, u) << "row " << v;
+        EXPECT_GE(hi, u) << "row " << v;
+      }
+  }
+  // Rows above the fingertips and below the forearm's end meet nothing.
+  float lo = 0, hi = 0;
+  ASSERT_TRUE(scene.occluder_row_extent(0, lo, hi));
+  EXPECT_GT(lo, hi);
+}
+
 TEST(ProjectedBox, ContainsTheGeometryAndFallsBackBehindTheCamera) {
   const CameraIntrinsics camera;
   const Eigen::AlignedBox3f box(Eigen::Vector3f(-0.05f, -0.05f, 0.4f), Eigen::Vector3f(0.05f, 0.05f, 0.5f));
