@@ -66,23 +66,58 @@ void draw_skeleton(cv::Mat3b& image, const render::CameraIntrinsics& camera, con
                           cv::FILLED, cv::LINE_AA);
 }
 
+// Box around the hand pixels and the joints to draw, 16 px of margin, inside the image.
+cv::Rect hand_box(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera, const JointEstimate& estimate,
+                  const std::optional<Joints21>& truth) {
+  int x0 = depth_m.cols, y0 = depth_m.rows, x1 = -1, y1 = -1;
+  const auto include = [&](double u, double v) {
+    x0 = std::min(x0, static_cast<int>(std::floor(u)));
+    y0 = std::min(y0, static_cast<int>(std::floor(v)));
+    x1 = std::max(x1, static_cast<int>(std::ceil(u)));
+    y1 = std::max(y1, static_cast<int>(std::ceil(v)));
+  };
+  for (int v = 0; v < depth_m.rows; ++v)
+    for (int u = 0; u < depth_m.cols; ++u)
+      if (depth_m(v, u) > 0.0f) include(u, v);
+  const auto joints = [&](const Joints21& j) {
+    for (const auto& p : j)
+      if (p.z() > 0.0 && p.allFinite()) {
+        const Eigen::Vector2d uv = camera.project(p);
+        if (std::abs(uv.x()) < 1e5 && std::abs(uv.y()) < 1e5) include(uv.x(), uv.y());
+      }
+  };
+  if (estimate.found) joints(estimate.xyz_m);
+  if (truth) joints(*truth);
+  const cv::Rect image(0, 0, depth_m.cols, depth_m.rows);
+  if (x1 < 0) return image;
+  return cv::Rect(cv::Point(x0 - 16, y0 - 16), cv::Point(x1 + 17, y1 + 17)) & image;
+}
+
 }  // namespace
 
 cv::Mat3b make_pose_overlay(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera,
-                            const JointEstimate& estimate, const std::optional<Joints21>& truth, int scale) {
+                            const JointEstimate& estimate, const std::optional<Joints21>& truth, int scale,
+                            bool crop) {
   if (scale < 1 || scale > 8) throw Error("overlay scale " + std::to_string(scale) + ", expected 1..8");
   if (depth_m.cols != camera.width || depth_m.rows != camera.height)
     throw Error("overlay: depth of " + std::to_string(depth_m.cols) + "x" + std::to_string(depth_m.rows) +
                 " pixels, camera of " + std::to_string(camera.width) + "x" + std::to_string(camera.height));
-  cv::Mat3b image = colour_depth(depth_m, scale);
-  if (truth) draw_skeleton(image, camera, *truth, scale, true);
-  if (estimate.found) draw_skeleton(image, camera, estimate.xyz_m, scale, false);
+  const cv::Rect box = crop ? hand_box(depth_m, camera, estimate, truth) : cv::Rect(0, 0, depth_m.cols, depth_m.rows);
+  render::CameraIntrinsics view = camera;  // the crop's own pixel coordinates
+  view.width = box.width;
+  view.height = box.height;
+  view.cx -= box.x;
+  view.cy -= box.y;
+  cv::Mat3b image = colour_depth(depth_m(box), scale);
+  if (truth) draw_skeleton(image, view, *truth, scale, true);
+  if (estimate.found) draw_skeleton(image, view, estimate.xyz_m, scale, false);
   return image;
 }
 
 void write_pose_overlay(const std::string& path, const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera,
-                        const JointEstimate& estimate, const std::optional<Joints21>& truth, int scale) {
-  render::write_rgb_png(path, make_pose_overlay(depth_m, camera, estimate, truth, scale));
+                        const JointEstimate& estimate, const std::optional<Joints21>& truth, int scale,
+                        bool crop) {
+  render::write_rgb_png(path, make_pose_overlay(depth_m, camera, estimate, truth, scale, crop));
 }
 
 }  // namespace handforge::estimator
