@@ -68,17 +68,24 @@ cv::Mat1b emitter_shadow_mask(const StructuredLightParams& params, const CameraI
   std::vector<int> pixel;
   const double b = params.baseline_m;
   for (int y = 0; y < depth.rows; ++y) {
-    // The segment from the point seen at (x, y) to the emitter (b, 0, 0) projects onto row y, from
-    // u = x towards +u (b > 0) or -u (b < 0): u(s) = x + fx b s / ((1 - s) z). Only geometry crossing
-    // row y on that side can cast the shadow, so rows and pixels beyond the occluders' extent need
-    // no ray (exact: HandRenderer bounds every hand and forearm triangle, and the background plane,
-    // the farthest surface, occludes nothing).
-    float lo = -INFINITY, hi = INFINITY;
-    if (scene.occluder_row_extent(y, lo, hi) && lo > hi) continue;
+    // The segment from the point seen at (x, y), depth z, to the emitter (b, 0, 0) projects onto row
+    // y: its point at depth z' lies at u = x + fx b (1/z' - 1/z). An occluder is nearer than z and no
+    // nearer than the scene's nearest occluding depth z_min, so it lies on row y within
+    // u in [x, x + fx b (1/z_min - 1/z)] (b > 0; mirrored for b < 0). Pixels whose interval misses
+    // the occluders' extent on the row need no ray (exact: HandRenderer bounds every hand and
+    // forearm triangle, and the background plane, the farthest surface, occludes nothing).
+    float lo = -INFINITY, hi = INFINITY, z_min = 0.0f;
+    const bool known = scene.occluder_row_extent(y, lo, hi, z_min);
+    if (known && lo > hi) continue;
     for (int x = 0; x < depth.cols; ++x) {
       const float z = depth(y, x);
       if (!(z > 0.0f)) continue;
-      if ((b > 0.0 && hi < x) || (b < 0.0 && lo > x) || (b == 0.0 && (lo > x || hi < x))) continue;
+      if (known && z_min > 0.0f) {
+        // One pixel of slack on each side covers the float rounding of u and of the reach.
+        const double reach = camera.fx * std::abs(b) * std::max(0.0, 1.0 / z_min - 1.0 / z) + 1.0;
+        const double near_u = b >= 0.0 ? x - 1.0 : x - reach, far_u = b >= 0.0 ? x + reach : x + 1.0;
+        if (hi < near_u || lo > far_u) continue;
+      }
       const Eigen::Vector3f p = camera.unproject(x, y, z).cast<float>();
       const Eigen::Vector3f to_emitter = emitter - p;
       const float length = to_emitter.norm();

@@ -23,6 +23,7 @@ void Coverage::reset(const CameraIntrinsics& camera) {
   row_max_u_.assign(camera.height, -kInf);
   x0_ = camera.width, y0_ = camera.height, x1_ = 0, y1_ = 0;
   unbounded_ = false;
+  min_depth_ = kInf;
 }
 
 cv::Rect Coverage::bounds() const {
@@ -32,6 +33,7 @@ cv::Rect Coverage::bounds() const {
 
 void Coverage::cover_all() {
   unbounded_ = true;
+  min_depth_ = 0.0f;
   mask_.setTo(255);
   std::fill(row_min_u_.begin(), row_min_u_.end(), -kInf);
   std::fill(row_max_u_.begin(), row_max_u_.end(), kInf);
@@ -45,9 +47,11 @@ void Coverage::add(const VerticesF& vertices, const TrianglesI& triangles) {
   const auto cx = static_cast<float>(camera_.cx), cy = static_cast<float>(camera_.cy);
   projected_.resize(2 * static_cast<size_t>(vertices.rows()));
   bool behind = false;
+  float min_z = kInf;
   for (Eigen::Index i = 0; i < vertices.rows(); ++i) {
     const float z = vertices(i, 2);
     behind |= !(z > kMinZ);
+    min_z = std::min(min_z, z);
     const float inv = 1.0f / z;
     projected_[2 * i] = fx * vertices(i, 0) * inv + cx;
     projected_[2 * i + 1] = fy * vertices(i, 1) * inv + cy;
@@ -56,6 +60,7 @@ void Coverage::add(const VerticesF& vertices, const TrianglesI& triangles) {
     cover_all();
     return;
   }
+  min_depth_ = std::min(min_depth_, min_z);
   for (Eigen::Index t = 0; t < triangles.rows(); ++t) {
     const float* a = &projected_[2 * triangles(t, 0)];
     const float* b = &projected_[2 * triangles(t, 1)];

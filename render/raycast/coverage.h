@@ -36,6 +36,8 @@ class Coverage {
   float row_min_u(int v) const { return row_min_u_[v]; }
   float row_max_u(int v) const { return row_max_u_[v]; }
   bool unbounded() const { return unbounded_; }
+  // Nearest vertex depth (m) of the added triangles; +inf when none, 0 when unbounded.
+  float min_depth() const { return min_depth_; }
 
  private:
   CameraIntrinsics camera_;
@@ -43,6 +45,7 @@ class Coverage {
   std::vector<float> row_min_u_, row_max_u_;
   int x0_, y0_, x1_, y1_;  // bounds of the covered pixels, [x0, x1) x [y0, y1)
   bool unbounded_ = false;
+  float min_depth_ = 0.0f;
   std::vector<float> projected_;  // scratch: u, v per vertex
 };
 

@@ -33,10 +33,11 @@ HandRenderer::HandRenderer(HandModel model) : model_(std::move(model)) {
                 " triangles, expected one each");
 }
 
-bool HandRenderer::Scene::occluder_row_extent(int v, float& lo, float& hi) const {
+bool HandRenderer::Scene::occluder_row_extent(int v, float& lo, float& hi, float& min_depth) const {
   if (v < 0 || v >= coverage_.mask().rows) return false;
   lo = coverage_.row_min_u(v);
   hi = coverage_.row_max_u(v);
+  min_depth = coverage_.min_depth();
   return true;
 }
 

@@ -78,7 +78,7 @@ class HandRenderer {
                    float t_near, float t_far, std::vector<float>& t, std::vector<uint8_t>& label) const override {
       caster_.intersect(origins, directions, t_near, t_far, t, label);
     }
-    bool occluder_row_extent(int v, float& lo, float& hi) const override;
+    bool occluder_row_extent(int v, float& lo, float& hi, float& min_depth) const override;
 
    private:
     const RayCaster& caster_;

@@ -18,9 +18,9 @@ class SceneQuery {
                          float t_near, float t_far, std::vector<float>& t, std::vector<uint8_t>& label) const = 0;
   // What the scene knows of the last render's image, so noise models can skip rays that cannot hit:
   // for image row v, the extent [lo, hi] in u (pixels) of the projection of all geometry that can
-  // occlude (everything but a background plane) meeting the line y = v; lo > hi when none does.
-  // false = unknown (callers must then assume anything may occlude anywhere).
-  virtual bool occluder_row_extent(int v, float& lo, float& hi) const { return false; }
+  // occlude (everything but a background plane) meeting the line y = v (lo > hi when none does), and
+  // the nearest depth (m) of that geometry. false = unknown (anything may occlude anywhere).
+  virtual bool occluder_row_extent(int v, float& lo, float& hi, float& min_depth) const { return false; }
 };
 
 }  // namespace handforge::render

@@ -313,17 +313,19 @@ TEST(Coverage, HoldsEveryHitPixelAndBoundsEachRowsOccluders) {
   const HandRenderResult r = renderer.render(pose, std::nullopt, CameraIntrinsics{}, options);
   const SceneQuery& scene = renderer.scene();
   for (int v = 0; v < r.image.depth.rows; ++v) {
-    float lo = 0, hi = 0;
-    ASSERT_TRUE(scene.occluder_row_extent(v, lo, hi));
+    float lo = 0, hi = 0, z_min = 0;
+    ASSERT_TRUE(scene.occluder_row_extent(v, lo, hi, z_min));
+    ASSERT_GT(z_min, 0.3f);
     for (int u = 0; u < r.image.depth.cols; ++u)
       if (r.image.depth(v, u) > 0.0f) {
         EXPECT_LE(lo, u) << "row " << v;
         EXPECT_GE(hi, u) << "row " << v;
+        EXPECT_LE(z_min, r.image.depth(v, u));
       }
   }
   // Rows above the fingertips and below the forearm's end meet nothing.
-  float lo = 0, hi = 0;
-  ASSERT_TRUE(scene.occluder_row_extent(0, lo, hi));
+  float lo = 0, hi = 0, z_min = 0;
+  ASSERT_TRUE(scene.occluder_row_extent(0, lo, hi, z_min));
   EXPECT_GT(lo, hi);
 }
 
