@@ -6,6 +6,8 @@
 #include "apps/verb.h"
 #include "estimator/baselines/holistic_forest.h"
 #include "estimator/baselines/mean_pose.h"
+#include "estimator/baselines/patch_forest.h"
+#include "estimator/segmentation/segmentation_forest.h"
 #include "estimator/training/heldout_error.h"
 #include "estimator/training/training_frames.h"
 #include "generator/batch/progress.h"
@@ -22,7 +24,9 @@ struct TrainArgs {
   std::optional<int> trees, max_depth, features, thresholds, min_leaf, node_reservoir, pixels;
   std::optional<size_t> samples;
   std::optional<double> radius, leaf_bandwidth, vote_bandwidth;
-  std::optional<int> modes;
+  std::optional<int> modes, stride;
+  std::optional<double> vote_radius;
+  std::string objective = "parts";
   int threads = 0;
   uint64_t seed = 0;
   bool quiet = false;
@@ -61,6 +65,26 @@ void run(const TrainArgs& a) {
   fo.progress = !a.quiet;
   const TrainingFrames frames(a.data, fo);
   std::unique_ptr<Estimator> model;
+  if (a.kind == "segmentation") {
+    SegmentationTrainingOptions o;
+    apply(a, o.forest);
+    if (a.pixels) o.pixels_per_frame = *a.pixels;
+    SegmentationTrainingSummary s;
+    const auto m = train_segmentation(frames, o, &s);
+    m->save(a.out);
+    if (!a.quiet) {
+      print_forest("segmentation forest", s.forest, s.read_seconds, s.frames, s.skipped);
+      std::printf("wrote %s\n", a.out.c_str());
+    }
+    if (!a.validate.empty()) {
+      TrainingFrameOptions vo;
+      vo.depth = fo.depth;
+      const TrainingFrames held_out(a.validate, vo);
+      std::printf("held-out %s (%s depth): %s\n", a.validate.c_str(), a.depth.c_str(),
+                  brief(segmentation_accuracy(*m, held_out)).c_str());
+    }
+    return;
+  }
   if (a.kind == "holistic") {
     HolisticOptions o;
     apply(a, o.forest);
@@ -72,6 +96,21 @@ void run(const TrainArgs& a) {
     auto m = train_holistic(frames, o, &s);
     m->save(a.out);
     if (!a.quiet) print_forest("holistic forest", s.forest, s.read_seconds, s.frames, s.skipped);
+    model = std::move(m);
+  } else if (a.kind == "patch") {
+    PatchOptions o;
+    apply(a, o.forest);
+    if (a.pixels) o.pixels_per_frame = *a.pixels;
+    if (a.leaf_bandwidth) o.leaf.mean_shift.bandwidth_m = static_cast<float>(*a.leaf_bandwidth);
+    if (a.modes) o.leaf.mean_shift.max_modes = *a.modes;
+    if (a.vote_bandwidth) o.votes.mean_shift.bandwidth_m = static_cast<float>(*a.vote_bandwidth);
+    if (a.vote_radius) o.leaf.vote_radius_m = static_cast<float>(*a.vote_radius);
+    if (a.stride) o.test_stride = *a.stride;
+    if (a.objective == "offsets") o.objective = PatchObjective::kOffsets;
+    PatchSummary s;
+    auto m = train_patch(frames, o, &s);
+    m->save(a.out);
+    if (!a.quiet) print_forest("patch forest", s.forest, s.read_seconds, s.frames, s.skipped);
     model = std::move(m);
   } else if (a.kind == "mean-pose") {
     MeanPoseSummary s;
@@ -114,27 +153,36 @@ const Verb verb("train", [](CLI::App& app) {
   cmd->add_option("--frames", a->frames, "Use the first N frames of the dataset (0 = all)")->capture_default_str();
   cmd->add_option("--trees", a->trees, "Trees T (default: holistic 16, patch 3, segmentation 3)");
   cmd->add_option("--depth-max", a->max_depth, "Maximum tree depth, root = 0 (default: holistic 20, patch 20, segmentation 16)");
-  cmd->add_option("--features", a->features, "Candidate features per node (default: holistic 500, patch 200, segmentation 200)");
-  cmd->add_option("--thresholds", a->thresholds, "Candidate thresholds per feature (default 20)");
+  cmd->add_option("--features", a->features, "Candidate features per node (default: holistic 500, patch 100, segmentation 100)");
+  cmd->add_option("--thresholds", a->thresholds, "Candidate thresholds per feature (default: holistic 20, patch 10, segmentation 10)");
   cmd->add_option("--min-leaf", a->min_leaf, "Fewest training samples in a child of a split (default: holistic 5, patch 20, segmentation 20)");
   cmd->add_option("--samples", a->samples,
                   "Training samples per tree, a reservoir sample of all samples (thesis §5.4.2.1); 0 = all (default 0)");
   cmd->add_option("--node-reservoir", a->node_reservoir,
                   "Samples a node's split search evaluates at most (reservoir; all samples are still partitioned); "
                   "0 = all (default 20000)");
-  cmd->add_option("--pixels", a->pixels, "patch / segmentation: pixels sampled per training frame (default 200)");
-  cmd->add_option("--radius", a->radius, "Probe offsets uniform in [-r, r]^2 metres at the reference depth (default 0.12)");
+  cmd->add_option("--pixels", a->pixels, "patch / segmentation: pixels sampled per training frame (default: patch 100, segmentation 200)");
+  cmd->add_option("--radius", a->radius, "Probe offsets uniform in [-r, r]^2 metres at the reference depth (default: 0.12, segmentation 0.15)");
   cmd->add_option("--modes", a->modes, "holistic / patch: mean-shift modes kept per joint in a leaf (eq. 3.5; default 2)");
   cmd->add_option("--leaf-bandwidth", a->leaf_bandwidth,
                   "holistic / patch: mean-shift bandwidth (m) clustering a leaf's offsets (default 0.02)");
   cmd->add_option("--vote-bandwidth", a->vote_bandwidth,
-                  "holistic / patch: mean-shift bandwidth (m) aggregating the votes at test time (default: holistic 0.1, patch 0.02)");
+                  "holistic / patch: mean-shift bandwidth (m) aggregating the votes at test time (default: holistic 0.1, patch 0.04)");
+  cmd->add_option("--vote-radius", a->vote_radius,
+                  "patch: only training pixels within this distance (m) of a joint vote for it (Girshick's lambda; default 0.1)");
+  cmd->add_option("--objective", a->objective,
+                  "patch: split quality: parts (information gain of the 16 part labels, eq. 3.1, Keskin 2012) or "
+                  "offsets (trace of the 63-D offset covariance, eq. 3.3)")
+      ->check(CLI::IsMember({"parts", "offsets"}))
+      ->capture_default_str();
+  cmd->add_option("--stride", a->stride, "patch: test-time pixel stride in u and v (default 2)");
   cmd->add_option("--threads", a->threads, "Worker threads, 0 = all cores (the model does not depend on it)")
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "Training seed")->capture_default_str();
   cmd->add_option("--out", a->out, "Model file to write (atomically)")->required();
   cmd->add_option("--validate", a->validate,
-                  "Held-out dataset: print the mean and mean-max joint error on it after training (pose kinds; same --depth)");
+                  "Held-out dataset (same --depth): print the mean and mean-max joint error (pose kinds) or the pixel accuracy "
+                  "(segmentation) on it after training");
   cmd->add_flag("--quiet", a->quiet, "No progress and no summary");
   cmd->callback([a] { run(*a); });
 });

@@ -1,5 +1,6 @@
 #pragma once
-// A tiny ICVL-like corpus for the estimator tests, generated once with the CLI and shared by the
+// A tiny ICVL-like corpus for the estimator tests (forearm and background plane in most frames, for
+// the segmentation forest; the pose forests segment with the labels), generated once with the CLI and shared by the
 // test processes (ctest runs each test in its own process): frames are a deterministic function of
 // the config, so a finished folder is reused; an flock serialises concurrent first runs.
 #include <fcntl.h>
@@ -21,7 +22,7 @@ inline constexpr size_t kCorpusTrain = 160;  // frames [0, 160) train, [160, 200
 inline constexpr size_t kCorpusTest = 40;
 
 inline std::string tiny_corpus() {
-  const auto root = std::filesystem::temp_directory_path() / "handforge_estimator_test_corpus_v1";
+  const auto root = std::filesystem::temp_directory_path() / "handforge_estimator_test_corpus_v2";
   const std::string dir = (root / "data").string();
   std::filesystem::create_directories(root);
   const int lock = ::open((root / "lock").c_str(), O_CREAT | O_RDWR, 0644);
@@ -34,8 +35,8 @@ inline std::string tiny_corpus() {
                    "view": {"mode": "grid", "roll_deg": [-30, 30], "pitch_deg": [-30, 30], "yaw_deg": [-40, 40],
                             "inplane_deg": [-30, 30]},
                    "placement": {"distance_m": [0.25, 0.4], "u_fraction": [0.4, 0.6], "v_fraction": [0.4, 0.6]},
-                   "shape": {"left_fraction": 0.0}, "forearm": {"probability": 0.5},
-                   "background": {"probability": 0.0}}})";
+                   "shape": {"left_fraction": 0.0}, "forearm": {"probability": 0.7},
+                   "background": {"probability": 0.7, "gap_m": [0.05, 0.4]}}})";
     const auto r = handforge::testing::run_cli("generate --config " + config + " --threads 2 --quiet --out " + dir);
     EXPECT_EQ(r.exit_code, 0) << r.err;
   }

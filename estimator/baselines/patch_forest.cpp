@@ -1,0 +1,216 @@
+#include "estimator/baselines/patch_forest.h"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+#include <tbb/info.h>
+#include <tbb/task_arena.h>
+
+#include "estimator/baselines/model_codec.h"
+#include "estimator/forest/class_histogram_leaf.h"
+#include "estimator/forest/concatenated_leaf.h"
+#include "estimator/forest/quality_function.h"
+#include "estimator/forest/reservoir.h"
+#include "estimator/hand_centroid.h"
+#include "estimator/model_file/binary_writer.h"
+#include "estimator/model_file/forest_codec.h"
+#include "estimator/model_file/model_file.h"
+#include "estimator/segmentation/label_segmentation.h"
+#include "generator/frame_seed.h"
+#include "render/error.h"
+
+namespace handforge::estimator {
+
+namespace {
+constexpr uint32_t kPatchVersion = 1;
+size_t patch_payload_size(int modes) { return kHandParts + offset_modes_payload_size(render::kJointCount, modes); }
+}  // namespace
+
+void PatchOptions::validate() const {
+  forest.validate();
+  leaf.validate();
+  if (votes.max_votes < 1) throw Error("votes per joint " + std::to_string(votes.max_votes) + ", expected >= 1");
+  if (!(votes.mean_shift.bandwidth_m > 0))
+    throw Error("vote bandwidth " + std::to_string(votes.mean_shift.bandwidth_m) + " m, expected > 0");
+  if (pixels_per_frame < 1) throw Error("pixels per frame " + std::to_string(pixels_per_frame) + ", expected >= 1");
+  if (test_stride < 1 || test_stride > 16) throw Error("test stride " + std::to_string(test_stride) + ", expected 1..16");
+}
+
+PatchForest::PatchForest(Forest forest, JointOffsets mean_offsets, OffsetModesOptions leaf, VoteAggregation votes,
+                         int test_stride, std::string training_json)
+    : forest_(std::move(forest)), mean_offsets_(mean_offsets), leaf_(leaf), votes_(votes), test_stride_(test_stride),
+      training_json_(std::move(training_json)) {}
+
+JointEstimate PatchForest::estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const {
+  const auto c = hand_centroid(depth_m, camera);
+  if (!c) return {};
+  const DepthMatView image(depth_m);
+  const int modes = leaf_.mean_shift.max_modes;
+  JointVotes votes;
+  const float fx = static_cast<float>(camera.fx), fy = static_cast<float>(camera.fy);
+  const float cx = static_cast<float>(camera.cx), cy = static_cast<float>(camera.cy);
+  for (int v = 0; v < depth_m.rows; v += test_stride_) {
+    const float* row = depth_m[v];
+    for (int u = 0; u < depth_m.cols; u += test_stride_) {
+      const float z = row[u];
+      if (!(z > 0)) continue;
+      const FeaturePoint p{static_cast<float>(u), static_cast<float>(v), fx / z, fy / z};  // eq. 3.12
+      const Eigen::Vector3f x((u - cx) / fx * z, (v - cy) / fy * z, z);
+      for (const Tree& tree : forest_.trees) {
+        const auto payload = tree.payload(tree.leaf(image, p).payload);
+        const OffsetModesView leaf(payload.subspan(kHandParts), render::kJointCount, modes);
+        for (int k = 0; k < render::kJointCount; ++k)
+          for (int m = 0; m < modes; ++m) {
+            const float* o = leaf.mode(k, m);
+            if (o[3] > 0) votes.add(k, x + Eigen::Vector3f(o[0], o[1], o[2]), o[3]);
+          }
+      }
+    }
+  }
+  JointOffsets fallback;
+  for (int k = 0; k < render::kJointCount; ++k) fallback[k] = c->xyz_m + mean_offsets_[k];
+  return votes.resolve(votes_, fallback);
+}
+
+cv::Mat1b PatchForest::classify(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const {
+  cv::Mat1b labels(depth_m.size(), uint8_t{0});
+  const DepthMatView image(depth_m);
+  const float fx = static_cast<float>(camera.fx), fy = static_cast<float>(camera.fy);
+  for (int v = 0; v < depth_m.rows; ++v)
+    for (int u = 0; u < depth_m.cols; ++u) {
+      const float z = depth_m(v, u);
+      if (!(z > 0)) continue;
+      const FeaturePoint p{static_cast<float>(u), static_cast<float>(v), fx / z, fy / z};
+      float sum[kHandParts] = {};
+      for (const Tree& tree : forest_.trees) {
+        const auto h = tree.payload(tree.leaf(image, p).payload);
+        for (int c = 0; c < kHandParts; ++c) sum[c] += h[c];
+      }
+      labels(v, u) = static_cast<uint8_t>(1 + (std::max_element(sum, sum + kHandParts) - sum));
+    }
+  return labels;
+}
+
+std::vector<uint8_t> PatchForest::encode() const {
+  BinaryWriter w;
+  w.u32(kPatchVersion);
+  w.str(training_json_);
+  write_joint_offsets(w, mean_offsets_);
+  write_offset_modes_options(w, leaf_);
+  write_vote_aggregation(w, votes_);
+  w.u32(static_cast<uint32_t>(test_stride_));
+  write_forest(w, forest_);
+  return std::move(w.bytes());
+}
+
+std::unique_ptr<PatchForest> PatchForest::decode(BinaryReader& r) {
+  const uint32_t version = r.u32("patch version");
+  if (version != kPatchVersion)
+    r.fail("patch model version " + std::to_string(version) + ", this build reads " + std::to_string(kPatchVersion));
+  std::string training = r.str("training record");
+  const JointOffsets mean = read_joint_offsets(r);
+  const OffsetModesOptions leaf = read_offset_modes_options(r);
+  const VoteAggregation votes = read_vote_aggregation(r);
+  const int stride = static_cast<int>(r.in_range(r.u32("test stride"), 1, 16, "test stride"));
+  Forest forest = read_forest(r, patch_payload_size(leaf.mean_shift.max_modes));
+  r.expect_end();
+  return std::make_unique<PatchForest>(std::move(forest), mean, leaf, votes, stride, std::move(training));
+}
+
+void PatchForest::save(const std::string& path) const { write_model_file(path, kind(), encode()); }
+
+std::unique_ptr<PatchForest> train_patch(const TrainingFrames& frames, const PatchOptions& options,
+                                         PatchSummary* summary) {
+  options.validate();
+  const auto start = std::chrono::steady_clock::now();
+  const render::CameraIntrinsics& camera = frames.camera();
+
+  struct Pixel {
+    int u, v;
+    float z;
+    uint8_t part;
+  };
+  struct PerFrame {
+    DepthCrop crop;
+    std::vector<Pixel> pixels;
+    HandCentroid centroid;
+    std::array<Eigen::Vector3d, render::kJointCount> joints;
+  };
+  std::vector<std::optional<PerFrame>> slots(frames.size());
+  const int threads = options.forest.threads > 0 ? options.forest.threads : tbb::info::default_concurrency();
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    frames.for_each([&](size_t i, const LoadedFrame& f) {
+      const cv::Mat1f hand = segment_by_labels(f.depth_m, f.labels);
+      const auto c = hand_centroid(hand, camera);
+      if (!c) return;
+      // Pixels: a uniform sample (Algorithm R) of the frame's hand pixels, seeded by (seed, frame).
+      generator::Rng rng(generator::frame_seed(options.forest.seed, f.record->index, 5));
+      Reservoir<Pixel> pick(options.pixels_per_frame, rng);
+      for (int v = 0; v < hand.rows; ++v)
+        for (int u = 0; u < hand.cols; ++u)
+          if (hand(v, u) > 0) pick.add({u, v, hand(v, u), f.labels(v, u)});
+      slots[i] = PerFrame{DepthCrop::from_depth(hand), std::move(pick.items()), *c, f.joints_xyz()};
+    });
+  });
+  const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  TrainingSet data;
+  data.label_count = kHandParts;
+  data.target_points = render::kJointCount;
+  JointOffsets mean;
+  mean.fill(Eigen::Vector3d::Zero());
+  size_t used = 0;
+  for (auto& s : slots) {
+    if (!s) continue;
+    ++used;
+    const uint32_t image = static_cast<uint32_t>(data.images.size());
+    data.images.push_back(std::move(s->crop));
+    for (int k = 0; k < render::kJointCount; ++k) {
+      for (int d = 0; d < 3; ++d) data.image_points.push_back(static_cast<float>(s->joints[k][d]));
+      mean[k] += s->joints[k] - s->centroid.xyz_m;
+    }
+    for (const Pixel& p : s->pixels) {
+      data.samples.push_back({image, feature_point(p.u, p.v, p.z, camera)});
+      data.labels.push_back(static_cast<uint16_t>(p.part - 1));
+      const Eigen::Vector3d x = camera.unproject(p.u, p.v, p.z);
+      for (int d = 0; d < 3; ++d) data.sample_xyz.push_back(static_cast<float>(x[d]));
+    }
+    s.reset();
+  }
+  if (used == 0) throw Error(frames.dir() + ": no frame has hand pixels (labels 1..16) to train from");
+  for (auto& m : mean) m /= static_cast<double>(used);
+
+  ForestSummary fs;
+  ForestOptions fo = options.forest;
+  if (fo.progress_label == "train") fo.progress_label = "train patch";
+  const InformationGain parts;
+  const CovarianceTrace offsets;
+  const QualityFunction& quality =
+      options.objective == PatchObjective::kParts ? static_cast<const QualityFunction&>(parts) : offsets;
+  const ClassHistogramLeaf histogram;
+  const OffsetModesLeaf votes(options.leaf);
+  const ConcatenatedLeaf leaf({&histogram, &votes});
+  Forest forest = train_forest(data, quality, leaf, fo, &fs);
+
+  const nlohmann::json record = {{"data", frames.dir()},
+                                 {"depth", depth_source_name(frames.depth_source())},
+                                 {"frames", used},
+                                 {"pixels_per_frame", options.pixels_per_frame},
+                                 {"objective", options.objective == PatchObjective::kParts ? "parts" : "offsets"},
+                                 {"seed", fo.seed},
+                                 {"trees", fo.trees},
+                                 {"max_depth", fo.tree.max_depth}};
+  if (summary) {
+    summary->forest = fs;
+    summary->frames = used;
+    summary->skipped = frames.size() - used;
+    summary->read_seconds = read_seconds;
+  }
+  return std::make_unique<PatchForest>(std::move(forest), mean, options.leaf, options.votes, options.test_stride,
+                                       record.dump());
+}
+
+}  // namespace handforge::estimator
