@@ -62,6 +62,7 @@ target_compile_definitions(handforge_render PRIVATE HANDFORGE_SOURCE_DIR="${CMAK
 handforge_module(generator PUBLIC handforge::render PRIVATE OpenImageIO::OpenImageIO PkgConfig::MATIO)
 target_compile_definitions(handforge_generator PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 handforge_module(estimator PUBLIC handforge::generator PRIVATE OpenImageIO::OpenImageIO)
+handforge_module(annotator PUBLIC handforge::generator PRIVATE OpenImageIO::OpenImageIO)
 # Live depth sensors and .oni recordings through OpenNI2 (`handforge run --source openni2|oni:FILE`);
 # optional: on when libopenni2-dev is found, and the rest of handforge builds without it.
 find_path(OPENNI2_INCLUDE_DIR OpenNI.h PATH_SUFFIXES openni2)
@@ -83,7 +84,7 @@ endif()
 
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(handforge ${app_sources})
-target_link_libraries(handforge PRIVATE handforge::estimator handforge::generator handforge::render CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(handforge PRIVATE handforge::annotator handforge::estimator handforge::generator handforge::render CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(handforge PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 if(HANDFORGE_BUILD_TESTS)

@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # One test binary per module folder, mirroring the library layout (DESIGN.md §1).
-foreach(module render generator estimator)
+foreach(module render generator estimator annotator)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   # tests/support holds header-only helpers shared by every test binary (CLI runner, temp dirs).
   add_executable(test_${module} ${sources})

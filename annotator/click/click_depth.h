@@ -1,0 +1,23 @@
+#pragma once
+// Depth under a click (DESIGN.md §7 step 2: "visible joints are (u, v) plus depth read at that pixel
+// -> 3D"). A click lands within a pixel or two of the joint, often on a silhouette edge or a hole of
+// the sensor, so the depth is read robustly from the neighbourhood: the median of the valid depths
+// within `radius_px` that belong to the nearest surface (within `surface_band_m` of the nearest
+// valid depth there), so a click beside a finger reads the finger, not the background behind it.
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+namespace handforge::annotator {
+
+struct ClickDepthOptions {
+  int radius_px = 2;             // square window of (2r + 1)^2 pixels around the click
+  double surface_band_m = 0.02;  // depths this far behind the nearest one count as its surface
+};
+
+// depth_m: H x W, m, 0 = missing; (u, v): the click in pixels (camera.h convention: pixel centres at
+// integers). nullopt when the click is outside the image or no valid depth lies in the window.
+std::optional<double> click_depth(const cv::Mat1f& depth_m, double u, double v,
+                                  const ClickDepthOptions& options = {});
+
+}  // namespace handforge::annotator
