@@ -26,7 +26,17 @@ std::unique_ptr<FrameSource> open_openni2_source(const std::string& uri,
 
 namespace {
 
-std::string openni_error() { return openni::OpenNI::getExtendedError(); }
+// OpenNI's message, on one line (it carries tabs and newlines).
+std::string openni_error() {
+  std::string out;
+  for (const char* c = openni::OpenNI::getExtendedError(); c && *c; ++c) {
+    const bool space = *c == ' ' || *c == '\t' || *c == '\n' || *c == '\r';
+    if (space && (out.empty() || out.back() == ' ')) continue;
+    out += space ? ' ' : *c;
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out.empty() ? "no detail from OpenNI" : out;
+}
 
 // OpenNI::initialize is process-wide and reference-counted by OpenNI itself; one call suffices.
 void initialize_openni() {

@@ -1,0 +1,183 @@
+#include "estimator/eval/dataset_evaluation.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "estimator/eval/dataset_depth.h"
+#include "estimator/eval/public_format.h"
+#include "estimator/eval/public_prediction_writer.h"
+#include "estimator/segmentation/label_segmentation.h"
+#include "generator/batch/progress.h"
+#include "generator/dataset/dataset_reader.h"
+#include "render/error.h"
+#include "render/hand/joint_sets.h"
+#include "render/image/image_io.h"
+
+namespace handforge::estimator {
+namespace {
+
+using Joints21 = std::array<Eigen::Vector3d, render::kJointCount>;
+
+// What the parallel part computes for one frame of a chunk.
+struct FrameResult {
+  bool labelled = false;
+  JointEstimate estimate;
+  Joints21 truth{};
+  std::optional<FrameError> error;   // absent: no estimate (failure) or unlabelled
+  cv::Mat1f segmented;               // kept only until the chunk is accumulated
+  cv::Mat1b hand_truth, hand_predicted, has_depth;  // segmentation accuracy inputs (blob / custom)
+};
+
+std::vector<std::string> joint_names(const render::JointSet& set) {
+  std::vector<std::string> names;
+  for (const auto& j : set.joints) names.emplace_back(j.name);
+  return names;
+}
+
+std::vector<Eigen::Vector3d> mapped(const render::JointSet& set, const Joints21& joints) {
+  return render::map_joints(set, joints);
+}
+
+}  // namespace
+
+void DatasetEvalOptions::validate() const {
+  render::joint_set(joint_set);
+  segmentation.validate();
+  if (max_threshold_mm < 0 || max_threshold_mm > 10000)
+    throw Error("max_threshold_mm " + std::to_string(max_threshold_mm) + ", expected 0..10000");
+  if (threads < 0) throw Error("threads " + std::to_string(threads) + ", expected >= 0 (0 = all cores)");
+  if (chunk_frames < 1) throw Error("chunk_frames 0, expected >= 1");
+  if (!export_predictions.empty() || !export_truth.empty()) public_format(export_format);
+}
+
+DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string& dir, const DatasetEvalOptions& o) {
+  o.validate();
+  const auto start = std::chrono::steady_clock::now();
+  generator::DatasetReader reader(dir);
+  const generator::DatasetInfo& info = reader.info();
+  const DepthSource depth = resolve_depth_source(o.depth, info, dir);
+  const render::JointSet& set = render::joint_set(o.joint_set);
+  const render::CameraIntrinsics camera = info.camera;
+  const bool score_segmentation = o.segmentation.kind == SegmentationKind::kBlob ||
+                                  o.segmentation.kind == SegmentationKind::kCustom;
+
+  DatasetEvaluation ev(PoseErrorAccumulator(joint_names(set), o.max_threshold_mm));
+  ev.dir = dir;
+  ev.estimator = estimator.kind();
+  ev.depth = depth_source_name(depth);
+  ev.joint_set = o.joint_set;
+  ev.segmentation = o.segmentation.describe();
+  ev.camera = camera;
+  if (score_segmentation) ev.segmentation_accuracy.emplace(2);
+
+  std::unique_ptr<PublicPredictionWriter> pred_out, truth_out;
+  if (!o.export_predictions.empty())
+    pred_out = std::make_unique<PublicPredictionWriter>(o.export_predictions, public_format(o.export_format));
+  if (!o.export_truth.empty())
+    truth_out = std::make_unique<PublicPredictionWriter>(o.export_truth, public_format(o.export_format));
+
+  const uint64_t available = info.end() - info.first();
+  const uint64_t total = o.max_frames ? std::min<uint64_t>(o.max_frames, available) : available;
+  generator::Progress progress("eval " + dir, total, 0, o.progress);
+  tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
+  ev.threads = arena.max_concurrency();
+
+  std::vector<generator::DatasetFrame> records;
+  std::vector<std::string> where;
+  std::vector<FrameResult> results;
+  uint64_t done = 0;
+  double worst = -1.0;
+  for (bool more = true; more && done < total;) {
+    records.clear();
+    where.clear();
+    generator::DatasetFrame f;
+    while (records.size() < o.chunk_frames && done + records.size() < total && (more = reader.next(f))) {
+      where.push_back(reader.frames_path() + ":" + std::to_string(reader.line()));
+      records.push_back(std::move(f));
+    }
+    results.assign(records.size(), FrameResult{});
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, records.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+          const generator::DatasetFrame& rec = records[i];
+          FrameResult& out = results[i];
+          out.labelled = rec.joints.has_value();
+          if (!out.labelled) {
+            progress.add();
+            continue;
+          }
+          const std::string file = reader.path(depth_file(rec, depth, where[i]));
+          const cv::Mat1f depth_m = render::read_depth_png(file);
+          if (depth_m.cols != camera.width || depth_m.rows != camera.height)
+            throw Error(file + ": " + std::to_string(depth_m.cols) + "x" + std::to_string(depth_m.rows) +
+                        " pixels, the dataset's camera is " + std::to_string(camera.width) + "x" +
+                        std::to_string(camera.height));
+          cv::Mat1b labels;
+          if (rec.files.label && (o.segmentation.needs_labels() || score_segmentation))
+            labels = render::read_label_png(reader.path(*rec.files.label));
+          if (o.segmentation.needs_labels() && labels.empty())
+            throw Error(where[i] + ": frame " + rec.id + " has no label map, expected one for --segment labels");
+          out.segmented = o.segmentation.apply(depth_m, labels, camera);
+          if (score_segmentation && !labels.empty()) {
+            out.has_depth = depth_m > 0.0f;
+            out.hand_predicted = cv::Mat1b(out.segmented > 0.0f) / 255;
+            out.hand_truth.create(labels.size());
+            for (int v = 0; v < labels.rows; ++v)
+              for (int u = 0; u < labels.cols; ++u) out.hand_truth(v, u) = is_hand_label(labels(v, u)) ? 1 : 0;
+          }
+          out.estimate = estimator.estimate(out.segmented, camera);
+          out.truth = rec.joints->xyz_m;
+          if (out.estimate.found)
+            out.error = frame_error(mapped(set, out.estimate.xyz_m), mapped(set, out.truth), 1000.0);
+          progress.add();
+        }
+      });
+    });
+    // Accumulate in frame order: the same sums at any thread count.
+    for (size_t i = 0; i < records.size(); ++i) {
+      FrameResult& r = results[i];
+      const generator::DatasetFrame& rec = records[i];
+      if (!r.labelled) {
+        ++ev.unlabelled;
+        continue;
+      }
+      if (r.error) ev.errors.add(*r.error);
+      else ev.errors.add_failure();
+      if (ev.segmentation_accuracy && !r.hand_truth.empty())
+        ev.segmentation_accuracy->add(r.hand_truth, r.hand_predicted, r.has_depth);
+      // Lines are named by the frame's depth file (a name must not read as a number).
+      if (pred_out)
+        pred_out->write(r.estimate.found ? std::optional<Joints21>(r.estimate.xyz_m) : std::nullopt, rec.files.depth);
+      if (truth_out) truth_out->write(r.truth, rec.files.depth);
+      const double d_max = r.error ? r.error->max_mm : std::numeric_limits<double>::infinity();
+      const auto example = [&](const std::string& what) {
+        return ExampleFrame{what, rec.id, r.error ? r.error->max_mm : std::numeric_limits<double>::quiet_NaN(),
+                            r.segmented.clone(), r.estimate, r.truth};
+      };
+      if (ev.errors.frames() == 1) ev.examples.push_back(example("first frame"));
+      if (d_max > worst) {  // the first frame with the largest error (a failure counts as infinite)
+        worst = d_max;
+        if (ev.examples.size() < 2) ev.examples.push_back(example("largest error"));
+        else ev.examples[1] = example("largest error");
+      }
+    }
+    done += records.size();
+  }
+  progress.finish();
+  if (ev.errors.frames() == 0)
+    throw Error(reader.frames_path() + ": no frame with joint labels to evaluate (" + std::to_string(ev.unlabelled) +
+                " unlabelled)");
+  if (pred_out) pred_out->finish();
+  if (truth_out) truth_out->finish();
+  ev.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ev.frames_per_second = ev.seconds > 0 ? static_cast<double>(done) / ev.seconds : 0.0;
+  return ev;
+}
+
+}  // namespace handforge::estimator

@@ -1,0 +1,214 @@
+// Dataset evaluation end to end on a small generated corpus: the numbers equal a brute-force
+// computation, do not depend on the thread count, survive the public-format export round trip,
+// and the CLI (eval --json, --report, --gt/--pred) prints them or one clear error line.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "estimator/baselines/mean_pose.h"
+#include "estimator/eval/dataset_evaluation.h"
+#include "estimator/eval/public_scorer.h"
+#include "estimator/hand_centroid.h"
+#include "estimator/segmentation/label_segmentation.h"
+#include "generator/batch/generate.h"
+#include "generator/dataset/dataset_reader.h"
+#include "render/hand/joint_sets.h"
+#include "render/image/image_io.h"
+#include "tests/support/cli.h"
+#include "tests/support/error_of.h"
+
+namespace handforge::estimator {
+namespace {
+
+using testing::error_of;
+using testing::run_cli;
+using testing::TempDir;
+
+// The hand centroid plus a fixed offset for every joint; no hand -> no estimate.
+class CentroidEstimator : public Estimator {
+ public:
+  std::string kind() const override { return "test-centroid"; }
+  JointEstimate estimate(const cv::Mat1f& depth, const render::CameraIntrinsics& camera) const override {
+    JointEstimate e;
+    const auto c = hand_centroid(depth, camera);
+    if (!c) return e;
+    e.found = true;
+    for (int j = 0; j < render::kJointCount; ++j) e.xyz_m[j] = c->xyz_m + Eigen::Vector3d(0.004 * j, 0.0, 0.01);
+    return e;
+  }
+};
+
+// One small corpus for the whole file (generating costs about a second).
+const std::string& corpus() {
+  static TempDir dir;
+  static const std::string path = [] {
+    generator::GenerateOptions o;
+    generator::GeneratorConfig c;
+    c.count = 12;
+    c.seed = 5;
+    c.camera = "icvl";
+    c.sampling.forearm.probability = 0.5;
+    c.sampling.background.probability = 0.5;
+    o.config = c;
+    o.out = dir / "corpus";
+    o.threads = 2;
+    o.progress = false;
+    generator::generate(o);
+    return o.out;
+  }();
+  return path;
+}
+
+TEST(EvalDataset, MatchesABruteForceComputation) {
+  CentroidEstimator est;
+  DatasetEvalOptions o;
+  o.joint_set = "icvl16";
+  const DatasetEvaluation ev = evaluate_dataset(est, corpus(), o);
+  EXPECT_EQ(ev.depth, "noisy");
+  EXPECT_EQ(ev.errors.frames(), 12u);
+
+  generator::DatasetReader reader(corpus());
+  const render::JointSet& set = render::joint_set("icvl16");
+  generator::DatasetFrame f;
+  double sum = 0, sum_max = 0;
+  int frames = 0, within_40 = 0;
+  while (reader.next(f)) {
+    const cv::Mat1f depth = render::read_depth_png(reader.path(*f.files.depth_noisy));
+    const cv::Mat1b labels = render::read_label_png(reader.path(*f.files.label));
+    const JointEstimate e = est.estimate(segment_by_labels(depth, labels), reader.info().camera);
+    ASSERT_TRUE(e.found);
+    const auto p = render::map_joints(set, e.xyz_m), t = render::map_joints(set, f.joints->xyz_m);
+    double m = 0;
+    for (size_t j = 0; j < p.size(); ++j) {
+      sum += (p[j] - t[j]).norm() * 1000;
+      m = std::max(m, (p[j] - t[j]).norm() * 1000);
+    }
+    sum_max += m;
+    within_40 += m <= 40.0;
+    ++frames;
+  }
+  EXPECT_NEAR(ev.errors.mean_error_mm(), sum / (frames * 16.0), 1e-9);
+  EXPECT_NEAR(ev.errors.mean_max_error_mm(), sum_max / frames, 1e-9);
+  EXPECT_DOUBLE_EQ(ev.errors.within_max().fractions()[40], within_40 / double(frames));
+  EXPECT_FALSE(ev.segmentation_accuracy);  // ground-truth segmentation is not scored
+  ASSERT_EQ(ev.examples.size(), 2u);
+  EXPECT_EQ(ev.examples[1].max_error_mm, ev.errors.worst_max_error_mm());
+}
+
+TEST(EvalDataset, SameNumbersAndExportBytesAtAnyThreadCountAndThroughThePublicFormat) {
+  CentroidEstimator est;
+  TempDir dir;
+  DatasetEvalOptions o;
+  o.joint_set = "nyu14";
+  o.export_format = "nyu";
+  o.segmentation = HandSegmentation::from_name("blob", "test");
+  std::vector<DatasetEvaluation> runs;
+  for (int threads : {1, 2}) {
+    o.threads = threads;
+    o.chunk_frames = threads == 1 ? 5 : 256;  // chunking must not matter either
+    o.export_predictions = dir / ("pred" + std::to_string(threads) + ".txt");
+    o.export_truth = dir / ("gt" + std::to_string(threads) + ".txt");
+    runs.push_back(evaluate_dataset(est, corpus(), o));
+  }
+  EXPECT_EQ(runs[0].errors.mean_error_mm(), runs[1].errors.mean_error_mm());
+  EXPECT_EQ(runs[0].errors.joint_mean_mm(), runs[1].errors.joint_mean_mm());
+  EXPECT_EQ(testing::slurp(dir / "pred1.txt"), testing::slurp(dir / "pred2.txt"));
+  EXPECT_EQ(testing::slurp(dir / "gt1.txt"), testing::slurp(dir / "gt2.txt"));
+  // Blob segmentation is scored against the labels (eq. 4.1, hand vs non-hand).
+  ASSERT_TRUE(runs[0].segmentation_accuracy);
+  EXPECT_GT(runs[0].segmentation_accuracy->truth_pixels(1), 0u);
+  EXPECT_GT(runs[0].segmentation_accuracy->class_accuracy(1), 0.5);
+  EXPECT_EQ(runs[0].segmentation_accuracy->mean_class_accuracy(), runs[1].segmentation_accuracy->mean_class_accuracy());
+
+  PublicScoreOptions po;
+  po.format = "nyu";
+  const PublicScore s = score_public_files(dir / "gt1.txt", dir / "pred1.txt", po);
+  EXPECT_EQ(s.errors.frames(), runs[0].errors.frames());
+  EXPECT_NEAR(s.errors.mean_error_mm(), runs[0].errors.mean_error_mm(), 0.01);  // 3-decimal files
+  EXPECT_NEAR(s.errors.mean_max_error_mm(), runs[0].errors.mean_max_error_mm(), 0.02);
+}
+
+TEST(EvalDataset, BadOptionsAreRefused) {
+  CentroidEstimator est;
+  DatasetEvalOptions o;
+  o.joint_set = "mano";
+  EXPECT_NE(error_of([&] { evaluate_dataset(est, corpus(), o); }).find("joint set 'mano'"), std::string::npos);
+  o = {};
+  o.threads = -1;
+  EXPECT_NE(error_of([&] { evaluate_dataset(est, corpus(), o); }).find("threads -1"), std::string::npos);
+  o = {};
+  EXPECT_NE(error_of([&] { evaluate_dataset(est, "/nonexistent/data", o); }).find("dataset.json"), std::string::npos);
+}
+
+// The mean-pose reference model of the corpus, trained once through the library (no CLI start-up).
+const std::string& mean_pose_model() {
+  static TempDir dir;
+  static const std::string path = [] {
+    const std::string p = dir / "mean.hfm";
+    train_mean_pose(TrainingFrames(corpus(), TrainingFrameOptions{}))->save(p);
+    return p;
+  }();
+  return path;
+}
+
+TEST(EvalDataset, CliPrintsJsonWritesAReportAndScoresPublicFiles) {
+  TempDir dir;
+  const auto r = run_cli("eval --model " + mean_pose_model() + " --data " + corpus() + " --json --joints icvl16 --report " +
+                         dir / "report" + " --export-pred " + dir / "pred.txt" + " --export-gt " + dir / "gt.txt" +
+                         " --format icvl");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["estimator"], "mean-pose");
+  EXPECT_EQ(j["frames"], 12);
+  EXPECT_GT(j["mean_error_mm"].get<double>(), 0.0);
+  EXPECT_GE(j["max_error_mm"].get<double>(), j["mean_error_mm"].get<double>());
+  ASSERT_EQ(j["fraction_within"].size(), 81u);
+  EXPECT_LE(j["fraction_within"]["20"].get<double>(), j["fraction_within"]["80"].get<double>());
+  EXPECT_EQ(j["joints"].size(), 16u);
+  for (const char* f : {"report.md", "report.html", "metrics.json", "fraction_within.png", "fraction_within.svg",
+                        "joint_errors.png", "cumulative_average.svg", "example_0.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir / ("report/" + std::string(f)))) << f;
+  EXPECT_NE(testing::slurp(dir / "report/report.html").find("<svg"), std::string::npos);
+
+  const auto p = run_cli("eval --gt " + dir / "gt.txt" + " --pred " + dir / "pred.txt" + " --format icvl --json");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_NEAR(nlohmann::json::parse(p.out)["mean_error_mm"].get<double>(), j["mean_error_mm"].get<double>(), 0.01);
+}
+
+TEST(EvalDataset, CliBadInputsGiveOneLineAndExitOne) {
+  TempDir dir;
+  CentroidEstimator est;
+  DatasetEvalOptions o;
+  o.export_predictions = dir / "pred.txt";
+  o.export_truth = dir / "gt.txt";
+  evaluate_dataset(est, corpus(), o);
+  {
+    std::ofstream out(dir / "short.txt");
+    const std::string pred = testing::slurp(dir / "pred.txt");
+    out << pred.substr(0, pred.find('\n') + 1);
+  }
+  const auto bad = run_cli("eval --gt " + dir / "gt.txt" + " --pred " + dir / "short.txt" + " --format icvl");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_TRUE(bad.error_is_one_line()) << bad.err;
+  EXPECT_NE(bad.err.find("gt.txt:2: frame 2 has no line in"), std::string::npos) << bad.err;
+  const auto no_format = run_cli("eval --gt " + dir / "gt.txt" + " --pred " + dir / "pred.txt");
+  EXPECT_EQ(no_format.exit_code, 1);
+  EXPECT_TRUE(no_format.error_is_one_line()) << no_format.err;
+  EXPECT_NE(no_format.err.find("--format is required"), std::string::npos) << no_format.err;
+}
+
+TEST(EvalDataset, BenchEstimatePrintsFramesPerSecond) {
+  const auto bench = run_cli("bench estimate --model " + mean_pose_model() + " --data " + corpus() + " --json --seconds 0.05");
+  ASSERT_EQ(bench.exit_code, 0) << bench.err;
+  const auto b = nlohmann::json::parse(bench.out);
+  EXPECT_GT(b["frames_per_second"].get<double>(), 0.0);
+  EXPECT_EQ(b["threads"], 1);
+  EXPECT_EQ(b["frames"], 12);
+  EXPECT_EQ(b["estimator"], "mean-pose");
+}
+
+}  // namespace
+}  // namespace handforge::estimator
