@@ -1,5 +1,6 @@
 // handforge eval: the thesis §4.3 evaluation of a model on a native dataset (report, JSON, public
 // format export), or the scoring of public-format prediction files against ground truth.
+#include <iomanip>
 #include <iostream>
 
 #include "apps/verb.h"
@@ -88,6 +89,8 @@ void run_dataset(const EvalArgs& a) {
                {"time", generator::format_duration(ev.seconds) + " on " + std::to_string(ev.threads) + " threads"}};
     r.errors = &ev.errors;
     r.segmentation_accuracy = ev.segmentation_accuracy ? &*ev.segmentation_accuracy : nullptr;
+    r.part_accuracy = ev.part_accuracy ? &*ev.part_accuracy : nullptr;
+    r.part_names = part_class_names();
     r.examples = &ev.examples;
     r.camera = ev.camera;
     const ReportFiles f = write_evaluation_report(r, a.report);
@@ -99,11 +102,13 @@ void run_dataset(const EvalArgs& a) {
     const nlohmann::ordered_json m = pose_errors_json(ev.errors);
     for (auto it = m.begin(); it != m.end(); ++it) j[it.key()] = it.value();
     if (ev.segmentation_accuracy) j["segmentation_accuracy"] = pixel_accuracy_json(*ev.segmentation_accuracy, {"non-hand", "hand"});
+    if (ev.part_accuracy) j["part_accuracy"] = pixel_accuracy_json(*ev.part_accuracy, part_class_names());
     j["unlabelled_frames"] = ev.unlabelled;
     j["seconds"] = ev.seconds;
     j["threads"] = ev.threads;
     std::cout << j.dump(2) << "\n";
   } else if (!a.quiet) {
+    std::cout << std::fixed << std::setprecision(1);
     std::cout << title << ": " << ev.errors.frames() << " frames (" << ev.depth << " depth, " << ev.joint_set
               << " joints, segmentation: " << ev.segmentation << ") in " << generator::format_duration(ev.seconds)
               << "\n"
@@ -112,6 +117,9 @@ void run_dataset(const EvalArgs& a) {
       std::cout << "segmentation: mean per-class pixel accuracy " << 100.0 * ev.segmentation_accuracy->mean_class_accuracy()
                 << " % (hand " << 100.0 * ev.segmentation_accuracy->class_accuracy(1) << " %, non-hand "
                 << 100.0 * ev.segmentation_accuracy->class_accuracy(0) << " %)\n";
+    if (ev.part_accuracy)
+      std::cout << "parts: mean per-class pixel accuracy " << 100.0 * ev.part_accuracy->mean_class_accuracy()
+                << " % (per pixel " << 100.0 * ev.part_accuracy->overall_accuracy() << " %)\n";
     if (ev.unlabelled) std::cout << ev.unlabelled << " frames without joint labels skipped\n";
   }
 }

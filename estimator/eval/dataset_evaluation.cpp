@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "estimator/baselines/patch_forest.h"
 #include "estimator/eval/dataset_depth.h"
 #include "estimator/eval/public_format.h"
 #include "estimator/eval/public_prediction_writer.h"
@@ -32,7 +33,15 @@ struct FrameResult {
   std::optional<FrameError> error;   // absent: no estimate (failure) or unlabelled
   cv::Mat1f segmented;               // kept only until the chunk is accumulated
   cv::Mat1b hand_truth, hand_predicted, has_depth;  // segmentation accuracy inputs (blob / custom)
+  cv::Mat1b part_truth, part_predicted, part_mask;  // part classification accuracy inputs (patch)
 };
+
+// Human names of the part classes 0..16 (0 never occurs: only hand pixels are scored).
+std::vector<std::string> part_names() {
+  std::vector<std::string> names{"background"};
+  for (int p = 1; p <= 16; ++p) names.emplace_back(render::part_code(p));
+  return names;
+}
 
 std::vector<std::string> joint_names(const render::JointSet& set) {
   std::vector<std::string> names;
@@ -45,6 +54,11 @@ std::vector<Eigen::Vector3d> mapped(const render::JointSet& set, const Joints21&
 }
 
 }  // namespace
+
+const std::vector<std::string>& part_class_names() {
+  static const std::vector<std::string> names = part_names();
+  return names;
+}
 
 void DatasetEvalOptions::validate() const {
   render::joint_set(joint_set);
@@ -75,6 +89,10 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
   ev.segmentation = o.segmentation.describe();
   ev.camera = camera;
   if (score_segmentation) ev.segmentation_accuracy.emplace(2);
+  // The one estimator interface returns joints only; the patch forest's part labels are read
+  // through its own classify() (costs a second pass over the pixels).
+  const auto* patch = dynamic_cast<const PatchForest*>(&estimator);
+  if (patch) ev.part_accuracy.emplace(17);
 
   std::unique_ptr<PublicPredictionWriter> pred_out, truth_out;
   if (!o.export_predictions.empty())
@@ -119,7 +137,7 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
                         " pixels, the dataset's camera is " + std::to_string(camera.width) + "x" +
                         std::to_string(camera.height));
           cv::Mat1b labels;
-          if (rec.files.label && (o.segmentation.needs_labels() || score_segmentation))
+          if (rec.files.label && (o.segmentation.needs_labels() || score_segmentation || patch))
             labels = render::read_label_png(reader.path(*rec.files.label));
           if (o.segmentation.needs_labels() && labels.empty())
             throw Error(where[i] + ": frame " + rec.id + " has no label map, expected one for --segment labels");
@@ -132,6 +150,14 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
               for (int u = 0; u < labels.cols; ++u) out.hand_truth(v, u) = is_hand_label(labels(v, u)) ? 1 : 0;
           }
           out.estimate = estimator.estimate(out.segmented, camera);
+          if (patch && !labels.empty()) {
+            out.part_predicted = patch->classify(out.segmented, camera);
+            out.part_truth = labels;
+            out.part_mask.create(labels.size());
+            for (int v = 0; v < labels.rows; ++v)
+              for (int u = 0; u < labels.cols; ++u)
+                out.part_mask(v, u) = is_hand_label(labels(v, u)) && out.segmented(v, u) > 0.0f ? 1 : 0;
+          }
           out.truth = rec.joints->xyz_m;
           if (out.estimate.found)
             out.error = frame_error(mapped(set, out.estimate.xyz_m), mapped(set, out.truth), 1000.0);
@@ -151,6 +177,7 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
       else ev.errors.add_failure();
       if (ev.segmentation_accuracy && !r.hand_truth.empty())
         ev.segmentation_accuracy->add(r.hand_truth, r.hand_predicted, r.has_depth);
+      if (ev.part_accuracy && !r.part_truth.empty()) ev.part_accuracy->add(r.part_truth, r.part_predicted, r.part_mask);
       // Lines are named by the frame's depth file (a name must not read as a number).
       if (pred_out)
         pred_out->write(r.estimate.found ? std::optional<Joints21>(r.estimate.xyz_m) : std::nullopt, rec.files.depth);

@@ -2,7 +2,8 @@
 // Runs an estimator over a native dataset (dataset format v1) and computes the thesis §4.3
 // metrics against its ground truth: pose errors per joint and per frame (eq. 4.2-4.5, in any joint
 // set of render/hand/joint_sets.h) and, when the frames are segmented from depth rather than by
-// their labels, the per-pixel hand / non-hand accuracy of that segmentation (eq. 4.1).
+// their labels, the per-pixel hand / non-hand accuracy of that segmentation (eq. 4.1), and for the
+// patch forest the per-pixel accuracy of its hand-part classification (eq. 4.1 over 16 parts).
 // Frames are read in order in chunks, estimated in parallel (TBB), and accumulated in frame
 // order, so every number and every exported byte is the same at any thread count; memory is one
 // chunk of frames, independent of the dataset size.
@@ -49,12 +50,18 @@ struct DatasetEvaluation {
   // eq. 4.1 over the pixels with depth, classes 0 non-hand / 1 hand; only for segmentation from
   // depth (blob, custom), where the labels are the truth.
   std::optional<PixelAccuracy> segmentation_accuracy;
+  // eq. 4.1 over the 16 hand parts (labels 1..16) for estimators with a per-pixel part
+  // classification step (the patch forest), on the ground-truth hand pixels the estimator saw.
+  std::optional<PixelAccuracy> part_accuracy;
   uint64_t unlabelled = 0;   // frames without joints, skipped
   std::vector<ExampleFrame> examples;
   double seconds = 0;
   double frames_per_second = 0;   // of the whole loop (decoding, segmentation, estimation)
   int threads = 0;
 };
+
+// Names of the part_accuracy classes: "background", then the thesis' part codes P, T1 .. L3.
+const std::vector<std::string>& part_class_names();
 
 DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string& dir, const DatasetEvalOptions& options);
 

@@ -183,6 +183,16 @@ ReportFiles write_evaluation_report(const EvaluationReport& r, const std::string
     rows.push_back({"segmentation: hand pixels correct", percent(r.segmentation_accuracy->class_accuracy(1))});
     rows.push_back({"segmentation: non-hand pixels correct", percent(r.segmentation_accuracy->class_accuracy(0))});
   }
+  if (r.part_accuracy)
+    rows.push_back({"parts: mean per-class pixel accuracy (eq. 4.1)", percent(r.part_accuracy->mean_class_accuracy()) +
+                                                                          " (per pixel " +
+                                                                          percent(r.part_accuracy->overall_accuracy()) + ")"});
+  std::vector<std::pair<std::string, std::string>> part_rows;
+  if (r.part_accuracy)
+    for (int c = 0; c < r.part_accuracy->classes(); ++c)
+      if (r.part_accuracy->truth_pixels(c) > 0)
+        part_rows.push_back({c < static_cast<int>(r.part_names.size()) ? r.part_names[c] : std::to_string(c),
+                             percent(r.part_accuracy->class_accuracy(c))});
   const auto joint_mean = e.joint_mean_mm();
 
   std::ostringstream md;
@@ -193,6 +203,10 @@ ReportFiles write_evaluation_report(const EvaluationReport& r, const std::string
   md << "\n## Per joint\n\n| joint | mean error (mm) | largest error (mm) |\n|---|---|---|\n";
   for (size_t j = 0; j < e.joint_names().size(); ++j)
     md << "| " << e.joint_names()[j] << " | " << mm(joint_mean[j]) << " | " << (e.scored() ? mm(e.joint_max_mm()[j]) : "-") << " |\n";
+  if (!part_rows.empty()) {
+    md << "\n## Part classification (eq. 4.1)\n\n| part | pixels correct |\n|---|---|\n";
+    for (const auto& [k, v] : part_rows) md << "| " << k << " | " << v << " |\n";
+  }
   for (const Plot& p : plots) md << "\n![" << p.chart.title << "](" << p.name << ".png)\n\n" << p.caption << "\n";
   if (!examples.empty()) {
     md << "\n## Examples (estimate in colour, ground truth in white)\n";
@@ -220,6 +234,11 @@ ReportFiles write_evaluation_report(const EvaluationReport& r, const std::string
     h << "<tr><td>" << html_escape(e.joint_names()[j]) << "</td><td>" << mm(joint_mean[j]) << "</td><td>"
       << (e.scored() ? mm(e.joint_max_mm()[j]) : "-") << "</td></tr>\n";
   h << "</table>\n";
+  if (!part_rows.empty()) {
+    h << "<h2>Part classification (eq. 4.1)</h2>\n<table><tr><th>part</th><th>pixels correct</th></tr>\n";
+    for (const auto& [k, v] : part_rows) h << "<tr><td>" << html_escape(k) << "</td><td>" << v << "</td></tr>\n";
+    h << "</table>\n";
+  }
   if (!examples.empty()) {
     h << "<h2>Examples (estimate in colour, ground truth in white)</h2>\n";
     for (const auto& [file, caption] : examples)
@@ -235,6 +254,7 @@ ReportFiles write_evaluation_report(const EvaluationReport& r, const std::string
   const nlohmann::ordered_json metrics = pose_errors_json(e);
   for (auto it = metrics.begin(); it != metrics.end(); ++it) j[it.key()] = it.value();
   if (r.segmentation_accuracy) j["segmentation_accuracy"] = pixel_accuracy_json(*r.segmentation_accuracy, {"non-hand", "hand"});
+  if (r.part_accuracy) j["part_accuracy"] = pixel_accuracy_json(*r.part_accuracy, r.part_names);
   generator::write_text_file(files.json, j.dump(2) + "\n");
   return files;
 }

@@ -24,6 +24,8 @@ struct EvaluationReport {
   std::vector<std::pair<std::string, std::string>> facts;    // (what, value) rows: model, data, depth, ...
   const PoseErrorAccumulator* errors = nullptr;              // required
   const PixelAccuracy* segmentation_accuracy = nullptr;      // hand / non-hand, optional
+  const PixelAccuracy* part_accuracy = nullptr;              // hand parts, optional
+  std::vector<std::string> part_names;                       // names of part_accuracy's classes
   const std::vector<ExampleFrame>* examples = nullptr;       // optional
   render::CameraIntrinsics camera;                           // of the examples
 };

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "estimator/baselines/mean_pose.h"
+#include "estimator/baselines/patch_forest.h"
 #include "estimator/eval/dataset_evaluation.h"
 #include "estimator/eval/public_scorer.h"
 #include "estimator/hand_centroid.h"
@@ -129,6 +130,43 @@ TEST(EvalDataset, SameNumbersAndExportBytesAtAnyThreadCountAndThroughThePublicFo
   EXPECT_EQ(s.errors.frames(), runs[0].errors.frames());
   EXPECT_NEAR(s.errors.mean_error_mm(), runs[0].errors.mean_error_mm(), 0.01);  // 3-decimal files
   EXPECT_NEAR(s.errors.mean_max_error_mm(), runs[0].errors.mean_max_error_mm(), 0.02);
+}
+
+TEST(EvalDataset, PatchForestPartAccuracyIsEquation41OverItsClassification) {
+  PatchOptions po;
+  po.forest.trees = 1;
+  po.forest.tree.max_depth = 8;
+  po.forest.threads = 2;
+  po.pixels_per_frame = 50;
+  const auto patch = train_patch(TrainingFrames(corpus(), TrainingFrameOptions{}), po);
+  const DatasetEvaluation ev = evaluate_dataset(*patch, corpus(), DatasetEvalOptions{});
+  ASSERT_TRUE(ev.part_accuracy);
+  // Brute force: per part, the share of its ground-truth pixels that classify() labels right.
+  generator::DatasetReader reader(corpus());
+  std::vector<double> right(17, 0), total(17, 0);
+  generator::DatasetFrame f;
+  while (reader.next(f)) {
+    const cv::Mat1b labels = render::read_label_png(reader.path(*f.files.label));
+    const cv::Mat1f hand = segment_by_labels(render::read_depth_png(reader.path(*f.files.depth_noisy)), labels);
+    const cv::Mat1b parts = patch->classify(hand, reader.info().camera);
+    for (int v = 0; v < labels.rows; ++v)
+      for (int u = 0; u < labels.cols; ++u)
+        if (hand(v, u) > 0) {
+          total[labels(v, u)] += 1;
+          right[labels(v, u)] += parts(v, u) == labels(v, u);
+        }
+  }
+  double sum = 0;
+  int present = 0;
+  for (int p = 1; p <= 16; ++p)
+    if (total[p] > 0) {
+      EXPECT_NEAR(ev.part_accuracy->class_accuracy(p), right[p] / total[p], 1e-12) << "part " << p;
+      sum += right[p] / total[p];
+      ++present;
+    }
+  EXPECT_NEAR(ev.part_accuracy->mean_class_accuracy(), sum / present, 1e-12);
+  EXPECT_GT(ev.part_accuracy->overall_accuracy(), 1.0 / 16);  // better than chance: it learnt something
+  EXPECT_EQ(part_class_names()[1], "P");
 }
 
 TEST(EvalDataset, BadOptionsAreRefused) {
