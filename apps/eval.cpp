@@ -143,8 +143,8 @@ const Verb verb("eval", [](CLI::App& app) {
   eval->add_option("--depth", a->depth, "Depth to estimate from: clean or noisy (default: noisy when the dataset has it)")
       ->check(CLI::IsMember({"clean", "noisy"}));
   eval->add_option("--joints", a->joints,
-                   "Joint set scored (predictions and ground truth mapped to it): canonical21, icvl16, nyu14, msra21, "
-                   "thesis16")
+                   "Joint set scored (predictions and ground truth mapped to it): canonical21, icvl16, nyu14, nyu36, "
+                   "msra21, thesis16")
       ->capture_default_str();
   eval->add_option("--segment", a->segment,
                    "Hand segmentation before estimation: labels (ground truth 1..16, the thesis' protocol), blob "
@@ -156,7 +156,7 @@ const Verb verb("eval", [](CLI::App& app) {
       ->capture_default_str();
   eval->add_option("--max-threshold", a->max_threshold, "Fraction-within curve from 0 to this many mm")
       ->capture_default_str();
-  eval->add_option("--gt", a->gt, "Public-format ground truth: one line of u v d per joint per frame");
+  eval->add_option("--gt", a->gt, "Public-format ground truth: one line per frame, an optional file name, then u v d (px, px, mm) per joint");
   eval->add_option("--pred", a->pred, "Public-format predictions, same layout and frame order as --gt");
   eval->add_option("--format", a->format,
                    "Public format: icvl (16 joints, 240.99/240.96/160/120), nyu (14, 588.03/-587.07/320/240), msra (21, "
