@@ -63,14 +63,15 @@ void run(const TrainArgs& a) {
   fo.depth = parse_depth_source(a.depth);
   fo.max_frames = a.frames;
   fo.progress = !a.quiet;
-  const TrainingFrames frames(a.data, fo);
+  // Options are validated before any frame is read, so a typo fails at once.
   std::unique_ptr<Estimator> model;
   if (a.kind == "segmentation") {
     SegmentationTrainingOptions o;
     apply(a, o.forest);
     if (a.pixels) o.pixels_per_frame = *a.pixels;
+    o.validate();
     SegmentationTrainingSummary s;
-    const auto m = train_segmentation(frames, o, &s);
+    const auto m = train_segmentation(TrainingFrames(a.data, fo), o, &s);
     m->save(a.out);
     if (!a.quiet) {
       print_forest("segmentation forest", s.forest, s.read_seconds, s.frames, s.skipped);
@@ -92,8 +93,9 @@ void run(const TrainArgs& a) {
     if (a.leaf_bandwidth) o.leaf.mean_shift.bandwidth_m = static_cast<float>(*a.leaf_bandwidth);
     if (a.modes) o.leaf.mean_shift.max_modes = *a.modes;
     if (a.vote_bandwidth) o.votes.mean_shift.bandwidth_m = static_cast<float>(*a.vote_bandwidth);
+    o.validate();
     HolisticSummary s;
-    auto m = train_holistic(frames, o, &s);
+    auto m = train_holistic(TrainingFrames(a.data, fo), o, &s);
     m->save(a.out);
     if (!a.quiet) print_forest("holistic forest", s.forest, s.read_seconds, s.frames, s.skipped);
     model = std::move(m);
@@ -107,14 +109,15 @@ void run(const TrainArgs& a) {
     if (a.vote_radius) o.leaf.vote_radius_m = static_cast<float>(*a.vote_radius);
     if (a.stride) o.test_stride = *a.stride;
     if (a.objective == "offsets") o.objective = PatchObjective::kOffsets;
+    o.validate();
     PatchSummary s;
-    auto m = train_patch(frames, o, &s);
+    auto m = train_patch(TrainingFrames(a.data, fo), o, &s);
     m->save(a.out);
     if (!a.quiet) print_forest("patch forest", s.forest, s.read_seconds, s.frames, s.skipped);
     model = std::move(m);
   } else if (a.kind == "mean-pose") {
     MeanPoseSummary s;
-    auto m = train_mean_pose(frames, &s);
+    auto m = train_mean_pose(TrainingFrames(a.data, fo), &s);
     m->save(a.out);
     if (!a.quiet) std::printf("mean pose of %zu frames (%s)\n", s.frames, generator::format_duration(s.seconds).c_str());
     model = std::move(m);
@@ -163,7 +166,7 @@ const Verb verb("train", [](CLI::App& app) {
                   "0 = all (default 20000)");
   cmd->add_option("--pixels", a->pixels, "patch / segmentation: pixels sampled per training frame (default: patch 100, segmentation 200)");
   cmd->add_option("--radius", a->radius, "Probe offsets uniform in [-r, r]^2 metres at the reference depth (default: 0.12, segmentation 0.15)");
-  cmd->add_option("--modes", a->modes, "holistic / patch: mean-shift modes kept per joint in a leaf (eq. 3.5; default 2)");
+  cmd->add_option("--modes", a->modes, "holistic / patch: mean-shift modes kept per joint in a leaf (eq. 3.5; default: holistic 2, patch 1)");
   cmd->add_option("--leaf-bandwidth", a->leaf_bandwidth,
                   "holistic / patch: mean-shift bandwidth (m) clustering a leaf's offsets (default 0.02)");
   cmd->add_option("--vote-bandwidth", a->vote_bandwidth,

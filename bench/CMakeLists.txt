@@ -5,3 +5,6 @@ foreach(src ${bench_sources})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE handforge::render benchmark::benchmark)
 endforeach()
+# bench_estimator measures the forest estimators (estimator module) and generates its own corpus.
+target_link_libraries(bench_estimator PRIVATE handforge::estimator)
+target_compile_definitions(bench_estimator PRIVATE HANDFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
