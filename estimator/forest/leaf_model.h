@@ -6,7 +6,7 @@
 //   ClassHistogramLeaf (class_histogram_leaf.h) — p(c | leaf), averaged over trees by eq. 3.2;
 //   OffsetModesLeaf    (offset_modes_leaf.h)    — per joint the top mean-shift modes of the 3-D
 //                                                offset votes (eq. 3.5, Girshick et al. 2011);
-//   GaussianMixtureLeaf (gaussian_mixture_leaf.h) — the interface HSF leaves (thesis §7.6.4-7.6.5,
+//   gaussian_mixture_leaf.h — the payload interface HSF leaves (thesis §7.6.4-7.6.5,
 //                                                Algorithm 10) plug into: a GMM over pose
 //                                                parameters, one component per offset cluster.
 #include <span>

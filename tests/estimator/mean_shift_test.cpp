@@ -55,3 +55,26 @@ TEST(Reservoir, KeepsKAndIsUniform) {
 
 }  // namespace
 }  // namespace handforge::estimator
+
+#include "estimator/forest/gaussian_mixture_leaf.h"
+
+namespace handforge::estimator {
+namespace {
+
+TEST(GaussianMixtureLeaf, PayloadRoundTripsAndSizesAreChecked) {
+  GaussianComponent a{0.75, Eigen::Vector3d(0.1, -0.2, 0.3), Eigen::Matrix3d::Identity() * 0.05};
+  GaussianComponent b{0.25, Eigen::Vector3d(1, 2, 3), Eigen::Matrix3d::Zero()};
+  b.chol(2, 0) = 0.5f;
+  const std::vector<float> p = encode_gaussian_mixture({a, b}, 3);
+  EXPECT_EQ(p.size(), 2u + 2 * (1 + 3 + 6));
+  const auto back = decode_gaussian_mixture(p);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_FLOAT_EQ(back[0].weight, 0.75);
+  EXPECT_TRUE(back[1].mean.isApprox(b.mean));
+  EXPECT_FLOAT_EQ(back[1].chol(2, 0), 0.5f);
+  EXPECT_FLOAT_EQ(back[1].chol(0, 2), 0.0f);  // upper triangle is not stored
+  EXPECT_THROW(decode_gaussian_mixture(std::span<const float>(p).first(p.size() - 1)), Error);
+}
+
+}  // namespace
+}  // namespace handforge::estimator
