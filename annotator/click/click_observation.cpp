@@ -54,6 +54,16 @@ void ClickObservationOptions::validate() const {
                   std::to_string(centre_offset_m[j]) + ": expected 0..0.05 m");
 }
 
+void check_clicks_inside(const FrameClicks& clicks, const render::CameraIntrinsics& camera) {
+  for (int j = 0; j < render::kJointCount; ++j) {
+    const auto& c = clicks.joints[j];
+    // Pixel (i, j) covers [i - 0.5, i + 0.5): a click anywhere on the image's pixels is inside.
+    if (c && !(c->u >= -0.5 && c->u < camera.width - 0.5 && c->v >= -0.5 && c->v < camera.height - 0.5))
+      throw Error(clicks.where + ": " + std::string(render::joint_name(j)) + " " + pixel_text(c->u, c->v) +
+                  ": outside the " + std::to_string(camera.width) + "x" + std::to_string(camera.height) + " image");
+  }
+}
+
 ClickObservations observe_clicks(const FrameClicks& clicks, const cv::Mat1f& depth_m,
                                  const render::CameraIntrinsics& camera, const ClickObservationOptions& options) {
   options.validate();
@@ -61,14 +71,11 @@ ClickObservations observe_clicks(const FrameClicks& clicks, const cv::Mat1f& dep
     throw Error(clicks.where + ": frame " + clicks.frame + " depth is " + std::to_string(depth_m.cols) + "x" +
                 std::to_string(depth_m.rows) + ", expected the camera's " + std::to_string(camera.width) + "x" +
                 std::to_string(camera.height));
+  check_clicks_inside(clicks, camera);
   ClickObservations out;
   for (int j = 0; j < render::kJointCount; ++j) {
     const auto& c = clicks.joints[j];
     if (!c) continue;
-    // Pixel (i, j) covers [i - 0.5, i + 0.5): a click anywhere on the image's pixels is inside.
-    if (!(c->u >= -0.5 && c->u < camera.width - 0.5 && c->v >= -0.5 && c->v < camera.height - 0.5))
-      throw Error(clicks.where + ": " + std::string(render::joint_name(j)) + " " + pixel_text(c->u, c->v) +
-                  ": outside the " + std::to_string(camera.width) + "x" + std::to_string(camera.height) + " image");
     JointObservation& o = out.joints[j];
     o.uv = {c->u, c->v};
     o.kind = JointClick::kOccluded;

@@ -56,6 +56,10 @@ struct ClickObservationOptions {
 // depth_m: H x W, m, 0 = missing (the frame's depth, as the person saw it); camera: the dataset's.
 // Throws Error "<clicks.where>: <joint> (u, v) = (400.0, 12.0): outside the 320x240 image" for a
 // click outside [-0.5, W - 0.5) x [-0.5, H - 0.5), and for a depth image of another size.
+// The bounds check of observe_clicks alone (no depth needed), to refuse a bad clicks file before
+// any frame is fitted.
+void check_clicks_inside(const FrameClicks& clicks, const render::CameraIntrinsics& camera);
+
 ClickObservations observe_clicks(const FrameClicks& clicks, const cv::Mat1f& depth_m,
                                  const render::CameraIntrinsics& camera,
                                  const ClickObservationOptions& options = {});

@@ -1,0 +1,410 @@
+#include "annotator/track/annotate_dataset.h"
+
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "annotator/click/click_file.h"
+#include "generator/batch/progress.h"
+#include "generator/dataset/dataset_reader.h"
+#include "generator/posedb/pose_database_file.h"
+#include "render/error.h"
+#include "render/hand/default_model.h"
+#include "render/hand/pose_io.h"
+#include "render/image/image_io.h"
+#include "render/io/atomic_file.h"
+
+namespace handforge::annotator {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using JointTargets = std::array<std::optional<Eigen::Vector3d>, render::kJointCount>;
+
+namespace {
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot read");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The joints file of IK mode: frame id -> joints.
+std::map<std::string, JointTargets> read_joints_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot read the joints file");
+  std::map<std::string, JointTargets> out;
+  std::string line;
+  for (uint64_t n = 1; std::getline(in, line); ++n) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = path + ":" + std::to_string(n);
+    json j;
+    try {
+      j = json::parse(line);
+    } catch (const json::parse_error& e) {
+      throw Error(where + ": not a JSON line (" + e.what() + ")");
+    }
+    if (!j.is_object() || !j.contains("frame") || !j.contains("xyz_m"))
+      throw Error(where + ": expected {\"frame\": id, \"xyz_m\": [[x, y, z] | null, x 21]}");
+    std::string frame;
+    if (j["frame"].is_number_unsigned()) frame = generator::frame_id(j["frame"].get<uint64_t>());
+    else if (j["frame"].is_string()) frame = j["frame"].get<std::string>();
+    else throw Error(where + ": frame " + j["frame"].dump() + ": expected a frame id string or index");
+    const json& a = j["xyz_m"];
+    if (!a.is_array() || a.size() != render::kJointCount)
+      throw Error(where + ": xyz_m: expected 21 entries ([x, y, z] in m, or null)");
+    JointTargets t;
+    for (int k = 0; k < render::kJointCount; ++k) {
+      if (a[k].is_null()) continue;
+      if (!a[k].is_array() || a[k].size() != 3 || !a[k][0].is_number() || !a[k][1].is_number() || !a[k][2].is_number())
+        throw Error(where + ": xyz_m[" + std::to_string(k) + "] " + a[k].dump() + ": expected [x, y, z] in m or null");
+      t[k] = Eigen::Vector3d(a[k][0].get<double>(), a[k][1].get<double>(), a[k][2].get<double>());
+    }
+    if (!out.emplace(frame, t).second) throw Error(where + ": frame " + frame + ": appears on an earlier line too");
+  }
+  return out;
+}
+
+JointTargets dataset_joints(const generator::DatasetFrame& f) {
+  JointTargets t;
+  if (!f.joints) return t;
+  for (int j = 0; j < render::kJointCount; ++j)
+    if (f.joints->xyz_m[j].allFinite()) t[j] = f.joints->xyz_m[j];
+  return t;
+}
+
+cv::Mat1f read_frame_depth(const generator::DatasetReader& reader, const generator::DatasetFrame& f, bool noisy) {
+  return render::read_depth_png(reader.path(noisy && f.files.depth_noisy ? *f.files.depth_noisy : f.files.depth));
+}
+
+json identity_json(const AnnotateRunOptions& o, const generator::DatasetInfo& info) {
+  const AnnotateOptions& a = o.annotate;
+  json j = {{"dataset", info.fingerprint()},
+            {"frames", info.count},
+            {"clicks", o.clicks.empty() ? "" : generator::fnv1a64_hex(file_bytes(o.clicks))},
+            {"posedb", o.posedb.empty() ? "" : generator::fnv1a64_hex(file_bytes(o.posedb))},
+            {"joints", o.joints.empty() || o.joints == "dataset" ? o.joints : generator::fnv1a64_hex(file_bytes(o.joints))},
+            {"track", o.track},
+            {"starting_frame", o.starting_frame ? *o.starting_frame : ""},
+            {"side", o.side},
+            {"noisy", o.noisy},
+            {"model", o.model},
+            {"seed", o.seed},
+            {"temporal_weight", o.temporal_weight},
+            {"particles", a.fit.swarm.particles},
+            {"generations", a.fit.swarm.generations},
+            {"nn_seeds", a.nn_seeds},
+            {"nn_k", a.nn.k},
+            {"thresholds", {a.max_energy, a.max_depth_energy, a.max_click3d_mm, a.max_click2d_px, a.min_hand_pixels}},
+            {"labels", a.labels}};
+  return j;
+}
+
+// One unit of work: fit frame `pos` (position in the dataset's frame list), seeded by the fit of
+// frame `prev` when it has one.
+struct Task {
+  size_t pos;
+  std::optional<size_t> prev;
+};
+
+}  // namespace
+
+void AnnotateRunOptions::validate() const {
+  if (data.empty()) throw Error("--data: required (a native dataset folder)");
+  if (out.empty()) throw Error("--out: required (the annotations file, e.g. annotations.jsonl)");
+  if (clicks.empty() && joints.empty()) throw Error("--clicks: required (or --from-joints for IK mode)");
+  if (!clicks.empty() && !joints.empty()) throw Error("--clicks and --from-joints: give one of them");
+  if (!clicks.empty() && posedb.empty()) throw Error("--posedb: required with --clicks (handforge posedb build)");
+  if (side != "auto" && side != "right" && side != "left")
+    throw Error("--side '" + side + "': expected right, left or auto");
+  if (threads < 0) throw Error("--threads " + std::to_string(threads) + ": expected >= 0 (0 = all cores)");
+  if (!(temporal_weight >= 0.0 && std::isfinite(temporal_weight)))
+    throw Error("temporal_weight = " + std::to_string(temporal_weight) + ": expected >= 0");
+  annotate.validate();
+}
+
+std::string labels_dir_for(const std::string& annotations_path) {
+  const fs::path p(annotations_path);
+  return (p.parent_path() / (p.stem().string() + ".labels")).string();
+}
+
+std::string AnnotateSummary::brief_report() const {
+  std::ostringstream s;
+  s << "annotated " << fitted << " of " << dataset_frames << " frames (" << clicked_frames << " with clicks, " << tracked
+    << " tracked), " << flagged << " flagged for review";
+  if (resumed) s << ", " << resumed << " kept from an interrupted run";
+  if (skipped) s << ", " << skipped << " could not be fitted";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "; mean energy %.2f; %.1f s (%.2f frames/s)", mean_energy, seconds, frames_per_second);
+  s << buf << "\n  shape from frame " << (starting_frame.empty() ? "(none: reference)" : starting_frame) << ": "
+    << render::shape_to_json(shape).dump() << "\n  " << out;
+  if (!labels_dir.empty()) s << "\n  " << labels_dir << "/";
+  for (const auto& r : skip_reasons) s << "\n  skipped " << r;
+  return s.str();
+}
+
+AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
+  o.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  AnnotateSummary summary;
+  summary.out = o.out;
+
+  // 1. Inputs.
+  generator::DatasetReader reader(o.data);
+  const render::CameraIntrinsics camera = reader.info().camera;
+  std::vector<generator::DatasetFrame> frames;
+  for (generator::DatasetFrame f; reader.next(f);) frames.push_back(f);
+  summary.dataset_frames = frames.size();
+  std::map<std::string, size_t> position;
+  for (size_t i = 0; i < frames.size(); ++i) position[frames[i].id] = i;
+  auto frame_range = [&] {
+    return frames.empty() ? std::string("none") : frames.front().id + ".." + frames.back().id;
+  };
+
+  std::vector<FrameClicks> clicks;
+  std::map<size_t, const FrameClicks*> clicks_at;
+  if (!o.clicks.empty()) {
+    clicks = read_clicks_file(o.clicks);
+    for (const auto& c : clicks) {
+      auto it = position.find(c.frame);
+      if (it == position.end())
+        throw Error(c.where + ": frame " + c.frame + ": not in the dataset " + o.data + " (frames " + frame_range() + ")");
+      check_clicks_inside(c, camera);
+      clicks_at[it->second] = &c;
+    }
+  }
+  std::map<size_t, JointTargets> joints_at;
+  if (o.joints == "dataset") {
+    for (size_t i = 0; i < frames.size(); ++i)
+      if (frames[i].joints) joints_at[i] = dataset_joints(frames[i]);
+    if (joints_at.empty()) throw Error("--from-joints dataset: " + o.data + " has no frame with joints");
+  } else if (!o.joints.empty()) {
+    for (auto& [id, t] : read_joints_file(o.joints)) {
+      auto it = position.find(id);
+      if (it == position.end())
+        throw Error(o.joints + ": frame " + id + ": not in the dataset " + o.data + " (frames " + frame_range() + ")");
+      joints_at[it->second] = t;
+    }
+  }
+  summary.clicked_frames = o.joints.empty() ? clicks_at.size() : joints_at.size();
+
+  render::Side side = render::Side::kRight;
+  if (o.side == "left") side = render::Side::kLeft;
+  if (o.side == "auto")
+    for (const auto& f : frames)
+      if (f.shape) {
+        side = f.shape->side;
+        break;
+      }
+  const render::HandModel model = render::load_model_or_default(o.model, side);
+  std::optional<generator::PoseDatabase> db;
+  if (!o.posedb.empty()) {
+    db = generator::read_pose_database(o.posedb);
+    db->require_skeleton(generator::skeleton_identity(model), o.posedb, "the hand model " + model.source);
+  }
+
+  tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    // 2. The subject's shape from the starting frame.
+    std::optional<size_t> start;
+    if (o.starting_frame) {
+      auto it = position.find(*o.starting_frame);
+      if (it == position.end())
+        throw Error("--starting-frame " + *o.starting_frame + ": not in the dataset " + o.data + " (frames " +
+                    frame_range() + ")");
+      start = it->second;
+    } else if (o.joints.empty()) {
+      int most = -1;
+      for (const auto& [pos, c] : clicks_at)
+        if (c->visible_count() > most) most = c->visible_count(), start = pos;
+    } else if (!joints_at.empty()) {
+      start = joints_at.begin()->first;
+    }
+    render::HandShape shape;
+    shape.side = side;
+    if (start) {
+      JointTargets target;
+      if (!o.joints.empty()) {
+        if (!joints_at.count(*start)) throw Error("--starting-frame " + frames[*start].id + ": has no joints");
+        target = joints_at[*start];
+      } else {
+        if (!clicks_at.count(*start)) throw Error("--starting-frame " + frames[*start].id + ": has no clicks");
+        const ClickObservations obs = observe_clicks(*clicks_at[*start], read_frame_depth(reader, frames[*start], o.noisy),
+                                                     camera, o.annotate.clicks);
+        for (int j = 0; j < render::kJointCount; ++j)
+          if (obs.joints[j].kind == JointClick::kVisible) target[j] = obs.joints[j].xyz;
+      }
+      IkTarget ik;
+      ik.joints = target;
+      try {
+        shape = fit_shape_to_joints(ik, side, o.annotate.ik).shape;
+        summary.starting_frame = frames[*start].id;
+      } catch (const Error& e) {
+        if (o.starting_frame) throw Error("--starting-frame " + frames[*start].id + ": " + e.what());
+        summary.warnings.push_back("starting frame " + frames[*start].id + ": " + e.what() + " (reference shape used)");
+      }
+    }
+    summary.shape = shape;
+    AnnotateOptions annotate = o.annotate;
+    annotate.fit.swarm.seed = o.seed;
+    if (o.track) annotate.fit.weights.temporal = o.temporal_weight;
+    if (db && db->shared_shape()) annotate.nn.fixed_scale = shape.hand_length / db->shape(0).hand_length;
+    FrameAnnotator annotator(model, shape, db ? &*db : nullptr, camera, annotate);
+
+    // 3. The work list.
+    std::vector<Task> tasks;
+    auto has_input = [&](size_t pos) { return o.joints.empty() ? clicks_at.count(pos) > 0 : joints_at.count(pos) > 0; };
+    if (!o.track) {
+      for (size_t i = 0; i < frames.size(); ++i)
+        if (has_input(i)) tasks.push_back({i, std::nullopt});
+    } else {
+      std::vector<std::vector<size_t>> groups;
+      std::map<int64_t, size_t> group_of;
+      for (size_t i = 0; i < frames.size(); ++i) {
+        auto [it, fresh] = group_of.emplace(frames[i].sequence, groups.size());
+        if (fresh) groups.emplace_back();
+        groups[it->second].push_back(i);
+      }
+      for (const auto& g : groups) {
+        auto first = std::find_if(g.begin(), g.end(), has_input);
+        if (first == g.end()) continue;
+        const size_t c = static_cast<size_t>(first - g.begin());
+        for (size_t k = c; k < g.size(); ++k) tasks.push_back({g[k], k > c ? std::optional<size_t>(g[k - 1]) : std::nullopt});
+        for (size_t k = c; k-- > 0;) tasks.push_back({g[k], g[k + 1]});
+      }
+    }
+
+    // Resume.
+    const std::string partial = o.out + ".partial";
+    const std::string labels_dir = annotate.labels ? labels_dir_for(o.out) : "";
+    summary.labels_dir = labels_dir;
+    const json identity = identity_json(o, reader.info());
+    std::map<size_t, std::pair<AnnotationRecord, std::string>> done;  // pos -> record, its line
+    if (fs::exists(partial)) {
+      std::ifstream in(partial);
+      std::string line;
+      bool same = false;
+      if (std::getline(in, line)) {
+        try {
+          same = json::parse(line).value("identity", json()) == identity;
+        } catch (const json::parse_error&) {
+        }
+      }
+      if (same)
+        for (uint64_t n = 2; std::getline(in, line); ++n) {
+          try {
+            AnnotationRecord r = record_from_json(json::parse(line), partial + ":" + std::to_string(n));
+            auto it = position.find(r.frame);
+            if (it != position.end()) done[it->second] = {std::move(r), line};
+          } catch (const std::exception&) {
+            break;  // a torn last line from the interruption
+          }
+        }
+      if (!same) fs::remove(partial);
+    }
+    summary.resumed = done.size();
+    if (!labels_dir.empty()) fs::create_directories(labels_dir);
+    if (!fs::exists(partial)) {
+      std::ofstream(partial, std::ios::trunc) << json{{"identity", identity}}.dump() << "\n";
+    } else {
+      // Rewrite the kept records, dropping any torn line, before appending.
+      const std::string tmp = render::temporary_path(partial);
+      {
+        std::ofstream w(tmp, std::ios::trunc);
+        w << json{{"identity", identity}}.dump() << "\n";
+        for (const auto& [pos, rec] : done) w << rec.second << "\n";
+      }
+      render::commit_temporary(tmp, partial);
+    }
+    std::ofstream append(partial, std::ios::app);
+    if (!append) throw Error(partial + ": cannot write");
+
+    uint64_t already = 0;
+    for (const auto& t : tasks) already += done.count(t.pos);
+    generator::Progress progress("annotate", tasks.size(), already, o.progress);
+    const auto fit_start = std::chrono::steady_clock::now();
+    uint64_t computed = 0;
+    // The latest fit along the chain (tracking): a frame that fails keeps its predecessor's.
+    std::map<size_t, render::HandPose> chain_pose;
+    for (const auto& task : tasks) {
+      if (o.cancel && o.cancel->load()) {
+        summary.stopped = "interrupted";
+        break;
+      }
+      std::optional<render::HandPose> previous;
+      if (task.prev) {
+        auto it = chain_pose.find(*task.prev);
+        if (it != chain_pose.end()) previous = it->second;
+      }
+      if (auto it = done.find(task.pos); it != done.end()) {
+        chain_pose[task.pos] = it->second.first.pose;
+        continue;
+      }
+      const generator::DatasetFrame& f = frames[task.pos];
+      FrameInput in;
+      in.frame = f.id;
+      in.index = f.index;
+      in.depth = read_frame_depth(reader, f, o.noisy);
+      if (auto c = clicks_at.find(task.pos); c != clicks_at.end()) in.clicks = c->second;
+      if (auto j = joints_at.find(task.pos); j != joints_at.end()) in.joints = j->second;
+      in.previous = previous;
+      std::string why;
+      std::optional<FrameFit> fit = annotator.fit(in, &why);
+      progress.add();
+      if (!fit) {
+        if (previous) chain_pose[task.pos] = *previous;
+        ++summary.skipped;
+        if (summary.skip_reasons.size() < 20) summary.skip_reasons.push_back(f.id + ": " + why);
+        continue;
+      }
+      if (!labels_dir.empty()) {
+        render::write_label_png(labels_dir + "/" + f.id + ".png", fit->labels);
+        fit->record.labels = fs::path(labels_dir).filename().string() + "/" + f.id + ".png";
+      }
+      const std::string line = record_to_json(fit->record).dump();
+      append << line << "\n";
+      append.flush();
+      if (!append) throw Error(partial + ": write error");
+      chain_pose[task.pos] = fit->record.pose;
+      done[task.pos] = {std::move(fit->record), line};
+      ++computed;
+    }
+    progress.finish();
+    append.close();
+    const double fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
+    summary.frames_per_second = computed > 0 && fit_seconds > 0 ? computed / fit_seconds : 0.0;
+    if (!summary.stopped.empty()) return;
+
+    // 4. OUT in frame order, atomically.
+    const std::string tmp = render::temporary_path(o.out);
+    {
+      std::ofstream w(tmp, std::ios::binary | std::ios::trunc);
+      if (!w) throw Error(o.out + ": cannot write the annotations file");
+      double energy = 0.0;
+      for (const auto& [pos, rec] : done) {
+        w << rec.second << "\n";
+        summary.fitted++;
+        summary.tracked += rec.first.source == "tracked";
+        summary.flagged += rec.first.flagged();
+        energy += rec.first.energy.total;
+        for (const auto& warn : rec.first.warnings) summary.warnings.push_back(warn);
+      }
+      summary.mean_energy = summary.fitted ? energy / summary.fitted : 0.0;
+      if (!w) throw Error(o.out + ": write error");
+    }
+    render::commit_temporary(tmp, o.out);
+    fs::remove(partial);
+    summary.complete = true;
+  });
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+}  // namespace handforge::annotator

@@ -1,0 +1,88 @@
+#pragma once
+// `handforge annotate fit`: annotates the frames of a native dataset (a real capture imported with
+// `handforge dataset import`, or any generated one) from a person's clicks (or from given 3D joints,
+// IK mode), optionally tracking through sequences (DESIGN.md §7 step 6).
+//
+// Order of work:
+//   1. Inputs are checked before anything is fitted: clicks naming unknown frames, clicks outside
+//      the image, a joints file naming unknown frames, a pose database built for another skeleton
+//      are refused with one line naming the file (and line).
+//   2. The subject's shape (thesis §4.1.1 step 2): fitted by IK (fit_shape_to_joints) to the visible
+//      clicks of the starting frame (`starting_frame`; by default the clicked frame with the most
+//      visible clicks, the earliest on ties), or to its given joints in joints mode. The pose
+//      database's scale is then fixed to subject / database hand length.
+//   3. Frames. Without tracking: every frame with clicks (or joints), independently. With tracking:
+//      each sequence (the dataset's `sequence` ids; frames without one form a single sequence in
+//      file order) holding at least one clicked frame is fitted from its first clicked frame to its
+//      end, each frame seeded by the previous frame's fit plus its own clicks' NN matches, then
+//      backwards from there to the sequence's start. Frames whose energy or click residual is high
+//      are flagged (annotation_record.h) for a person to correct.
+//   4. Output: OUT (JSONL, one annotation_record.h line per fitted frame, in frame order) and the
+//      transferred part labels as 8-bit PNGs in OUT's folder: <stem>.labels/<id>.png (the dataset
+//      itself is left untouched, so read-only captures and shared datasets can be annotated).
+// Resumable: each fitted frame's labels are written atomically, then its record is appended to
+// OUT.partial (the record is the completion marker); a run on the same inputs and options continues
+// after the last complete record, an interrupted run's changed inputs start over. OUT is written
+// atomically at the end. The bytes depend on inputs and seed only, at any thread count.
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "annotator/track/frame_annotator.h"
+
+namespace handforge::annotator {
+
+struct AnnotateRunOptions {
+  std::string data;        // native dataset folder
+  std::string clicks;      // clicks file (click_file.h); required unless joints is set
+  std::string posedb;      // pose database file (`handforge posedb build`); required with clicks
+  std::string out;         // annotations file, e.g. out/annotations.jsonl
+  // IK mode: "dataset" = each frame's own joints (imported labels), or a JSONL file of lines
+  // {"frame": "00000042", "xyz_m": [[x, y, z] | null, x 21]} (m, camera frame, canonical joints).
+  std::string joints;
+  bool track = false;
+  std::optional<std::string> starting_frame;  // frame id for the shape (step 2 above)
+  std::string side = "auto";  // right | left | auto (the dataset's recorded side, else right)
+  bool noisy = true;          // fit the noisy depth where a frame has one (synthetic tests: the sensor's view)
+  std::string model;          // hand model file ("" = the default hand)
+  int threads = 0;            // 0 = all cores
+  uint64_t seed = 1;          // the swarm's seed
+  bool progress = true;
+  const std::atomic<bool>* cancel = nullptr;  // stop after the current frame
+  AnnotateOptions annotate;
+  // Tracking: the temporal term's weight (pose_fitter.h, per mm of joint motion) for tracked runs.
+  double temporal_weight = 0.05;
+
+  void validate() const;  // throws Error naming the option (--data, --clicks, ...)
+};
+
+struct AnnotateSummary {
+  std::string out;
+  std::string labels_dir;        // where the label PNGs went ("" when labels are off)
+  uint64_t dataset_frames = 0;
+  uint64_t clicked_frames = 0;   // frames with clicks (or joints)
+  uint64_t fitted = 0;           // records in OUT
+  uint64_t tracked = 0;          // of which fitted without clicks of their own
+  uint64_t flagged = 0;          // with a review flag
+  uint64_t resumed = 0;          // records kept from an interrupted run
+  uint64_t skipped = 0;          // frames that could not be fitted (see skip_reasons)
+  std::vector<std::string> skip_reasons;  // "00000003: ..." (at most 20)
+  std::vector<std::string> warnings;      // clicks demoted to occluded, ...
+  std::string starting_frame;
+  render::HandShape shape;       // the subject's shape used
+  double mean_energy = 0.0;
+  double seconds = 0.0;
+  double frames_per_second = 0.0;
+  bool complete = false;         // OUT written
+  std::string stopped;           // "interrupted" when cancelled
+  std::string brief_report() const;  // a few lines for people
+};
+
+AnnotateSummary annotate_dataset(const AnnotateRunOptions& options);
+
+// "<dir>/<stem>.labels" for an annotations file "<dir>/<stem>.jsonl" (any extension).
+std::string labels_dir_for(const std::string& annotations_path);
+
+}  // namespace handforge::annotator

@@ -1,0 +1,182 @@
+#include "annotator/track/frame_annotator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/error.h"
+#include "render/hand/kinematics.h"
+
+namespace handforge::annotator {
+
+namespace {
+
+void require_positive(double v, const std::string& field) {
+  if (!(v > 0.0) || !std::isfinite(v)) throw Error("annotate." + field + " = " + std::to_string(v) + ": expected > 0");
+}
+
+std::array<Eigen::Vector3d, render::kJointCount> uvd_of(const render::CameraIntrinsics& camera,
+                                                        const std::array<Eigen::Vector3d, render::kJointCount>& xyz) {
+  std::array<Eigen::Vector3d, render::kJointCount> uvd;
+  for (int j = 0; j < render::kJointCount; ++j) {
+    if (xyz[j].z() > 0.0) {
+      const Eigen::Vector2d uv = camera.project(xyz[j]);
+      uvd[j] = {uv.x(), uv.y(), xyz[j].z() * 1000.0};
+    } else {
+      uvd[j] = {NAN, NAN, xyz[j].z() * 1000.0};
+    }
+  }
+  return uvd;
+}
+
+SegmentationHints hints_from(const std::array<Eigen::Vector3d, render::kJointCount>& joints) {
+  SegmentationHints h;
+  for (int j = 0; j < render::kJointCount; ++j) h.joints[j] = joints[j];
+  return h;
+}
+
+}  // namespace
+
+void AnnotateOptions::validate() const {
+  clicks.validate();
+  segmentation.validate();
+  nn.validate();
+  fit.validate();
+  ik.validate();
+  transfer.validate();
+  if (nn_seeds < 1 || nn_seeds > 64) throw Error("annotate.nn_seeds = " + std::to_string(nn_seeds) + ": expected 1..64");
+  require_positive(max_energy, "max_energy");
+  require_positive(max_depth_energy, "max_depth_energy");
+  require_positive(max_click3d_mm, "max_click3d_mm");
+  require_positive(max_click2d_px, "max_click2d_px");
+  if (min_hand_pixels < 0) throw Error("annotate.min_hand_pixels = " + std::to_string(min_hand_pixels) + ": expected >= 0");
+}
+
+std::array<Eigen::Vector3d, render::kJointCount> fitted_joints(const render::HandModel& model,
+                                                               const render::HandShape& shape,
+                                                               const render::HandPose& pose) {
+  const std::optional<render::HandShape> s = model.shape ? std::optional<render::HandShape>(shape) : std::nullopt;
+  return render::forward_kinematics(model.skeleton_for(s), pose).joints;
+}
+
+FrameAnnotator::FrameAnnotator(const render::HandModel& model, const render::HandShape& shape,
+                               const generator::PoseDatabase* db, const render::CameraIntrinsics& camera,
+                               const AnnotateOptions& options)
+    : model_(model), shape_(shape), db_(db), camera_(camera), options_(options) {
+  options_.validate();
+  options_.nn.side = shape.side;
+  fitter_ = std::make_unique<PoseFitter>(model_, model_.shape ? std::optional<render::HandShape>(shape_) : std::nullopt,
+                                         options_.fit);
+  if (options_.labels) renderer_ = std::make_unique<render::HandRenderer>(model_);
+}
+
+FrameAnnotator::~FrameAnnotator() = default;
+
+std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* why) {
+  if (in.depth.cols != camera_.width || in.depth.rows != camera_.height)
+    throw Error("frame " + in.frame + ": depth is " + std::to_string(in.depth.cols) + "x" + std::to_string(in.depth.rows) +
+                ", expected the camera's " + std::to_string(camera_.width) + "x" + std::to_string(camera_.height));
+  auto skip = [&](const std::string& reason) -> std::optional<FrameFit> {
+    if (why) *why = reason;
+    return std::nullopt;
+  };
+  FrameFit out;
+  AnnotationRecord& r = out.record;
+  r.frame = in.frame;
+  r.index = in.index;
+  const std::optional<render::HandShape> fit_shape =
+      model_.shape ? std::optional<render::HandShape>(shape_) : std::nullopt;
+
+  ClickObservations obs;
+  if (in.clicks) {
+    obs = observe_clicks(*in.clicks, in.depth, camera_, options_.clicks);
+    r.warnings = obs.warnings;
+    if (!obs.warnings.empty()) r.flags.push_back(kFlagMissingDepth);
+  }
+  r.visible_clicks = obs.count(JointClick::kVisible);
+  r.occluded_clicks = obs.count(JointClick::kOccluded);
+
+  FitTarget target;
+  target.camera = camera_;
+  target.previous = in.previous;
+  for (int j = 0; j < render::kJointCount; ++j) {
+    if (obs.joints[j].kind == JointClick::kVisible) target.joints_xyz[j] = obs.joints[j].xyz;
+    if (obs.joints[j].kind == JointClick::kOccluded) target.joints_uv[j] = obs.joints[j].uv;
+  }
+
+  if (in.joints) {
+    // Joints mode: IK on the given joints, seeded by the previous fit (thesis §7.7).
+    IkTarget ik;
+    ik.joints = *in.joints;
+    const IkResult fitted = fit_ik(ik, shape_, options_.ik, in.previous);
+    r.source = "joints";
+    r.pose = fitted.pose;
+    const auto joints = fitted_joints(model_, shape_, r.pose);
+    const SegmentationResult seg = segment_hand(in.depth, camera_, options_.segmentation, hints_from(joints));
+    target.depth = seg.depth;
+    for (int j = 0; j < render::kJointCount; ++j) target.joints_xyz[j] = (*in.joints)[j];
+    finish(in, target, seg.mask, obs, out);
+    return out;
+  }
+
+  std::vector<render::HandPose> seeds;
+  std::optional<std::array<Eigen::Vector3d, render::kJointCount>> estimate;
+  if (r.visible_clicks >= 3 && db_) {
+    const NnFitResult nn = nn_fit(*db_, obs, camera_, options_.nn, in.clicks->where);
+    for (int k = 0; k < std::min<int>(options_.nn_seeds, static_cast<int>(nn.candidates.size())); ++k)
+      seeds.push_back(nn.candidates[k].pose);
+    estimate = nn.joints;
+    r.nn = NnSummary{nn.candidates.front().match.index, nn.candidates.front().match.rms_m * 1000.0,
+                     static_cast<int>(nn.candidates.size())};
+  }
+  if (in.previous) {
+    seeds.push_back(*in.previous);
+    if (!estimate) estimate = fitted_joints(model_, shape_, *in.previous);
+  }
+  if (seeds.empty())
+    return skip(r.visible_clicks < 3 ? std::to_string(r.visible_clicks) +
+                                           " visible clicks with depth (the pose database needs 3) and no previous fit"
+                                     : "no pose database given");
+  r.source = in.clicks && obs.count(JointClick::kNone) < render::kJointCount ? "clicks" : "tracked";
+
+  const SegmentationResult seg = segment_hand(in.depth, camera_, options_.segmentation, hints_from(*estimate));
+  target.depth = seg.depth;
+  const PoseFitResult fitted = fitter_->fit(target, seeds);
+  out.fit = fitted.summary;
+  r.pose = fitted.pose;
+  finish(in, target, seg.mask, obs, out);
+  return out;
+}
+
+void FrameAnnotator::finish(const FrameInput& in, const FitTarget& target, const cv::Mat1b& foreground,
+                            const ClickObservations& obs, FrameFit& out) {
+  AnnotationRecord& r = out.record;
+  r.shape = shape_;
+  r.xyz_m = fitted_joints(model_, shape_, r.pose);
+  r.uvd = uvd_of(camera_, r.xyz_m);
+  r.energy = fitter_->energy(target, r.pose);
+  out.foreground = foreground;
+  // Click residuals against the clicks themselves (joints mode: the given joints count as clicks).
+  double s3 = 0.0, s2 = 0.0;
+  int n3 = 0, n2 = 0;
+  for (int j = 0; j < render::kJointCount; ++j) {
+    if (target.joints_xyz[j]) s3 += (r.xyz_m[j] - *target.joints_xyz[j]).norm() * 1000.0, ++n3;
+    if (obs.joints[j].kind == JointClick::kOccluded && r.xyz_m[j].z() > 0.0)
+      s2 += (camera_.project(r.xyz_m[j]) - obs.joints[j].uv).norm(), ++n2;
+  }
+  if (n3) r.residual3d_mm = s3 / n3;
+  if (n2) r.residual2d_px = s2 / n2;
+  if (r.energy.total > options_.max_energy || r.energy.depth > options_.max_depth_energy)
+    r.flags.push_back(kFlagHighEnergy);
+  if ((r.residual3d_mm && *r.residual3d_mm > options_.max_click3d_mm) ||
+      (r.residual2d_px && *r.residual2d_px > options_.max_click2d_px))
+    r.flags.push_back(kFlagHighClickResidual);
+  if (cv::countNonZero(foreground) < options_.min_hand_pixels) r.flags.push_back(kFlagSmallHand);
+  if (options_.labels) {
+    const std::optional<render::HandShape> s = model_.shape ? std::optional<render::HandShape>(shape_) : std::nullopt;
+    const render::HandRenderResult rendered = renderer_->render(r.pose, s, camera_);
+    out.labels = transfer_labels(rendered.image.labels, foreground, options_.transfer);
+  }
+  (void)in;
+}
+
+}  // namespace handforge::annotator

@@ -1,0 +1,98 @@
+#pragma once
+// The fit of one frame (DESIGN.md §7, thesis §4.1.1): clicks -> pose database match (steps 3-5,
+// annotator/nn/nn_fit.h) -> segmentation with the match's wrist (annotator/segment/) -> PSO
+// refinement seeded with the matches and the previous frame's fit (annotator/fit/pose_fitter.h) ->
+// joints, energy, review flags -> the fitted model's labels transferred to the real foreground
+// (annotator/transfer/). In joints mode (IK, thesis §7.7) the pose comes from fit_ik on given 3D
+// joints instead, and the energy is evaluated at it.
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "annotator/click/click_file.h"
+#include "annotator/click/click_observation.h"
+#include "annotator/fit/ik_fit.h"
+#include "annotator/fit/pose_fitter.h"
+#include "annotator/nn/nn_fit.h"
+#include "annotator/segment/hand_segmentation.h"
+#include "annotator/track/annotation_record.h"
+#include "annotator/transfer/label_transfer.h"
+#include "generator/posedb/pose_database.h"
+#include "render/hand/hand_mesh.h"
+#include "render/raycast/hand_renderer.h"
+
+namespace handforge::annotator {
+
+struct AnnotateOptions {
+  ClickObservationOptions clicks;
+  SegmentationOptions segmentation;
+  NnFitOptions nn;
+  PoseFitOptions fit;             // PSO: 64 x 30 (FORTH) by default
+  IkOptions ik;                   // joints mode and the starting frame's shape
+  LabelTransferOptions transfer;
+  int nn_seeds = 4;               // best NN candidates seeding the swarm, 1..64
+  // Review thresholds (a frame above any is flagged, annotation_record.h):
+  double max_energy = 12.0;       // total fit energy E (pose_fitter.h units)
+  double max_depth_energy = 8.0;  // the depth term alone, mm per observed pixel
+  double max_click3d_mm = 10.0;   // mean distance of the fitted joints to the visible clicks
+  double max_click2d_px = 8.0;    // mean pixel distance to the occluded clicks
+  int min_hand_pixels = 100;      // segmentations smaller than this are flagged
+  bool labels = true;             // render and transfer part labels
+
+  void validate() const;  // every part's validate(); thresholds > 0; nn_seeds in range
+};
+
+// Per-frame inputs beyond the depth.
+struct FrameInput {
+  std::string frame;   // frame id
+  uint64_t index = 0;
+  cv::Mat1f depth;     // H x W, m, 0 = missing: the raw frame (background and all)
+  const FrameClicks* clicks = nullptr;  // this frame's clicks, if any
+  // Joints mode: target joints (m, camera frame), missing ones nullopt.
+  std::optional<std::array<std::optional<Eigen::Vector3d>, render::kJointCount>> joints;
+  std::optional<render::HandPose> previous;  // the previous frame's fit (tracking)
+};
+
+struct FrameFit {
+  AnnotationRecord record;
+  cv::Mat1b labels;      // H x W transferred part labels (empty when options.labels is off)
+  cv::Mat1b foreground;  // H x W segmentation mask
+  PoseFitSummary fit;    // the PSO's summary (zero in joints mode)
+};
+
+class FrameAnnotator {
+ public:
+  // model: of the hand's side (render::load_model_or_default); shape: the subject's (starting frame);
+  // db: needed for frames with clicks (may be null in joints mode). The database must outlive this.
+  FrameAnnotator(const render::HandModel& model, const render::HandShape& shape,
+                 const generator::PoseDatabase* db, const render::CameraIntrinsics& camera,
+                 const AnnotateOptions& options);
+  ~FrameAnnotator();
+
+  // nullopt when the frame cannot be fitted: no previous fit and fewer than 3 visible clicks with
+  // depth (the reason is in `why`). Throws Error on bad input (clicks outside the image, ...).
+  std::optional<FrameFit> fit(const FrameInput& input, std::string* why = nullptr);
+
+  const render::HandShape& shape() const { return shape_; }
+
+ private:
+  void finish(const FrameInput& input, const FitTarget& target, const cv::Mat1b& foreground,
+              const ClickObservations& obs, FrameFit& out);
+
+  render::HandModel model_;
+  render::HandShape shape_;
+  const generator::PoseDatabase* db_;
+  render::CameraIntrinsics camera_;
+  AnnotateOptions options_;
+  std::unique_ptr<PoseFitter> fitter_;
+  std::unique_ptr<render::HandRenderer> renderer_;  // labels at the fitted pose (one thread)
+};
+
+// Joints (m, camera frame) of `pose` with `shape` on `model`.
+std::array<Eigen::Vector3d, render::kJointCount> fitted_joints(const render::HandModel& model,
+                                                               const render::HandShape& shape,
+                                                               const render::HandPose& pose);
+
+}  // namespace handforge::annotator
