@@ -13,6 +13,7 @@
 #include "render/error.h"
 #include "render/hand/default_model.h"
 #include "render/hand/skinning.h"
+#include "render/raycast/coverage.h"
 #include "render/raycast/hand_renderer.h"
 #include "render/raycast/primitive_meshes.h"
 
@@ -127,6 +128,21 @@ void BM_BvhUpdate(benchmark::State& state) {
   for (auto _ : state) caster.update_vertices(GeometryRole::kHand, posed[i++ % posed.size()]);
 }
 BENCHMARK(BM_BvhUpdate)->ArgName("refit")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+
+// Coverage of the posed default mesh (the exact culling of HandRenderer), 320x240, one core.
+void BM_Coverage(benchmark::State& state) {
+  std::vector<VerticesF> posed;
+  for (int k = 0; k < 8; ++k) posed.push_back(pose_mesh(model(), poses()[k]));
+  const CameraIntrinsics camera = camera_of(320);
+  Coverage coverage(camera);
+  size_t i = 0;
+  for (auto _ : state) {
+    coverage.reset(camera);
+    coverage.add(posed[i++ % posed.size()], model().mesh.triangles);
+    benchmark::DoNotOptimize(coverage.mask().data);
+  }
+}
+BENCHMARK(BM_Coverage)->Unit(benchmark::kMicrosecond);
 
 // Rays only (culled box, 320x240) against a fixed pose. Args: trace mode, refit-quality BVH (1) or
 // a full-quality build (0).

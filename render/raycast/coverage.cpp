@@ -13,6 +13,15 @@ constexpr float kMinZ = 1e-3f;
 // rectangle is counted as inside, so rounding can never drop a hit (costs no extra pixels in practice).
 constexpr float kSlackPx = 1e-3f;
 constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// floor / ceil to int without a libm call (x86-64 without SSE4.1 has no rounding instruction);
+// values are clamped far outside any image first, so the conversion cannot overflow.
+int floor_index(float x) {
+  x = std::clamp(x, -1e6f, 1e6f);
+  const int i = static_cast<int>(x);
+  return i - (x < static_cast<float>(i));
+}
+int ceil_index(float x) { return -floor_index(-x); }
 }  // namespace
 
 void Coverage::reset(const CameraIntrinsics& camera) {
@@ -45,16 +54,21 @@ void Coverage::add(const VerticesF& vertices, const TrianglesI& triangles) {
   const int w = camera_.width, h = camera_.height;
   const auto fx = static_cast<float>(camera_.fx), fy = static_cast<float>(camera_.fy);
   const auto cx = static_cast<float>(camera_.cx), cy = static_cast<float>(camera_.cy);
-  projected_.resize(2 * static_cast<size_t>(vertices.rows()));
+  // Per vertex: u, v and the first / last pixel centre column and row its slack interval reaches.
+  // Since floor and ceil are monotonic, a triangle's pixel range is the min / max of its vertices'
+  // (ceil(min u - s) = min ceil(u_i - s)), so the rounding is done once per vertex, not per triangle.
+  const Eigen::Index n = vertices.rows();
+  projected_.resize(static_cast<size_t>(n));
   bool behind = false;
   float min_z = kInf;
-  for (Eigen::Index i = 0; i < vertices.rows(); ++i) {
+  for (Eigen::Index i = 0; i < n; ++i) {
     const float z = vertices(i, 2);
     behind |= !(z > kMinZ);
     min_z = std::min(min_z, z);
     const float inv = 1.0f / z;
-    projected_[2 * i] = fx * vertices(i, 0) * inv + cx;
-    projected_[2 * i + 1] = fy * vertices(i, 1) * inv + cy;
+    const float u = fx * vertices(i, 0) * inv + cx, v = fy * vertices(i, 1) * inv + cy;
+    projected_[i] = {u, ceil_index(u - kSlackPx), floor_index(u + kSlackPx), ceil_index(v - kSlackPx),
+                     floor_index(v + kSlackPx)};
   }
   if (behind) {
     cover_all();
@@ -62,21 +76,21 @@ void Coverage::add(const VerticesF& vertices, const TrianglesI& triangles) {
   }
   min_depth_ = std::min(min_depth_, min_z);
   for (Eigen::Index t = 0; t < triangles.rows(); ++t) {
-    const float* a = &projected_[2 * triangles(t, 0)];
-    const float* b = &projected_[2 * triangles(t, 1)];
-    const float* c = &projected_[2 * triangles(t, 2)];
-    const float u_lo = std::min({a[0], b[0], c[0]}), u_hi = std::max({a[0], b[0], c[0]});
-    const float v_lo = std::min({a[1], b[1], c[1]}), v_hi = std::max({a[1], b[1], c[1]});
+    const Projected& a = projected_[triangles(t, 0)];
+    const Projected& b = projected_[triangles(t, 1)];
+    const Projected& c = projected_[triangles(t, 2)];
     // Pixel centres are at integer (u, v): the rows and columns inside the rectangle.
-    const int ya = std::max(0, static_cast<int>(std::ceil(v_lo - kSlackPx)));
-    const int yb = std::min(h - 1, static_cast<int>(std::floor(v_hi + kSlackPx)));
+    const int ya = std::max(0, std::min(a.row_first, std::min(b.row_first, c.row_first)));
+    const int yb = std::min(h - 1, std::max(a.row_last, std::max(b.row_last, c.row_last)));
     if (ya > yb) continue;
-    const int xa = std::max(0, static_cast<int>(std::ceil(u_lo - kSlackPx)));
-    const int xb = std::min(w - 1, static_cast<int>(std::floor(u_hi + kSlackPx)));
+    const int xa = std::max(0, std::min(a.column_first, std::min(b.column_first, c.column_first)));
+    const int xb = std::min(w - 1, std::max(a.column_last, std::max(b.column_last, c.column_last)));
+    const float u_lo = std::min(a.u, std::min(b.u, c.u)), u_hi = std::max(a.u, std::max(b.u, c.u));
     for (int y = ya; y <= yb; ++y) {
       row_min_u_[y] = std::min(row_min_u_[y], u_lo);
       row_max_u_[y] = std::max(row_max_u_[y], u_hi);
-      if (xa <= xb) std::fill(mask_[y] + xa, mask_[y] + xb + 1, uchar{255});
+      uchar* m = mask_[y];
+      for (int x = xa; x <= xb; ++x) m[x] = 255;  // 0-3 pixels typically: no memset call
     }
     if (xa > xb) continue;
     x0_ = std::min(x0_, xa), x1_ = std::max(x1_, xb + 1);

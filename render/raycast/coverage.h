@@ -46,7 +46,12 @@ class Coverage {
   int x0_, y0_, x1_, y1_;  // bounds of the covered pixels, [x0, x1) x [y0, y1)
   bool unbounded_ = false;
   float min_depth_ = 0.0f;
-  std::vector<float> projected_;  // scratch: u, v per vertex
+  // Scratch per vertex: u and the pixel-centre columns / rows its slack interval reaches.
+  struct Projected {
+    float u;
+    int column_first, column_last, row_first, row_last;
+  };
+  std::vector<Projected> projected_;
 };
 
 }  // namespace handforge::render
