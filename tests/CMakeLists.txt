@@ -12,5 +12,10 @@ foreach(module render generator estimator annotator)
     HANDFORGE_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets"
     HANDFORGE_CLI="$<TARGET_FILE:handforge>")
   add_dependencies(test_${module} handforge)
-  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+                       TEST_FILTER "-MeshBuilder.*")
 endforeach()
+# The MeshBuilder tests share one built default mesh (about 10 s to mesh, 5x that under the
+# sanitizers): one process for the whole suite builds it once instead of once per test.
+add_test(NAME MeshBuilder COMMAND test_render --gtest_filter=MeshBuilder.*)
+set_tests_properties(MeshBuilder PROPERTIES TIMEOUT 1200)
