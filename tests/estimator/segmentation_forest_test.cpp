@@ -16,7 +16,7 @@ SegmentationTrainingOptions small_segmentation() {
   o.forest.trees = 2;
   o.forest.tree.max_depth = 10;
   o.forest.tree.search.candidate_features = 60;
-  o.pixels_per_frame = 100;
+  o.pixels_per_frame = 60;
   o.forest.seed = 2;
   return o;
 }
