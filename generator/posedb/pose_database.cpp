@@ -73,6 +73,85 @@ void atomic_min(std::atomic<double>& a, double v) {
   }
 }
 
+// The float lower-bound kernel over one block of 16 poses (GCC/Clang vector extensions: one AVX-512
+// register, or four SSE ones). Per lane: H'' = sum_k x^_k y_k^T with the observation centred and
+// scaled to unit norm (so lambda'' = lambda / sqrt(Gx) <= sqrt(Gy)), Gy = sum |y|^2 - |sum y|^2 / m,
+// then kNewton Newton steps on Horn's quartic from the upper bound (Gy + c^2) / (2 c) >= sqrt(Gy)
+// (AM-GM, c^2 = the expected Gy), which stay above the largest root; no square root per lane.
+// Output: a lower bound of each lane's residual (m^2), before the rounding margin.
+typedef float Lanes __attribute__((vector_size(64)));
+static_assert(sizeof(Lanes) == 16 * sizeof(float));
+
+struct BoundQuery {
+  const float* xs;    // m x 3, centred observation / sqrt(Gx)
+  const int* joints;  // m masked joint indices
+  int m;
+  double gx;          // m^2
+  bool free_scale;
+  double s0;          // fixed scale
+  float c;            // AM-GM centre: sqrt of the expected Gy (m)
+};
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("avx512f", "avx2", "default")))
+#endif
+void block_bounds(const float* block, const BoundQuery& q, float* out) {
+  constexpr int kNewton = 4;
+  const Lanes zero = {};
+  Lanes h0 = zero, h1 = zero, h2 = zero, h3 = zero, h4 = zero, h5 = zero, h6 = zero, h7 = zero, h8 = zero;
+  Lanes sy0 = zero, sy1 = zero, sy2 = zero, syy = zero;
+  for (int k = 0; k < q.m; ++k) {
+    const float* p = block + q.joints[k] * 3 * 16;
+    Lanes y0, y1, y2;
+    __builtin_memcpy(&y0, p, sizeof y0);
+    __builtin_memcpy(&y1, p + 16, sizeof y1);
+    __builtin_memcpy(&y2, p + 32, sizeof y2);
+    const float x0 = q.xs[3 * k], x1 = q.xs[3 * k + 1], x2 = q.xs[3 * k + 2];
+    h0 += x0 * y0, h1 += x0 * y1, h2 += x0 * y2;
+    h3 += x1 * y0, h4 += x1 * y1, h5 += x1 * y2;
+    h6 += x2 * y0, h7 += x2 * y1, h8 += x2 * y2;
+    sy0 += y0, sy1 += y1, sy2 += y2;
+    syy += y0 * y0 + y1 * y1 + y2 * y2;
+  }
+  const float inv_m = 1.0f / static_cast<float>(q.m);
+  Lanes gy = syy - (sy0 * sy0 + sy1 * sy1 + sy2 * sy2) * inv_m;
+  gy = gy > 1e-20f ? gy : 1e-20f;
+  // Key matrix (similarity_alignment.cpp) and its determinant by the 2 x 2 minors of rows 0-1, 2-3.
+  const Lanes k00 = h0 + h4 + h8, k01 = h5 - h7, k02 = h6 - h2, k03 = h1 - h3;
+  const Lanes k11 = h0 - h4 - h8, k12 = h1 + h3, k13 = h6 + h2;
+  const Lanes k22 = h4 - h0 - h8, k23 = h5 + h7;
+  const Lanes k33 = h8 - h0 - h4;
+  const Lanes s0m = k00 * k11 - k01 * k01, s1m = k00 * k12 - k01 * k02, s2m = k00 * k13 - k01 * k03;
+  const Lanes s3m = k01 * k12 - k11 * k02, s4m = k01 * k13 - k11 * k03, s5m = k02 * k13 - k12 * k03;
+  const Lanes c5 = k22 * k33 - k23 * k23, c4 = k12 * k33 - k13 * k23, c3 = k12 * k23 - k13 * k22;
+  const Lanes c2m = k02 * k33 - k03 * k23, c1m = k02 * k23 - k03 * k22, c0m = k02 * k13 - k03 * k12;
+  const Lanes c0 = s0m * c5 - s1m * c4 + s2m * c3 + s3m * c2m - s4m * c1m + s5m * c0m;
+  const Lanes c2 = -2.0f * (h0 * h0 + h1 * h1 + h2 * h2 + h3 * h3 + h4 * h4 + h5 * h5 + h6 * h6 + h7 * h7 + h8 * h8);
+  const Lanes det = h0 * (h4 * h8 - h5 * h7) - h1 * (h3 * h8 - h5 * h6) + h2 * (h3 * h7 - h4 * h6);
+  const Lanes c1 = -8.0f * det;
+  Lanes lam = (gy + q.c * q.c) * (0.5f / q.c);
+  for (int it = 0; it < kNewton; ++it) {
+    const Lanes l2 = lam * lam;
+    const Lanes pv = (l2 + c2) * l2 + c1 * lam + c0;
+    const Lanes dp = 4.0f * l2 * lam + 2.0f * c2 * lam + c1;
+    const Lanes safe = dp > 0.0f ? dp : 1.0f;
+    const Lanes step = pv / safe;
+    lam = (dp > 0.0f && step > 0.0f) ? lam - step : lam;
+  }
+  // lambda'' <= sqrt(Gy) always; the relative margin covers the float rounding of H and Gy.
+  lam = lam * (1.0f + 2e-5f);
+  const float gx = static_cast<float>(q.gx);
+  Lanes bound;
+  if (q.free_scale) {
+    // Gx - lambda^2 / Gy = Gx (1 - lambda''^2 / Gy)
+    bound = gx * (1.0f - lam * lam / gy) - 2e-5f * gx;
+  } else {
+    const float s0 = static_cast<float>(q.s0), sgx = static_cast<float>(std::sqrt(q.gx));
+    bound = gx + s0 * s0 * gy - 2.0f * s0 * sgx * lam - 2e-5f * (gx + s0 * s0 * gy);
+  }
+  __builtin_memcpy(out, &bound, sizeof bound);
+}
+
 }  // namespace
 
 std::string SkeletonIdentity::describe() const {
@@ -268,10 +347,9 @@ std::vector<PoseMatch> PoseDatabase::nearest(const JointArray& observed_in, Join
     return alignment_residual(lambda, gx, gy, options.scale, s0);
   };
 
-  // Float bounds: lambda' after kNewton steps from 1 is >= the true lambda' (up to rounding, which
-  // the margins cover), so the residual computed from it is a lower bound.
-  constexpr int kNewton = 4;
-  constexpr float kLambdaMargin = 2e-5f;
+  // Float lower bounds per block (block_bounds), exact alignment only where they do not prune.
+  const BoundQuery bq{xs.data(), js.data(), m, gx, free_scale, s0,
+                      static_cast<float>(std::sqrt(gx) / (free_scale ? 1.0 : s0))};
   const int blocks = (count_ + kLanes - 1) / kLanes;
   const int k_wanted = std::min(options.k, count_);
   std::atomic<double> global_threshold{std::numeric_limits<double>::infinity()};
@@ -282,61 +360,8 @@ std::vector<PoseMatch> PoseDatabase::nearest(const JointArray& observed_in, Join
     TopK& top = tops.local();
     int64_t checked = 0;
     for (int b = range.begin(); b != range.end(); ++b) {
-      alignas(64) float h[9][kLanes] = {};
-      alignas(64) float sy[3][kLanes] = {};
-      alignas(64) float syy[kLanes] = {};
-      for (int k = 0; k < m; ++k) {
-        const float* p = blocks_.data() + (static_cast<size_t>(b) * kJointCount + js[k]) * 3 * kLanes;
-        const float x0 = xs[k * 3], x1 = xs[k * 3 + 1], x2 = xs[k * 3 + 2];
-        for (int l = 0; l < kLanes; ++l) {
-          const float y0 = p[l], y1 = p[kLanes + l], y2 = p[2 * kLanes + l];
-          h[0][l] += x0 * y0, h[1][l] += x0 * y1, h[2][l] += x0 * y2;
-          h[3][l] += x1 * y0, h[4][l] += x1 * y1, h[5][l] += x1 * y2;
-          h[6][l] += x2 * y0, h[7][l] += x2 * y1, h[8][l] += x2 * y2;
-          sy[0][l] += y0, sy[1][l] += y1, sy[2][l] += y2;
-          syy[l] += y0 * y0 + y1 * y1 + y2 * y2;
-        }
-      }
       alignas(64) float bound[kLanes];
-      const float inv_m = 1.0f / static_cast<float>(m);
-      for (int l = 0; l < kLanes; ++l) {
-        const float gy = std::max(syy[l] - (sy[0][l] * sy[0][l] + sy[1][l] * sy[1][l] + sy[2][l] * sy[2][l]) * inv_m,
-                                  1e-20f);
-        const float n = 1.0f / std::sqrt(gy);
-        const float sxx = h[0][l] * n, sxy = h[1][l] * n, sxz = h[2][l] * n;
-        const float syx = h[3][l] * n, syy2 = h[4][l] * n, syz = h[5][l] * n;
-        const float szx = h[6][l] * n, szy = h[7][l] * n, szz = h[8][l] * n;
-        // Key matrix entries (similarity_alignment.cpp) and its determinant by 2 x 2 minors.
-        const float k00 = sxx + syy2 + szz, k01 = syz - szy, k02 = szx - sxz, k03 = sxy - syx;
-        const float k11 = sxx - syy2 - szz, k12 = sxy + syx, k13 = szx + sxz;
-        const float k22 = -sxx + syy2 - szz, k23 = syz + szy;
-        const float k33 = -sxx - syy2 + szz;
-        const float s0m = k00 * k11 - k01 * k01, s1m = k00 * k12 - k01 * k02, s2m = k00 * k13 - k01 * k03;
-        const float s3m = k01 * k12 - k11 * k02, s4m = k01 * k13 - k11 * k03, s5m = k02 * k13 - k12 * k03;
-        const float c5 = k22 * k33 - k23 * k23, c4 = k12 * k33 - k13 * k23, c3 = k12 * k23 - k13 * k22;
-        const float c2m = k02 * k33 - k03 * k23, c1m = k02 * k23 - k03 * k22, c0m = k02 * k13 - k03 * k12;
-        const float c0 = s0m * c5 - s1m * c4 + s2m * c3 + s3m * c2m - s4m * c1m + s5m * c0m;
-        const float c2 = -2.0f * (sxx * sxx + sxy * sxy + sxz * sxz + syx * syx + syy2 * syy2 + syz * syz +
-                                  szx * szx + szy * szy + szz * szz);
-        const float det = sxx * (syy2 * szz - syz * szy) - sxy * (syx * szz - syz * szx) + sxz * (syx * szy - syy2 * szx);
-        const float c1 = -8.0f * det;
-        float lam = 1.0f;
-        for (int it = 0; it < kNewton; ++it) {
-          const float l2 = lam * lam;
-          const float pv = (l2 + c2) * l2 + c1 * lam + c0;
-          const float dp = 4.0f * l2 * lam + 2.0f * c2 * lam + c1;
-          const float step = pv / dp;
-          lam = (dp > 0.0f && step > 0.0f) ? lam - step : lam;
-        }
-        lam = std::min(lam + kLambdaMargin, 1.0f);
-        const double gxd = gx;
-        if (free_scale) {
-          bound[l] = static_cast<float>(gxd * (1.0 - double(lam) * double(lam)));
-        } else {
-          const double r = gxd + s0 * s0 * double(gy) - 2.0 * s0 * double(lam) * std::sqrt(gxd * double(gy));
-          bound[l] = static_cast<float>(r - 2e-5 * (gxd + s0 * s0 * double(gy)));
-        }
-      }
+      block_bounds(blocks_.data() + static_cast<size_t>(b) * kJointCount * 3 * kLanes, bq, bound);
       const int lanes = std::min(kLanes, count_ - b * kLanes);
       for (int l = 0; l < lanes; ++l) {
         const double thr = std::min(top.threshold(), global_threshold.load(std::memory_order_relaxed));

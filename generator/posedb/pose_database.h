@@ -91,7 +91,7 @@ class PoseDatabase {
 
   int size() const { return count_; }
   const SkeletonIdentity& identity() const { return identity_; }
-  bool shared_shape() const { return shapes_.size() == 1; }
+  bool shared_shape() const { return shapes_.size() == kShapeValues; }  // one row of kShapeValues
 
   render::HandPose articulation(int index) const;  // identity global transform
   render::HandShape shape(int index) const;        // right hand

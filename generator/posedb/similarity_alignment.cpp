@@ -108,7 +108,8 @@ Alignment align_similarity(const std::vector<Eigen::Vector3d>& observed,
   const double lambda = svd.singularValues().dot(s);
   a.transform.scale = mode == ScaleMode::kFree ? (gy > 0.0 ? lambda / gy : 1.0) : fixed_scale;
   a.transform.translation = mx - a.transform.scale * (a.transform.rotation * my);
-  a.residual_m2 = alignment_residual(lambda, gx, gy, mode, fixed_scale);
+  // Summed directly rather than from lambda: no cancellation for near-perfect matches.
+  for (int i = 0; i < n; ++i) a.residual_m2 += (observed[i] - a.transform.apply(model[i])).squaredNorm();
   return a;
 }
 
