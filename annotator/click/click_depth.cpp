@@ -17,7 +17,15 @@ std::optional<double> click_depth(const cv::Mat1f& depth_m, double u, double v, 
       if (depth_m(y, x) > 0.0f && std::isfinite(depth_m(y, x))) valid.push_back(depth_m(y, x));
   if (valid.empty()) return std::nullopt;
   const float nearest = *std::min_element(valid.begin(), valid.end());
-  std::erase_if(valid, [&](float z) { return z > nearest + options.surface_band_m; });
+  const float centre = depth_m(cv_, cu);
+  float front = nearest;  // the near edge of the surface to read
+  if (centre > 0.0f && std::isfinite(centre) && centre - nearest <= options.background_jump_m) {
+    // The clicked pixel's own surface: its nearest depth within the band in front of the centre.
+    front = centre;
+    for (float z : valid)
+      if (z < front && z >= centre - options.surface_band_m) front = z;
+  }
+  std::erase_if(valid, [&](float z) { return z < front || z > front + options.surface_band_m; });
   // Lower median: always one of the measured depths.
   std::nth_element(valid.begin(), valid.begin() + (valid.size() - 1) / 2, valid.end());
   return valid[(valid.size() - 1) / 2];

@@ -10,9 +10,11 @@
 #include <map>
 #include <sstream>
 
+#include "annotator/click/centre_offset.h"
 #include "annotator/click/click_file.h"
 #include "generator/batch/progress.h"
 #include "generator/dataset/dataset_reader.h"
+#include "generator/posedb/joints_file.h"
 #include "generator/posedb/pose_database_file.h"
 #include "render/error.h"
 #include "render/hand/default_model.h"
@@ -51,22 +53,19 @@ std::map<std::string, JointTargets> read_joints_file(const std::string& path) {
     } catch (const json::parse_error& e) {
       throw Error(where + ": not a JSON line (" + e.what() + ")");
     }
-    if (!j.is_object() || !j.contains("frame") || !j.contains("xyz_m"))
-      throw Error(where + ": expected {\"frame\": id, \"xyz_m\": [[x, y, z] | null, x 21]}");
+    if (!j.is_object() || !j.contains("frame") || !j.contains("joints_m"))
+      throw Error(where + ": expected {\"frame\": id, \"joints_m\": {name: [x, y, z], ...} or [[x, y, z] | null x 21]}");
     std::string frame;
     if (j["frame"].is_number_unsigned()) frame = generator::frame_id(j["frame"].get<uint64_t>());
     else if (j["frame"].is_string()) frame = j["frame"].get<std::string>();
     else throw Error(where + ": frame " + j["frame"].dump() + ": expected a frame id string or index");
-    const json& a = j["xyz_m"];
-    if (!a.is_array() || a.size() != render::kJointCount)
-      throw Error(where + ": xyz_m: expected 21 entries ([x, y, z] in m, or null)");
+    // The joints part is the posedb query's observed-joints form (generator/posedb/joints_file.h).
+    json joints = j;
+    joints.erase("frame");
+    const generator::ObservedJoints observed = generator::observed_joints_from_json(joints, where);
     JointTargets t;
-    for (int k = 0; k < render::kJointCount; ++k) {
-      if (a[k].is_null()) continue;
-      if (!a[k].is_array() || a[k].size() != 3 || !a[k][0].is_number() || !a[k][1].is_number() || !a[k][2].is_number())
-        throw Error(where + ": xyz_m[" + std::to_string(k) + "] " + a[k].dump() + ": expected [x, y, z] in m or null");
-      t[k] = Eigen::Vector3d(a[k][0].get<double>(), a[k][1].get<double>(), a[k][2].get<double>());
-    }
+    for (int k = 0; k < render::kJointCount; ++k)
+      if (observed.mask & (1u << k)) t[k] = observed.xyz[k];
     if (!out.emplace(frame, t).second) throw Error(where + ": frame " + frame + ": appears on an earlier line too");
   }
   return out;
@@ -204,6 +203,9 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
         break;
       }
   const render::HandModel model = render::load_model_or_default(o.model, side);
+  // Visible clicks become joint centres with the offsets measured on this model (centre_offset.h).
+  ClickObservationOptions click_options = o.annotate.clicks;
+  if (o.measure_centre_offsets) click_options.centre_offset_m = measure_centre_offsets(model, click_options.depth);
   std::optional<generator::PoseDatabase> db;
   if (!o.posedb.empty()) {
     db = generator::read_pose_database(o.posedb);
@@ -237,7 +239,7 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
       } else {
         if (!clicks_at.count(*start)) throw Error("--starting-frame " + frames[*start].id + ": has no clicks");
         const ClickObservations obs = observe_clicks(*clicks_at[*start], read_frame_depth(reader, frames[*start], o.noisy),
-                                                     camera, o.annotate.clicks);
+                                                     camera, click_options);
         for (int j = 0; j < render::kJointCount; ++j)
           if (obs.joints[j].kind == JointClick::kVisible) target[j] = obs.joints[j].xyz;
       }
@@ -253,6 +255,7 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
     }
     summary.shape = shape;
     AnnotateOptions annotate = o.annotate;
+    annotate.clicks = click_options;
     annotate.fit.swarm.seed = o.seed;
     if (o.track) annotate.fit.weights.temporal = o.temporal_weight;
     if (db && db->shared_shape()) annotate.nn.fixed_scale = shape.hand_length / db->shape(0).hand_length;

@@ -39,8 +39,9 @@ struct AnnotateRunOptions {
   std::string clicks;      // clicks file (click_file.h); required unless joints is set
   std::string posedb;      // pose database file (`handforge posedb build`); required with clicks
   std::string out;         // annotations file, e.g. out/annotations.jsonl
-  // IK mode: "dataset" = each frame's own joints (imported labels), or a JSONL file of lines
-  // {"frame": "00000042", "xyz_m": [[x, y, z] | null, x 21]} (m, camera frame, canonical joints).
+  // IK mode: "dataset" = each frame's own joints (imported labels), or a JSONL file, one line per
+  // frame: {"frame": "00000042", "joints_m": {"wrist": [x, y, z], ...}} (or "joints_m": [[x, y, z] |
+  // null x 21]; m, camera frame; the observed-joints form of generator/posedb/joints_file.h).
   std::string joints;
   bool track = false;
   std::optional<std::string> starting_frame;  // frame id for the shape (step 2 above)
@@ -52,6 +53,9 @@ struct AnnotateRunOptions {
   bool progress = true;
   const std::atomic<bool>* cancel = nullptr;  // stop after the current frame
   AnnotateOptions annotate;
+  // Replace annotate.clicks.centre_offset_m by the offsets measured on the model
+  // (click/centre_offset.h); false keeps the given ones.
+  bool measure_centre_offsets = true;
   // Tracking: the temporal term's weight (pose_fitter.h, per mm of joint motion) for tracked runs.
   double temporal_weight = 0.05;
 

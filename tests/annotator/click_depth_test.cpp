@@ -24,5 +24,16 @@ TEST(ClickDepth, HolesAreSkippedAndEmptyOrOutsideGivesNothing) {
   EXPECT_FALSE(click_depth(depth, NAN, 5));
 }
 
+TEST(ClickDepth, OnAFingerBesideANearerFingerReadsTheClickedFinger) {
+  cv::Mat1f depth(40, 40, 0.9f);
+  depth(cv::Rect(10, 0, 5, 40)) = 0.43f;  // the clicked finger, columns 10..14
+  depth(cv::Rect(15, 0, 5, 40)) = 0.40f;  // a finger 3 cm in front of it, columns 15..19
+  EXPECT_FLOAT_EQ(*click_depth(depth, 14.0, 10.0), 0.43f);
+  EXPECT_FLOAT_EQ(*click_depth(depth, 15.0, 10.0), 0.40f);
+  // The clicked pixel is a hole: the nearest surface of the window.
+  depth(10, 14) = 0.0f;
+  EXPECT_FLOAT_EQ(*click_depth(depth, 14.0, 10.0), 0.40f);
+}
+
 }  // namespace
 }  // namespace handforge::annotator
