@@ -35,6 +35,7 @@ struct RenderArgs {
   uint64_t seed = 0;
   bool clamp = false;
   std::optional<double> background;
+  std::vector<double> forearm;  // length m [, flexion deg [, deviation deg]]
   int threads = 1;
   std::string out;
 };
@@ -77,6 +78,13 @@ void run(const RenderArgs& a) {
   options.render.threads = a.threads;
   options.render.normals = kind == NoiseKind::kTimeOfFlight;
   options.background_depth_m = a.background;
+  if (!a.forearm.empty()) {
+    ForearmParams f;
+    f.length_m = a.forearm[0];
+    if (a.forearm.size() > 1) f.flexion_deg = a.forearm[1];
+    if (a.forearm.size() > 2) f.deviation_deg = a.forearm[2];
+    options.forearm = f;
+  }
   HandRenderer renderer(model);
   const HandRenderResult result = renderer.render(pose, used_shape, camera, options);
 
@@ -149,6 +157,11 @@ const Verb verb("render", [](CLI::App& app) {
                   "0.5 m, moved into the camera's working range)");
   cmd->add_option("--background", a->background,
                   "Add a background plane perpendicular to the optical axis at this depth (m), label 18");
+  cmd->add_option("--forearm", a->forearm,
+                  "Add a forearm capsule beyond the mesh's stub: LENGTH[,FLEXION[,DEVIATION]] (m from the "
+                  "wrist, up to 0.5; wrist flexion towards the palm and radial deviation in degrees), label 17")
+      ->delimiter(',')
+      ->expected(1, 3);
   cmd->add_option("--noise", a->noise,
                   "Sensor noise on the depth: none, structured-light or tof (with the camera "
                   "preset's parameters); labels stay clean")

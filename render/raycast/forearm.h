@@ -17,6 +17,9 @@ struct ForearmParams {
   double flexion_deg = 0.0;    // deg, > 0: hand bent towards the palm side
   double deviation_deg = 0.0;  // deg, > 0: radial, towards the thumb
   bool operator==(const ForearmParams&) const = default;
+  // Throws Error naming the field (forearm.<field>): length in [0, 0.5] m, flexion in [-80, 80] deg,
+  // deviation in [-40, 40] deg (the anatomical range with margin).
+  void validate() const;
 };
 
 inline constexpr double kForearmStartM = 0.03;          // m below the wrist, inside the mesh's stub

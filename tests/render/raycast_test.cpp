@@ -553,6 +553,20 @@ TEST_F(RenderVerb, BadInputIsOneLineAndNonZero) {
   EXPECT_TRUE(fs::exists(dir_ / "clamped.depth.png"));
 }
 
+TEST_F(RenderVerb, ForearmAddsLabel17PixelsAndBadLengthsAreRefused) {
+  const std::string args = "render --camera icvl --posture open --model " + model_ + " --distance 0.45 --out ";
+  ASSERT_EQ(run_cli(args + (dir_ / "bare").string(), dir_ / "log"), 0) << slurp(dir_ / "log");
+  ASSERT_EQ(run_cli(args + (dir_ / "arm").string() + " --forearm 0.25,10,-5", dir_ / "log"), 0) << slurp(dir_ / "log");
+  const cv::Mat1b bare = read_label_png((dir_ / "bare.label.png").string());
+  const cv::Mat1b arm = read_label_png((dir_ / "arm.label.png").string());
+  EXPECT_GT(cv::countNonZero(arm == kPartForearm), cv::countNonZero(bare == kPartForearm) + 300);
+  EXPECT_NE(run_cli(args + (dir_ / "long").string() + " --forearm 0.9", dir_ / "log"), 0);
+  const std::string log = slurp(dir_ / "log");
+  EXPECT_NE(log.find("forearm.length_m"), std::string::npos) << log;
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+  EXPECT_FALSE(fs::exists(dir_ / "long.depth.png"));
+}
+
 TEST_F(RenderVerb, CamerasListsEveryPreset) {
   ASSERT_EQ(run_cli("cameras --json", dir_ / "log"), 0);
   const nlohmann::json j = nlohmann::json::parse(slurp(dir_ / "log"));
