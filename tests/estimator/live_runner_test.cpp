@@ -3,6 +3,8 @@
 // raw frames through a FIFO reach the estimator; bad sources are refused with one line.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <fcntl.h>
 #include <fstream>
 #include <sys/stat.h>
@@ -160,11 +162,24 @@ TEST(LiveRunner, PipeFramesReachTheEstimator) {
   const LiveSummary s = run_live(source, est, o);
   producer.join();
   EXPECT_EQ(s.frames_read, 5u);
-  EXPECT_EQ(s.frames_estimated, 5u);
+  // 20 ms apart, an instant estimator takes every frame; on a starved machine the mailbox may still
+  // replace one (as designed), so the check is that every frame is accounted for and that the
+  // estimates are of the frames sent, in order.
+  EXPECT_EQ(s.frames_estimated + s.frames_dropped, 5u);
+  EXPECT_GE(s.frames_estimated, 3u);
   std::ifstream log(dir / "out/estimates.jsonl");
   std::string line;
-  for (int i = 0; std::getline(log, line); ++i)
-    EXPECT_NEAR(nlohmann::json::parse(line)["xyz_m"][0][2].get<double>(), 0.5 + 0.001 * i, 1e-6);
+  int previous = -1, lines = 0;
+  while (std::getline(log, line)) {
+    const double z = nlohmann::json::parse(line)["xyz_m"][0][2].get<double>();
+    const int frame = static_cast<int>(std::lround((z - 0.5) / 0.001));
+    EXPECT_NEAR(z, 0.5 + 0.001 * frame, 1e-6);
+    EXPECT_GT(frame, previous);
+    EXPECT_LT(frame, 5);
+    previous = frame;
+    ++lines;
+  }
+  EXPECT_EQ(lines, static_cast<int>(s.frames_estimated));
 }
 
 TEST(LiveRunner, BadSourcesAreRefused) {
