@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on a fresh machine: install dependencies, build, author the default hand model, pose
 # and render it in a few postures, then generate a small default corpus and write its statistics
-# and preview sheet. Output goes to out/ (override with HANDFORGE_OUT).
+# and preview sheet, and train and evaluate a small forest on it. Output goes to out/ (override with
+# HANDFORGE_OUT).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -44,4 +45,15 @@ echo "== handforge dataset stats"
 "$hf" dataset stats "$out/corpus" --out "$out/corpus_stats"
 echo "== handforge dataset preview"
 "$hf" dataset preview "$out/corpus" --out "$out/corpus_preview.png" --frames 12 --columns 3 --tile-height 160
+# A small holistic forest (thesis §6.3.1) trained on that corpus and evaluated (§4.3 metrics, report
+# with plots) on a separate noisy one with another seed, next to the mean-pose reference.
+echo "== handforge generate (test corpus, seed 2)"
+rm -rf "$out/test_corpus" "$out/eval_holistic"
+"$hf" generate --config assets/configs/default.json --count 60 --seed 2 --out "$out/test_corpus" --quiet
+echo "== handforge train --kind holistic / mean-pose"
+"$hf" train --kind holistic --data "$out/corpus" --depth noisy --trees 4 --depth-max 14 --out "$out/holistic.model"
+"$hf" train --kind mean-pose --data "$out/corpus" --depth noisy --out "$out/mean_pose.model" --quiet
+echo "== handforge eval"
+"$hf" eval --model "$out/mean_pose.model" --data "$out/test_corpus"
+"$hf" eval --model "$out/holistic.model" --data "$out/test_corpus" --report "$out/eval_holistic"
 echo "main job done: outputs in $out/"
