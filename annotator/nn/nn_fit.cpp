@@ -11,13 +11,17 @@ void NnFitOptions::validate() const {
   if (k < 1 || k > 1024) throw Error("nn.k = " + std::to_string(k) + ": expected 1..1024 matches");
   if (!(tie_margin_m >= 0.0 && std::isfinite(tie_margin_m)))
     throw Error("nn.tie_margin_m = " + std::to_string(tie_margin_m) + ": expected >= 0 m");
+  if (!(outlier_m > 0.0)) throw Error("nn.outlier_m = " + std::to_string(outlier_m) + ": expected > 0 m");
+  if (max_outliers < 0 || max_outliers > 18) throw Error("nn.max_outliers = " + std::to_string(max_outliers) + ": expected 0..18");
+  if (min_visible < 3) throw Error("nn.min_visible = " + std::to_string(min_visible) + ": expected >= 3");
   if (fixed_scale && !(*fixed_scale > 0.2 && *fixed_scale < 5.0))
     throw Error("nn.fixed_scale = " + std::to_string(*fixed_scale) + ": expected in (0.2, 5)");
 }
 
-NnFitResult nn_fit(const generator::PoseDatabase& db, const ClickObservations& clicks,
-                   const render::CameraIntrinsics& camera, const NnFitOptions& o, const std::string& where) {
-  o.validate();
+namespace {
+
+NnFitResult match_once(const generator::PoseDatabase& db, const ClickObservations& clicks,
+                       const render::CameraIntrinsics& camera, const NnFitOptions& o, const std::string& where) {
   const generator::JointMask mask = clicks.visible_mask();
   if (generator::mask_count(mask) < 3)
     throw Error(where + ": " + std::to_string(generator::mask_count(mask)) +
@@ -70,6 +74,33 @@ NnFitResult nn_fit(const generator::PoseDatabase& db, const ClickObservations& c
   r.joints = r.candidates.front().joints;
   for (int j = 0; j < render::kJointCount; ++j)
     if (clicks.joints[j].kind == JointClick::kVisible) r.joints[j] = clicks.joints[j].xyz;
+  r.clicks = clicks;
+  return r;
+}
+
+}  // namespace
+
+NnFitResult nn_fit(const generator::PoseDatabase& db, const ClickObservations& clicks,
+                   const render::CameraIntrinsics& camera, const NnFitOptions& o, const std::string& where) {
+  o.validate();
+  ClickObservations current = clicks;
+  NnFitResult r = match_once(db, current, camera, o, where);
+  std::vector<int> demoted;
+  while (static_cast<int>(demoted.size()) < o.max_outliers && current.count(JointClick::kVisible) > o.min_visible) {
+    const NnCandidate& best = r.candidates.front();
+    int worst = -1;
+    double worst_d = o.outlier_m;
+    for (int j = 0; j < render::kJointCount; ++j)
+      if (current.joints[j].kind == JointClick::kVisible) {
+        const double d = (best.joints[j] - current.joints[j].xyz).norm();
+        if (d > worst_d) worst_d = d, worst = j;
+      }
+    if (worst < 0) break;
+    current.joints[worst].kind = JointClick::kOccluded;
+    demoted.push_back(worst);
+    r = match_once(db, current, camera, o, where);
+  }
+  r.demoted = std::move(demoted);
   return r;
 }
 

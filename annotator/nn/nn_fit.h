@@ -10,6 +10,12 @@
 //   5. the occluded (and unclicked) joints are taken from the chosen match, aligned; the visible
 //      ones stay the clicks.
 // The candidates, placed in the camera frame, seed the PSO refinement (annotator/fit/pose_fitter.h).
+//
+// Robustness (not in the thesis): a visible click whose depth came from the wrong surface (a click
+// beside a finger onto the forearm, a sensor hole filled by a neighbour) is a 3D outlier that a
+// least-squares match follows. After each query the visible click farthest from the best match, when
+// farther than outlier_m, is demoted to an occluded (2D) click and the query repeated, at most
+// max_outliers times and while at least min_visible visible clicks remain.
 #include <Eigen/Core>
 #include <array>
 #include <optional>
@@ -30,6 +36,9 @@ struct NnFitOptions {
   // frame; unset = the scale is fitted per frame.
   std::optional<double> fixed_scale;
   render::Side side = render::Side::kRight;
+  double outlier_m = 0.03;      // a visible click this far from the best match is an outlier, m
+  int max_outliers = 3;         // at most this many demoted per frame, 0 = off
+  int min_visible = 5;          // keep at least this many visible clicks
   void validate() const;  // throws Error naming the field ("nn.<field> = ...")
 };
 
@@ -46,6 +55,9 @@ struct NnFitResult {
   std::vector<NnCandidate> candidates;  // best first (step 4 order)
   // Step 5: visible joints = the clicks' 3D points, all others from candidates.front(), m.
   std::array<Eigen::Vector3d, render::kJointCount> joints{};
+  // The clicks as matched: `clicks` with the demoted outliers turned into occluded clicks.
+  ClickObservations clicks;
+  std::vector<int> demoted;  // joints whose visible click was an outlier, in demotion order
 };
 
 // Needs >= 3 visible clicks, not all on one line (else throws Error naming `where`, the frame's

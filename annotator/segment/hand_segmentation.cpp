@@ -6,6 +6,8 @@
 #include <limits>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "render/error.h"
 
 namespace handforge::annotator {
@@ -68,6 +70,7 @@ void SegmentationOptions::validate() const {
   require(hint_margin_m >= 0.0 && std::isfinite(hint_margin_m), "hint_margin_m", hint_margin_m, ">= 0 m");
   require(forearm_keep_m >= 0.0 && std::isfinite(forearm_keep_m), "forearm_keep_m", forearm_keep_m, ">= 0 m");
   require(hand_extent_m > 0.0 && std::isfinite(hand_extent_m), "hand_extent_m", hand_extent_m, "> 0 m");
+  require(fill_holes_px >= 0 && fill_holes_px <= 20, "fill_holes_px", fill_holes_px, "0..20 pixels");
 }
 
 bool SegmentationHints::empty() const {
@@ -83,6 +86,7 @@ SegmentationResult segment_hand(const cv::Mat1f& depth_m, const render::CameraIn
   SegmentationResult r;
   r.mask = cv::Mat1b(depth_m.size(), uint8_t{0});
   r.depth = cv::Mat1f(depth_m.size(), 0.0f);
+  r.filled_depth = r.depth;
   auto in_range = [&](float z) { return z >= o.min_depth_m && z <= o.max_depth_m; };
 
   // 1. The near edge d0.
@@ -214,6 +218,22 @@ SegmentationResult segment_hand(const cv::Mat1f& depth_m, const render::CameraIn
     return r;
   }
   r.pixels = kept;
+  r.filled_depth = r.depth.clone();
+  if (o.fill_holes_px > 0) {
+    const int k = o.fill_holes_px;
+    cv::Mat1b closed;
+    cv::morphologyEx(r.mask, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * k + 1, 2 * k + 1}));
+    for (int y = 0; y < depth_m.rows; ++y)
+      for (int x = 0; x < depth_m.cols; ++x) {
+        if (!closed(y, x) || r.mask(y, x) || depth_m(y, x) > 0.0f) continue;
+        double sum = 0.0;
+        int n = 0;
+        for (int yy = std::max(0, y - k); yy <= std::min(depth_m.rows - 1, y + k); ++yy)
+          for (int xx = std::max(0, x - k); xx <= std::min(depth_m.cols - 1, x + k); ++xx)
+            if (r.mask(yy, xx)) sum += r.depth(yy, xx), ++n;
+        if (n) r.filled_depth(y, x) = static_cast<float>(sum / n), ++r.filled;
+      }
+  }
   return r;
 }
 

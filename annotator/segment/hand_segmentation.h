@@ -13,7 +13,7 @@
 // 3. Wrist cut (why: the forearm is a large, smooth surface the hand model lacks; left in, it pulls a
 //    model fit towards it and receives hand labels). The blob's 3D points p are cut by the plane
 //    through the wrist W perpendicular to the hand direction a (wrist -> fingers):
-//    keep (p - W).a >= -forearm_keep_m, where forearm_keep_m (default 4 cm) keeps the stub of
+//    keep (p - W).a >= -forearm_keep_m, where forearm_keep_m (default 5 cm) keeps the stub of
 //    forearm the hand model itself carries (render/raycast/forearm.h: a 5 cm stub, label 17).
 //    W and a come from, in order of preference:
 //      - hints with a wrist and at least one MCP (clicks, or the NN / previous fit estimate of all 21
@@ -24,6 +24,11 @@
 //      - no wrist: the principal axis signed the same way, W = the point hand_extent_m behind the
 //        blob's far end on the hand side -- a fallback that keeps ~hand_extent_m of an open hand and
 //        some forearm behind a fist; annotation runs always have a wrist estimate from the NN fit.
+// 4. Holes (for the model fit only): sensor dropout inside the hand (structured light loses thin and
+//    grazing structures) is charged as a model-vs-nothing mismatch by the golden energy. Missing
+//    pixels (depth 0 in the input) inside the mask's morphological closing (radius fill_holes_px) get
+//    the mean depth of the mask's valid pixels in their (2r + 1)^2 window, in `filled_depth`. The
+//    mask itself stays the measured foreground.
 // The options and the result of the first two steps equal estimator/live/nearest_blob.h's when
 // max_step_m is infinite and the cut is off, so this function can replace that one.
 #include <Eigen/Core>
@@ -52,8 +57,9 @@ struct SegmentationOptions {
   double max_step_m = 0.03;      // largest depth step between 8-neighbours of one blob (inf: none)
   double hint_margin_m = 0.06;   // with hints: the band starts this far in front of the nearest hint
   WristCut wrist_cut = WristCut::kAuto;
-  double forearm_keep_m = 0.04;  // forearm kept below the wrist plane (the model's stub)
+  double forearm_keep_m = 0.05;  // forearm kept below the wrist plane (the model's 5 cm stub)
   double hand_extent_m = 0.20;   // fallback cut: hand length kept from the blob's hand-side end
+  int fill_holes_px = 3;         // closing radius for the filled depth (step 4), 0 = no filling
   // Throws Error naming the field: band > 0, 0 <= min < max depth, seed and blob pixels >= 1,
   // max_step > 0, margins and extents >= 0 and finite.
   void validate() const;
@@ -69,6 +75,8 @@ struct SegmentationHints {
 struct SegmentationResult {
   cv::Mat1b mask;    // H x W, 255 = hand
   cv::Mat1f depth;   // H x W, m: the input depth inside the mask, 0 elsewhere
+  cv::Mat1f filled_depth;  // `depth` with the holes of step 4 filled: what a model fit should compare with
+  int filled = 0;    // pixels filled
   int pixels = 0;    // mask pixels (0: no hand found)
   int blob_pixels = 0;  // of the blob before the wrist cut
   double near_depth_m = 0.0;  // d0

@@ -57,6 +57,12 @@ std::vector<std::string> strings(const json& j, const char* key, const std::stri
 
 }  // namespace
 
+bool AnnotationRecord::flagged() const {
+  for (const auto& f : flags)
+    if (f == kFlagHighEnergy || f == kFlagHighClickResidual || f == kFlagSmallHand) return true;
+  return false;
+}
+
 json record_to_json(const AnnotationRecord& r) {
   const EnergyTerms& e = r.energy;
   json j;

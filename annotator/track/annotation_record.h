@@ -32,10 +32,11 @@
 
 namespace handforge::annotator {
 
-// Review flags (strings in the file).
+// Flags (strings in the file).
 inline constexpr const char* kFlagHighEnergy = "high-energy";              // E above the threshold
 inline constexpr const char* kFlagHighClickResidual = "high-click-residual";  // fit far from the clicks
 inline constexpr const char* kFlagMissingDepth = "visible-click-without-depth";  // a click was demoted
+inline constexpr const char* kFlagOutlierClick = "outlier-click";  // a 3D click was off the NN match
 inline constexpr const char* kFlagSmallHand = "small-segmentation";        // few hand pixels found
 
 struct NnSummary {
@@ -60,7 +61,9 @@ struct AnnotationRecord {
   std::vector<std::string> warnings;
   std::optional<std::string> labels;  // relative to the annotations file's folder
 
-  bool flagged() const { return !flags.empty(); }  // every flag asks for review
+  // A review flag is set: high-energy, high-click-residual or small-segmentation. The other flags
+  // (visible-click-without-depth, outlier-click) note what was done with a click; their warnings say which.
+  bool flagged() const;
 };
 
 nlohmann::json record_to_json(const AnnotationRecord& r);

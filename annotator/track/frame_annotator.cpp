@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "render/error.h"
 #include "render/hand/kinematics.h"
@@ -112,7 +113,7 @@ std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* w
     r.pose = fitted.pose;
     const auto joints = fitted_joints(model_, shape_, r.pose);
     const SegmentationResult seg = segment_hand(in.depth, camera_, options_.segmentation, hints_from(joints));
-    target.depth = seg.depth;
+    target.depth = seg.filled_depth;
     for (int j = 0; j < render::kJointCount; ++j) target.joints_xyz[j] = (*in.joints)[j];
     finish(in, target, seg.mask, obs, out);
     return out;
@@ -122,6 +123,16 @@ std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* w
   std::optional<std::array<Eigen::Vector3d, render::kJointCount>> estimate;
   if (r.visible_clicks >= 3 && db_) {
     const NnFitResult nn = nn_fit(*db_, obs, camera_, options_.nn, in.clicks->where);
+    for (int j : nn.demoted) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.0f mm", (nn.candidates.front().joints[j] - obs.joints[j].xyz).norm() * 1000.0);
+      r.warnings.push_back(in.clicks->where + ": " + std::string(render::joint_name(j)) + ": its 3D click is " + buf +
+                           " off the pose database match: treated as occluded");
+      target.joints_xyz[j].reset();
+      target.joints_uv[j] = obs.joints[j].uv;
+    }
+    if (!nn.demoted.empty()) r.flags.push_back(kFlagOutlierClick);
+    obs = nn.clicks;
     for (int k = 0; k < std::min<int>(options_.nn_seeds, static_cast<int>(nn.candidates.size())); ++k)
       seeds.push_back(nn.candidates[k].pose);
     estimate = nn.joints;
@@ -139,7 +150,7 @@ std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* w
   r.source = in.clicks && obs.count(JointClick::kNone) < render::kJointCount ? "clicks" : "tracked";
 
   const SegmentationResult seg = segment_hand(in.depth, camera_, options_.segmentation, hints_from(*estimate));
-  target.depth = seg.depth;
+  target.depth = seg.filled_depth;
   const PoseFitResult fitted = fitter_->fit(target, seeds);
   out.fit = fitted.summary;
   r.pose = fitted.pose;
