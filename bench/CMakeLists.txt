@@ -10,3 +10,4 @@ target_link_libraries(bench_estimator PRIVATE handforge::estimator)
 target_compile_definitions(bench_estimator PRIVATE HANDFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # bench_posedb / bench_fit measure the annotator's pose database (generator) and PSO / IK fitting (annotator).
 target_link_libraries(bench_posedb PRIVATE handforge::generator)
+target_link_libraries(bench_fit PRIVATE handforge::annotator)

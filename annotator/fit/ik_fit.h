@@ -43,9 +43,12 @@ struct IkOptions {
   // deltas and the palm deltas), starting from `shape`; else `shape` is used as given.
   bool fit_shape = false;
   bool fit_finger_lengths = true;
-  // Prior pulling the shape deltas towards 0: adds (delta / prior_sigma_m)^2 * (mean weight) m^2
-  // per delta, so a noisy click cannot stretch one finger alone.
+  // Gaussian prior on the shape deltas (finger lengths, palm width / height) around 0, so a noisy
+  // click cannot stretch one finger alone: each delta adds (delta * joint_noise_m / shape_prior_sigma_m)^2
+  // times the mean joint weight to the sum of squares, i.e. the MAP estimate for joint positions
+  // with noise joint_noise_m.
   double shape_prior_sigma_m = 0.004;
+  double joint_noise_m = 0.002;
 
   void validate() const;  // throws Error naming the field ("ik.<field> = ...")
 };
@@ -56,6 +59,7 @@ struct IkSummary {
   double max_error_m = 0.0;     // largest joint distance, m
   int swarm_generations = 0;
   int lm_iterations = 0;
+  int joints = 0;               // target joints used
   int64_t evaluations = 0;      // forward-kinematics evaluations
   double seconds = 0.0;
   std::string brief_report() const;  // "IK: mean 0.41 mm, max 1.2 mm (21 joints) in 0.08 s"

@@ -10,8 +10,8 @@
 //        + w_collision * S(q)   self-intersection depth beyond the tolerance (collision.h), mm
 //        + w_temporal  * T(q)   mean |joint_j(q) - joint_j(previous)|, mm (only with a previous pose)
 //
-// D is evaluated on a camera downscaled by `downscale` (the observed depth reduced to match: the
-// mean of the valid depths of each block when at least half of the block is valid, else 0), so a
+// D is evaluated on a camera downscaled by `downscale` (the observed depth sampled at the same rays,
+// depth_pyramid.h) and cropped to a window around the observed hand (roi_margin_px), so a
 // hypothesis costs a fraction of a full-resolution render; click terms use the full camera.
 // The swarm (particle_swarm.h) is seeded with the given candidates (NN matches, the previous frame)
 // and Gaussian perturbations of them; it searches the angle box (limits widened by
@@ -48,6 +48,10 @@ struct PoseFitOptions {
   SwarmOptions swarm;                 // 64 x 30, phi 2.8 / 1.3 (FORTH)
   EnergyWeights weights;
   int downscale = 2;                  // golden energy on a camera 1/downscale the size, 1..8
+  // The golden energy is summed over the observed silhouette's box (and the clicks) grown by this
+  // many full-resolution pixels: a hypothesis' pixels beyond that window are not charged (such a
+  // hypothesis is far off and the click terms reject it). 0..1000.
+  int roi_margin_px = 12;
   double tau_m = 0.1;                 // eq. 7.2 truncation, m (thesis: 100 mm)
   double limit_slack_deg = 5.0;       // the angle box beyond the limits, deg, 0..30
   double search_translation_m = 0.04; // translation box half-size around the best seed, m
@@ -58,6 +62,9 @@ struct PoseFitOptions {
   double perturb_angle_deg = 10.0;
   bool extra_thumb_dof = false;       // optimise thumb_mcp_abd too (27 DoF)
   bool collisions = true;             // evaluate S(q) (costs ~10 us per hypothesis)
+  // With >= 4 visible 3D clicks, add for each of the first 4 seeds the pose IK fits to the clicks
+  // from it (ik_fit.h; forward kinematics only, a few ms) as a further seed.
+  bool ik_seeds = true;
   generator::CollisionOptions collision;
 
   void validate() const;  // throws Error naming the field ("fit.<field> = value: expected ...")
@@ -107,7 +114,8 @@ class PoseFitter {
   void set_shape(std::optional<render::HandShape> shape) { shape_ = std::move(shape); }
 
   // Refines from `seeds` (>= 1, camera frame; outside-limit angles are clamped). Throws Error on a
-  // depth image of another size than the camera, no seeds, bad options.
+  // depth image of another size than the camera, no seeds, bad options. One fit at a time per
+  // PoseFitter (the per-thread renderers are shared by its calls); use one fitter per concurrent job.
   PoseFitResult fit(const FitTarget& target, const std::vector<render::HandPose>& seeds) const;
 
   // E(q) and its terms at one pose (the objective the swarm minimises, on the same downscaled camera).
