@@ -240,8 +240,16 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
         if (!clicks_at.count(*start)) throw Error("--starting-frame " + frames[*start].id + ": has no clicks");
         const ClickObservations obs = observe_clicks(*clicks_at[*start], read_frame_depth(reader, frames[*start], o.noisy),
                                                      camera, click_options);
+        // The NN match's outlier test (nn_fit.h) keeps clicks whose depth came off another surface
+        // out of the shape fit, where they would stretch the bones.
+        ClickObservations clean = obs;
+        if (db && obs.count(JointClick::kVisible) >= 3) {
+          NnFitOptions free_scale = o.annotate.nn;
+          free_scale.side = side;
+          clean = nn_fit(*db, obs, camera, free_scale, clicks_at[*start]->where).clicks;
+        }
         for (int j = 0; j < render::kJointCount; ++j)
-          if (obs.joints[j].kind == JointClick::kVisible) target[j] = obs.joints[j].xyz;
+          if (clean.joints[j].kind == JointClick::kVisible) target[j] = clean.joints[j].xyz;
       }
       IkTarget ik;
       ik.joints = target;

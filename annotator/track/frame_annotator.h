@@ -34,10 +34,10 @@ struct AnnotateOptions {
   LabelTransferOptions transfer;
   int nn_seeds = 4;               // best NN candidates seeding the swarm, 1..64
   // Review thresholds (a frame above any is flagged, annotation_record.h):
-  double max_energy = 12.0;       // total fit energy E (pose_fitter.h units)
-  double max_depth_energy = 8.0;  // the depth term alone, mm per observed pixel
-  double max_click3d_mm = 10.0;   // mean distance of the fitted joints to the visible clicks
-  double max_click2d_px = 8.0;    // mean pixel distance to the occluded clicks
+  double max_energy = 40.0;       // total fit energy E (pose_fitter.h units)
+  double max_depth_energy = 30.0; // the depth term alone, mm per observed pixel
+  double max_click3d_mm = 12.0;   // mean distance of the fitted joints to the visible clicks
+  double max_click2d_px = 10.0;   // mean pixel distance to the occluded clicks
   int min_hand_pixels = 100;      // segmentations smaller than this are flagged
   bool labels = true;             // render and transfer part labels
 
