@@ -118,7 +118,8 @@ class PoseFitter {
   // PoseFitter (the per-thread renderers are shared by its calls); use one fitter per concurrent job.
   PoseFitResult fit(const FitTarget& target, const std::vector<render::HandPose>& seeds) const;
 
-  // E(q) and its terms at one pose (the objective the swarm minimises, on the same downscaled camera).
+  // E(q) and its terms at one pose (the objective the swarm minimises, on the same downscaled window
+  // camera), with the renderers' BVH as the last fit left it (the first call builds it for `pose`).
   EnergyTerms energy(const FitTarget& target, const render::HandPose& pose) const;
 
  private:
