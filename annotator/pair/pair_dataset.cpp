@@ -14,6 +14,7 @@
 #include "generator/dataset/dataset_reader.h"
 #include "generator/dataset/dataset_writer.h"
 #include "generator/report/contact_sheet.h"
+#include "generator/sampling/viewpoint.h"
 #include "render/error.h"
 #include "render/hand/default_model.h"
 #include "render/image/image_io.h"
@@ -106,6 +107,8 @@ PairSummary write_pairs(const std::string& data_dir, const std::string& annotati
   generator::DatasetWriter real(out_dir + "/real", info_for("real"));
   generator::DatasetWriter synthetic(out_dir + "/synthetic", info_for("synthetic"));
 
+  const bool done = real.state() == generator::DatasetWriter::State::kComplete &&
+                    synthetic.state() == generator::DatasetWriter::State::kComplete;
   std::map<render::Side, std::unique_ptr<render::HandRenderer>> renderers;
   generator::Progress progress("pair", chosen.size(), 0, o.progress);
   std::ostringstream pairs;
@@ -114,7 +117,7 @@ PairSummary write_pairs(const std::string& data_dir, const std::string& annotati
     const generator::DatasetFrame& f = frames.at(r.frame);
     pairs << json{{"pair", i}, {"frame", r.frame}, {"index", r.index}, {"flags", r.flags}}.dump() << "\n";
     progress.add();
-    if (real.frame_complete(i) && synthetic.frame_complete(i)) continue;
+    if (done || (real.frame_complete(i) && synthetic.frame_complete(i))) continue;
     auto& renderer = renderers[r.shape.side];
     if (!renderer)
       renderer = std::make_unique<render::HandRenderer>(render::load_model_or_default(o.model, r.shape.side));
@@ -130,6 +133,17 @@ PairSummary write_pairs(const std::string& data_dir, const std::string& annotati
     base.sequence = f.sequence;
     base.frame_in_sequence = f.frame_in_sequence;
 
+    // The fitted pose's viewpoint in the thesis grid (generator/sampling/viewpoint.h), and its palm.
+    generator::FrameView view;
+    generator::view_angles(r.pose.rotation.toRotationMatrix(), view.roll_deg, view.pitch_deg, view.yaw_deg);
+    view.view_class = generator::view_class(generator::ViewOptions{}, view.roll_deg, view.pitch_deg, view.yaw_deg);
+    base.view = view;
+    Eigen::Vector3d palm = r.xyz_m[render::kWrist];
+    for (int j : {render::kIndexMcp, render::kMiddleMcp, render::kRingMcp, render::kLittleMcp}) palm += r.xyz_m[j];
+    palm /= 5.0;
+    const Eigen::Vector2d palm_uv = source.camera.project(palm);
+    base.palm = generator::FramePalm{palm_uv.x(), palm_uv.y(), palm.z()};
+
     generator::DatasetFrame syn = base;
     syn.files = synthetic.paths(i);
     syn.joints = joints_of(rendered);
@@ -141,6 +155,10 @@ PairSummary write_pairs(const std::string& data_dir, const std::string& annotati
 
     generator::DatasetFrame rl = base;
     rl.files = real.paths(i);
+    generator::FrameSource origin;  // where the real half came from (the annotated dataset's frame)
+    origin.format = "annotated";
+    origin.file = o.noisy && f.files.depth_noisy ? *f.files.depth_noisy : f.files.depth;
+    rl.source = origin;
     generator::FrameJoints joints;
     joints.xyz_m = r.xyz_m;
     joints.uvd = r.uvd;

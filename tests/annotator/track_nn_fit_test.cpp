@@ -3,6 +3,7 @@
 
 #include "annotator/click/centre_offset.h"
 #include "annotator/nn/nn_fit.h"
+#include "annotator/track/frame_annotator.h"
 #include "generator/posedb/pose_database_build.h"
 #include "render/hand/kinematics.h"
 #include "render/hand/postures.h"
@@ -105,6 +106,42 @@ TEST(TrackNnFit, TiesOnTheVisibleJointsAreBrokenByTheOccludedClicks) {
   o.tie_margin_m = 0.0;
   obs.joints[render::kMiddleTip].xyz += Eigen::Vector3d(0, 0, 1e-6);
   EXPECT_EQ(nn_fit(db, obs, cam, o, "t").candidates.size(), 2u);
+}
+
+TEST(TrackNnFit, NnPlusPsoOnAFrameRenderedFromADatabasePoseRecoversThatPose) {
+  const auto& db = small_database();
+  auto& renderer = testing::right_hand_renderer();
+  const int index = 1234;
+  const render::HandPose pose = render::place_hand(db.articulation(index), render::make_rest_skeleton(db.shape(index)),
+                                                   {-10, 20, 30}, 0.40);
+  render::HandRenderOptions ro;
+  ro.forearm = render::ForearmParams{0.2, 5, 0};
+  ro.background_depth_m = 0.6;
+  const auto r = renderer.render(pose, db.shape(index), testing::icvl_camera(), ro);
+  FrameClicks clicks = clicks_of(r);
+  AnnotateOptions o;
+  o.clicks.centre_offset_m = measure_centre_offsets(renderer.model());
+  o.fit.swarm.particles = 24;
+  o.fit.swarm.generations = 12;
+  FrameAnnotator annotator(renderer.model(), db.shape(index), &db, testing::icvl_camera(), o);
+  FrameInput in;
+  in.frame = "00000000";
+  in.depth = r.image.depth;
+  in.clicks = &clicks;
+  const auto fit = annotator.fit(in);
+  ASSERT_TRUE(fit);
+  double error = 0.0;
+  for (int j = 0; j < render::kJointCount; ++j) error += (fit->record.xyz_m[j] - r.joints[j]).norm() / render::kJointCount;
+  EXPECT_LT(error, 0.005) << error * 1000 << " mm";
+  EXPECT_FALSE(fit->record.flagged()) << fit->record.energy.total;
+  // The transferred labels are the frame's own where both have the hand.
+  int same = 0, both = 0;
+  for (int y = 0; y < r.image.labels.rows; ++y)
+    for (int x = 0; x < r.image.labels.cols; ++x)
+      if (fit->labels(y, x) && r.image.labels(y, x) >= 1 && r.image.labels(y, x) <= 16)
+        ++both, same += fit->labels(y, x) == r.image.labels(y, x);
+  EXPECT_GT(both, 1000);
+  EXPECT_GT(same, 0.85 * both);
 }
 
 TEST(TrackNnFit, TooFewVisibleClicksAreAClearError) {

@@ -1,0 +1,101 @@
+// handforge annotate fit: annotate a dataset's frames from clicks (or 3D joints), optionally tracking.
+#include <csignal>
+#include <iostream>
+
+#include "annotator/track/annotate_dataset.h"
+#include "apps/verb.h"
+#include "render/error.h"
+
+namespace handforge::apps {
+namespace {
+
+using namespace handforge::annotator;
+
+std::atomic<bool> g_cancel{false};
+
+extern "C" void on_annotate_interrupt(int) {
+  if (g_cancel.exchange(true)) std::_Exit(130);
+}
+
+struct FitArgs {
+  AnnotateRunOptions options;
+  std::string starting_frame;
+  bool quiet = false, clean = false, no_labels = false;
+};
+
+const Verb verb("annotate fit", [](CLI::App& annotate) {
+  auto a = std::make_shared<FitArgs>();
+  AnnotateRunOptions& o = a->options;
+  AnnotateOptions& f = o.annotate;
+  auto* cmd = annotate.add_subcommand(
+      "fit",
+      "Fit the hand model to a dataset's frames from a person's clicks (thesis §4.1.1): visible clicks -> 3D "
+      "joints (depth under the click), nearest pose in the database over those joints (ties broken by the "
+      "occluded clicks' 2D positions), segmentation with a wrist cut, PSO refinement (golden energy + click "
+      "residuals + limit / collision penalties), label transfer. --track carries fits through each sequence so "
+      "only some frames need clicks; frames with high energy or click residual are flagged. Writes OUT (JSONL, "
+      "one record per fitted frame: 21 joints xyz + uvd, pose, shape, energy terms, flags) and the part-label "
+      "maps as <OUT stem>.labels/<id>.png beside it; the dataset is not modified. Resumable (run the same "
+      "command again after an interruption); atomic. docs/annotator.md.");
+  cmd->add_option("--data", o.data, "Native dataset (e.g. a capture imported with 'handforge dataset import')")
+      ->required();
+  cmd->add_option("--clicks", o.clicks,
+                  "Clicks file: JSONL, one line per frame {\"frame\": id, \"clicks\": [{\"joint\": name|index, \"u\": "
+                  "px, \"v\": px, \"visible\": bool}, ...]}");
+  cmd->add_option("--posedb", o.posedb, "Pose database ('handforge posedb build'); needed with --clicks");
+  cmd->add_option("--out", o.out, "Annotations file to write (JSONL)")->required();
+  cmd->add_flag("--track", o.track,
+                "Track through each sequence: every frame from the first clicked one is fitted, seeded by its "
+                "predecessor's fit (then backwards to the sequence start)");
+  cmd->add_option("--starting-frame", a->starting_frame,
+                  "Frame id whose visible clicks (or joints) measure the subject's hand shape (thesis §4.1.1 step "
+                  "2); default: the clicked frame with the most visible clicks");
+  cmd->add_option("--from-joints", o.joints,
+                  "IK mode instead of clicks: 'dataset' (each frame's own joints, e.g. imported labels) or a JSONL "
+                  "file, one line per frame {\"frame\": id, \"joints_m\": {\"wrist\": [x, y, z], ...}} (m, camera "
+                  "frame; or an array of 21 [x, y, z] | null)");
+  cmd->add_option("--side", o.side, "Side of the hand: right, left, or auto (the dataset's recorded side, else right)")
+      ->default_val("auto");
+  cmd->add_option("--model", o.model, "Hand model file (default: the bundled default hand)");
+  cmd->add_option("--threads", o.threads, "Worker threads, 0 = all cores (results do not depend on it)")->default_val(0);
+  cmd->add_option("--seed", o.seed, "Seed of the particle swarm")->default_val(1);
+  cmd->add_option("--particles", f.fit.swarm.particles, "PSO particles")->default_val(64);
+  cmd->add_option("--generations", f.fit.swarm.generations, "PSO generations")->default_val(30);
+  cmd->add_option("--nn-seeds", f.nn_seeds, "Best pose database matches seeding the swarm, 1..64")->default_val(4);
+  cmd->add_option("--temporal-weight", o.temporal_weight,
+                  "Tracking: weight of the temporal term (per mm of mean joint motion from the previous fit)")
+      ->default_val(o.temporal_weight);
+  cmd->add_option("--max-energy", f.max_energy, "Flag frames whose total fit energy exceeds this")
+      ->default_val(f.max_energy);
+  cmd->add_option("--max-depth-energy", f.max_depth_energy,
+                  "Flag frames whose depth term (mean clamped depth error, mm per observed pixel) exceeds this")
+      ->default_val(f.max_depth_energy);
+  cmd->add_option("--max-click-mm", f.max_click3d_mm, "Flag frames whose fit is farther from the visible clicks, mm")
+      ->default_val(f.max_click3d_mm);
+  cmd->add_option("--max-click-px", f.max_click2d_px, "Flag frames whose fit is farther from the occluded clicks, px")
+      ->default_val(f.max_click2d_px);
+  cmd->add_flag("--no-labels", a->no_labels, "Do not render and transfer part-label maps");
+  cmd->add_flag("--clean", a->clean, "Fit the clean depth even where a frame has a noisy one (synthetic datasets)");
+  cmd->add_flag("--quiet", a->quiet, "No progress and no summary");
+  cmd->callback([a] {
+    AnnotateRunOptions& o = a->options;
+    if (!a->starting_frame.empty()) o.starting_frame = a->starting_frame;
+    o.noisy = !a->clean;
+    o.annotate.labels = !a->no_labels;
+    o.progress = !a->quiet;
+    o.cancel = &g_cancel;
+    std::signal(SIGINT, on_annotate_interrupt);
+    std::signal(SIGTERM, on_annotate_interrupt);
+    const AnnotateSummary s = annotate_dataset(o);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    if (!s.stopped.empty())
+      throw Error(o.out + ": interrupted; run the same command again to resume");
+    if (a->quiet) return;
+    for (const auto& w : s.warnings) std::cerr << "warning: " << w << "\n";
+    std::cout << s.brief_report() << "\n";
+  });
+});
+
+}  // namespace
+}  // namespace handforge::apps
