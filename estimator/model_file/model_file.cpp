@@ -31,20 +31,7 @@ void write_model_file(const std::string& path, const std::string& kind, const st
   header.str(kind);
   header.u64(payload.size());
   header.u64(fnv1a64(payload.data(), payload.size()));
-  const std::string tmp = render::temporary_path(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot open " + tmp + " for writing");
-    out.write(reinterpret_cast<const char*>(header.bytes().data()), header.bytes().size());
-    out.write(reinterpret_cast<const char*>(payload.data()), static_cast<std::streamsize>(payload.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw Error(path + ": write failed (disk full?)");
-    }
-  }
-  render::commit_temporary(tmp, path);
+  render::write_file_atomic(path, {std::string_view(reinterpret_cast<const char*>(header.bytes().data()), header.bytes().size()), std::string_view(reinterpret_cast<const char*>(payload.data()), payload.size())});
 }
 
 ModelFile read_model_file(const std::string& path) {

@@ -114,20 +114,7 @@ void write_pose_database(const PoseDatabase& db, const std::string& path) {
   h.put<uint32_t>(kPoseDatabaseVersion);
   h.put<uint64_t>(p.bytes().size());
   h.put<uint64_t>(fnv1a64(p.bytes().data(), p.bytes().size()));
-  const std::string tmp = render::temporary_path(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot open " + tmp + " for writing");
-    out.write(reinterpret_cast<const char*>(h.bytes().data()), static_cast<std::streamsize>(h.bytes().size()));
-    out.write(reinterpret_cast<const char*>(p.bytes().data()), static_cast<std::streamsize>(p.bytes().size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw Error(path + ": write failed (disk full?)");
-    }
-  }
-  render::commit_temporary(tmp, path);
+  render::write_file_atomic(path, {std::string_view(reinterpret_cast<const char*>(h.bytes().data()), h.bytes().size()), std::string_view(reinterpret_cast<const char*>(p.bytes().data()), p.bytes().size())});
 }
 
 PoseDatabase read_pose_database(const std::string& path) {

@@ -157,14 +157,7 @@ HandPose read_pose_json(const std::string& path) { return pose_from_json(read_js
 HandShape read_shape_json(const std::string& path) { return shape_from_json(read_json_file(path), path); }
 
 void write_json_file(const json& j, const std::string& path, int indent) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot write file (is the folder there and writable?)");
-    out << j.dump(indent) << "\n";
-    if (!out.flush()) throw Error(path + ": write failed");
-  }
-  commit_temporary(tmp, path);
+  write_file_atomic(path, j.dump(indent) + "\n");
 }
 
 void require_within_limits(const HandPose& pose, const std::string& source,

@@ -1,6 +1,7 @@
 #include "render/io/atomic_file.h"
 
 #include <filesystem>
+#include <fstream>
 
 #include "render/error.h"
 
@@ -16,6 +17,22 @@ void commit_temporary(const std::string& tmp, const std::string& path) {
     fs::remove(tmp, ignored);
     throw Error(path + ": cannot move the finished file into place (" + ec.message() + ")");
   }
+}
+
+void write_file_atomic(const std::string& path, std::initializer_list<std::string_view> parts) {
+  const std::string tmp = temporary_path(path);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(path + ": cannot write file (is the folder there and writable?)");
+    for (const std::string_view part : parts) out.write(part.data(), static_cast<std::streamsize>(part.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      throw Error(path + ": write failed (disk full?)");
+    }
+  }
+  commit_temporary(tmp, path);
 }
 
 void copy_atomic(const std::string& from, const std::string& to, bool hard_link) {
