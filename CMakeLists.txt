@@ -20,6 +20,16 @@ endif()
 option(HANDFORGE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HANDFORGE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HANDFORGE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(HANDFORGE_UNITY "Compile each target as batches of its sources (unity build)" ON)
+
+# Most of a translation unit's compile time is instantiating and optimising the same json, Eigen,
+# CLI11 and GoogleTest templates that every other unit instantiates too: six apps/ files took 101 s
+# one by one and 27.5 s as one unit. CMake's default batches of 8 keep both cores busy and a one-file
+# edit cheap.
+# Names in anonymous namespaces must therefore be unique within a module (tests/ included).
+if(HANDFORGE_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
 if(HANDFORGE_SANITIZE)

@@ -5,7 +5,7 @@
 namespace handforge::apps {
 namespace {
 
-const Verb verb("annotate", [](CLI::App& app) {
+const Verb annotate_verb("annotate", [](CLI::App& app) {
   auto* cmd = app.add_subcommand("annotate",
                                  "Label real depth captures from a few clicks (thesis §4.1.1, docs/annotator.md): fit "
                                  "(NN pose database match + PSO, tracking), report, simulate-clicks");

@@ -11,10 +11,10 @@ namespace {
 
 using namespace handforge::annotator;
 
-std::atomic<bool> g_cancel{false};
+std::atomic<bool> g_fit_cancel{false};
 
 extern "C" void on_annotate_interrupt(int) {
-  if (g_cancel.exchange(true)) std::_Exit(130);
+  if (g_fit_cancel.exchange(true)) std::_Exit(130);
 }
 
 struct FitArgs {
@@ -23,7 +23,7 @@ struct FitArgs {
   bool quiet = false, clean = false, no_labels = false;
 };
 
-const Verb verb("annotate fit", [](CLI::App& annotate) {
+const Verb annotate_fit_verb("annotate fit", [](CLI::App& annotate) {
   auto a = std::make_shared<FitArgs>();
   AnnotateRunOptions& o = a->options;
   AnnotateOptions& f = o.annotate;
@@ -83,7 +83,7 @@ const Verb verb("annotate fit", [](CLI::App& annotate) {
     o.noisy = !a->clean;
     o.annotate.labels = !a->no_labels;
     o.progress = !a->quiet;
-    o.cancel = &g_cancel;
+    o.cancel = &g_fit_cancel;
     std::signal(SIGINT, on_annotate_interrupt);
     std::signal(SIGTERM, on_annotate_interrupt);
     const AnnotateSummary s = annotate_dataset(o);

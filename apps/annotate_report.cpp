@@ -15,7 +15,7 @@ struct ReportArgs {
   bool clean = false;
 };
 
-const Verb verb("annotate report", [](CLI::App& annotate) {
+const Verb annotate_report_verb("annotate report", [](CLI::App& annotate) {
   auto a = std::make_shared<ReportArgs>();
   auto* cmd = annotate.add_subcommand(
       "report",

@@ -16,7 +16,7 @@ struct SimulateArgs {
   bool visible_only = false;
 };
 
-const Verb verb("annotate simulate-clicks", [](CLI::App& annotate) {
+const Verb annotate_simulate_clicks_verb("annotate simulate-clicks", [](CLI::App& annotate) {
   auto a = std::make_shared<SimulateArgs>();
   auto* cmd = annotate.add_subcommand(
       "simulate-clicks",

@@ -4,7 +4,7 @@
 namespace handforge::apps {
 namespace {
 
-const Verb verb("bench", [](CLI::App& app) {
+const Verb bench_verb("bench", [](CLI::App& app) {
   app.add_subcommand("bench", "End-to-end performance reports (docs/PERFORMANCE.md)")->require_subcommand(1);
 });
 

@@ -39,7 +39,7 @@ void run_estimate(const BenchEstimateArgs& a) {
             << r.depth << " frames)\n";
 }
 
-const Verb verb("bench estimate", [](CLI::App& bench) {
+const Verb bench_estimate_verb("bench estimate", [](CLI::App& bench) {
   auto a = std::make_shared<BenchEstimateArgs>();
   auto* cmd = bench.add_subcommand(
       "estimate",

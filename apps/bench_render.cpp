@@ -50,7 +50,7 @@ void run_render(const BenchRenderArgs& args) {
             << " rays/frame)\n";
 }
 
-const Verb verb("bench render", [](CLI::App& bench) {
+const Verb bench_render_verb("bench render", [](CLI::App& bench) {
   auto args = std::make_shared<BenchRenderArgs>();
   auto* render = bench.add_subcommand(
       "render", "Frames per second of pose -> skin -> refit -> rays -> labels over varying poses");

@@ -65,7 +65,7 @@ void run(bool json) {
                "these; 'handforge cameras --json' adds the descriptions and noise parameters.\n";
 }
 
-const Verb verb("cameras", [](CLI::App& app) {
+const Verb cameras_verb("cameras", [](CLI::App& app) {
   auto json = std::make_shared<bool>(false);
   auto* cmd = app.add_subcommand(
       "cameras", "List the camera presets: image size, intrinsics (px), noise model, working range");

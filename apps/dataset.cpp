@@ -5,7 +5,7 @@
 namespace handforge::apps {
 namespace {
 
-const Verb verb("dataset", [](CLI::App& app) {
+const Verb dataset_verb("dataset", [](CLI::App& app) {
   auto* cmd = app.add_subcommand("dataset", "Operations on datasets: verify, merge shards, statistics, "
                                             "previews, export to and import from public layouts (docs/formats.md)");
   cmd->require_subcommand(1);

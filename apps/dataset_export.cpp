@@ -16,7 +16,7 @@ struct ExportArgs {
   bool quiet = false;
 };
 
-const Verb verb("dataset export", [](CLI::App& dataset) {
+const Verb dataset_export_verb("dataset export", [](CLI::App& dataset) {
   auto a = std::make_shared<ExportArgs>();
   ExportOptions& o = a->options;
   auto* cmd = dataset.add_subcommand(

@@ -13,10 +13,10 @@ namespace {
 
 using namespace handforge::generator;
 
-std::atomic<bool> g_cancel{false};
+std::atomic<bool> g_import_cancel{false};
 
 extern "C" void on_import_interrupt(int) {
-  if (g_cancel.exchange(true)) std::_Exit(130);
+  if (g_import_cancel.exchange(true)) std::_Exit(130);
 }
 
 struct ImportArgs {
@@ -24,7 +24,7 @@ struct ImportArgs {
   bool quiet = false;
 };
 
-const Verb verb("dataset import", [](CLI::App& dataset) {
+const Verb dataset_import_verb("dataset import", [](CLI::App& dataset) {
   auto a = std::make_shared<ImportArgs>();
   ImportOptions& o = a->options;
   auto* cmd = dataset.add_subcommand(
@@ -50,7 +50,7 @@ const Verb verb("dataset import", [](CLI::App& dataset) {
   cmd->add_flag("--quiet", a->quiet, "No progress and no summary (errors are still printed)");
   cmd->callback([a] {
     a->options.progress = !a->quiet;
-    a->options.cancel = &g_cancel;
+    a->options.cancel = &g_import_cancel;
     std::signal(SIGINT, on_import_interrupt);
     std::signal(SIGTERM, on_import_interrupt);
     const ImportSummary s = import_dataset(a->options);

@@ -14,7 +14,7 @@ struct MergeArgs {
   std::vector<std::string> shards;
 };
 
-const Verb verb("dataset merge", [](CLI::App& dataset) {
+const Verb dataset_merge_verb("dataset merge", [](CLI::App& dataset) {
   auto a = std::make_shared<MergeArgs>();
   auto* merge = dataset.add_subcommand(
       "merge",

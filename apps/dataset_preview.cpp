@@ -18,7 +18,7 @@ struct PreviewArgs {
   std::optional<uint64_t> every, random_seed;
 };
 
-const Verb verb("dataset preview", [](CLI::App& dataset) {
+const Verb dataset_preview_verb("dataset preview", [](CLI::App& dataset) {
   auto a = std::make_shared<PreviewArgs>();
   auto* preview = dataset.add_subcommand(
       "preview",

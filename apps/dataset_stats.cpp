@@ -18,7 +18,7 @@ struct StatsArgs {
   DatasetStatsOptions options;
 };
 
-const Verb verb("dataset stats", [](CLI::App& dataset) {
+const Verb dataset_stats_verb("dataset stats", [](CLI::App& dataset) {
   auto a = std::make_shared<StatsArgs>();
   auto* stats = dataset.add_subcommand(
       "stats",

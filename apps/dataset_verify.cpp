@@ -14,7 +14,7 @@ struct VerifyArgs {
   bool quiet = false;
 };
 
-const Verb verb("dataset verify", [](CLI::App& dataset) {
+const Verb dataset_verify_verb("dataset verify", [](CLI::App& dataset) {
   auto a = std::make_shared<VerifyArgs>();
   auto* verify = dataset.add_subcommand(
       "verify",

@@ -124,7 +124,7 @@ void run_dataset(const EvalArgs& a) {
   }
 }
 
-const Verb verb("eval", [](CLI::App& app) {
+const Verb eval_verb("eval", [](CLI::App& app) {
   auto a = std::make_shared<EvalArgs>();
   auto* eval = app.add_subcommand(
       "eval",

@@ -12,11 +12,11 @@ namespace {
 
 using namespace handforge::generator;
 
-std::atomic<bool> g_cancel{false};
+std::atomic<bool> g_generate_cancel{false};
 
 extern "C" void on_interrupt(int) {
   // Second Ctrl-C: leave at once (complete frames are on disk either way).
-  if (g_cancel.exchange(true)) std::_Exit(130);
+  if (g_generate_cancel.exchange(true)) std::_Exit(130);
 }
 
 struct GenerateArgs {
@@ -32,7 +32,7 @@ void run(GenerateArgs& a) {
   if (a.exr) o.exr = true;
   o.count = a.count;
   o.progress = !a.quiet;
-  o.cancel = &g_cancel;
+  o.cancel = &g_generate_cancel;
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
   const GenerateSummary s = generate(o);
@@ -54,7 +54,7 @@ void run(GenerateArgs& a) {
             << "fingerprint " << s.fingerprint << "\n";
 }
 
-const Verb verb("generate", [](CLI::App& app) {
+const Verb generate_verb("generate", [](CLI::App& app) {
   auto a = std::make_shared<GenerateArgs>();
   GenerateOptions& o = a->options;
   auto* cmd = app.add_subcommand(

@@ -4,7 +4,7 @@
 namespace handforge::apps {
 namespace {
 
-const Verb verb("model", [](CLI::App& app) {
+const Verb model_verb("model", [](CLI::App& app) {
   app.add_subcommand("model", "Build or inspect hand models (skinned meshes).")->require_subcommand(1);
 });
 

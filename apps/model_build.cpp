@@ -16,14 +16,14 @@ namespace {
 
 using namespace handforge::render;
 
-struct BuildArgs {
+struct ModelBuildArgs {
   std::string out = "assets/models/default_hand.glb";
   std::string picture;
   std::vector<std::string> postures = PostureSheetOptions{}.postures;
   MeshBuildOptions mesh;
 };
 
-void run_build(const BuildArgs& args) {
+void run_build(const ModelBuildArgs& args) {
   MeshBuildSummary summary;
   const HandModel model = build_default_model(args.mesh, &summary);
   const std::filesystem::path out(args.out);
@@ -51,8 +51,8 @@ void run_build(const BuildArgs& args) {
   }
 }
 
-const Verb verb("model build", [](CLI::App& model) {
-  auto args = std::make_shared<BuildArgs>();
+const Verb model_build_verb("model build", [](CLI::App& model) {
+  auto args = std::make_shared<ModelBuildArgs>();
   auto* cmd = model.add_subcommand(
       "build",
       "Author the default skinned hand mesh: a smooth union of capsule / slab signed distance\n"

@@ -115,7 +115,7 @@ void run_info(const InfoArgs& args) {
   std::cout << o.str();
 }
 
-const Verb verb("model info", [](CLI::App& model) {
+const Verb model_info_verb("model info", [](CLI::App& model) {
   auto args = std::make_shared<InfoArgs>();
   auto* cmd = model.add_subcommand(
       "info",

@@ -15,7 +15,7 @@ struct PairArgs {
   bool clean = false, quiet = false;
 };
 
-const Verb verb("pair", [](CLI::App& app) {
+const Verb pair_verb("pair", [](CLI::App& app) {
   auto a = std::make_shared<PairArgs>();
   auto* cmd = app.add_subcommand(
       "pair",

@@ -83,7 +83,7 @@ void run(const PoseArgs& args) {
               << (i + 1 < params.size() ? " " : "\n");
 }
 
-const Verb verb("pose", [](CLI::App& app) {
+const Verb pose_verb("pose", [](CLI::App& app) {
   auto args = std::make_shared<PoseArgs>();
   auto* cmd = app.add_subcommand(
       "pose", "Forward kinematics: print the joints and parameter vector of a posture or pose file");

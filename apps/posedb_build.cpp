@@ -10,14 +10,14 @@ namespace {
 
 using namespace handforge::generator;
 
-struct BuildArgs {
+struct PosedbBuildArgs {
   PoseDatabaseOptions options;
   std::string out;
   bool quiet = false;
 };
 
-const Verb verb("posedb build", [](CLI::App& posedb) {
-  auto a = std::make_shared<BuildArgs>();
+const Verb posedb_build_verb("posedb build", [](CLI::App& posedb) {
+  auto a = std::make_shared<PosedbBuildArgs>();
   auto* build = posedb.add_subcommand(
       "build",
       "Sample COUNT collision-free poses within the joint limits (pose i depends on the seed and i only, so "

@@ -19,7 +19,7 @@ struct QueryArgs {
   bool json = false;
 };
 
-const Verb verb("posedb query", [](CLI::App& posedb) {
+const Verb posedb_query_verb("posedb query", [](CLI::App& posedb) {
   auto a = std::make_shared<QueryArgs>();
   auto* query = posedb.add_subcommand(
       "query",

@@ -119,7 +119,7 @@ void run(const RenderArgs& a) {
   for (const auto& p : paths) std::cout << "  " << p << "\n";
 }
 
-const Verb verb("render", [](CLI::App& app) {
+const Verb render_verb("render", [](CLI::App& app) {
   auto a = std::make_shared<RenderArgs>();
   auto* cmd = app.add_subcommand(
       "render",

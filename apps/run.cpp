@@ -43,7 +43,7 @@ void run(const RunArgs& a) {
   else if (!a.quiet) std::cout << s.brief_report();
 }
 
-const Verb verb("run", [](CLI::App& app) {
+const Verb run_verb("run", [](CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   auto* run_cmd = app.add_subcommand(
       "run",

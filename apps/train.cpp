@@ -135,7 +135,7 @@ void run(const TrainArgs& a) {
   }
 }
 
-const Verb verb("train", [](CLI::App& app) {
+const Verb train_verb("train", [](CLI::App& app) {
   auto a = std::make_shared<TrainArgs>();
   auto* cmd = app.add_subcommand(
       "train",

@@ -14,13 +14,13 @@
 #include "render/hand/joint_limits.h"
 #include "render/hand/postures.h"
 #include "render/raycast/hand_renderer.h"
+#include "render/units.h"
 
 namespace {
 
 using namespace handforge;
 using namespace handforge::render;
 using namespace handforge::annotator;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 const HandModel& model() {
   static const HandModel m = load_model_or_default("", Side::kRight);

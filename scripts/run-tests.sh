@@ -1,15 +1,35 @@
 #!/usr/bin/env bash
-# Every test on a fresh machine: install dependencies, build the release and the
-# AddressSanitizer + UndefinedBehaviorSanitizer configurations, run ctest on both.
+# Every test on a fresh machine: install dependencies, build the release configuration and run
+# ctest on it. CI runs exactly this (.ci/run).
+#   scripts/run-tests.sh              release build + every test
+#   scripts/run-tests.sh --sanitize   also the AddressSanitizer + UndefinedBehaviorSanitizer build and
+#                                     every test on it (about three times as long; run before merging
+#                                     changes to memory-handling code)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/install-deps.sh
+configs=(release)
+case "${1:-}" in
+  "") ;;
+  --sanitize) configs+=(sanitize) ;;
+  *) echo "run-tests.sh: unknown option '$1', expected --sanitize or nothing" >&2; exit 2 ;;
+esac
 jobs=${HANDFORGE_JOBS:-$(nproc)}
-for config in release sanitize; do
-  echo "== build $config"
-  scripts/build.sh "$config"
-  echo "== ctest $config"
-  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-  export LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp:print_suppressions=0
-  ctest --test-dir "build/$config" --output-on-failure -j"$jobs"
+timings=()
+# The summary prints on failure too, so a red CI log still shows where the time went.
+trap 'echo "== timings"; printf "  %s\n" "${timings[@]}"' EXIT
+phase() {  # phase NAME COMMAND...: runs COMMAND, records its wall time for the summary
+  local name=$1 start=$SECONDS
+  shift
+  echo "== $name"
+  local rc=0
+  "$@" || rc=$?
+  timings+=("$name: $((SECONDS - start)) s")
+  return $rc
+}
+phase "install dependencies" scripts/install-deps.sh
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp:print_suppressions=0
+for config in "${configs[@]}"; do
+  phase "build $config" scripts/build.sh "$config"
+  phase "ctest $config" ctest --test-dir "build/$config" --output-on-failure -j"$jobs"
 done

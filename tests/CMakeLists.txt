@@ -1,5 +1,4 @@
 find_package(GTest REQUIRED)
-include(GoogleTest)
 # One test binary per module folder, mirroring the library layout (DESIGN.md §1).
 foreach(module render generator estimator annotator)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
@@ -12,10 +11,20 @@ foreach(module render generator estimator annotator)
     HANDFORGE_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets"
     HANDFORGE_CLI="$<TARGET_FILE:handforge>")
   add_dependencies(test_${module} handforge)
-  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
-                       TEST_FILTER "-MeshBuilder.*")
+  # One ctest entry per test suite, not per test: every process start maps ~270 shared libraries
+  # (OpenImageIO, OpenCV, CGAL and their dependencies), 0.7-1.3 s each, which per test was a third
+  # of CI's test time. Suites come from the TEST / TEST_F lines of the sources.
+  set(suites)
+  foreach(src ${sources})
+    file(STRINGS ${src} lines REGEX "^TEST(_F)?\\([A-Za-z0-9_]+,")
+    foreach(line ${lines})
+      string(REGEX REPLACE "^TEST(_F)?\\(([A-Za-z0-9_]+),.*" "\\2" suite "${line}")
+      list(APPEND suites ${suite})
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES suites)
+  foreach(suite ${suites})
+    add_test(NAME ${suite} COMMAND test_${module} --gtest_filter=${suite}.* --gtest_brief=1)
+    set_tests_properties(${suite} PROPERTIES TIMEOUT 1200)
+  endforeach()
 endforeach()
-# The MeshBuilder tests share one built default mesh (about 10 s to mesh, 5x that under the
-# sanitizers): one process for the whole suite builds it once instead of once per test.
-add_test(NAME MeshBuilder COMMAND test_render --gtest_filter=MeshBuilder.*)
-set_tests_properties(MeshBuilder PROPERTIES TIMEOUT 1200)

@@ -15,7 +15,6 @@ using nlohmann::json;
 
 namespace {
 
-[[noreturn]] void fail(const std::string& where, const std::string& what) { throw Error(where + ": " + what); }
 
 std::string frame_of(const json& j, const std::string& where) {
   auto it = j.find("frame");

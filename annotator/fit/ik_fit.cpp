@@ -15,11 +15,11 @@
 #include "render/error.h"
 #include "render/hand/joint_limits.h"
 #include "render/hand/postures.h"
+#include "render/units.h"
 
 namespace handforge::annotator {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr int kPalmJoints[] = {render::kWrist, render::kThumbCmc, render::kIndexMcp,
                                render::kMiddleMcp, render::kRingMcp, render::kLittleMcp};
 constexpr int kShapeParams = 9;  // length, width, 5 finger deltas, palm width, palm height

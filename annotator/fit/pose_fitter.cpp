@@ -17,24 +17,16 @@
 #include "render/error.h"
 #include "render/hand/kinematics.h"
 #include "render/raycast/hand_renderer.h"
+#include "render/units.h"
 
 namespace handforge::annotator {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 void require_range(const char* name, double value, double lo, double hi) {
   if (!(value >= lo && value <= hi))
     throw Error(std::string("fit.") + name + " = " + std::to_string(value) + ": expected " + std::to_string(lo) +
                 ".." + std::to_string(hi));
-}
-
-// A fixed pose every renderer draws first, so that each one builds its BVH from the same geometry and
-// later refits give the same hits whichever thread evaluates a particle.
-render::HandPose warm_up_pose() {
-  render::HandPose p;
-  p.translation = {0.0, 0.0, 0.4};
-  return p;
 }
 
 }  // namespace

@@ -1,10 +1,10 @@
 #include "annotator/fit/pose_vector.h"
+#include "render/units.h"
 
 #include <numbers>
 
 namespace handforge::annotator {
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
 Eigen::VectorXd PoseVector::to_vector(const render::HandPose& pose) const {

@@ -84,8 +84,6 @@ std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* w
   AnnotationRecord& r = out.record;
   r.frame = in.frame;
   r.index = in.index;
-  const std::optional<render::HandShape> fit_shape =
-      model_.shape ? std::optional<render::HandShape>(shape_) : std::nullopt;
 
   ClickObservations obs;
   if (in.clicks) {

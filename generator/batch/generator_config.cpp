@@ -11,9 +11,6 @@ using nlohmann::json;
 
 namespace {
 
-[[noreturn]] void fail(const std::string& source, const std::string& field, const std::string& what) {
-  throw Error(source + ": " + field + ": " + what);
-}
 
 void check_keys(const json& j, const std::string& source, const std::string& prefix,
                 std::initializer_list<const char*> keys) {

@@ -20,9 +20,6 @@ json points_json(const std::array<Eigen::Vector3d, render::kJointCount>& p) {
   return a;
 }
 
-[[noreturn]] void fail(const std::string& source, const std::string& field, const std::string& what) {
-  throw Error(source + ": " + field + ": " + what);
-}
 
 const json& field(const json& j, const char* key, const std::string& source, const std::string& where) {
   if (!j.is_object()) fail(source, where, "expected a JSON object, got " + j.dump());

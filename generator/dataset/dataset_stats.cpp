@@ -9,6 +9,7 @@
 #include "generator/dataset/dataset_reader.h"
 #include "generator/sampling/sampling_config.h"
 #include "render/error.h"
+#include "render/io/number_text.h"
 #include "render/hand/joint_limits.h"
 #include "render/image/image_io.h"
 
@@ -147,16 +148,6 @@ json angle_json(const AngleCoverage& a) {
 
 json distribution_json(const Distribution& d) { return {{"stats", to_json(d.stats)}, {"histogram", to_json(d.histogram)}}; }
 
-std::string fixed(double v, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
-  return buffer;
-}
-
-std::string percent(uint64_t part, uint64_t whole) {
-  return whole == 0 ? std::string("-") : fixed(100.0 * static_cast<double>(part) / static_cast<double>(whole), 1) + "%";
-}
-
 std::string pad(std::string s, size_t width) {
   if (s.size() < width) s.append(width - s.size(), ' ');
   return s;
@@ -164,8 +155,8 @@ std::string pad(std::string s, size_t width) {
 
 std::string range_text(const RunningStats& r, int decimals, const std::string& unit) {
   if (r.count == 0) return "-";
-  return fixed(r.min, decimals) + " .. " + fixed(r.max, decimals) + " " + unit + " (mean " + fixed(r.mean, decimals) +
-         ", std " + fixed(r.stddev(), decimals) + ")";
+  return fixed_text(r.min, decimals) + " .. " + fixed_text(r.max, decimals) + " " + unit + " (mean " + fixed_text(r.mean, decimals) +
+         ", std " + fixed_text(r.stddev(), decimals) + ")";
 }
 
 }  // namespace
@@ -293,9 +284,9 @@ std::string format_dataset_stats(const DatasetStats& s) {
   auto row = [&](const std::string& name, const std::string& value) { o << "  " << pad(name, 22) << value << "\n"; };
   row("hands", std::to_string(s.right) + " right, " + std::to_string(s.left) + " left" +
                    (s.without_shape ? ", " + std::to_string(s.without_shape) + " without shape" : ""));
-  row("forearm / background", percent(s.with_forearm, s.frames) + " / " + percent(s.with_background, s.frames));
-  row("ground truth", "joints " + percent(s.with_joints, s.frames) + ", labels " + percent(s.with_labels, s.frames) +
-                          ", pose " + percent(s.with_pose, s.frames) + ", view " + percent(s.with_view, s.frames));
+  row("forearm / background", percent_text(s.with_forearm, s.frames) + " / " + percent_text(s.with_background, s.frames));
+  row("ground truth", "joints " + percent_text(s.with_joints, s.frames) + ", labels " + percent_text(s.with_labels, s.frames) +
+                          ", pose " + percent_text(s.with_pose, s.frames) + ", view " + percent_text(s.with_view, s.frames));
   if (s.in_sequences) row("sequences", std::to_string(s.in_sequences) + " frames in sequences");
   if (s.with_view) {
     row("view classes", std::to_string(covered) + " / " + std::to_string(kViewClassCount) + " covered, " +
@@ -317,16 +308,16 @@ std::string format_dataset_stats(const DatasetStats& s) {
     int worst = 0;
     for (int j = 1; j < render::kJointCount; ++j)
       if (s.joint_visible[j] < s.joint_visible[worst]) worst = j;
-    row("joints visible", percent(visible, s.with_visibility * render::kJointCount) + " overall, least " +
-                              std::string(render::joint_name(worst)) + " " + percent(s.joint_visible[worst], s.with_visibility));
+    row("joints visible", percent_text(visible, s.with_visibility * render::kJointCount) + " overall, least " +
+                              std::string(render::joint_name(worst)) + " " + percent_text(s.joint_visible[worst], s.with_visibility));
   }
   o << "  images of " << s.image_frames << " frames" << (s.image_stride_hint > 1 ? " (about every " + std::to_string(s.image_stride_hint) + ")" : " (all)")
     << ":\n";
   row("  clean depth", range_text(s.clean_depth_m, 3, "m"));
   if (s.noisy_frames) {
     row("  noisy depth", range_text(s.noisy_depth_m, 3, "m"));
-    row("  noisy missing", fixed(100.0 * s.noisy_missing_fraction(), 2) + "% of clean-valid pixels" +
-                               (s.hand_pixels ? ", " + fixed(100.0 * s.noisy_missing_hand_fraction(), 2) + "% of hand pixels" : ""));
+    row("  noisy missing", fixed_text(100.0 * s.noisy_missing_fraction(), 2) + "% of clean-valid pixels" +
+                               (s.hand_pixels ? ", " + fixed_text(100.0 * s.noisy_missing_hand_fraction(), 2) + "% of hand pixels" : ""));
   }
   if (s.hand_pixels_per_frame.count) row("  hand pixels", range_text(s.hand_pixels_per_frame, 0, "px per frame"));
   if (s.with_pose) {

@@ -8,16 +8,11 @@
 #include "generator/report/plot.h"
 #include "generator/report/text_file.h"
 #include "render/error.h"
+#include "render/io/number_text.h"
 
 namespace handforge::generator {
 
 namespace {
-
-std::string fixed(double v, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
-  return buffer;
-}
 
 double fraction(uint64_t part, uint64_t whole) {
   return whole ? static_cast<double>(part) / static_cast<double>(whole) : 0.0;
@@ -36,11 +31,11 @@ Chart viewpoint_chart(const DatasetStats& s) {
         static_cast<double>(s.view_classes[id]);
   for (int r = 0; r < kRollSteps; ++r)
     for (int p = 0; p < kPitchSteps; ++p)
-      h.row_labels.push_back(s.view_grid ? "roll " + fixed(bin_centre(s.view_grid->roll_deg, kRollSteps, r), 0) + " pitch " +
-                                               fixed(bin_centre(s.view_grid->pitch_deg, kPitchSteps, p), 0)
+      h.row_labels.push_back(s.view_grid ? "roll " + fixed_text(bin_centre(s.view_grid->roll_deg, kRollSteps, r), 0) + " pitch " +
+                                               fixed_text(bin_centre(s.view_grid->pitch_deg, kPitchSteps, p), 0)
                                          : "roll bin " + std::to_string(r) + " pitch bin " + std::to_string(p));
   for (int y = 0; y < kYawSteps; ++y)
-    h.col_labels.push_back(s.view_grid ? fixed(bin_centre(s.view_grid->yaw_deg, kYawSteps, y), 0) : std::to_string(y));
+    h.col_labels.push_back(s.view_grid ? fixed_text(bin_centre(s.view_grid->yaw_deg, kYawSteps, y), 0) : std::to_string(y));
   h.colour_label = "frames";
   h.annotate = true;
   Chart c;
@@ -98,8 +93,8 @@ Chart angle_histogram_chart(const DatasetStats& s) {
   h.rows = static_cast<int>(angles.size());
   h.cols = kAngleHistogramBins;
   for (int a : angles) {
-    h.row_labels.push_back(std::string(render::angle_name(a)) + " [" + fixed(s.angles[a].limit_min_deg, 0) + ", " +
-                           fixed(s.angles[a].limit_max_deg, 0) + "]");
+    h.row_labels.push_back(std::string(render::angle_name(a)) + " [" + fixed_text(s.angles[a].limit_min_deg, 0) + ", " +
+                           fixed_text(s.angles[a].limit_max_deg, 0) + "]");
     for (uint64_t n : s.angles[a].histogram.bins) h.values.push_back(100.0 * fraction(n, s.with_pose));
   }
   for (int k = 0; k < kAngleHistogramBins; ++k)
@@ -141,12 +136,12 @@ Chart depth_histogram_chart(const std::string& title, const Histogram& h, const 
   last = std::min(h.bins.size() - 1, last + 1);
   Chart c;
   c.title = title;
-  c.x.label = "depth (mm), bins of " + fixed(h.bin_width() * 1000.0, 0) + " mm, labelled by their lower edge";
+  c.x.label = "depth (mm), bins of " + fixed_text(h.bin_width() * 1000.0, 0) + " mm, labelled by their lower edge";
   c.y = {y_label, 0.0, std::nullopt};
   BarSeries b;
   const double total = static_cast<double>(std::max<uint64_t>(1, h.total() + h.below + h.above));
   for (size_t i = first; i <= last; ++i) {
-    c.categories.push_back(fixed(h.bin_lo(i) * 1000.0, 0));
+    c.categories.push_back(fixed_text(h.bin_lo(i) * 1000.0, 0));
     b.values.push_back(static_cast<double>(h.bins[i]) / total);
   }
   b.colour = palette_colour(0);
@@ -170,13 +165,10 @@ Chart visibility_chart(const DatasetStats& s) {
 
 std::string stats_range(const RunningStats& r, double scale, int decimals) {
   if (r.count == 0) return "-";
-  return fixed(r.min * scale, decimals) + " .. " + fixed(r.max * scale, decimals) + " (mean " + fixed(r.mean * scale, decimals) +
-         ", std " + fixed(r.stddev() * scale, decimals) + ")";
+  return fixed_text(r.min * scale, decimals) + " .. " + fixed_text(r.max * scale, decimals) + " (mean " + fixed_text(r.mean * scale, decimals) +
+         ", std " + fixed_text(r.stddev() * scale, decimals) + ")";
 }
 
-std::string percent(uint64_t part, uint64_t whole) {
-  return whole ? fixed(100.0 * fraction(part, whole), 1) + "%" : "-";
-}
 
 std::string markdown(const DatasetStats& s, const std::vector<std::pair<std::string, Chart>>& charts) {
   std::ostringstream o;
@@ -190,9 +182,9 @@ std::string markdown(const DatasetStats& s, const std::vector<std::pair<std::str
     << "| frames | " << s.frames << " (" << s.source << ") |\n"
     << "| camera | " << s.camera << ", " << s.width << "x" << s.height << " px, noise " << s.noise << " |\n"
     << "| right / left hands | " << s.right << " / " << s.left << (s.without_shape ? ", " + std::to_string(s.without_shape) + " without shape" : "") << " |\n"
-    << "| with forearm / background | " << percent(s.with_forearm, s.frames) << " / " << percent(s.with_background, s.frames) << " |\n"
-    << "| ground truth: joints / labels / pose / view | " << percent(s.with_joints, s.frames) << " / "
-    << percent(s.with_labels, s.frames) << " / " << percent(s.with_pose, s.frames) << " / " << percent(s.with_view, s.frames) << " |\n";
+    << "| with forearm / background | " << percent_text(s.with_forearm, s.frames) << " / " << percent_text(s.with_background, s.frames) << " |\n"
+    << "| ground truth: joints / labels / pose / view | " << percent_text(s.with_joints, s.frames) << " / "
+    << percent_text(s.with_labels, s.frames) << " / " << percent_text(s.with_pose, s.frames) << " / " << percent_text(s.with_view, s.frames) << " |\n";
   if (s.with_view)
     o << "| view classes covered | " << covered << " of 135, " << s.outside_grid << " frames outside the grid |\n"
       << "| roll / pitch / yaw / in-plane (deg) | " << stats_range(s.roll_deg.stats, 1, 1) << " / "
@@ -206,17 +198,17 @@ std::string markdown(const DatasetStats& s, const std::vector<std::pair<std::str
   o << "| clean depth pixels (mm) | " << stats_range(s.clean_depth_m, 1000, 0) << " |\n";
   if (s.noisy_frames)
     o << "| noisy depth pixels (mm) | " << stats_range(s.noisy_depth_m, 1000, 0) << " |\n"
-      << "| missing in noisy depth | " << fixed(100.0 * s.noisy_missing_fraction(), 2) << "% of clean-valid pixels"
-      << (s.hand_pixels ? ", " + fixed(100.0 * s.noisy_missing_hand_fraction(), 2) + "% of hand pixels" : "") << " |\n";
+      << "| missing in noisy depth | " << fixed_text(100.0 * s.noisy_missing_fraction(), 2) << "% of clean-valid pixels"
+      << (s.hand_pixels ? ", " + fixed_text(100.0 * s.noisy_missing_hand_fraction(), 2) + "% of hand pixels" : "") << " |\n";
   if (s.hand_pixels_per_frame.count) o << "| hand pixels per frame | " << stats_range(s.hand_pixels_per_frame, 1, 0) << " |\n";
   if (s.with_pose) {
     o << "\n## Joint angles (deg)\n\n| angle | limits | observed | mean | std | range covered | outside limits |\n"
       << "|---|---|---|---|---|---|---|\n";
     for (int a : drawn_angles(s)) {
       const AngleCoverage& c = s.angles[a];
-      o << "| " << render::angle_name(a) << " | " << fixed(c.limit_min_deg, 0) << " .. " << fixed(c.limit_max_deg, 0) << " | "
-        << fixed(c.deg.min, 1) << " .. " << fixed(c.deg.max, 1) << " | " << fixed(c.deg.mean, 1) << " | "
-        << fixed(c.deg.stddev(), 1) << " | " << fixed(100.0 * c.range_coverage(), 1) << "% | "
+      o << "| " << render::angle_name(a) << " | " << fixed_text(c.limit_min_deg, 0) << " .. " << fixed_text(c.limit_max_deg, 0) << " | "
+        << fixed_text(c.deg.min, 1) << " .. " << fixed_text(c.deg.max, 1) << " | " << fixed_text(c.deg.mean, 1) << " | "
+        << fixed_text(c.deg.stddev(), 1) << " | " << fixed_text(100.0 * c.range_coverage(), 1) << "% | "
         << c.histogram.below + c.histogram.above << " |\n";
     }
   }

@@ -10,13 +10,13 @@
 #include "render/hand/joint_limits.h"
 #include "render/hand/pose_io.h"
 #include "render/hand/postures.h"
+#include "render/units.h"
 
 namespace handforge::generator {
 namespace {
 
 using namespace handforge::render;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;

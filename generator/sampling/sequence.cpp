@@ -8,6 +8,7 @@
 
 #include "render/error.h"
 #include "render/hand/joint_limits.h"
+#include "render/units.h"
 
 namespace handforge::generator {
 namespace {
@@ -15,7 +16,6 @@ namespace {
 using namespace handforge::render;
 using Eigen::Vector3d;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Widest joint range of the articulation (deg), which bounds any keyframe-to-keyframe change.
 double widest_joint_range_deg() {

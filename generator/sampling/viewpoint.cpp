@@ -5,11 +5,11 @@
 #include <numbers>
 
 #include "render/error.h"
+#include "render/units.h"
 
 namespace handforge::generator {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 Eigen::Quaterniond axis_angle(double deg, const Eigen::Vector3d& axis) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kDeg, axis));

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "render/error.h"
+#include "render/io/number_text.h"
 
 namespace handforge::render {
 
@@ -15,11 +16,6 @@ constexpr int kMaxImageSide = 16384;
 // sensor window moves it off-centre, but a point several images away is a typo (e.g. cx in mm).
 constexpr double kPrincipalPointSlack = 3.0;
 
-std::string number(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 }  // namespace
 
 void CameraIntrinsics::validate() const {
@@ -30,17 +26,17 @@ void CameraIntrinsics::validate() const {
     throw Error("camera.height: " + std::to_string(height) + ", expected 1.." +
                 std::to_string(kMaxImageSide) + " pixels");
   if (!std::isfinite(fx) || fx <= 0.0)
-    throw Error("camera.fx: " + number(fx) + ", expected a finite focal length > 0 pixels");
+    throw Error("camera.fx: " + number_text(fx) + ", expected a finite focal length > 0 pixels");
   if (!std::isfinite(fy) || fy <= 0.0)
-    throw Error("camera.fy: " + number(fy) + ", expected a finite focal length > 0 pixels");
+    throw Error("camera.fy: " + number_text(fy) + ", expected a finite focal length > 0 pixels");
   const double cx_lo = -kPrincipalPointSlack * width, cx_hi = (1.0 + kPrincipalPointSlack) * width;
   if (!std::isfinite(cx) || cx < cx_lo || cx > cx_hi)
-    throw Error("camera.cx: " + number(cx) + ", expected a finite value in [" + number(cx_lo) +
-                ", " + number(cx_hi) + "] pixels for width " + std::to_string(width));
+    throw Error("camera.cx: " + number_text(cx) + ", expected a finite value in [" + number_text(cx_lo) +
+                ", " + number_text(cx_hi) + "] pixels for width " + std::to_string(width));
   const double cy_lo = -kPrincipalPointSlack * height, cy_hi = (1.0 + kPrincipalPointSlack) * height;
   if (!std::isfinite(cy) || cy < cy_lo || cy > cy_hi)
-    throw Error("camera.cy: " + number(cy) + ", expected a finite value in [" + number(cy_lo) +
-                ", " + number(cy_hi) + "] pixels for height " + std::to_string(height));
+    throw Error("camera.cy: " + number_text(cy) + ", expected a finite value in [" + number_text(cy_lo) +
+                ", " + number_text(cy_hi) + "] pixels for height " + std::to_string(height));
 }
 
 }  // namespace handforge::render

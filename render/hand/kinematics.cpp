@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "render/error.h"
+#include "render/units.h"
 
 namespace handforge::render {
 namespace {
@@ -11,7 +12,6 @@ namespace {
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Phalanx lengths as fractions of hand length (Buchholz, Armstrong & Goldstein 1992, "Anthropometric
 // data for describing the kinematics of the human hand"): thumb metacarpal/proximal/distal, long

@@ -4,30 +4,25 @@
 #include <sstream>
 
 #include "render/error.h"
+#include "render/io/number_text.h"
 
 namespace handforge::render {
 
 namespace {
 
-std::string number(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 // Every check is "finite and within [lo, hi]"; the message names the field, the value and the range.
 void check_range(const std::string& field, double value, double lo, double hi, const char* unit) {
   if (!std::isfinite(value) || value < lo || value > hi)
-    throw Error(field + ": " + number(value) + ", expected a finite value in [" + number(lo) + ", " +
-                number(hi) + "] " + unit);
+    throw Error(field + ": " + number_text(value) + ", expected a finite value in [" + number_text(lo) + ", " +
+                number_text(hi) + "] " + unit);
 }
 
 void check_working_range(const std::string& prefix, double min_m, double max_m) {
   check_range(prefix + "min_range_m", min_m, 0.0, 100.0, "m");
   check_range(prefix + "max_range_m", max_m, 0.0, 100.0, "m");
   if (!(max_m > min_m))
-    throw Error(prefix + "max_range_m: " + number(max_m) + ", expected > min_range_m (" +
-                number(min_m) + ")");
+    throw Error(prefix + "max_range_m: " + number_text(max_m) + ", expected > min_range_m (" +
+                number_text(min_m) + ")");
 }
 
 }  // namespace

@@ -13,7 +13,7 @@
 namespace handforge::render {
 
 namespace {
-enum Stream : uint64_t { kAxial = 0x7101 };
+enum TofStream : uint64_t { kTofAxial = 0x7101 };
 }  // namespace
 
 double tof_sigma(const TofParams& params, double z) {
@@ -95,7 +95,7 @@ cv::Mat1f apply_time_of_flight(const TofParams& params, const CameraIntrinsics& 
       for (int x = 0; x < w; ++x) {
         const double z = measured(y, x);
         if (!(z > 0.0)) continue;
-        const double noisy = z + tof_sigma(params, z) * rng.normal(kAxial, static_cast<uint64_t>(y) * w + x);
+        const double noisy = z + tof_sigma(params, z) * rng.normal(kTofAxial, static_cast<uint64_t>(y) * w + x);
         out(y, x) = std::isfinite(noisy) && noisy > 0.0 ? static_cast<float>(noisy) : 0.0f;
       }
   });

@@ -44,10 +44,13 @@ const char* embree_error_name(RTCError code) {
   return "unknown error";
 }
 
-// One geometry of the scene. Vertex and index buffers are ours and shared with Embree
+}  // namespace
+
+// One geometry of the scene (outside the anonymous namespace because RayCaster::Impl holds it).
+// Vertex and index buffers are ours and shared with Embree
 // (rtcSetSharedGeometryBuffer): a per-frame vertex update is a copy into `vertices` plus
 // rtcUpdateGeometryBuffer, with no Embree allocation.
-struct Slot {
+struct GeometrySlot {
   RTCGeometry geometry = nullptr;
   // 3 floats per vertex plus one float of padding: Embree reads vertices with 16-byte loads, so
   // the last vertex needs 4 readable bytes after it (rtcSetSharedGeometryBuffer documentation).
@@ -58,12 +61,10 @@ struct Slot {
   int vertex_count = 0;
 };
 
-}  // namespace
-
 struct RayCaster::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  std::array<Slot, kGeometryRoleCount> slots;
+  std::array<GeometrySlot, kGeometryRoleCount> slots;
   bool refit = true;
   std::mutex error_mutex;
   std::string error_message;  // the last message of Embree's error callback
@@ -87,7 +88,7 @@ struct RayCaster::Impl {
   }
 
   ~Impl() {
-    for (Slot& s : slots)
+    for (GeometrySlot& s : slots)
       if (s.geometry) rtcReleaseGeometry(s.geometry);
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
@@ -117,14 +118,14 @@ struct RayCaster::Impl {
   }
 
   void release(GeometryRole role) {
-    Slot& s = slots[static_cast<int>(role)];
+    GeometrySlot& s = slots[static_cast<int>(role)];
     if (!s.geometry) return;
     rtcDetachGeometry(scene, static_cast<unsigned>(role));
     rtcReleaseGeometry(s.geometry);
-    s = Slot{};
+    s = GeometrySlot{};
   }
 
-  void copy_vertices(Slot& s, const VerticesF& v) {
+  void copy_vertices(GeometrySlot& s, const VerticesF& v) {
     s.vertex_count = static_cast<int>(v.rows());
     s.vertices.resize(3 * static_cast<size_t>(v.rows()) + 1);
     std::copy(v.data(), v.data() + 3 * v.rows(), s.vertices.begin());
@@ -149,7 +150,7 @@ void require_finite(const VerticesF& v, GeometryRole role) {
                     std::to_string(i) + " is not finite, expected finite coordinates in m");
 }
 
-void fill_hit(const RTCRayHit& rh, const std::array<Slot, kGeometryRoleCount>& slots, RayHit& out) {
+void fill_hit(const RTCRayHit& rh, const std::array<GeometrySlot, kGeometryRoleCount>& slots, RayHit& out) {
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
     out = RayHit{};
     return;
@@ -163,7 +164,7 @@ void fill_hit(const RTCRayHit& rh, const std::array<Slot, kGeometryRoleCount>& s
 
 // A packet of N camera rays along one image row (RTCRayHit8 / RTCRayHit16).
 template <int N, typename Packet, void (*Intersect)(const int*, RTCScene, RTCIntersectContext*, Packet*)>
-void trace_packets(RTCScene scene, const std::array<Slot, kGeometryRoleCount>& slots,
+void trace_packets(RTCScene scene, const std::array<GeometrySlot, kGeometryRoleCount>& slots,
                    const CameraIntrinsics& camera, int v, int u0, int n, RayHit* out) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -251,7 +252,7 @@ void RayCaster::set_mesh(GeometryRole role, const VerticesF& vertices, const Tri
                 std::to_string(vertices.rows() - 1));
   require_finite(vertices, role);
 
-  Slot& s = impl_->slots[r];
+  GeometrySlot& s = impl_->slots[r];
   // Same topology: refit (or rebuild) in place.
   if (s.geometry && s.vertex_count == vertices.rows() &&
       s.indices.size() == 3 * static_cast<size_t>(triangles.rows()) &&
@@ -263,7 +264,7 @@ void RayCaster::set_mesh(GeometryRole role, const VerticesF& vertices, const Tri
   }
 
   impl_->release(role);
-  Slot& slot = impl_->slots[r];
+  GeometrySlot& slot = impl_->slots[r];
   impl_->copy_vertices(slot, vertices);
   slot.indices.assign(triangles.data(), triangles.data() + 3 * triangles.rows());
   slot.labels = labels.empty() ? std::vector<uint8_t>(triangles.rows(), default_label(role)) : labels;
@@ -283,7 +284,7 @@ void RayCaster::set_mesh(GeometryRole role, const VerticesF& vertices, const Tri
 }
 
 void RayCaster::update_vertices(GeometryRole role, const VerticesF& vertices) {
-  Slot& s = impl_->slots[static_cast<int>(role)];
+  GeometrySlot& s = impl_->slots[static_cast<int>(role)];
   const std::string what = std::string("ray caster ") + role_name(role) + " mesh";
   if (!s.geometry) throw Error(what + ": no mesh to update, expected set_mesh first");
   if (vertices.rows() != s.vertex_count)
@@ -315,7 +316,7 @@ bool RayCaster::refit() const { return impl_->refit; }
 Eigen::AlignedBox3f RayCaster::bounds() const {
   Eigen::AlignedBox3f box;
   box.setEmpty();
-  for (const Slot& s : impl_->slots)
+  for (const GeometrySlot& s : impl_->slots)
     if (s.geometry) box.extend(s.bounds);
   return box;
 }

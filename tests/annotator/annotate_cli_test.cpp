@@ -94,7 +94,6 @@ TEST(AnnotateCli, BadClicksAreOneLineErrorsAndWriteNothing) {
 TEST(AnnotateCli, ADatabaseOfAnotherSkeletonIsRefused) {
   TempDir dir;
   generator::PoseEntry e;
-  e.joints = {};
   for (int j = 0; j < render::kJointCount; ++j) e.joints[j] = Eigen::Vector3d(0.01 * j, 0.003 * j * j, 0.0);
   generator::SkeletonIdentity other{"canonical21", "rig", 0x1234};
   generator::write_pose_database(generator::PoseDatabase(other, {e}), dir / "rig.hfdb");

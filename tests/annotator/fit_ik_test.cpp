@@ -110,13 +110,13 @@ TEST(FitIk, RefusesTooFewOrBadTargets) {
   IkTarget t;
   t.joints[kWrist] = Eigen::Vector3d(0, 0, 0.4);
   t.joints[kIndexTip] = Eigen::Vector3d(0, -0.1, 0.4);
-  EXPECT_NE(testing::error_of([&] { fit_ik(t, HandShape{}); }).find("2 target joints, expected at least 4"),
+  EXPECT_NE(handforge::testing::error_of([&] { fit_ik(t, HandShape{}); }).find("2 target joints, expected at least 4"),
             std::string::npos);
   t.joints[kMiddleTip] = Eigen::Vector3d(0, std::nan(""), 0.4);
-  EXPECT_NE(testing::error_of([&] { fit_ik(t, HandShape{}); }).find("middle_tip is not finite"), std::string::npos);
+  EXPECT_NE(handforge::testing::error_of([&] { fit_ik(t, HandShape{}); }).find("middle_tip is not finite"), std::string::npos);
   IkOptions o;
   o.lm_iterations = -1;
-  EXPECT_NE(testing::error_of([&] { o.validate(); }).find("ik.lm_iterations = -1"), std::string::npos);
+  EXPECT_NE(handforge::testing::error_of([&] { o.validate(); }).find("ik.lm_iterations = -1"), std::string::npos);
 }
 
 }  // namespace

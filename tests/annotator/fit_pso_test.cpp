@@ -14,12 +14,12 @@
 #include "render/hand/postures.h"
 #include "render/raycast/hand_renderer.h"
 #include "tests/support/error_of.h"
+#include "render/units.h"
 
 namespace handforge::annotator {
 namespace {
 
 using namespace handforge::render;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 const HandModel& model() {
   static const HandModel m = load_model_or_default("", Side::kRight);
@@ -101,9 +101,9 @@ TEST(FitSwarm, MinimisesAShiftedSphereDeterministically) {
   const SwarmResult conv = minimise_swarm(f, init, lo, hi, o);
   EXPECT_EQ(conv.reason, StopReason::kConverged);
   EXPECT_LT(conv.generations, 1000);
-  EXPECT_NE(testing::error_of([&] { minimise_swarm(f, {init[0]}, lo, hi, o); }).find("initial positions"), std::string::npos);
+  EXPECT_NE(handforge::testing::error_of([&] { minimise_swarm(f, {init[0]}, lo, hi, o); }).find("initial positions"), std::string::npos);
   o.phi_social = 1.0;
-  EXPECT_NE(testing::error_of([&] { o.validate(); }).find("> 4"), std::string::npos);
+  EXPECT_NE(handforge::testing::error_of([&] { o.validate(); }).find("> 4"), std::string::npos);
 }
 
 TEST(FitDownscale, CameraSeesTheSampledPixels) {
@@ -229,17 +229,17 @@ TEST(FitPso, SameResultAtOneAndTwoThreads) {
 TEST(FitPso, RefusesBadInput) {
   const Scene s = scene("open", false);
   const PoseFitter fitter(model(), std::nullopt, {});
-  EXPECT_NE(testing::error_of([&] { fitter.fit(s.target, {}); }).find("no seed poses"), std::string::npos);
+  EXPECT_NE(handforge::testing::error_of([&] { fitter.fit(s.target, {}); }).find("no seed poses"), std::string::npos);
   FitTarget wrong = s.target;
   wrong.depth = cv::Mat1f(10, 10, 0.0f);
-  EXPECT_NE(testing::error_of([&] { fitter.fit(wrong, {s.truth}); }).find("expected the camera's 320x240"),
+  EXPECT_NE(handforge::testing::error_of([&] { fitter.fit(wrong, {s.truth}); }).find("expected the camera's 320x240"),
             std::string::npos);
   PoseFitOptions o;
   o.downscale = 0;
-  EXPECT_NE(testing::error_of([&] { o.validate(); }).find("fit.downscale = 0"), std::string::npos);
+  EXPECT_NE(handforge::testing::error_of([&] { o.validate(); }).find("fit.downscale = 0"), std::string::npos);
   o = {};
   o.weights.click3d = -1;
-  EXPECT_NE(testing::error_of([&] { o.validate(); }).find("fit.weights.click3d"), std::string::npos);
+  EXPECT_NE(handforge::testing::error_of([&] { o.validate(); }).find("fit.weights.click3d"), std::string::npos);
 }
 
 }  // namespace

@@ -64,7 +64,7 @@ TEST(TrackNnFit, FindsTheDatabasePoseAFrameWasRenderedFrom) {
     EXPECT_NEAR(nn.candidates.front().match.transform.scale, 1.0, 0.03);
     // Step 5: occluded joints from the match are where the truth is.
     for (int j = 0; j < render::kJointCount; ++j)
-      if (obs.joints[j].kind != JointClick::kVisible) EXPECT_LT((nn.joints[j] - r.joints[j]).norm(), 0.008) << j;
+      if (obs.joints[j].kind != JointClick::kVisible) { EXPECT_LT((nn.joints[j] - r.joints[j]).norm(), 0.008) << j; }
     // The placed candidate's pose puts the hand where the frame has it.
     const auto placed = render::forward_kinematics(render::make_rest_skeleton(nn.candidates.front().shape),
                                                    nn.candidates.front().pose).joints;

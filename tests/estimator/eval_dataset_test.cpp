@@ -24,9 +24,9 @@
 namespace handforge::estimator {
 namespace {
 
-using testing::error_of;
-using testing::run_cli;
-using testing::TempDir;
+using handforge::testing::error_of;
+using handforge::testing::run_cli;
+using handforge::testing::TempDir;
 
 // The hand centroid plus a fixed offset for every joint; no hand -> no estimate.
 class CentroidEstimator : public Estimator {
@@ -116,8 +116,8 @@ TEST(EvalDataset, SameNumbersAndExportBytesAtAnyThreadCountAndThroughThePublicFo
   }
   EXPECT_EQ(runs[0].errors.mean_error_mm(), runs[1].errors.mean_error_mm());
   EXPECT_EQ(runs[0].errors.joint_mean_mm(), runs[1].errors.joint_mean_mm());
-  EXPECT_EQ(testing::slurp(dir / "pred1.txt"), testing::slurp(dir / "pred2.txt"));
-  EXPECT_EQ(testing::slurp(dir / "gt1.txt"), testing::slurp(dir / "gt2.txt"));
+  EXPECT_EQ(handforge::testing::slurp(dir / "pred1.txt"), handforge::testing::slurp(dir / "pred2.txt"));
+  EXPECT_EQ(handforge::testing::slurp(dir / "gt1.txt"), handforge::testing::slurp(dir / "gt2.txt"));
   // Blob segmentation is scored against the labels (eq. 4.1, hand vs non-hand).
   ASSERT_TRUE(runs[0].segmentation_accuracy);
   EXPECT_GT(runs[0].segmentation_accuracy->truth_pixels(1), 0u);
@@ -209,7 +209,7 @@ TEST(EvalDataset, CliPrintsJsonWritesAReportAndScoresPublicFiles) {
   for (const char* f : {"report.md", "report.html", "metrics.json", "fraction_within.png", "fraction_within.svg",
                         "joint_errors.png", "cumulative_average.svg", "example_0.png"})
     EXPECT_TRUE(std::filesystem::exists(dir / ("report/" + std::string(f)))) << f;
-  EXPECT_NE(testing::slurp(dir / "report/report.html").find("<svg"), std::string::npos);
+  EXPECT_NE(handforge::testing::slurp(dir / "report/report.html").find("<svg"), std::string::npos);
 
   const auto p = run_cli("eval --gt " + dir / "gt.txt" + " --pred " + dir / "pred.txt" + " --format icvl --json");
   ASSERT_EQ(p.exit_code, 0) << p.err;
@@ -225,7 +225,7 @@ TEST(EvalDataset, CliBadInputsGiveOneLineAndExitOne) {
   evaluate_dataset(est, corpus(), o);
   {
     std::ofstream out(dir / "short.txt");
-    const std::string pred = testing::slurp(dir / "pred.txt");
+    const std::string pred = handforge::testing::slurp(dir / "pred.txt");
     out << pred.substr(0, pred.find('\n') + 1);
   }
   const auto bad = run_cli("eval --gt " + dir / "gt.txt" + " --pred " + dir / "short.txt" + " --format icvl");

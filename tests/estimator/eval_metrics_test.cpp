@@ -14,7 +14,7 @@
 namespace handforge::estimator {
 namespace {
 
-using testing::error_of;
+using handforge::testing::error_of;
 
 TEST(EvalMetrics, FrameErrorIsMeanAndMaxOfJointDistances) {
   // Joint errors 3-4-5 triangle (5 mm), 0 and 12 mm along z: D_avg = 17/3, D_max = 12.

@@ -16,8 +16,8 @@
 namespace handforge::estimator {
 namespace {
 
-using testing::error_of;
-using testing::TempDir;
+using handforge::testing::error_of;
+using handforge::testing::TempDir;
 
 using Frame = std::vector<std::array<double, 3>>;
 

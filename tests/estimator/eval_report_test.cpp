@@ -15,8 +15,8 @@
 namespace handforge::estimator {
 namespace {
 
-using testing::slurp;
-using testing::TempDir;
+using handforge::testing::slurp;
+using handforge::testing::TempDir;
 
 TEST(EvalReport, WritesDocumentsPlotsAndMetrics) {
   PoseErrorAccumulator e({"wrist", "tip"});

@@ -24,8 +24,8 @@
 namespace handforge::estimator {
 namespace {
 
-using testing::error_of;
-using testing::TempDir;
+using handforge::testing::error_of;
+using handforge::testing::TempDir;
 
 // Sleeps, then reports the nearest pixel's depth as every joint's z (so the test can see which
 // frame it got). Counts concurrent calls: the runner must never estimate two frames at once.
@@ -75,11 +75,44 @@ void write_frames(const std::string& dir, int frames) {
   }
 }
 
+// Frames held in memory, released on the clock of a `fps` camera. The drop-policy tests use it
+// rather than a PNG folder so that they measure the runner, not how fast a loaded CI host decodes
+// files (a DirectorySource read took ~80 ms there and no frame was ever dropped).
+class PacedMemorySource : public FrameSource {
+ public:
+  PacedMemorySource(int frames, double fps) : fps_(fps) {
+    for (int i = 0; i < frames; ++i) {
+      cv::Mat1f d(24, 32, 0.0f);
+      d(cv::Rect(10, 7, 10, 10)) = 0.4f + 0.001f * i;
+      frames_.push_back(d);
+    }
+  }
+  bool next(SourceFrame& frame, const std::atomic<bool>& stop) override {
+    if (stop.load() || next_ >= frames_.size()) return false;
+    if (next_ == 0) start_ = LiveClock::now();
+    const auto due = start_ + std::chrono::duration_cast<LiveClock::duration>(
+                                  std::chrono::duration<double>(static_cast<double>(next_) / fps_));
+    std::this_thread::sleep_until(due);
+    frame.depth_m = frames_[next_].clone();
+    frame.captured = std::max(due, LiveClock::now());
+    frame.name = "memory";
+    frame.index = next_++;
+    return true;
+  }
+  render::CameraIntrinsics camera() const override { return tiny_camera(); }
+  std::string describe() const override { return "memory"; }
+
+ private:
+  std::vector<cv::Mat1f> frames_;
+  double fps_;
+  size_t next_ = 0;
+  LiveClock::time_point start_;
+};
+
 TEST(LiveRunner, SlowEstimatorDropsFramesAndReportsIt) {
   TempDir dir;
-  write_frames(dir / "frames", 40);
-  DirectorySource source(dir / "frames", 400.0, tiny_camera());  // a frame every 2.5 ms
-  SleepyEstimator slow(std::chrono::milliseconds(20));           // takes 8 frame periods
+  PacedMemorySource source(40, 400.0);                   // a frame every 2.5 ms
+  SleepyEstimator slow(std::chrono::milliseconds(20));   // takes 8 frame periods
   LiveOptions o;
   o.out_dir = dir / "out";
   const LiveSummary s = run_live(source, slow, o);
@@ -108,15 +141,28 @@ TEST(LiveRunner, SlowEstimatorDropsFramesAndReportsIt) {
 }
 
 TEST(LiveRunner, FastEstimatorKeepsEveryFrame) {
-  TempDir dir;
-  write_frames(dir / "frames", 10);
-  DirectorySource source(dir / "frames", 40.0, tiny_camera());  // 25 ms per frame, estimates take ~0
+  PacedMemorySource source(10, 40.0);  // 25 ms per frame, estimates take ~0
   SleepyEstimator fast(std::chrono::milliseconds(0));
   const LiveSummary s = run_live(source, fast, LiveOptions{});
   EXPECT_EQ(s.frames_estimated + s.frames_dropped, 10u);
   EXPECT_LE(s.frames_dropped, 1u);  // at most a scheduling hiccup on a loaded (sanitizer) machine
   EXPECT_GT(s.source_fps, 25.0);    // paced by the source (10 frames over 9 periods: ~44 fps)
   EXPECT_LT(s.source_fps, 60.0);
+}
+
+TEST(LiveRunner, DirectorySourceReplaysEveryFrameInOrder) {
+  TempDir dir;
+  write_frames(dir / "frames", 12);
+  DirectorySource source(dir / "frames", 1000.0, tiny_camera());
+  std::atomic<bool> stop{false};
+  SourceFrame f;
+  for (int i = 0; i < 12; ++i) {
+    ASSERT_TRUE(source.next(f, stop));
+    EXPECT_EQ(f.index, static_cast<uint64_t>(i));
+    EXPECT_NEAR(f.depth_m(12, 15), 0.4 + 0.001 * i, 1e-6);
+    EXPECT_EQ(f.depth_m(0, 0), 0.0f);
+  }
+  EXPECT_FALSE(source.next(f, stop));
 }
 
 TEST(LiveRunner, StopFlagEndsTheRunCleanly) {
@@ -201,7 +247,7 @@ TEST(LiveRunner, BadSourcesAreRefused) {
   SourceFrame f;
   EXPECT_NE(error_of([&] { wrong_size->next(f, stop); }).find("32x24 pixels, expected 64x24"), std::string::npos);
   // The CLI: one line, exit 1 (the model is checked before the source is opened).
-  const auto r = testing::run_cli("run --model " + dir / "none.hfm" + " --source dir:" + dir / "frames");
+  const auto r = handforge::testing::run_cli("run --model " + dir / "none.hfm" + " --source dir:" + dir / "frames");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_TRUE(r.error_is_one_line()) << r.err;
 }

@@ -19,8 +19,8 @@
 namespace handforge::estimator {
 namespace {
 
-using testing::error_of;
-using testing::TempDir;
+using handforge::testing::error_of;
+using handforge::testing::TempDir;
 
 SourceFrame numbered(uint64_t i) {
   SourceFrame f;

@@ -58,7 +58,7 @@ TEST(SegmentationForest, StrideFillsFromTheGrid) {
       for (int u = 0; u < full.cols; u += 2) ASSERT_EQ(full(v, u), s(v, u));
     for (int v = 0; v + 1 < full.rows; v += 2)
       for (int u = 0; u + 1 < full.cols; u += 2)
-        if (f.depth_m(v + 1, u + 1) > 0) ASSERT_EQ(s(v + 1, u + 1), full(v, u));
+        if (f.depth_m(v + 1, u + 1) > 0) { ASSERT_EQ(s(v + 1, u + 1), full(v, u)); }
   });
 }
 

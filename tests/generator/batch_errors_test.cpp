@@ -14,11 +14,7 @@ using handforge::testing::CliResult;
 using handforge::testing::run_cli;
 using handforge::testing::TempDir;
 
-void expect_error(const CliResult& r, const std::string& needle) {
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_TRUE(r.error_is_one_line()) << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
-}
+using handforge::testing::expect_error;
 
 TEST(BatchErrors, BadConfigAndOptionsAreOneLineErrors) {
   TempDir tmp;

@@ -14,7 +14,7 @@ namespace {
 
 using handforge::testing::TempDir;
 
-std::string run(const std::string& command) {
+std::string command_output(const std::string& command) {
   std::string out;
   FILE* p = popen(command.c_str(), "r");
   if (!p) return out;
@@ -38,15 +38,15 @@ TEST(TarArchive, SystemTarListsAndExtractsMembers) {
   }
   EXPECT_FALSE(std::filesystem::exists(tmp / "a.tar.tmp"));
   EXPECT_EQ(std::filesystem::file_size(tmp / "a.tar") % 512, 0u);
-  EXPECT_EQ(run("tar -tf " + tmp / "a.tar"),
+  EXPECT_EQ(command_output("tar -tf " + tmp / "a.tar"),
             "one.txt\nempty\nbig.bin\n" + std::string(120, 'd') + "/long_name_in_the_prefix.txt\n");
-  EXPECT_EQ(run("tar -xOf " + tmp / "a.tar" + " big.bin"), big);
+  EXPECT_EQ(command_output("tar -xOf " + tmp / "a.tar" + " big.bin"), big);
   const auto members = read_tar(tmp / "a.tar");
   ASSERT_EQ(members.size(), 4u);
   EXPECT_EQ(members[0].data, "hello\n");
   EXPECT_EQ(members[2].data, big);
   // Deterministic metadata: mtime 0, uid/gid 0, mode 0644.
-  EXPECT_NE(run("tar -tvf " + tmp / "a.tar").find("-rw-r--r-- 0/0"), std::string::npos);
+  EXPECT_NE(command_output("tar -tvf " + tmp / "a.tar").find("-rw-r--r-- 0/0"), std::string::npos);
   // A corrupted header is found.
   {
     std::fstream f(tmp / "a.tar", std::ios::in | std::ios::out | std::ios::binary);
@@ -70,7 +70,7 @@ TEST(BatchWebDataset, ShardsHoldEachFramesMembersInOrder) {
     for (int i = t * 5; i < std::min(12, t * 5 + 5); ++i)
       for (const char* suffix : {".depth.png", ".noisy.png", ".label.png", ".json"})
         expected += frame_id(i) + suffix + "\n";
-    EXPECT_EQ(run("tar -tf " + tmp / ("w/" + std::string(name))), expected) << name;
+    EXPECT_EQ(command_output("tar -tf " + tmp / ("w/" + std::string(name))), expected) << name;
   }
   EXPECT_FALSE(std::filesystem::exists(tmp / "w/shard-000003.tar"));
   EXPECT_FALSE(std::filesystem::exists(tmp / "w/.parts"));

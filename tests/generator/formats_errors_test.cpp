@@ -19,11 +19,7 @@ using handforge::testing::slurp;
 using handforge::testing::TempDir;
 using namespace handforge::generator::testing;
 
-void expect_error(const CliResult& r, const std::string& needle) {
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_TRUE(r.error_is_one_line()) << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
-}
+using handforge::testing::expect_error;
 
 void write(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;

@@ -19,9 +19,9 @@ namespace handforge::generator {
 namespace {
 
 using namespace handforge::render;
-using testing::error_of;
-using testing::slurp;
-using testing::TempDir;
+using handforge::testing::error_of;
+using handforge::testing::slurp;
+using handforge::testing::TempDir;
 
 PoseDatabase build(int threads, const std::string& sampler = "bending", bool vary = false) {
   tbb::global_control c(tbb::global_control::max_allowed_parallelism, threads);
@@ -127,7 +127,7 @@ TEST(PosedbFile, RefusesAnotherJointSetOrParentTable) {
 
 TEST(PosedbCli, BuildAndQuery) {
   TempDir dir;
-  const auto built = testing::run_cli("posedb build --count 500 --sampler postures --seed 3 --quiet --out " + (dir / "db"));
+  const auto built = handforge::testing::run_cli("posedb build --count 500 --sampler postures --seed 3 --quiet --out " + (dir / "db"));
   ASSERT_EQ(built.exit_code, 0) << built.err;
   EXPECT_NE(built.out.find("500 poses (postures, seed 3"), std::string::npos) << built.out;
   // Query with joints of stored pose 17 moved and scaled: it comes back first, rms ~ 0.
@@ -137,19 +137,19 @@ TEST(PosedbCli, BuildAndQuery) {
   for (int k : {0, 1, 2, 3, 4, 5, 8, 9, 12, 13, 16, 17, 20})
     joints[std::string(joint_name(k))] = {1.1 * j[k].x() + 0.02, 1.1 * j[k].z(), -1.1 * j[k].y() + 0.5};
   std::ofstream(dir / "joints.json") << nlohmann::json{{"joints_m", joints}}.dump();
-  const auto q = testing::run_cli("posedb query " + (dir / "db") + " --joints " + (dir / "joints.json") + " -k 3");
+  const auto q = handforge::testing::run_cli("posedb query " + (dir / "db") + " --joints " + (dir / "joints.json") + " -k 3");
   ASSERT_EQ(q.exit_code, 0) << q.err;
   EXPECT_NE(q.out.find("   1       17     0.000  1.1000"), std::string::npos) << q.out;
-  const auto js = testing::run_cli("posedb query " + (dir / "db") + " --joints " + (dir / "joints.json") + " --json");
+  const auto js = handforge::testing::run_cli("posedb query " + (dir / "db") + " --joints " + (dir / "joints.json") + " --json");
   ASSERT_EQ(js.exit_code, 0) << js.err;
   EXPECT_EQ(nlohmann::json::parse(js.out)[0]["index"], 17);
 
   std::ofstream(dir / "bad.json") << R"({"joints_m": {"wrist": [0, 0, 0.5], "indx_tip": [0, 0, 0.5]}})";
-  const auto bad = testing::run_cli("posedb query " + (dir / "db") + " --joints " + (dir / "bad.json"));
+  const auto bad = handforge::testing::run_cli("posedb query " + (dir / "db") + " --joints " + (dir / "bad.json"));
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_TRUE(bad.error_is_one_line()) << bad.err;
   EXPECT_NE(bad.err.find("joints_m.indx_tip: unknown joint 'indx_tip'"), std::string::npos) << bad.err;
-  const auto few = testing::run_cli("posedb query " + (dir / "db") + " --joints " + (dir / "joints.json") + " -k 0");
+  const auto few = handforge::testing::run_cli("posedb query " + (dir / "db") + " --joints " + (dir / "joints.json") + " -k 0");
   EXPECT_EQ(few.exit_code, 1);
   EXPECT_TRUE(few.error_is_one_line()) << few.err;
 }

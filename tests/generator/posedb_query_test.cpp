@@ -217,7 +217,7 @@ TEST(PosedbQuery, SameAnswerAtAnyThreadCount) {
 TEST(PosedbQuery, RefusesBadQueries) {
   const PoseDatabase& db = small_db();
   const JointArray observed = db.joints(0);
-  using testing::error_of;
+  using handforge::testing::error_of;
   EXPECT_NE(error_of([&] { db.nearest(observed, 0x3); }).find("at least 3"), std::string::npos);
   EXPECT_NE(error_of([&] { db.nearest(observed, 1u << 25); }).find("beyond the 21"), std::string::npos);
   PoseQueryOptions o;

@@ -12,12 +12,12 @@
 #include "generator/sampling/pose_sampler.h"
 #include "render/hand/joint_limits.h"
 #include "render/hand/postures.h"
+#include "render/units.h"
 
 namespace handforge::generator {
 namespace {
 
 using namespace handforge::render;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::vector<HandShape> test_shapes() {
   std::vector<HandShape> shapes(1);

@@ -2,6 +2,7 @@
 // from (seed, i) alone, hand inside the image, joint limits.
 #include <gtest/gtest.h>
 
+#include "render/camera/camera_presets.h"
 #include "render/error.h"
 
 #include <cmath>
@@ -10,15 +11,14 @@
 #include "generator/sampling/frame_sampler.h"
 #include "generator/sampling/sequence.h"
 #include "render/hand/joint_limits.h"
+#include "render/units.h"
 
 namespace handforge::generator {
 namespace {
 
 using namespace handforge::render;
 using Eigen::Vector3d;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
-CameraIntrinsics icvl() { return CameraIntrinsics{320, 240, 240.99, 240.96, 160.0, 120.0}; }
 
 SamplingConfig sequence_config() {
   SamplingConfig c;
@@ -29,7 +29,7 @@ SamplingConfig sequence_config() {
 }
 
 void check_caps(const SamplingConfig& c, uint64_t seed, int sequences) {
-  const FrameSampler sampler(c, icvl());
+  const FrameSampler sampler(c, render::camera_preset("icvl").intrinsics);
   const double fps = c.sequence.fps;
   double top_speed = 0, top_turn = 0, top_joint = 0;
   for (int s = 0; s < sequences; ++s) {
@@ -83,8 +83,8 @@ TEST(Sequence, PassesThroughItsKeyframes) {
   c.view.yaw_deg = {-10, 10};
   c.placement.distance_m = {0.4, 0.5};
   const auto pose_sampler = make_pose_sampler(c.pose);
-  const SequenceSampler seq(c.sequence, c.view, c.placement, c.shape, c.pose, *pose_sampler, icvl());
-  const FrameSampler sampler(c, icvl());
+  const SequenceSampler seq(c.sequence, c.view, c.placement, c.shape, c.pose, *pose_sampler, render::camera_preset("icvl").intrinsics);
+  const FrameSampler sampler(c, render::camera_preset("icvl").intrinsics);
   const uint64_t seed = 5, s = 2;
   for (uint64_t k = 1; k <= 7; ++k) {
     ASSERT_NEAR(seq.view_keyframe_time(seed, s, k), double(k - 1), 1e-12);
@@ -95,7 +95,7 @@ TEST(Sequence, PassesThroughItsKeyframes) {
     EXPECT_NEAR(f.yaw_deg, key.yaw, 1e-9);
     // The palm centre sits at the keyframe's position.
     EXPECT_NEAR(f.palm_depth_m, key.position.z(), 1e-9);
-    EXPECT_NEAR(f.palm_u, icvl().project(key.position).x(), 1e-6);
+    EXPECT_NEAR(f.palm_u, render::camera_preset("icvl").intrinsics.project(key.position).x(), 1e-6);
   }
   for (uint64_t k = 1; k <= 9; ++k) {
     const HandPose key = seq.pose_keyframe(seed, s, k);
@@ -105,7 +105,7 @@ TEST(Sequence, PassesThroughItsKeyframes) {
   // With the default ranges, segments stretch to respect the caps: keyframes are at least the
   // interval apart.
   const SamplingConfig d = sequence_config();
-  const SequenceSampler wide(d.sequence, d.view, d.placement, d.shape, d.pose, *pose_sampler, icvl());
+  const SequenceSampler wide(d.sequence, d.view, d.placement, d.shape, d.pose, *pose_sampler, render::camera_preset("icvl").intrinsics);
   for (uint64_t k = 1; k < 8; ++k)
     EXPECT_GE(wide.view_keyframe_time(seed, s, k + 1) - wide.view_keyframe_time(seed, s, k),
               d.sequence.keyframe_interval_s - 1e-12);
@@ -114,7 +114,7 @@ TEST(Sequence, PassesThroughItsKeyframes) {
 TEST(Sequence, MotionIsSmooth) {
   // C1: the frame-to-frame velocity changes by a bounded amount (second differences are O(dt^2)).
   const SamplingConfig c = sequence_config();
-  const FrameSampler sampler(c, icvl());
+  const FrameSampler sampler(c, render::camera_preset("icvl").intrinsics);
   std::vector<FrameSpec> f;
   for (int i = 0; i < c.sequence.frames; ++i) f.push_back(sampler.frame(9, i));
   double worst_accel = 0;
@@ -131,7 +131,7 @@ TEST(Sequence, MotionIsSmooth) {
 
 TEST(Sequence, FramesDependOnSeedAndIndexOnly) {
   const SamplingConfig c = sequence_config();
-  const FrameSampler a(c, icvl()), b(c, icvl());
+  const FrameSampler a(c, render::camera_preset("icvl").intrinsics), b(c, render::camera_preset("icvl").intrinsics);
   // Evaluate in different orders on different samplers.
   std::vector<FrameSpec> forward;
   for (uint64_t i = 0; i < 600; i += 7) forward.push_back(a.frame(3, i));
@@ -146,7 +146,7 @@ TEST(Sequence, FramesDependOnSeedAndIndexOnly) {
 TEST(Sequence, HandStaysInsideTheImage) {
   SamplingConfig c = sequence_config();
   c.view.mode = ViewMode::kUniform;
-  const CameraIntrinsics cam = icvl();
+  const CameraIntrinsics cam = render::camera_preset("icvl").intrinsics;
   const FrameSampler sampler(c, cam);
   for (uint64_t i = 0; i < 480; ++i) {
     const FrameSpec f = sampler.frame(8, i);
@@ -174,7 +174,7 @@ TEST(Sequence, BadOptionsNameTheField) {
   SamplingConfig c = sequence_config();
   c.placement.distance_m = {0.1, 0.15};
   try {
-    const FrameSampler sampler(c, icvl());
+    const FrameSampler sampler(c, render::camera_preset("icvl").intrinsics);
     (void)sampler.frame(1, 0);
     FAIL();
   } catch (const Error& e) {

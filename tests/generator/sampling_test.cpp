@@ -2,6 +2,7 @@
 // per-frame contract the batch engine relies on.
 #include <gtest/gtest.h>
 
+#include "render/camera/camera_presets.h"
 #include "tests/support/error_of.h"
 
 #include "render/error.h"
@@ -16,14 +17,13 @@
 #include "render/hand/pose_io.h"
 #include "render/hand/postures.h"
 #include "tests/support/cli.h"
+#include "render/units.h"
 
 namespace handforge::generator {
 namespace {
 
 using namespace handforge::render;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
-CameraIntrinsics icvl() { return CameraIntrinsics{320, 240, 240.99, 240.96, 160.0, 120.0}; }
 
 using handforge::testing::error_of;
 
@@ -31,7 +31,7 @@ TEST(FrameSampler, SameSeedAndIndexGiveTheSameFrame) {
   SamplingConfig c;
   c.background.probability = 0.5;
   c.view.inplane_deg = {-30, 30};
-  const FrameSampler a(c, icvl()), b(c, icvl());
+  const FrameSampler a(c, render::camera_preset("icvl").intrinsics), b(c, render::camera_preset("icvl").intrinsics);
   for (uint64_t i = 0; i < 200; ++i) {
     const FrameSpec fa = a.frame(42, i);
     ASSERT_EQ(fa, b.frame(42, i));
@@ -43,13 +43,13 @@ TEST(FrameSampler, SameSeedAndIndexGiveTheSameFrame) {
     EXPECT_EQ(fa.frame_in_sequence, -1);
   }
   // Reverse order on a fresh sampler: nothing depends on call history.
-  const FrameSampler r(c, icvl());
+  const FrameSampler r(c, render::camera_preset("icvl").intrinsics);
   for (uint64_t i = 200; i-- > 0;) ASSERT_EQ(r.frame(42, i), a.frame(42, i));
 }
 
 TEST(FrameSampler, GridModeCoversAll135ClassesWithBalancedCounts) {
   SamplingConfig c;
-  const FrameSampler sampler(c, icvl());
+  const FrameSampler sampler(c, render::camera_preset("icvl").intrinsics);
   constexpr int per_class = 3;
   std::vector<int> counts(kViewClassCount, 0);
   for (uint64_t i = 0; i < per_class * kViewClassCount; ++i) {
@@ -64,7 +64,7 @@ TEST(FrameSampler, GridModeCoversAll135ClassesWithBalancedCounts) {
 }
 
 TEST(FrameSampler, PosesWithinLimitsCollisionFreeAndHandInsideImage) {
-  const CameraIntrinsics cam = icvl();
+  const CameraIntrinsics cam = render::camera_preset("icvl").intrinsics;
   for (const char* name : {"bending", "uniform", "postures"}) {
     SamplingConfig c;
     c.pose.sampler = name;
@@ -98,7 +98,7 @@ TEST(FrameSampler, PosesWithinLimitsCollisionFreeAndHandInsideImage) {
 TEST(FrameSampler, BendingPosesFollowTheBendingModel) {
   SamplingConfig c;
   c.pose.bending_jitter_deg = 0.0;
-  const FrameSampler sampler(c, icvl());
+  const FrameSampler sampler(c, render::camera_preset("icvl").intrinsics);
   for (uint64_t i = 0; i < 200; ++i) {
     const HandPose p = sampler.frame(3, i).pose;
     for (int f = kIndex; f <= kLittle; ++f) {
@@ -115,7 +115,7 @@ TEST(FrameSampler, ScenePartsAndShapes) {
   c.forearm.probability = 0.5;
   c.background.probability = 0.5;
   c.shape.left_fraction = 0.25;
-  const FrameSampler sampler(c, icvl());
+  const FrameSampler sampler(c, render::camera_preset("icvl").intrinsics);
   int forearms = 0, backgrounds = 0, lefts = 0;
   for (uint64_t i = 0; i < 1000; ++i) {
     const FrameSpec f = sampler.frame(2, i);
@@ -141,7 +141,7 @@ TEST(FrameSampler, ScenePartsAndShapes) {
 }
 
 TEST(FrameSampler, PoseListFramesCycleThroughTheFile) {
-  testing::TempDir dir;
+  handforge::testing::TempDir dir;
   const std::string path = dir / "poses.jsonl";
   {
     std::ofstream out(path);
@@ -153,7 +153,7 @@ TEST(FrameSampler, PoseListFramesCycleThroughTheFile) {
   }
   SamplingConfig c;
   c.pose.sampler = path;
-  const FrameSampler sampler(c, icvl());
+  const FrameSampler sampler(c, render::camera_preset("icvl").intrinsics);
   for (uint64_t i = 0; i < 9; ++i) {
     const char* expected = i % 3 == 0 ? "open" : i % 3 == 1 ? "fist" : "point";
     EXPECT_EQ(sampler.frame(1, i).pose.angles, posture(expected).angles) << i;
@@ -163,10 +163,10 @@ TEST(FrameSampler, PoseListFramesCycleThroughTheFile) {
     std::ofstream out(path, std::ios::app);
     out << "{\"angles_deg\": {\"index_pip_flex\": 10}}\n";
   }
-  const std::string e = error_of([&] { FrameSampler s(c, icvl()); });
+  const std::string e = error_of([&] { FrameSampler s(c, render::camera_preset("icvl").intrinsics); });
   EXPECT_NE(e.find(path + ":4"), std::string::npos) << e;
   c.pose.sampler = dir / "missing.jsonl";
-  EXPECT_NE(error_of([&] { FrameSampler s(c, icvl()); }).find("missing.jsonl"), std::string::npos);
+  EXPECT_NE(error_of([&] { FrameSampler s(c, render::camera_preset("icvl").intrinsics); }).find("missing.jsonl"), std::string::npos);
 }
 
 TEST(SamplingConfig, JsonRoundTrip) {
@@ -239,7 +239,7 @@ TEST(SamplingConfig, BadConfigsNameTheField) {
 TEST(FrameSampler, SamplingIsFarCheaperThanRendering) {
   SamplingConfig c;
   c.background.probability = 0.5;
-  const FrameSampler sampler(c, icvl());
+  const FrameSampler sampler(c, render::camera_preset("icvl").intrinsics);
   constexpr int n = 3000;
   const auto t0 = std::chrono::steady_clock::now();
   uint64_t sink = 0;

@@ -1,6 +1,7 @@
 // Viewpoints, placement and shapes (generator/sampling/viewpoint.h, placement.h, shape_sampler.h).
 #include <gtest/gtest.h>
 
+#include "render/camera/camera_presets.h"
 #include "render/error.h"
 
 #include <cmath>
@@ -19,7 +20,6 @@ using namespace handforge::render;
 using Eigen::Vector3d;
 constexpr double kPi = std::numbers::pi;
 
-CameraIntrinsics icvl() { return CameraIntrinsics{320, 240, 240.99, 240.96, 160.0, 120.0}; }
 
 TEST(Viewpoint, CompositionMatchesTheDocumentedAxes) {
   // Yaw +90 about y turns the thumb (+x) towards the camera (-z).
@@ -147,7 +147,7 @@ bool spheres_visible(const CameraIntrinsics& cam, const std::array<Sphere, kHand
 }
 
 TEST(Placement, WholeHandInsideTheImageFor1000Samples) {
-  const CameraIntrinsics cam = icvl();
+  const CameraIntrinsics cam = render::camera_preset("icvl").intrinsics;
   PlacementOptions o;
   ViewOptions vo;
   vo.mode = ViewMode::kUniform;
@@ -188,7 +188,7 @@ TEST(Placement, TooNearForTheImageIsAClearError) {
   o.max_attempts = 4;
   const RestSkeleton skeleton = make_rest_skeleton(HandShape{});
   try {
-    (void)place_hand(o, icvl(), skeleton, posture("open"), 1, 0);
+    (void)place_hand(o, render::camera_preset("icvl").intrinsics, skeleton, posture("open"), 1, 0);
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("placement.distance_m"), std::string::npos) << e.what();

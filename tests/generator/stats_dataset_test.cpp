@@ -154,7 +154,7 @@ TEST(StatsDataset, ReportIsDeterministicAndEmbedsItsCharts) {
   const std::string md = slurp(tmp.path / "a" / "stats.md");
   for (const std::string& f : a.files) {
     EXPECT_EQ(slurp(tmp.path / "a" / f), slurp(tmp.path / "b" / f)) << f;
-    if (f.ends_with(".png")) EXPECT_NE(md.find("](" + f + ")"), std::string::npos) << f;
+    if (f.ends_with(".png")) { EXPECT_NE(md.find("](" + f + ")"), std::string::npos) << f; }
   }
   EXPECT_NE(md.find("| index_pip_flex | 0 .. 110 | 10.0 .. 40.0 | 25.0 |"), std::string::npos) << md;
   EXPECT_EQ(nlohmann::json::parse(slurp(tmp.path / "a" / "stats.json")), dataset_stats_to_json(s));

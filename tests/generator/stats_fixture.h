@@ -7,10 +7,10 @@
 #include "generator/batch/generate.h"
 #include "generator/dataset/dataset_writer.h"
 #include "render/hand/pose.h"
+#include "render/units.h"
 
 namespace handforge::generator::testing {
 
-constexpr double kDeg = M_PI / 180.0;
 
 // Synthetic, 320x240 (icvl), ToF noise, 4 frames. Frame i:
 //   - side right for i < 2, left otherwise; forearm on frame 1, background on frame 2;

@@ -10,13 +10,13 @@
 #include "render/hand/pose_io.h"
 #include "render/hand/postures.h"
 #include "tests/support/cli.h"
+#include "render/units.h"
 
 namespace handforge::render {
 namespace {
 
 using handforge::testing::run_cli;
 using handforge::testing::TempDir;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::array<Eigen::Vector3d, kJointCount> numbered_joints() {
   std::array<Eigen::Vector3d, kJointCount> j;

@@ -6,11 +6,11 @@
 
 #include "render/error.h"
 #include "render/hand/joint_limits.h"
+#include "render/units.h"
 
 namespace handforge::render {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 TEST(Kinematics, ZeroPoseGivesRestJoints) {
   const RestSkeleton s = make_rest_skeleton(HandShape{});

@@ -18,12 +18,12 @@
 #include "render/hand/part_palette.h"
 #include "render/hand/postures.h"
 #include "render/hand/skinning.h"
+#include "render/units.h"
 
 namespace handforge::render {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kCoarse = 0.004;  // m: ~16K triangles, for properties that do not need 20K
 
 // The default-resolution model takes seconds to mesh: build it once per test binary.
@@ -108,7 +108,7 @@ TEST(MeshBuilder, PartsFollowTheSkeleton) {
     EXPECT_EQ(model.mesh.vertex_part[nearest], bone_part(joint_bone(tip - 1))) << joint_name(tip);
   }
   for (int j = 0; j < kJointCount; ++j)
-    if (joint_index_in_finger(j) != 3) EXPECT_LT(default_hand_sdf(o, rest.joints[j]), -0.004) << j;
+    if (joint_index_in_finger(j) != 3) { EXPECT_LT(default_hand_sdf(o, rest.joints[j]), -0.004) << j; }
   // Fingers stay separate beyond the web: half way along the proximal phalanges, the point midway
   // between two adjacent fingers is outside the skin.
   for (int f = kIndex; f < kLittle; ++f) {
@@ -137,10 +137,11 @@ TEST(MeshBuilder, WeightsAreNormalisedSortedAndAtMostFour) {
       const float w = m.bone_weight(v, k);
       ASSERT_GE(w, 0.0f);
       ASSERT_LT(m.bone_index(v, k), kBoneCount);
-      if (k > 0) ASSERT_LE(w, m.bone_weight(v, k - 1)) << "vertex " << v;
-      if (w == 0.0f) ASSERT_EQ(m.bone_index(v, k), 0) << "unused influence must be bone 0";
-      if (w > 0.0f)
+      if (k > 0) { ASSERT_LE(w, m.bone_weight(v, k - 1)) << "vertex " << v; }
+      if (w == 0.0f) { ASSERT_EQ(m.bone_index(v, k), 0) << "unused influence must be bone 0"; }
+      if (w > 0.0f) {
         for (int l = 0; l < k; ++l) ASSERT_NE(m.bone_index(v, l), m.bone_index(v, k));
+      }
       sum += w;
     }
     ASSERT_NEAR(sum, 1.0, 1e-5) << "vertex " << v;
@@ -157,7 +158,7 @@ TEST(MeshBuilder, WeightsAreNormalisedSortedAndAtMostFour) {
       if (m.bone_weight(v, k) == 0.0f) continue;
       const int b = m.bone_index(v, k);
       const int j = bone_joint(b);
-      if (b != 0 && joint_index_in_finger(j) > 0) EXPECT_EQ(joint_finger(j), finger) << v;
+      if (b != 0 && joint_index_in_finger(j) > 0) { EXPECT_EQ(joint_finger(j), finger) << v; }
     }
   }
 }
@@ -197,9 +198,9 @@ TEST(MeshBuilder, BendingOneFingerMovesOnlySkinWeightedToIt) {
       influenced |= model.mesh.bone_weight(v, k) > 0.0f &&
                     (model.mesh.bone_index(v, k) == pip_bone || model.mesh.bone_index(v, k) == dip_bone);
     const float d = (posed.row(v) - model.mesh.vertices.row(v)).norm();
-    if (!influenced) EXPECT_LT(d, 1e-6f) << v;
+    if (!influenced) { EXPECT_LT(d, 1e-6f) << v; }
     moved += d > 1e-3f;
-    if (model.mesh.vertex_part[v] == bone_part(dip_bone)) EXPECT_GT(d, 0.005f) << v;
+    if (model.mesh.vertex_part[v] == bone_part(dip_bone)) { EXPECT_GT(d, 0.005f) << v; }
   }
   EXPECT_GT(moved, 300);
 }

@@ -14,13 +14,15 @@
 #include "render/hand/default_model.h"
 #include "render/hand/gltf_writer.h"
 #include "render/hand/skinning.h"
+#include "render/units.h"
 #include "tests/support/cli.h"
+#include "tests/support/error_of.h"
 
 namespace handforge::render {
 namespace {
 
+using handforge::testing::error_of;
 using handforge::testing::TempDir;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::string libhand(const char* file) {
   return std::string(HANDFORGE_SHARED_ASSETS) + "/libhand_modelfit/" + file;
@@ -30,15 +32,6 @@ std::string libhand(const char* file) {
   if (!std::filesystem::exists(libhand(file)))                                             \
   GTEST_SKIP() << "third-party LibHand rig not found at " << libhand(file)                 \
                << " (shared test assets absent)"
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;

@@ -7,6 +7,8 @@
 #include <string>
 #include <sys/wait.h>
 
+#include <gtest/gtest.h>
+
 namespace handforge::testing {
 
 struct CliResult {
@@ -40,6 +42,13 @@ inline CliResult run_cli(const std::string& args) {
               slurp(dir / "err")};
   std::filesystem::remove_all(dir);
   return r;
+}
+
+// The CLI refused: non-zero exit and a one-line error that contains `needle`.
+inline void expect_error(const CliResult& r, const std::string& needle) {
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(r.error_is_one_line()) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
 }
 
 // A fresh temporary folder, removed when the object goes out of scope.
