@@ -85,6 +85,7 @@ void run(const RenderArgs& a) {
     if (a.forearm.size() > 2) f.deviation_deg = a.forearm[2];
     options.forearm = f;
   }
+  options.noise_queries = kind == NoiseKind::kStructuredLight;
   HandRenderer renderer(model);
   const HandRenderResult result = renderer.render(pose, used_shape, camera, options);
 

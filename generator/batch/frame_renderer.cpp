@@ -13,6 +13,7 @@ FrameRenderer::FrameRenderer(const HandModel& right, const HandModel& left,
   options_.render.threads = 1;  // parallelism is over frames
   // The time-of-flight grazing-angle dropout needs surface normals (apply_noise.h).
   options_.render.normals = noise_.kind == NoiseKind::kTimeOfFlight;
+  options_.noise_queries = noise_.kind == NoiseKind::kStructuredLight;
 }
 
 void FrameRenderer::render(const FrameSpec& spec, uint64_t index, FrameImages& images, DatasetFrame& frame) {

@@ -110,12 +110,14 @@ HandRenderResult HandRenderer::render(const HandPose& pose, const std::optional<
   set_background(options.background_depth_m);
   set_forearm(options.forearm, shape, pose, posed);
 
-  // Rays only where a hand or forearm triangle may cover the pixel centre; the background plane
-  // (perpendicular to the axis) is filled in analytically around them.
+  // With a background plane or noise queries, rays only where a hand or forearm triangle may cover the
+  // pixel centre, the plane (perpendicular to the axis) filled in analytically around them; else
+  // rays in the projected box (see HandRenderOptions::noise_queries).
   HandRenderResult result;
   RenderOptions render_options = options.render;
   coverage_.reset(camera);
-  if (render_options.cull_to_bounds && render_options.coverage == nullptr) {
+  const bool exact = options.background_depth_m.has_value() || options.noise_queries;
+  if (render_options.cull_to_bounds && render_options.coverage == nullptr && exact) {
     coverage_.add(vertices_, model_.mesh.triangles);
     coverage_.add(forearm_vertices_, forearm_triangles_);
     render_options.coverage = &coverage_;

@@ -25,7 +25,9 @@ struct RenderOptions {
   const Coverage* coverage = nullptr;
   bool normals = false;       // fill RenderOutput::normals
   bool triangle_ids = false;  // fill RenderOutput::triangle_ids
-  TraceMode mode = TraceMode::kPacket8;
+  // Embree's ray streams (rtcIntersect1M, coherent) traced the camera rays 30% faster than packets of
+  // 8 on the default mesh (BM_RaysOnly: 576 vs 811 us for 6.5K rays, docs/PERFORMANCE.md).
+  TraceMode mode = TraceMode::kStream;
 
   void validate() const;  // throws Error naming the field
 };

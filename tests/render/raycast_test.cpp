@@ -271,7 +271,7 @@ TEST(RayCaster, BoxCullingAndEveryTraceModeGiveTheSameImage) {
     EXPECT_LT(a.image.region.area(), b.image.region.area());
     EXPECT_TRUE(same_bits(a.image.depth, b.image.depth));
     EXPECT_TRUE(same(a.image.labels, b.image.labels));
-    for (TraceMode mode : {TraceMode::kPacket16, TraceMode::kStream, TraceMode::kSingle}) {
+    for (TraceMode mode : {TraceMode::kPacket8, TraceMode::kPacket16, TraceMode::kSingle}) {
       HandRenderOptions m;
       m.render.mode = mode;
       const HandRenderResult c = renderer.render(pose, std::nullopt, CameraIntrinsics{}, m);
@@ -310,6 +310,16 @@ TEST(Coverage, HoldsEveryHitPixelAndBoundsEachRowsOccluders) {
   pose.translation = {0.02, 0.0, 0.5};
   HandRenderOptions options;
   options.forearm = ForearmParams{0.15, 0.0, 0.0};
+  // Without noise queries (and without a plane) the rays are box-culled and the scene knows no
+  // extents: every row may hold an occluder anywhere, the conservative answer.
+  renderer.render(pose, std::nullopt, CameraIntrinsics{}, options);
+  {
+    float lo = 0, hi = 0, z_min = 1;
+    ASSERT_TRUE(renderer.scene().occluder_row_extent(0, lo, hi, z_min));
+    EXPECT_TRUE(std::isinf(lo) && lo < 0 && std::isinf(hi) && hi > 0);
+    EXPECT_EQ(z_min, 0.0f);
+  }
+  options.noise_queries = true;
   const HandRenderResult r = renderer.render(pose, std::nullopt, CameraIntrinsics{}, options);
   const SceneQuery& scene = renderer.scene();
   for (int v = 0; v < r.image.depth.rows; ++v) {
