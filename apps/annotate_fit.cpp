@@ -1,8 +1,8 @@
 // handforge annotate fit: annotate a dataset's frames from clicks (or 3D joints), optionally tracking.
-#include <csignal>
 #include <iostream>
 
 #include "annotator/track/annotate_dataset.h"
+#include "apps/cancel_on_interrupt.h"
 #include "apps/verb.h"
 #include "render/error.h"
 
@@ -10,12 +10,6 @@ namespace handforge::apps {
 namespace {
 
 using namespace handforge::annotator;
-
-std::atomic<bool> g_fit_cancel{false};
-
-extern "C" void on_annotate_interrupt(int) {
-  if (g_fit_cancel.exchange(true)) std::_Exit(130);
-}
 
 struct FitArgs {
   AnnotateRunOptions options;
@@ -83,12 +77,11 @@ const Verb annotate_fit_verb("annotate fit", [](CLI::App& annotate) {
     o.noisy = !a->clean;
     o.annotate.labels = !a->no_labels;
     o.progress = !a->quiet;
-    o.cancel = &g_fit_cancel;
-    std::signal(SIGINT, on_annotate_interrupt);
-    std::signal(SIGTERM, on_annotate_interrupt);
-    const AnnotateSummary s = annotate_dataset(o);
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
+    const AnnotateSummary s = [&] {
+      const CancelOnInterrupt interrupt;
+      o.cancel = interrupt.flag();
+      return annotate_dataset(o);
+    }();
     if (!s.stopped.empty())
       throw Error(o.out + ": interrupted; run the same command again to resume");
     if (a->quiet) return;

@@ -1,9 +1,9 @@
 // handforge dataset import: an ICVL, NYU or MSRA 2015 layout (a real capture, labelled or not, or an
 // export) as a native dataset (generator/formats/dataset_import.h, docs/formats.md "Public layouts").
-#include <csignal>
 #include <iomanip>
 #include <iostream>
 
+#include "apps/cancel_on_interrupt.h"
 #include "apps/verb.h"
 #include "generator/formats/dataset_import.h"
 #include "render/error.h"
@@ -12,12 +12,6 @@ namespace handforge::apps {
 namespace {
 
 using namespace handforge::generator;
-
-std::atomic<bool> g_import_cancel{false};
-
-extern "C" void on_import_interrupt(int) {
-  if (g_import_cancel.exchange(true)) std::_Exit(130);
-}
 
 struct ImportArgs {
   ImportOptions options;
@@ -50,12 +44,11 @@ const Verb dataset_import_verb("dataset import", [](CLI::App& dataset) {
   cmd->add_flag("--quiet", a->quiet, "No progress and no summary (errors are still printed)");
   cmd->callback([a] {
     a->options.progress = !a->quiet;
-    a->options.cancel = &g_import_cancel;
-    std::signal(SIGINT, on_import_interrupt);
-    std::signal(SIGTERM, on_import_interrupt);
-    const ImportSummary s = import_dataset(a->options);
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
+    const ImportSummary s = [&] {
+      const CancelOnInterrupt interrupt;
+      a->options.cancel = interrupt.flag();
+      return import_dataset(a->options);
+    }();
     if (s.stopped_early)
       throw Error(s.out + ": interrupted after " + std::to_string(s.kept + s.imported) + " of " +
                   std::to_string(s.frames) + " frames; run the same command again to resume");

@@ -1,8 +1,8 @@
 // handforge generate: batch-renders a training corpus (dataset format v1 or WebDataset tars) from a
 // generator config, resumably and deterministically (generator/batch/generate.h).
-#include <csignal>
 #include <iostream>
 
+#include "apps/cancel_on_interrupt.h"
 #include "apps/verb.h"
 #include "generator/batch/generate.h"
 #include "render/error.h"
@@ -11,13 +11,6 @@ namespace handforge::apps {
 namespace {
 
 using namespace handforge::generator;
-
-std::atomic<bool> g_generate_cancel{false};
-
-extern "C" void on_interrupt(int) {
-  // Second Ctrl-C: leave at once (complete frames are on disk either way).
-  if (g_generate_cancel.exchange(true)) std::_Exit(130);
-}
 
 struct GenerateArgs {
   GenerateOptions options;
@@ -32,12 +25,11 @@ void run(GenerateArgs& a) {
   if (a.exr) o.exr = true;
   o.count = a.count;
   o.progress = !a.quiet;
-  o.cancel = &g_generate_cancel;
-  std::signal(SIGINT, on_interrupt);
-  std::signal(SIGTERM, on_interrupt);
-  const GenerateSummary s = generate(o);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  const GenerateSummary s = [&] {
+    const CancelOnInterrupt interrupt;
+    o.cancel = interrupt.flag();
+    return generate(o);
+  }();
   if (!s.stopped.empty())
     throw Error(s.out + ": " + s.stopped + " after " + std::to_string(s.kept + s.rendered) + " of " +
                 std::to_string(s.end - s.first) + " frames; run the same command again to resume");

@@ -1,5 +1,6 @@
 // Interruption and resume (generator/batch/generate.h): a real `handforge generate` child process
-// killed with SIGKILL mid-run, then the same command again, gives the bytes of an uninterrupted run.
+// killed with SIGKILL mid-run, then the same command again, gives the bytes of an uninterrupted run;
+// Ctrl-C (SIGINT) stops it at a frame boundary with one error line that says how to resume.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -70,6 +71,32 @@ TEST(BatchResume, KilledRunResumesToTheBytesOfAnUninterruptedRun) {
   EXPECT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.out.find("already complete"), std::string::npos) << again.out;
   EXPECT_TRUE(testing::same_folders(out, tmp / "reference"));
+}
+
+TEST(BatchResume, CtrlCStopsCleanlyAndSaysHowToResume) {
+  TempDir tmp;
+  render::write_json_file(generator_config_to_json(testing::small_config(4000)), tmp / "config.json");
+  const std::string out = tmp / "stopped", err = tmp / "err.txt";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    freopen(err.c_str(), "w", stderr);
+    execl(HANDFORGE_CLI, HANDFORGE_CLI, "generate", "--config", (tmp / "config.json").c_str(), "--threads", "1",
+          "--quiet", "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (records_in(std::filesystem::path(out) / ".parts") < 4 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(kill(child, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const std::string message = handforge::testing::slurp(err);
+  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 1) << message;
+  EXPECT_NE(message.find("run the same command again to resume"), std::string::npos) << message;
+  EXPECT_FALSE(std::filesystem::exists(out + "/dataset.json"));
 }
 
 }  // namespace
