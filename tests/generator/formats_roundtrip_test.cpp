@@ -108,7 +108,7 @@ TEST(FormatsRoundTrip, NyuDepthJointsAndFourteenJointText) {
     EXPECT_TRUE(same_image(depth_mm(tmp / "g", *r.generated[i].files.depth_noisy, r.camera),
                            depth_mm(tmp / "i1", r.imported[i].files.depth, r.camera)))
         << i;
-    char name[32];
+    char name[48];  // "depth_1_" + up to 20 digits of a size_t + ".png"
     std::snprintf(name, sizeof name, "depth_1_%07zu.png", i + 1);
     EXPECT_EQ(r.imported[i].source->file, name);
     // joint_xyz is mm with y up; joint_uvd the projection with d = z mm.
