@@ -8,6 +8,7 @@
 #include "estimator/eval/evaluation_json.h"
 #include "estimator/eval/evaluation_report.h"
 #include "estimator/eval/public_scorer.h"
+#include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/model_file/load_estimator.h"
 #include "generator/batch/progress.h"
 #include "render/error.h"
@@ -21,6 +22,7 @@ struct EvalArgs {
   std::string model, data, report, depth, joints = "canonical21", segment = "labels";
   std::string gt, pred, format, export_pred, export_gt;
   uint64_t frames = 0;
+  int trees = 0;
   int threads = 0, max_threshold = 80;
   bool json = false, quiet = false;
 };
@@ -61,7 +63,15 @@ void run_public(const EvalArgs& a) {
 void run_dataset(const EvalArgs& a) {
   if (a.model.empty() || a.data.empty())
     throw Error("give --model M --data DIR (evaluate a model) or --gt FILE --pred FILE --format F (score files)");
-  const auto estimator = load_estimator(a.model);
+  std::unique_ptr<Estimator> estimator = load_estimator(a.model);
+  if (a.trees > 0) {
+    // Fig. 6.12: the same forest with fewer trees.
+    const auto* lrf = dynamic_cast<const LatentRegressionForest*>(estimator.get());
+    if (!lrf) throw Error("--trees applies to lrf models; " + a.model + " is a " + estimator->kind() + " model");
+    if (a.trees > static_cast<int>(lrf->forest().trees.size()))
+      throw Error("--trees " + std::to_string(a.trees) + ": " + a.model + " has " + std::to_string(lrf->forest().trees.size()) + " trees");
+    estimator = lrf->first_trees(a.trees);
+  }
   DatasetEvalOptions o;
   if (!a.depth.empty()) o.depth = parse_depth_source(a.depth);
   o.joint_set = a.joints;
@@ -150,6 +160,8 @@ const Verb eval_verb("eval", [](CLI::App& app) {
                    "Hand segmentation before estimation: labels (ground truth 1..16, the thesis' protocol), blob "
                    "(nearest blob in a depth band), none, or a segmentation model file (handforge train --kind "
                    "segmentation); blob and model segmentations are also scored per pixel against the labels")
+      ->capture_default_str();
+  eval->add_option("--trees", a->trees, "lrf models: use only the first N trees (the error-vs-trees study, thesis Fig. 6.12); 0 = all")
       ->capture_default_str();
   eval->add_option("--frames", a->frames, "Evaluate only the first N frames (0 = all)")->capture_default_str();
   eval->add_option("--threads", a->threads, "Worker threads (0 = all cores); results do not depend on it")

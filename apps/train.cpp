@@ -7,6 +7,8 @@
 #include "estimator/baselines/holistic_forest.h"
 #include "estimator/baselines/mean_pose.h"
 #include "estimator/baselines/patch_forest.h"
+#include "estimator/lrf/latent_regression_forest.h"
+#include "estimator/lrf/ltm_picture.h"
 #include "estimator/segmentation/segmentation_forest.h"
 #include "estimator/training/heldout_error.h"
 #include "estimator/training/training_frames.h"
@@ -27,6 +29,11 @@ struct TrainArgs {
   std::optional<int> modes, stride;
   std::optional<double> vote_radius;
   std::string objective = "parts";
+  std::string topology = "geodesic", parts = "thesis16";
+  std::optional<uint64_t> topology_seed;
+  std::optional<double> min_gain_mm2;
+  std::optional<int> error_depth;
+  bool no_error_regressor = false;
   int threads = 0;
   uint64_t seed = 0;
   bool quiet = false;
@@ -115,6 +122,48 @@ void run(const TrainArgs& a) {
     m->save(a.out);
     if (!a.quiet) print_forest("patch forest", s.forest, s.read_seconds, s.frames, s.skipped);
     model = std::move(m);
+  } else if (a.kind == "lrf") {
+    LrfOptions o;
+    if (a.trees) o.trees = *a.trees;
+    if (a.max_depth) o.max_stage_depth = *a.max_depth;
+    if (a.features) o.search.candidate_features = *a.features;
+    if (a.thresholds) o.search.candidate_thresholds = *a.thresholds;
+    if (a.min_leaf) o.min_samples_leaf = *a.min_leaf;
+    if (a.node_reservoir) o.node_reservoir = *a.node_reservoir;
+    if (a.samples) o.frames_per_tree = *a.samples;
+    if (a.radius) o.search.offset_radius_m = *a.radius;
+    if (a.vote_bandwidth) o.vote_bandwidth_m = static_cast<float>(*a.vote_bandwidth);
+    if (a.leaf_bandwidth) o.division_bandwidth_m = static_cast<float>(*a.leaf_bandwidth);
+    if (a.pixels || a.modes || a.stride || a.vote_radius)
+      throw Error("--pixels, --modes, --stride and --vote-radius apply to patch / holistic forests, not lrf");
+    o.topology = parse_lrf_topology(a.topology);
+    if (a.topology_seed) {
+      if (o.topology != LrfTopology::kRandom) throw Error("--topology-seed applies to --topology random only");
+      o.topology_seed = *a.topology_seed;
+    }
+    o.parts = a.parts;
+    if (a.min_gain_mm2) o.min_gain_m2 = *a.min_gain_mm2 * 1e-6;
+    if (a.error_depth) o.max_error_depth = *a.error_depth;
+    o.error_regressor = !a.no_error_regressor;
+    o.threads = a.threads;
+    o.seed = a.seed;
+    o.progress = !a.quiet;
+    o.validate();
+    LrfSummary s;
+    auto m = train_lrf(TrainingFrames(a.data, fo), o, &s);
+    m->save(a.out);
+    const std::string picture = a.out + ".ltm.png";
+    write_latent_tree_png(picture, m->latent_tree(), m->geodesic_distances(), o.parts,
+                          std::string("LTM (") + lrf_topology_name(o.topology) + "), geodesic distance matrix (eq. 6.2)");
+    if (!a.quiet)
+      std::printf("trained latent regression forest: %d trees, %llu nodes (%llu divisions, %llu leaves), %d stages, "
+                  "%s topology, from %zu frames%s; read %s, grown %s on %d threads\nwrote %s (latent tree)\n",
+                  o.trees, static_cast<unsigned long long>(s.shape.nodes), static_cast<unsigned long long>(s.shape.forks),
+                  static_cast<unsigned long long>(s.shape.leaves), s.stages, lrf_topology_name(o.topology), s.frames,
+                  s.skipped ? (" (" + std::to_string(s.skipped) + " without hand pixels skipped)").c_str() : "",
+                  generator::format_duration(s.read_seconds).c_str(), generator::format_duration(s.train_seconds).c_str(),
+                  s.threads, picture.c_str());
+    model = std::move(m);
   } else if (a.kind == "mean-pose") {
     MeanPoseSummary s;
     auto m = train_mean_pose(TrainingFrames(a.data, fo), &s);
@@ -122,7 +171,7 @@ void run(const TrainArgs& a) {
     if (!a.quiet) std::printf("mean pose of %zu frames (%s)\n", s.frames, generator::format_duration(s.seconds).c_str());
     model = std::move(m);
   } else {
-    throw Error("--kind " + a.kind + ": expected holistic, patch, segmentation or mean-pose");
+    throw Error("--kind " + a.kind + ": expected holistic, patch, lrf, segmentation or mean-pose");
   }
   if (!a.quiet) std::printf("wrote %s\n", a.out.c_str());
   if (!a.validate.empty()) {
@@ -144,33 +193,35 @@ const Verb train_verb("train", [](CLI::App& app) {
       "Kinds: holistic (thesis §6.3.1: one sample per frame at the hand centroid, 63-D joint offsets), "
       "patch (§6.3.2: per-pixel part classification + offset votes, mean shift), segmentation (§7.6.2: "
       "hand vs non-hand per pixel), mean-pose (the training mean of the joint offsets from the centroid: "
-      "the reference a forest must beat). Pose estimators train on hand pixels (labels 1..16), as the "
+      "the reference a forest must beat), lrf (Ch. 6: latent regression forest, a coarse-to-fine search "
+      "guided by a latent tree model learnt by CLNJ; writes OUT.ltm.png, the tree and its distance matrix). "
+      "Pose estimators train on hand pixels (labels 1..16), as the "
       "thesis' segmented inputs. The same --seed gives the same model bytes at any --threads.");
-  cmd->add_option("--kind", a->kind, "holistic, patch, segmentation or mean-pose")
+  cmd->add_option("--kind,--method", a->kind, "holistic, patch, lrf, segmentation or mean-pose")
       ->required()
-      ->check(CLI::IsMember({"holistic", "patch", "segmentation", "mean-pose"}));
+      ->check(CLI::IsMember({"holistic", "patch", "lrf", "segmentation", "mean-pose"}));
   cmd->add_option("--data", a->data, "Training dataset folder (native format)")->required();
   cmd->add_option("--depth", a->depth, "Train on clean depth (files.depth) or noisy depth (files.depth_noisy)")
       ->check(CLI::IsMember({"clean", "noisy"}))
       ->capture_default_str();
   cmd->add_option("--frames", a->frames, "Use the first N frames of the dataset (0 = all)")->capture_default_str();
-  cmd->add_option("--trees", a->trees, "Trees T (default: holistic 16, patch 3, segmentation 3)");
-  cmd->add_option("--depth-max", a->max_depth, "Maximum tree depth, root = 0 (default: holistic 20, patch 20, segmentation 16)");
-  cmd->add_option("--features", a->features, "Candidate features per node (default: holistic 500, patch 100, segmentation 100)");
-  cmd->add_option("--thresholds", a->thresholds, "Candidate thresholds per feature (default: holistic 20, patch 10, segmentation 10)");
-  cmd->add_option("--min-leaf", a->min_leaf, "Fewest training samples in a child of a split (default: holistic 5, patch 20, segmentation 20)");
+  cmd->add_option("--trees", a->trees, "Trees T (default: holistic 16, lrf 16, patch 3, segmentation 3)");
+  cmd->add_option("--depth-max", a->max_depth, "Maximum tree depth, root = 0 (default: holistic 20, patch 20, segmentation 16; lrf: split layers per stage, 12)");
+  cmd->add_option("--features", a->features, "Candidate features per node (default: holistic 500, lrf 200, patch 100, segmentation 100)");
+  cmd->add_option("--thresholds", a->thresholds, "Candidate thresholds per feature (default: holistic 20, lrf 10, patch 10, segmentation 10)");
+  cmd->add_option("--min-leaf", a->min_leaf, "Fewest training samples in a child of a split (default: holistic 5, lrf 5, patch 20, segmentation 20)");
   cmd->add_option("--samples", a->samples,
-                  "Training samples per tree, a reservoir sample of all samples (thesis §5.4.2.1); 0 = all (default 0)");
+                  "Training samples (lrf: frames) per tree, a reservoir sample of all samples (thesis §5.4.2.1); 0 = all (default 0)");
   cmd->add_option("--node-reservoir", a->node_reservoir,
                   "Samples a node's split search evaluates at most (reservoir; all samples are still partitioned); "
-                  "0 = all (default 20000)");
+                  "0 = all (default 20000; lrf 5000)");
   cmd->add_option("--pixels", a->pixels, "patch / segmentation: pixels sampled per training frame (default: patch 100, segmentation 200)");
   cmd->add_option("--radius", a->radius, "Probe offsets uniform in [-r, r]^2 metres at the reference depth (default: 0.12, segmentation 0.15)");
   cmd->add_option("--modes", a->modes, "holistic / patch: mean-shift modes kept per joint in a leaf (eq. 3.5; default: holistic 2, patch 1)");
   cmd->add_option("--leaf-bandwidth", a->leaf_bandwidth,
-                  "holistic / patch: mean-shift bandwidth (m) clustering a leaf's offsets (default 0.02)");
+                  "holistic / patch: mean-shift bandwidth (m) clustering a leaf's offsets; lrf: a division's offsets (default 0.02)");
   cmd->add_option("--vote-bandwidth", a->vote_bandwidth,
-                  "holistic / patch: mean-shift bandwidth (m) aggregating the votes at test time (default: holistic 0.1, patch 0.04)");
+                  "mean-shift bandwidth (m) aggregating the votes at test time (default: holistic 0.1, patch 0.04, lrf 0.1)");
   cmd->add_option("--vote-radius", a->vote_radius,
                   "patch: only training pixels within this distance (m) of a joint vote for it (Girshick's lambda; default 0.1)");
   cmd->add_option("--objective", a->objective,
@@ -178,6 +229,22 @@ const Verb train_verb("train", [](CLI::App& app) {
                   "offsets (trace of the 63-D offset covariance, eq. 3.3)")
       ->check(CLI::IsMember({"parts", "offsets"}))
       ->capture_default_str();
+  cmd->add_option("--topology", a->topology,
+                  "lrf: the latent tree model: geodesic (CLNJ on the geodesic-like distances of §6.4.2), euclidean "
+                  "(CLNJ on 3-D distances) or random (a random binary tree, §6.6.1)")
+      ->check(CLI::IsMember({"geodesic", "euclidean", "random"}))
+      ->capture_default_str();
+  cmd->add_option("--topology-seed", a->topology_seed, "lrf, --topology random: seed of the random tree (default 1)");
+  cmd->add_option("--parts", a->parts,
+                  "lrf: the parts searched for: thesis16 (the thesis' 16, ICVL's joints; DIPs and thumb CMC "
+                  "interpolated for the 21-joint output) or canonical21")
+      ->check(CLI::IsMember({"thesis16", "canonical21"}))
+      ->capture_default_str();
+  cmd->add_option("--min-gain", a->min_gain_mm2,
+                  "lrf: a stage stops splitting when eq. 6.4's gain falls below this, mm^2 (default 100 = (10 mm)^2, §6.6)");
+  cmd->add_option("--error-depth", a->error_depth, "lrf: error-regressor split layers per stage at most (default 4)");
+  cmd->add_flag("--no-error-regressor", a->no_error_regressor,
+                "lrf: without the cascaded error regressor of §6.5.1 (the ablation of Fig. 6.11)");
   cmd->add_option("--stride", a->stride, "patch: test-time pixel stride in u and v (default 2)");
   cmd->add_option("--threads", a->threads, "Worker threads, 0 = all cores (the model does not depend on it)")
       ->capture_default_str();

@@ -63,4 +63,33 @@ void Tree::validate(const std::string& what) const {
   }
 }
 
+Tree Tree::depth_first() const {
+  Tree out;
+  out.payload_offsets = payload_offsets;
+  out.payload_data = payload_data;
+  if (nodes.empty()) return out;
+  out.nodes.reserve(nodes.size());
+  // (old index, new index of the parent's child slot to patch: 0 = none, 1 = left, 2 = right)
+  struct Item {
+    uint32_t old;
+    uint32_t parent;
+    int side;
+  };
+  std::vector<Item> stack{{0, 0, 0}};
+  while (!stack.empty()) {
+    const Item it = stack.back();
+    stack.pop_back();
+    const uint32_t id = static_cast<uint32_t>(out.nodes.size());
+    out.nodes.push_back(nodes[it.old]);
+    if (it.side == 1) out.nodes[it.parent].left = id;
+    if (it.side == 2) out.nodes[it.parent].right = id;
+    const TreeNode& n = nodes[it.old];
+    if (n.kind != NodeKind::kLeaf) {
+      stack.push_back({n.right, id, 2});
+      stack.push_back({n.left, id, 1});
+    }
+  }
+  return out;
+}
+
 }  // namespace handforge::estimator

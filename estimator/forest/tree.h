@@ -87,6 +87,10 @@ class Tree {
     uint32_t nodes = 0, leaves = 0, forks = 0, max_depth = 0;
   };
   Shape shape() const;
+  // The same tree with its nodes renumbered depth-first (pre-order, left branch first): a path that
+  // goes left reads consecutive nodes, so a traversal of a large tree misses the cache about half
+  // as often as in the breadth-first order trees are grown in. Payloads are kept as they are.
+  Tree depth_first() const;
   // Throws Error naming `what` when a child index does not point forward inside the array, a
   // payload index is out of range, a leaf has no payload, or offsets are not increasing: a model
   // file is checked with this before any traversal can run off the array.

@@ -3,6 +3,7 @@
 #include "estimator/baselines/holistic_forest.h"
 #include "estimator/baselines/mean_pose.h"
 #include "estimator/baselines/patch_forest.h"
+#include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/model_file/binary_reader.h"
 #include "estimator/model_file/model_file.h"
 #include "render/error.h"
@@ -22,6 +23,7 @@ struct KindEntry {
 const KindEntry kKinds[] = {
     {"holistic", [](BinaryReader& r) -> std::unique_ptr<Estimator> { return HolisticForest::decode(r); }},
     {"patch", [](BinaryReader& r) -> std::unique_ptr<Estimator> { return PatchForest::decode(r); }},
+    {"lrf", [](BinaryReader& r) -> std::unique_ptr<Estimator> { return LatentRegressionForest::decode(r); }},
     {"mean-pose", [](BinaryReader& r) -> std::unique_ptr<Estimator> { return MeanPoseEstimator::decode(r); }},
 };
 

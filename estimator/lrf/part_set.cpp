@@ -1,0 +1,41 @@
+#include "estimator/lrf/part_set.h"
+
+#include "generator/formats/joint_conversion.h"
+#include "render/error.h"
+#include "render/hand/joint_sets.h"
+
+namespace handforge::estimator {
+
+void check_part_set(const std::string& name) {
+  if (name != "thesis16" && name != "canonical21")
+    throw Error("part set '" + name + "': expected thesis16 or canonical21");
+}
+
+std::vector<std::string> part_names(const std::string& set) {
+  check_part_set(set);
+  std::vector<std::string> out;
+  if (set == "canonical21") {
+    for (int j = 0; j < render::kJointCount; ++j) out.emplace_back(render::joint_name(j));
+  } else {
+    for (const auto& j : render::joint_set("thesis16").joints) out.emplace_back(j.name);
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> parts_from_joints(const std::string& set, const CanonicalXyz& joints) {
+  check_part_set(set);
+  if (set == "canonical21") return {joints.begin(), joints.end()};
+  return render::map_joints(render::joint_set("thesis16"), joints);
+}
+
+CanonicalXyz joints_from_parts(const std::string& set, const std::vector<Eigen::Vector3d>& parts) {
+  check_part_set(set);
+  if (set == "canonical21") {
+    CanonicalXyz out;
+    for (int j = 0; j < render::kJointCount; ++j) out[j] = parts[j];
+    return out;
+  }
+  return generator::canonical_joints(generator::PublicFormat::kIcvl, parts);  // thesis16 is ICVL's order
+}
+
+}  // namespace handforge::estimator
