@@ -1,7 +1,8 @@
 // Prediction cost per frame of the estimators at 320 x 240 (ICVL camera) on one core (issue 7
-// targets: holistic >= 1000 FPS, patch-based >= 100 FPS; thesis Table 6.1: 75 and 8.6 FPS).
+// targets: holistic >= 1000 FPS, patch-based >= 100 FPS; issue 8: LRF >= 2000 FPS; thesis Table
+// 6.1: holistic 75, patch-based 8.6, LRF 62.5 FPS).
 //   build/release/bench/bench_estimator
-// Models and frames: HANDFORGE_BENCH_MODELS (a folder with holistic.model, patch.model,
+// Models and frames: HANDFORGE_BENCH_MODELS (a folder with holistic.model, patch.model, lrf.model,
 // segmentation.model, e.g. the ones docs/estimators.md trains) and HANDFORGE_BENCH_DATA (a native
 // dataset; its first 100 frames, noisy depth, are estimated in turn). Without them the program
 // generates a 300-frame ICVL-like corpus and trains default-shaped forests on it once, cached in
@@ -18,6 +19,7 @@
 #include "estimator/baselines/holistic_forest.h"
 #include "estimator/baselines/patch_forest.h"
 #include "estimator/hand_centroid.h"
+#include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/model_file/load_estimator.h"
 #include "estimator/segmentation/label_segmentation.h"
 #include "estimator/segmentation/segmentation_forest.h"
@@ -70,6 +72,10 @@ const Fixture& fixture() {
       std::cerr << "training " << x.models << "/patch.model\n";
       train_patch(all, PatchOptions())->save(x.models + "/patch.model");
     }
+    if (!std::filesystem::exists(x.models + "/lrf.model")) {
+      std::cerr << "training " << x.models << "/lrf.model\n";
+      train_lrf(all, LrfOptions())->save(x.models + "/lrf.model");
+    }
     if (!std::filesystem::exists(x.models + "/segmentation.model")) {
       std::cerr << "training " << x.models << "/segmentation.model\n";
       train_segmentation(all, SegmentationTrainingOptions())->save(x.models + "/segmentation.model");
@@ -100,6 +106,7 @@ void estimate_loop(benchmark::State& state, const std::string& model_file) {
 
 void BM_Holistic(benchmark::State& state) { estimate_loop(state, "holistic.model"); }
 void BM_Patch(benchmark::State& state) { estimate_loop(state, "patch.model"); }
+void BM_Lrf(benchmark::State& state) { estimate_loop(state, "lrf.model"); }
 
 void BM_Centroid(benchmark::State& state) {  // the part every baseline shares
   const Fixture& f = fixture();
@@ -120,6 +127,7 @@ void BM_Segmentation(benchmark::State& state) {
 
 BENCHMARK(BM_Holistic)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Patch)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Lrf)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Centroid)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Segmentation)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 

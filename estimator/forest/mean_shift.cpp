@@ -6,6 +6,29 @@
 
 namespace handforge::estimator {
 
+Eigen::Vector3f mean_shift_climb(const std::vector<WeightedPoint>& points, Eigen::Vector3f y, const MeanShiftOptions& o,
+                                  float* density) {
+  const float inv_b2 = 1.0f / (o.bandwidth_m * o.bandwidth_m);
+  const float tol2 = o.tolerance_m * o.tolerance_m;
+  float den = 0;
+  for (int it = 0; it < o.max_iterations; ++it) {
+    Eigen::Vector3f num = Eigen::Vector3f::Zero();
+    den = 0;
+    for (const auto& p : points) {
+      const float k = p.weight * std::exp(-(y - p.xyz).squaredNorm() * inv_b2);
+      num += k * p.xyz;
+      den += k;
+    }
+    if (!(den > 0)) break;
+    const Eigen::Vector3f next = num / den;
+    const float step2 = (next - y).squaredNorm();
+    y = next;
+    if (step2 < tol2) break;
+  }
+  if (density) *density = den;
+  return y;
+}
+
 std::vector<Mode> mean_shift_modes(const std::vector<WeightedPoint>& points, const MeanShiftOptions& o) {
   std::vector<Mode> modes;
   const size_t n = points.size();
@@ -15,7 +38,6 @@ std::vector<Mode> mean_shift_modes(const std::vector<WeightedPoint>& points, con
 
   const float inv_b2 = 1.0f / (o.bandwidth_m * o.bandwidth_m);
   const float merge2 = 0.25f * o.bandwidth_m * o.bandwidth_m;
-  const float tol2 = o.tolerance_m * o.tolerance_m;
 
   // Seeds spread evenly over the points sorted by weight (heaviest first, ties by index): the
   // heaviest point is always a seed, and equal weights do not crowd the seeds into one cluster.
@@ -26,23 +48,8 @@ std::vector<Mode> mean_shift_modes(const std::vector<WeightedPoint>& points, con
   const size_t seeds = std::min<size_t>(n, static_cast<size_t>(std::max(1, o.max_seeds)));
 
   for (size_t s = 0; s < seeds; ++s) {
-    Eigen::Vector3f y = points[order[s * n / seeds]].xyz;
     float density = 0;
-    for (int it = 0; it < o.max_iterations; ++it) {
-      Eigen::Vector3f num = Eigen::Vector3f::Zero();
-      float den = 0;
-      for (const auto& p : points) {
-        const float k = p.weight * std::exp(-(y - p.xyz).squaredNorm() * inv_b2);
-        num += k * p.xyz;
-        den += k;
-      }
-      density = den;
-      if (!(den > 0)) break;
-      const Eigen::Vector3f next = num / den;
-      const float step2 = (next - y).squaredNorm();
-      y = next;
-      if (step2 < tol2) break;
-    }
+    const Eigen::Vector3f y = mean_shift_climb(points, points[order[s * n / seeds]].xyz, o, &density);
     bool merged = false;
     for (Mode& m : modes)
       if ((m.xyz - y).squaredNorm() < merge2) {

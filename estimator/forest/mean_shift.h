@@ -30,6 +30,11 @@ struct MeanShiftOptions {
   int max_modes = 2;          // keep the densest modes ("the first 1 or 2 modes", thesis §3.4)
 };
 
+// One climb from `seed`: the mode whose basin holds the seed; *density (optional) is the kernel sum
+// at the last step, 0 when no point is within reach (the seed is returned then).
+Eigen::Vector3f mean_shift_climb(const std::vector<WeightedPoint>& points, Eigen::Vector3f seed,
+                                 const MeanShiftOptions& options, float* density = nullptr);
+
 // Modes sorted by density (densest first), at most options.max_modes; empty when `points` is
 // empty or weighs nothing. Deterministic: seeds are taken by weight rank, ties by index.
 std::vector<Mode> mean_shift_modes(const std::vector<WeightedPoint>& points, const MeanShiftOptions& options);

@@ -8,10 +8,9 @@
 //            to `left`;
 //   kLeaf  — holds a payload (a block of floats whose layout the leaf model defines: a class
 //            histogram, offset modes, a GMM, ...);
-//   kFork  — sends the sample down BOTH `left` and `right` (the division node of the latent
-//            regression tree, thesis Fig. 6.8 / Algorithm 7): a fork may carry a payload (LRF stores
-//            the offsets of the two sub-region centres there) and the caller decides where each
-//            branch continues (LRF moves the sample point to the predicted sub-region centres).
+//   kFork  — both `left` and `right` are followed (the division node of the latent regression
+//            tree, thesis Fig. 6.8 / Algorithm 7); its payload holds the offsets of the two
+//            sub-region centres, from which LatentRegressionForest continues each branch.
 #include <cstdint>
 #include <span>
 #include <string>
@@ -56,31 +55,6 @@ class Tree {
     while (n->kind == NodeKind::kSplit)
       n = &nodes[feature_response(image, n->feature, p) > n->threshold ? n->right : n->left];
     return *n;
-  }
-
-  // General traversal: on_leaf(node, point) at every leaf reached; at a fork,
-  // on_fork(node, point, left_point, right_point) sets where each branch continues (both default
-  // to the current point) and may return false to stop descending that fork.
-  template <class Image, class OnLeaf, class OnFork>
-  void descend(const Image& image, const FeaturePoint& p, OnLeaf&& on_leaf, OnFork&& on_fork,
-               uint32_t start = 0) const {
-    uint32_t i = start;
-    FeaturePoint point = p;
-    for (;;) {
-      const TreeNode& n = nodes[i];
-      if (n.kind == NodeKind::kSplit) {
-        i = feature_response(image, n.feature, point) > n.threshold ? n.right : n.left;
-      } else if (n.kind == NodeKind::kLeaf) {
-        on_leaf(n, point);
-        return;
-      } else {
-        FeaturePoint l = point, r = point;
-        if (!on_fork(n, point, l, r)) return;
-        descend(image, l, on_leaf, on_fork, n.left);
-        point = r;  // the right branch continues in this frame (no recursion)
-        i = n.right;
-      }
-    }
   }
 
   struct Shape {

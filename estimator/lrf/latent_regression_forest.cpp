@@ -141,18 +141,23 @@ std::vector<Eigen::Vector3d> LatentRegressionForest::search_parts(const cv::Mat1
       stack.push_back({n->left, tree_.children[v.vertex][0], v.x + Eigen::Vector3f(o[0], o[1], o[2])});
     }
   }
-  // §6.5.2: per part, the vote mode closest to its dependent vertex.
+  // §6.5.2: per part, the vote maximum closest to its dependent vertex: mean shift climbs from the
+  // dependent vertex's position to the mode whose basin holds it (one climb instead of a search
+  // over all modes: T votes are few, 16 seeds cost 16 climbs). A dependent vertex out of every
+  // vote's reach falls back to the densest mode.
   std::vector<Eigen::Vector3d> resolved(tree_.observable, c->xyz_m);
   MeanShiftOptions ms;
   ms.bandwidth_m = vote_bandwidth_m_;
   ms.max_seeds = static_cast<int>(forest_.trees.size());
-  ms.max_modes = 4;
+  ms.max_modes = 1;
   for (const auto& [part, dependent] : order_) {
-    const auto modes = mean_shift_modes(votes[part], ms);
-    double best = std::numeric_limits<double>::infinity();
-    for (const Mode& m : modes) {
-      const double d = (m.xyz.cast<double>() - resolved[dependent]).norm();
-      if (d < best) best = d, resolved[part] = m.xyz.cast<double>();
+    float density = 0;
+    const Eigen::Vector3f y = mean_shift_climb(votes[part], resolved[dependent].cast<float>(), ms, &density);
+    if (density > 1e-6f) {
+      resolved[part] = y.cast<double>();
+    } else {
+      const auto modes = mean_shift_modes(votes[part], ms);
+      if (!modes.empty()) resolved[part] = modes[0].xyz.cast<double>();
     }
   }
   return {resolved.begin() + 1, resolved.end()};

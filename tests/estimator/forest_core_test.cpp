@@ -127,34 +127,41 @@ TEST(ForestCore, CovarianceTraceMatchesBruteForce) {
   EXPECT_NEAR(obj->gain(p.data(), l.data(), r.data()), expected, 1e-12);
 }
 
-TEST(ForestCore, ForkNodeSendsTheSampleDownBothBranches) {
+TEST(ForestCore, DepthFirstLayoutKeepsEveryPath) {
+  // Breadth-first, as trees are grown: 0 split -> 1, 2; 1 split -> 3, 4; 2 fork -> 5, 6.
   Tree t;
-  t.nodes.resize(5);
-  t.nodes[0].kind = NodeKind::kFork;
-  t.nodes[0].left = 1;
-  t.nodes[0].right = 2;
-  t.nodes[1].payload = t.add_payload(std::vector<float>{1.0f});
-  t.nodes[2].kind = NodeKind::kSplit;  // right branch: a split on a probe 10 px right
-  t.nodes[2].feature = {0.1f, 0.0f, 0.0f, 0.0f};
-  t.nodes[2].threshold = 0.0f;
-  t.nodes[2].left = 3;
-  t.nodes[2].right = 4;
-  t.nodes[3].payload = t.add_payload(std::vector<float>{3.0f});
-  t.nodes[4].payload = t.add_payload(std::vector<float>{4.0f});
-  t.validate("fork tree");
-  cv::Mat1f d(40, 40, 1.0f);
-  const DepthMatView image(d);
-  std::vector<float> reached;
-  t.descend(image, centre_sample(0).point, [&](const TreeNode& n, const FeaturePoint&) { reached.push_back(t.payload(n.payload)[0]); },
-            [&](const TreeNode&, const FeaturePoint& p, FeaturePoint& l, FeaturePoint& r) {
-              r.u = p.u + 25;  // move the right branch's point: its probe then leaves the image
-              return true;
-            });
-  // Left branch: leaf 1. Right branch at u = 45: the probe at u = 55 reads background (10 m) and
-  // the centre 10 m too -> difference 0 -> not > 0 -> left -> leaf 3.
-  EXPECT_EQ(reached, (std::vector<float>{1.0f, 3.0f}));
-  EXPECT_EQ(t.shape().forks, 1u);
-  EXPECT_EQ(t.shape().leaves, 3u);
+  t.nodes.resize(7);
+  for (uint32_t i : {0u, 1u}) {
+    t.nodes[i].kind = NodeKind::kSplit;
+    t.nodes[i].feature = {0.01f * (i + 1), 0.0f, 0.0f, 0.0f};
+    t.nodes[i].left = 2 * i + 1;
+    t.nodes[i].right = 2 * i + 2;
+  }
+  t.nodes[2].kind = NodeKind::kFork;
+  t.nodes[2].left = 5;
+  t.nodes[2].right = 6;
+  t.nodes[2].payload = t.add_payload(std::vector<float>{2.0f});
+  for (uint32_t i = 3; i < 7; ++i) t.nodes[i].payload = t.add_payload(std::vector<float>{static_cast<float>(i)});
+  t.validate("bfs tree");
+  const Tree d = t.depth_first();
+  d.validate("depth-first tree");
+  // Pre-order, left first: 0, 1, 3, 4, 2, 5, 6.
+  const std::vector<uint32_t> order = {0, 1, 3, 4, 2, 5, 6};
+  ASSERT_EQ(d.nodes.size(), order.size());
+  for (size_t k = 0; k < order.size(); ++k) {
+    const TreeNode& a = d.nodes[k];
+    const TreeNode& b = t.nodes[order[k]];
+    EXPECT_EQ(a.kind, b.kind);
+    EXPECT_EQ(a.feature, b.feature);
+    EXPECT_EQ(a.payload, b.payload);
+    if (a.kind != NodeKind::kLeaf) {  // children point at the same old nodes
+      EXPECT_EQ(order[a.left], b.left);
+      EXPECT_EQ(order[a.right], b.right);
+    }
+  }
+  EXPECT_EQ(d.nodes[0].left, 1u);  // a left step reads the next node
+  EXPECT_EQ(d.shape().forks, 1u);
+  EXPECT_EQ(d.shape().leaves, 4u);
 }
 
 TEST(ForestCore, ValidateRefusesBackwardChildren) {
