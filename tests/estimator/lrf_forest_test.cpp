@@ -125,3 +125,30 @@ TEST(LatentRegressionForest, CliTrainsWritesTheTreePictureAndRefusesBadOptions) 
 
 }  // namespace
 }  // namespace handforge::estimator
+
+namespace handforge::estimator {
+namespace {
+
+// Fingers (thesis16: vertex 2 + 3 f .. 4 + 3 f) whose three parts are exactly the parts below one
+// latent vertex (thesis Fig. 6.7b).
+int fingers_grouped(const LatentTree& t) {
+  int grouped = 0;
+  for (int f = 0; f < 5; ++f)
+    for (int v = t.observable; v < t.vertex_count(); ++v)
+      if (t.parts_below(v) == std::vector<int>{2 + 3 * f, 3 + 3 * f, 4 + 3 * f}) ++grouped;
+  return grouped;
+}
+
+TEST(LatentRegressionForest, GeodesicTopologyGroupsFingersBetterThanEuclidean) {
+  const TrainingFrames train = testing::corpus_frames(true);
+  LrfOptions o = small_lrf();
+  o.trees = 1;
+  const int geodesic = fingers_grouped(train_lrf(train, o)->latent_tree());
+  o.topology = LrfTopology::kEuclidean;
+  const int euclidean = fingers_grouped(train_lrf(train, o)->latent_tree());
+  EXPECT_GE(geodesic, 3) << "euclidean " << euclidean;
+  EXPECT_GT(geodesic, euclidean);
+}
+
+}  // namespace
+}  // namespace handforge::estimator
