@@ -4,15 +4,13 @@
 #include <optional>
 
 #include <nlohmann/json.hpp>
-#include <tbb/info.h>
-#include <tbb/task_arena.h>
 
 #include "estimator/baselines/model_codec.h"
 #include "estimator/hand_centroid.h"
 #include "estimator/model_file/binary_writer.h"
 #include "estimator/model_file/forest_codec.h"
 #include "estimator/model_file/model_file.h"
-#include "estimator/segmentation/label_segmentation.h"
+#include "estimator/training/segmented_hands.h"
 #include "render/error.h"
 
 namespace handforge::estimator {
@@ -94,16 +92,10 @@ std::unique_ptr<HolisticForest> train_holistic(const TrainingFrames& frames, con
     std::array<Eigen::Vector3d, render::kJointCount> joints;
   };
   std::vector<std::optional<PerFrame>> slots(frames.size());
-  const int threads = options.forest.threads > 0 ? options.forest.threads : tbb::info::default_concurrency();
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    frames.for_each([&](size_t i, const LoadedFrame& f) {
-      const cv::Mat1f hand = segment_by_labels(f.depth_m, f.labels);
-      const auto c = hand_centroid(hand, camera);
-      if (!c) return;
-      slots[i] = PerFrame{DepthCrop::from_depth(hand), *c, f.joints_xyz()};
-    });
-  });
+  for_each_segmented_hand(frames, options.forest.threads,
+                          [&](size_t i, const LoadedFrame& f, const cv::Mat1f& hand, const HandCentroid& c) {
+                            slots[i] = PerFrame{DepthCrop::from_depth(hand), c, f.joints_xyz()};
+                          });
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   // One sample per image at the centroid (§6.3.1); targets: the 21 joints, offsets from x0.

@@ -5,8 +5,6 @@
 #include <optional>
 
 #include <nlohmann/json.hpp>
-#include <tbb/info.h>
-#include <tbb/task_arena.h>
 
 #include "estimator/baselines/model_codec.h"
 #include "estimator/forest/class_histogram_leaf.h"
@@ -17,7 +15,7 @@
 #include "estimator/model_file/binary_writer.h"
 #include "estimator/model_file/forest_codec.h"
 #include "estimator/model_file/model_file.h"
-#include "estimator/segmentation/label_segmentation.h"
+#include "estimator/training/segmented_hands.h"
 #include "generator/frame_seed.h"
 #include "render/error.h"
 
@@ -139,21 +137,15 @@ std::unique_ptr<PatchForest> train_patch(const TrainingFrames& frames, const Pat
     std::array<Eigen::Vector3d, render::kJointCount> joints;
   };
   std::vector<std::optional<PerFrame>> slots(frames.size());
-  const int threads = options.forest.threads > 0 ? options.forest.threads : tbb::info::default_concurrency();
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    frames.for_each([&](size_t i, const LoadedFrame& f) {
-      const cv::Mat1f hand = segment_by_labels(f.depth_m, f.labels);
-      const auto c = hand_centroid(hand, camera);
-      if (!c) return;
+  for_each_segmented_hand(frames, options.forest.threads,
+                          [&](size_t i, const LoadedFrame& f, const cv::Mat1f& hand, const HandCentroid& c) {
       // Pixels: a uniform sample (Algorithm R) of the frame's hand pixels, seeded by (seed, frame).
       generator::Rng rng(generator::frame_seed(options.forest.seed, f.record->index, 5));
       Reservoir<Pixel> pick(options.pixels_per_frame, rng);
       for (int v = 0; v < hand.rows; ++v)
         for (int u = 0; u < hand.cols; ++u)
           if (hand(v, u) > 0) pick.add({u, v, hand(v, u), f.labels(v, u)});
-      slots[i] = PerFrame{DepthCrop::from_depth(hand), std::move(pick.items()), *c, f.joints_xyz()};
-    });
+      slots[i] = PerFrame{DepthCrop::from_depth(hand), std::move(pick.items()), c, f.joints_xyz()};
   });
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

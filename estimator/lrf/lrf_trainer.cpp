@@ -17,7 +17,7 @@
 #include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/lrf/lrf_objective.h"
 #include "estimator/lrf/part_set.h"
-#include "estimator/segmentation/label_segmentation.h"
+#include "estimator/training/segmented_hands.h"
 #include "generator/batch/progress.h"
 #include "generator/frame_seed.h"
 #include "render/error.h"
@@ -266,20 +266,14 @@ std::unique_ptr<LatentRegressionForest> train_lrf(const TrainingFrames& frames, 
 
   std::vector<std::optional<LrfFrame>> slots(frames.size());
   const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    frames.for_each([&](size_t i, const LoadedFrame& f) {
-      const cv::Mat1f hand = segment_by_labels(f.depth_m, f.labels);
-      const auto c = hand_centroid(hand, camera);
-      if (!c) return;
-      LrfFrame lf{DepthCrop::from_depth(hand), *c, {c->xyz_m}, {}, {}};
-      CanonicalXyz joints;
-      std::copy(f.joints_xyz().begin(), f.joints_xyz().end(), joints.begin());
-      for (const auto& p : parts_from_joints(o.parts, joints)) lf.observable.push_back(p);
-      lf.geodesic = frame_vertex_distances(hand, camera, lf.observable, VertexDistance::kGeodesic);
-      lf.euclidean = frame_vertex_distances(hand, camera, lf.observable, VertexDistance::kEuclidean);
-      slots[i] = std::move(lf);
-    });
+  for_each_segmented_hand(frames, threads, [&](size_t i, const LoadedFrame& f, const cv::Mat1f& hand, const HandCentroid& c) {
+    LrfFrame lf{DepthCrop::from_depth(hand), c, {c.xyz_m}, {}, {}};
+    CanonicalXyz joints;
+    std::copy(f.joints_xyz().begin(), f.joints_xyz().end(), joints.begin());
+    for (const auto& p : parts_from_joints(o.parts, joints)) lf.observable.push_back(p);
+    lf.geodesic = frame_vertex_distances(hand, camera, lf.observable, VertexDistance::kGeodesic);
+    lf.euclidean = frame_vertex_distances(hand, camera, lf.observable, VertexDistance::kEuclidean);
+    slots[i] = std::move(lf);
   });
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -319,6 +313,7 @@ std::unique_ptr<LatentRegressionForest> train_lrf(const TrainingFrames& frames, 
   Forest forest;
   forest.trees.resize(o.trees);
   generator::Progress progress("train lrf", static_cast<uint64_t>(o.trees), 0, o.progress);
+  tbb::task_arena arena(threads);
   arena.execute([&] {
     for (int t = 0; t < o.trees; ++t) {
       const uint64_t tree_seed = generator::frame_seed(o.seed, static_cast<uint64_t>(t), 3);
