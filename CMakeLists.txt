@@ -73,6 +73,21 @@ handforge_module(generator PUBLIC handforge::render PRIVATE OpenImageIO::OpenIma
 target_compile_definitions(handforge_generator PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 handforge_module(estimator PUBLIC handforge::generator PRIVATE OpenImageIO::OpenImageIO)
 handforge_module(annotator PUBLIC handforge::generator PRIVATE OpenImageIO::OpenImageIO)
+# The annotator's browser UI (annotator/web): Debian's cpp-httplib (a shared library; its pkg-config
+# flags carry the feature macros the library was built with) and the static page, embedded into the
+# binary at build time so the server works from any folder and offline.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_link_libraries(handforge_annotator PUBLIC PkgConfig::HTTPLIB)
+file(GLOB web_static CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/annotator/web/static/*)
+set(web_static_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/web_static_assets.cpp)
+add_custom_command(
+  OUTPUT ${web_static_cpp}
+  COMMAND ${CMAKE_COMMAND} -DSTATIC_DIR=${CMAKE_CURRENT_SOURCE_DIR}/annotator/web/static -DOUT=${web_static_cpp}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/annotator/web/embed_static.cmake
+  DEPENDS ${web_static} ${CMAKE_CURRENT_SOURCE_DIR}/annotator/web/embed_static.cmake
+  COMMENT "Embedding the annotator's web page")
+target_sources(handforge_annotator PRIVATE ${web_static_cpp})
+set_source_files_properties(${web_static_cpp} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # Live depth sensors and .oni recordings through OpenNI2 (`handforge run --source openni2|oni:FILE`);
 # optional: on when libopenni2-dev is found, and the rest of handforge builds without it.
 find_path(OPENNI2_INCLUDE_DIR OpenNI.h PATH_SUFFIXES openni2)

@@ -9,11 +9,16 @@ packages=(
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcpp-httplib-dev
   libmatio-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the annotator's browser test (tests/web): Playwright (playwright-core from npm) drives Debian's Chromium
+  chromium
 )
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# Node.js >= 20 with npm for the browser test; an existing installation (e.g. NodeSource's, which
+# bundles npm) is kept, Debian's packages are installed only when there is none.
+command -v node >/dev/null && command -v npm >/dev/null || missing+=(nodejs npm)
 if [ ${#missing[@]} -gt 0 ]; then
   sudo_cmd=""
   [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"

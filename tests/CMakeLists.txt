@@ -28,3 +28,14 @@ foreach(module render generator estimator annotator)
     set_tests_properties(${suite} PROPERTIES TIMEOUT 1200)
   endforeach()
 endforeach()
+
+# The annotator's web server (issue 6): the load generator runs as a second process against a
+# server the test starts (tests/annotator/web_server_test.cpp), and the browser test drives
+# Debian's Chromium with Playwright (tests/web/run.sh installs playwright-core with npm ci).
+add_executable(web_load ${CMAKE_CURRENT_SOURCE_DIR}/web/load_frames.cpp)
+target_link_libraries(web_load PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+add_dependencies(test_annotator web_load)
+target_compile_definitions(test_annotator PRIVATE HANDFORGE_WEB_LOAD="$<TARGET_FILE:web_load>")
+add_test(NAME AnnotateBrowserUi
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/web/run.sh $<TARGET_FILE:handforge> ${CMAKE_CURRENT_BINARY_DIR}/web_ui)
+set_tests_properties(AnnotateBrowserUi PROPERTIES TIMEOUT 900)
