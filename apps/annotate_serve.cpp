@@ -37,6 +37,14 @@ const Verb annotate_serve_verb("annotate serve", [](CLI::App& annotate) {
   cmd->add_option("--seed", o->seed, "Seed of the particle swarm")->default_val(1);
   cmd->add_option("--particles", o->particles, "PSO particles")->default_val(64);
   cmd->add_option("--generations", o->generations, "PSO generations")->default_val(30);
+  cmd->add_option("--max-energy", o->max_energy, "Flag fits whose total energy exceeds this")->default_val(o->max_energy);
+  cmd->add_option("--max-depth-energy", o->max_depth_energy,
+                  "Flag fits whose depth term (mean clamped depth error, mm per observed pixel) exceeds this")
+      ->default_val(o->max_depth_energy);
+  cmd->add_option("--max-click-mm", o->max_click3d_mm, "Flag fits farther from the visible clicks, mm (mean)")
+      ->default_val(o->max_click3d_mm);
+  cmd->add_option("--max-click-px", o->max_click2d_px, "Flag fits farther from the occluded clicks, px (mean)")
+      ->default_val(o->max_click2d_px);
   cmd->callback([o] {
     const CancelOnInterrupt interrupt;
     annotator::web::AnnotateServer server(*o);

@@ -145,7 +145,8 @@ struct AnnotateServer::Impl {
       : options(o),
         store(o.data),
         guard(o.data),
-        jobs(store, FitJobOptions{o.posedb, o.threads, o.seed, o.max_track_frames, o.particles, o.generations}) {}
+        jobs(store, FitJobOptions{o.posedb, o.threads, o.seed, o.max_track_frames, o.particles, o.generations,
+                                  o.max_energy, o.max_depth_energy, o.max_click3d_mm, o.max_click2d_px}) {}
 
   std::shared_ptr<const std::string> depth_bytes(const FrameState& s) {
     {

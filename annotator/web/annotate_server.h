@@ -33,6 +33,8 @@ struct ServeOptions {
   int max_track_frames = 100;  // frames one "track forward" fits at most
   uint64_t seed = 1;           // PSO seed
   int particles = 64, generations = 30;
+  // Review thresholds of the fits (annotate fit's --max-energy ..., frame_annotator.h defaults).
+  double max_energy = 40.0, max_depth_energy = 30.0, max_click3d_mm = 12.0, max_click2d_px = 10.0;
   void validate() const;       // throws Error naming the option
 };
 

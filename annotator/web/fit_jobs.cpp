@@ -70,6 +70,10 @@ struct FitJobs::Engine {
     options.fit.swarm.particles = o.particles;
     options.fit.swarm.generations = o.generations;
     options.fit.weights.temporal = 0.05;  // used only when a frame is seeded by its predecessor
+    options.max_energy = o.max_energy;
+    options.max_depth_energy = o.max_depth_energy;
+    options.max_click3d_mm = o.max_click3d_mm;
+    options.max_click2d_px = o.max_click2d_px;
     options.validate();
     renderer = std::make_unique<render::HandRenderer>(model);
     arena = std::make_unique<tbb::task_arena>(o.threads > 0 ? o.threads : int{tbb::task_arena::automatic});

@@ -36,6 +36,8 @@ struct FitJobOptions {
   uint64_t seed = 1;          // the swarm's seed
   int max_track_frames = 100; // frames one "track forward" fits at most
   int particles = 64, generations = 30;  // PSO (pose_fitter.h)
+  // Review thresholds (AnnotateOptions): a fit above any is flagged.
+  double max_energy = 40.0, max_depth_energy = 30.0, max_click3d_mm = 12.0, max_click2d_px = 10.0;
 };
 
 enum class JobState { kQueued, kRunning, kDone, kFailed, kCancelled };

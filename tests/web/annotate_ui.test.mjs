@@ -51,9 +51,10 @@ execFileSync(binary, ['posedb', 'build', '--count', '8192', '--seed', '2', '--ou
 const truth = fs.readFileSync(path.join(data, 'frames.jsonl'), 'utf8').trim().split('\n').map((l) => JSON.parse(l));
 
 // ---------- the server ----------
-function startServer() {
+function startServer(extra = []) {
   return new Promise((resolve, reject) => {
-    const proc = spawn(binary, ['annotate', 'serve', '--data', data, '--posedb', posedb, '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
+    const proc = spawn(binary, ['annotate', 'serve', '--data', data, '--posedb', posedb, '--port', '0', ...extra],
+                       { stdio: ['ignore', 'pipe', 'inherit'] });
     const rl = readline.createInterface({ input: proc.stdout });
     const timer = setTimeout(() => reject(new Error('server did not print its URL in 60 s')), 60000);
     rl.on('line', (line) => {
@@ -94,8 +95,33 @@ try {
   check((await page.textContent('#progress-text')) === '0 / 3 accepted', 'progress reads 0 / 3 accepted');
   check((await current()) === '0', 'the palette starts at joint 0 (wrist)');
 
-  // ---------- click every joint at its true position ----------
+  // ---------- zoom onto the hand and pan (the clicks below go through the zoomed view) ----------
   const f0 = truth[0];
+  {
+    const [cu, cv] = f0.joints.uvd[9];  // middle MCP: the middle of the hand
+    const [x, y] = await page.evaluate(([a, b]) => window.hf.imageToClient(a, b), [cu, cv]);
+    const before = await page.evaluate(() => ({ ...window.hf.view }));
+    await page.mouse.move(x, y);
+    await page.mouse.wheel(0, -100);
+    await page.mouse.wheel(0, -100);
+    await page.waitForFunction((s) => window.hf.view.scale > 1.4 * s, before.scale);
+    const zoomed = await page.evaluate(() => ({ ...window.hf.view }));
+    const [x2, y2] = await page.evaluate(([a, b]) => window.hf.imageToClient(a, b), [cu, cv]);
+    check(zoomed.scale > 1.4 * before.scale && Math.hypot(x2 - x, y2 - y) < 1.5,
+          `the wheel zooms about the cursor (scale ${before.scale.toFixed(2)} -> ${zoomed.scale.toFixed(2)})`);
+    const box = await page.locator('#view').boundingBox();  // its corner: no joint there
+    const [px, py] = [box.x, box.y];
+    await page.mouse.move(px + 40, py + 40);
+    await page.mouse.down();
+    await page.mouse.move(px + 55, py + 50);
+    await page.mouse.move(px + 70, py + 60);
+    await page.mouse.up();
+    const panned = await page.evaluate(() => ({ ...window.hf.view }));
+    check(Math.abs(panned.ox - zoomed.ox - 30) < 1 && Math.abs(panned.oy - zoomed.oy - 20) < 1 &&
+          (await page.evaluate(() => window.hf.clicks.every((c) => c === null))), 'dragging on empty space pans (and places no joint)');
+  }
+
+  // ---------- click every joint at its true position ----------
   const clickJoint = async (u, v, visible) => {
     const [x, y] = await page.evaluate(([a, b]) => window.hf.imageToClient(a, b), [u, v]);
     await page.mouse.click(x, y, { button: visible ? 'left' : 'right' });
@@ -142,6 +168,12 @@ try {
   const progress = await page.textContent('#progress-text');
   check(progress === '1 / 3 accepted', `Accept (key A): progress reads 1 / 3 accepted (${progress})`);
   const accepted = (await api(server.url, 'GET', 'api/frames/00000000')).body;
+  await page.click('#filters button[data-filter="accepted"]');
+  const shown = await page.$$eval('#frame-list li', (lis) => lis.map((li) => li.dataset.id));
+  await page.click('#filters button[data-filter="new"]');
+  const shownNew = await page.$$eval('#frame-list li', (lis) => lis.map((li) => li.dataset.id));
+  await page.click('#filters button[data-filter="all"]');
+  check(shown.join() === '00000000' && shownNew.join() === '00000001,00000002', `the status filters show accepted: [${shown}], new: [${shownNew}]`);
 
   // ---------- reload the page, then kill and restart the server ----------
   await page.reload();
@@ -150,7 +182,10 @@ try {
         'after a page reload frame 00000000 is accepted with its 21 clicks');
   server.proc.kill('SIGKILL');
   await new Promise((r) => server.proc.once('exit', r));
-  server = await startServer();
+  // The restarted server flags every fit (--max-depth-energy 0.5: a clean frame's depth term is
+  // several mm/px), so that Track forward below has a flagged frame to stop at; flags do not change
+  // the fits themselves.
+  server = await startServer(['--max-depth-energy', '0.5']);
   await page.goto(server.url + '#00000000');
   await ready();
   const after = (await api(server.url, 'GET', 'api/frames/00000000')).body;
@@ -201,24 +236,30 @@ try {
   check(/version/.test(msg) && (await nClicks()).length === 0, `the page's stale save is refused with a message ("${msg.slice(0, 90)}...")`);
   check((await page.locator('#palette li.none').count()) === 21, 'the page reloaded the frame as the other client left it');
 
-  // ---------- track forward from frame 0 ----------
+  // ---------- track forward from frame 0: stops at the next flagged frame and jumps there ----------
   await page.click('#frame-list li[data-id="00000000"]');
   await page.waitForFunction(() => document.getElementById('frame-title').textContent === 'frame 00000000');
   await page.keyboard.press('t');
-  await page.waitForFunction(() => window.hf.job && ['done', 'failed', 'cancelled'].includes(window.hf.job.state), null, { timeout: 180000 });
+  await page.waitForFunction(() => window.hf.job && window.hf.job.kind === 'track' && ['done', 'failed', 'cancelled'].includes(window.hf.job.state),
+                             null, { timeout: 180000 });
   const job = await page.evaluate(() => window.hf.job);
   log(`track forward: ${job.state}, ${job.message}`);
+  check(job.state === 'done' && job.fitted.join() === '00000001' && job.next_flagged === '00000001',
+        `Track forward (key T) fitted frame 1 and stopped there, flagged (fitted: ${job.fitted.join(', ')}; next flagged: ${job.next_flagged})`);
+  await page.waitForFunction(() => document.getElementById('frame-title').textContent === 'frame 00000001', null, { timeout: 10000 })
+    .then(() => check(true, 'the page jumped to the flagged frame 00000001'), () => check(false, 'the page jumped to the flagged frame 00000001'));
+  check((await status()) === 'flagged', 'frame 00000001 shows as flagged');
   const list = (await api(server.url, 'GET', 'api/frames')).body;
-  check(job.state === 'done' && job.fitted.join() === '00000001,00000002', `Track forward (key T) fitted frames 1 and 2 (${job.fitted.join(', ')})`);
-  const target = job.next_flagged || '00000002';
-  await page.waitForFunction((t) => document.getElementById('frame-title').textContent === `frame ${t}`, target);
-  check(true, `the page jumped to frame ${target}`);
-  const trackErr = [1, 2].map((i) => {
-    const f = list.frames[i];
-    return f.status;
-  });
   log(`statuses after tracking: ${list.frames.map((f) => `${f.id} ${f.status}`).join(', ')}`);
-  check(trackErr.every((s) => s === 'fitted' || s === 'flagged'), 'tracked frames are fitted (or flagged)');
+  const f1 = (await api(server.url, 'GET', 'api/frames/00000001')).body;
+  const trackErrs = f1.annotation.xyz_m.map((p, j) => mm(p, truth[1].joints.xyz_m[j]));
+  log(`tracked frame 1 vs truth: mean ${(trackErrs.reduce((a, b) => a + b, 0) / 21).toFixed(2)} mm (source ${f1.annotation.source})`);
+  await page.keyboard.press('Shift+Tab');  // keys work wherever the focus is
+  await page.click('#frame-list li[data-id="00000000"]');
+  await page.waitForFunction(() => document.getElementById('frame-title').textContent === 'frame 00000000');
+  await page.keyboard.press('g');
+  await page.waitForFunction(() => document.getElementById('frame-title').textContent === 'frame 00000001', null, { timeout: 10000 })
+    .then(() => check(true, 'G goes to the next flagged frame'), () => check(false, 'G goes to the next flagged frame'));
   await page.screenshot({ path: path.join(shotsDir, 'annotate_ui_track.png') });
   await page.keyboard.press('?');
   await page.screenshot({ path: path.join(shotsDir, 'annotate_ui_help.png') });
