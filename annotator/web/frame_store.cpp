@@ -194,7 +194,7 @@ uint64_t FrameStore::set_fit(const std::string& id, const FrameClicks& clicks_us
                              const cv::Mat1b& labels, const cv::Mat1b& silhouette) {
   std::unique_lock lock(mutex_);
   FrameState& s = at(id);
-  if (!(s.clicks == clicks_used) || s.clicks.count() != clicks_used.count())
+  if (!(s.clicks == clicks_used))
     throw StaleVersion("frame " + id + ": its clicks changed while it was being fitted; the fit was discarded (fit again)");
   if (s.accepted) throw Conflict("frame " + id + ": was accepted while it was being fitted; the fit was discarded");
   if (!labels.empty()) {

@@ -315,6 +315,13 @@ TEST(WebServer, FitsInTheBackgroundAndEverythingPersists) {
     auto job = c.Post(f + "/fit", R"({"version": 1})", "application/json");
     ASSERT_EQ(web_status(job), 202);
     const uint64_t id = web_body(job)["id"];
+    // A second job waits behind the first and can be cancelled before it starts.
+    const auto queued = c.Post(f + "/fit", R"({"version": 1})", "application/json");
+    ASSERT_EQ(web_status(queued), 202);
+    const uint64_t second = web_body(queued)["id"];
+    const auto cancelled = c.Post("/api/jobs/" + std::to_string(second) + "/cancel", "{}", "application/json");
+    ASSERT_EQ(web_status(cancelled), 200);
+    EXPECT_EQ(web_body(cancelled)["state"], "cancelled");
     // Frames stay fast while the fit runs on the worker.
     double slowest_ms = 0.0;
     int during = 0;

@@ -583,7 +583,11 @@ function onKey(ev) {
     case '+': case '=': zoomAt(cv.width / 2, cv.height / 2, 1.25); break;
     case '-': zoomAt(cv.width / 2, cv.height / 2, 0.8); break;
     case '?': $('help').hidden = !$('help').hidden; break;
-    case 'Escape': $('help').hidden = true; showMessage(''); break;
+    case 'Escape':
+      $('help').hidden = true;
+      showMessage('');
+      if (S.job && (S.job.state === 'queued' || S.job.state === 'running')) api('POST', `/api/jobs/${S.job.id}/cancel`, {}).catch(() => {});
+      break;
     default: return;
   }
   ev.preventDefault();
