@@ -51,7 +51,7 @@ $H compare --title "Number of trees (Fig. 6.12)" --out "$OUT/trees" \
   $(for t in 1 2 4 8 12 16; do echo "--run $t-trees=$OUT/lrf-geodesic-trees$t.json"; done)
 $H compare --title "Parts searched for" --out "$OUT/parts" \
   --run "thesis16=$OUT/lrf-geodesic.json" --run "canonical21=$OUT/lrf-canonical21.json"
-for m in lrf-geodesic.model "$F/icvl-holistic.model" "$F/icvl-patch.model"; do
+[ -n "${SKIP_BENCH:-}" ] || for m in lrf-geodesic.model "$F/icvl-holistic.model" "$F/icvl-patch.model"; do
   model=$m; [ -f "$model" ] || model="$OUT/$m"
   $H bench estimate --model "$model" --data "$F/icvl-test" --threads 1 --seconds 3
 done

@@ -1,5 +1,6 @@
 #include "estimator/eval/evaluation_comparison.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -69,11 +70,15 @@ std::string write_comparison(const std::vector<ComparedRun>& runs, const std::st
   curves.y = generator::Axis("fraction of frames", 0.0, 1.0);
   curves.legend = generator::LegendPosition::kTopLeft;
   for (const auto& r : runs) {
+    // Keys are thresholds in mm; a parsed JSON object orders them as text ("10" before "2").
+    std::vector<std::pair<double, double>> points;
+    for (const auto& [key, value] : r.metrics["fraction_within"].items()) points.emplace_back(std::stod(key), value.get<double>());
+    std::sort(points.begin(), points.end());
     generator::LineSeries s;
     s.name = r.name;
-    for (const auto& [key, value] : r.metrics["fraction_within"].items()) {
-      s.x.push_back(std::stod(key));
-      s.y.push_back(value.get<double>());
+    for (const auto& [x, y] : points) {
+      s.x.push_back(x);
+      s.y.push_back(y);
     }
     curves.lines.push_back(std::move(s));
   }
