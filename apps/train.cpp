@@ -33,7 +33,7 @@ struct TrainArgs {
   std::optional<uint64_t> topology_seed;
   std::optional<double> min_gain_mm2;
   std::optional<int> error_depth;
-  bool no_error_regressor = false;
+  bool no_error_regressor = false, all_frames_every_stage = false;
   int threads = 0;
   uint64_t seed = 0;
   bool quiet = false;
@@ -145,6 +145,7 @@ void run(const TrainArgs& a) {
     if (a.min_gain_mm2) o.min_gain_m2 = *a.min_gain_mm2 * 1e-6;
     if (a.error_depth) o.max_error_depth = *a.error_depth;
     o.error_regressor = !a.no_error_regressor;
+    o.stage_subsets = !a.all_frames_every_stage;
     o.threads = a.threads;
     o.seed = a.seed;
     o.progress = !a.quiet;
@@ -245,6 +246,9 @@ const Verb train_verb("train", [](CLI::App& app) {
   cmd->add_option("--error-depth", a->error_depth, "lrf: error-regressor split layers per stage at most (default 4)");
   cmd->add_flag("--no-error-regressor", a->no_error_regressor,
                 "lrf: without the cascaded error regressor of §6.5.1 (the ablation of Fig. 6.11)");
+  cmd->add_flag("--all-frames-every-stage", a->all_frames_every_stage,
+                "lrf: every stage learns from all frames instead of Algorithm 6's growing disjoint subsets (and so "
+                "without the error regressor, which validates on the next subset)");
   cmd->add_option("--stride", a->stride, "patch: test-time pixel stride in u and v (default 2)");
   cmd->add_option("--threads", a->threads, "Worker threads, 0 = all cores (the model does not depend on it)")
       ->capture_default_str();

@@ -61,6 +61,9 @@ struct LrfOptions {
   int min_samples_leaf = 5;        // fewest frames on a side of a split
   int node_reservoir = 5000;       // frames a split search evaluates at most
   bool error_regressor = true;     // §6.5.1's cascaded error regressor
+  // Algorithm 6's disjoint subsets (stage s learns from subsets 0..s); false: every stage learns
+  // from all frames (no subset is left to validate, so no error regressor either).
+  bool stage_subsets = true;
   float division_bandwidth_m = 0.02f;  // mean shift of the offsets at a division
   // Mean shift of the trees' votes per part: T = 16 votes are few, and a narrow kernel picks an
   // outlier as often as not (docs/reproduction/lrf.md: on held-out frames 30 mm gives 27.5 mm mean

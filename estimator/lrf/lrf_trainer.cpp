@@ -66,7 +66,7 @@ class TreeGrower {
   Tree grow(const std::vector<uint32_t>& frames) {
     data_.samples.clear();
     data_.sample_xyz.clear();
-    const int stages = height(0);
+    const int stages = o_.stage_subsets ? height(0) : 1;
     Work root;
     root.pending.resize(stages - 1);
     for (size_t i = 0; i < frames.size(); ++i) {
@@ -337,6 +337,7 @@ std::unique_ptr<LatentRegressionForest> train_lrf(const TrainingFrames& frames, 
                                  {"parts", o.parts},
                                  {"topology", lrf_topology_name(o.topology)},
                                  {"error_regressor", o.error_regressor},
+                                 {"stage_subsets", o.stage_subsets},
                                  {"min_gain_m2", o.min_gain_m2}};
   if (summary) {
     summary->frames = n;

@@ -63,7 +63,7 @@ TEST(LatentRegressionForest, SaveLoadPredictsIdentically) {
   EXPECT_EQ(compared, static_cast<int>(testing::kCorpusTest));
 }
 
-TEST(LatentRegressionForest, ModelBytesDoNotDependOnThreadsAndTheErrorRegressorMatters) {
+TEST(LatentRegressionForest, ModelBytesDoNotDependOnThreadsAndTheOptionsMatter) {
   const TrainingFrames train = testing::corpus_frames(true);
   LrfOptions o = small_lrf();
   o.trees = 3;
@@ -75,6 +75,9 @@ TEST(LatentRegressionForest, ModelBytesDoNotDependOnThreadsAndTheErrorRegressorM
   o.error_regressor = false;
   EXPECT_FALSE(train_lrf(train, o)->encode() == two);
   o.error_regressor = true;
+  o.stage_subsets = false;
+  EXPECT_FALSE(train_lrf(train, o)->encode() == two);
+  o.stage_subsets = true;
   o.topology = LrfTopology::kRandom;
   const auto random = train_lrf(train, o);
   EXPECT_FALSE(random->latent_tree() == train_lrf(train, small_lrf())->latent_tree());
