@@ -129,10 +129,15 @@ UnrootedTree chow_liu_neighbour_joining(const Eigen::MatrixXd& distance, double 
     // Contract the new latent nodes that coincide with a neighbour (observed first, then latent).
     for (int h = first_new; h < static_cast<int>(w.d.size()); ++h) {
       if (w.adjacent[h].empty()) continue;
+      // The nearest neighbour within the tolerance, an observed one before any latent one.
+      auto better = [&](int x, int than) {
+        if (than < 0) return true;
+        if ((x < n) != (than < n)) return x < n;
+        return w.d[h][x] < w.d[h][than];
+      };
       int target = -1;
       for (int x : w.adjacent[h])
-        if (w.d[h][x] < merge_tolerance && (target < 0 || (x < n && target >= n) || ((x < n) == (target < n) && w.d[h][x] < w.d[h][target])))
-          target = x;
+        if (w.d[h][x] < merge_tolerance && better(x, target)) target = x;
       if (target >= 0) contract(w, h, target);
     }
   }

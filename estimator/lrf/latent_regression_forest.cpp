@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "estimator/forest/depth_image.h"
 #include "estimator/forest/mean_shift.h"

@@ -33,7 +33,6 @@
 #include "estimator/forest/forest.h"
 #include "estimator/forest/split_search.h"
 #include "estimator/lrf/latent_tree.h"
-#include "estimator/lrf/vertex_distance.h"
 #include "estimator/model_file/binary_reader.h"
 #include "estimator/training/training_frames.h"
 

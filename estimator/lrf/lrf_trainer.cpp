@@ -17,6 +17,7 @@
 #include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/lrf/lrf_objective.h"
 #include "estimator/lrf/part_set.h"
+#include "estimator/lrf/vertex_distance.h"
 #include "estimator/training/segmented_hands.h"
 #include "generator/batch/progress.h"
 #include "generator/frame_seed.h"
