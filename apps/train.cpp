@@ -33,7 +33,7 @@ struct TrainArgs {
   std::optional<uint64_t> topology_seed;
   std::optional<double> min_gain_mm2;
   std::optional<int> error_depth;
-  bool no_error_regressor = false, all_frames_every_stage = false;
+  bool no_error_regressor = false, all_frames_every_stage = false, refine_parts = false;
   int threads = 0;
   uint64_t seed = 0;
   bool quiet = false;
@@ -146,6 +146,7 @@ void run(const TrainArgs& a) {
     if (a.error_depth) o.max_error_depth = *a.error_depth;
     o.error_regressor = !a.no_error_regressor;
     o.stage_subsets = !a.all_frames_every_stage;
+    o.refine_parts = a.refine_parts;
     o.threads = a.threads;
     o.seed = a.seed;
     o.progress = !a.quiet;
@@ -249,6 +250,9 @@ const Verb train_verb("train", [](CLI::App& app) {
   cmd->add_flag("--all-frames-every-stage", a->all_frames_every_stage,
                 "lrf: every stage learns from all frames instead of Algorithm 6's growing disjoint subsets (and so "
                 "without the error regressor, which validates on the next subset)");
+  cmd->add_flag("--refine-parts", a->refine_parts,
+                "lrf (not in the thesis): a last stage of split layers below each part regresses its remaining offset "
+                "from features around its predicted position");
   cmd->add_option("--stride", a->stride, "patch: test-time pixel stride in u and v (default 2)");
   cmd->add_option("--threads", a->threads, "Worker threads, 0 = all cores (the model does not depend on it)")
       ->capture_default_str();

@@ -28,8 +28,7 @@ void check_against_tree(const Tree& t, const LatentTree& ltm, const std::string&
     stack.pop_back();
     if (++visited > t.nodes.size()) throw Error(what + ": node graph revisits nodes");
     const TreeNode& n = t.nodes[i];
-    if (n.kind == NodeKind::kSplit) {
-      if (ltm.is_leaf(k)) throw Error(what + ": split node " + std::to_string(i) + " below a part");
+    if (n.kind == NodeKind::kSplit) {  // also below a part: its refinement stage
       stack.push_back({n.left, k});
       stack.push_back({n.right, k});
     } else if (n.kind == NodeKind::kFork) {
@@ -39,7 +38,7 @@ void check_against_tree(const Tree& t, const LatentTree& ltm, const std::string&
       stack.push_back({n.right, ltm.children[k][1]});
     } else {
       const auto p = t.payload(n.payload);
-      if (!ltm.is_leaf(k) || p.size() != 1 || static_cast<int>(p[0]) != k)
+      if (!ltm.is_leaf(k) || (p.size() != 1 && p.size() != 4) || static_cast<int>(p[0]) != k)
         throw Error(what + ": leaf node " + std::to_string(i) + " does not match the latent tree");
     }
   }
@@ -131,8 +130,9 @@ std::vector<Eigen::Vector3d> LatentRegressionForest::search_parts(const cv::Mat1
       const FeaturePoint p = point_at(v.x);
       const TreeNode* n = &tree.nodes[v.node];
       while (n->kind == NodeKind::kSplit) n = &tree.nodes[feature_response(image, n->feature, p) > n->threshold ? n->right : n->left];
-      if (n->kind == NodeKind::kLeaf) {
-        votes[v.vertex].push_back({v.x, 1.0f});
+      if (n->kind == NodeKind::kLeaf) {  // [part] or, refined, [part, offset]
+        const auto leaf = tree.payload(n->payload);
+        votes[v.vertex].push_back({leaf.size() == 4 ? v.x + Eigen::Vector3f(leaf[1], leaf[2], leaf[3]) : v.x, 1.0f});
         continue;
       }
       const float* o = tree.payload(n->payload).data();  // Algorithm 7 line 14

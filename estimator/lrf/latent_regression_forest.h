@@ -63,6 +63,9 @@ struct LrfOptions {
   // Algorithm 6's disjoint subsets (stage s learns from subsets 0..s); false: every stage learns
   // from all frames (no subset is left to validate, so no error regressor either).
   bool stage_subsets = true;
+  // Not in the thesis: below each division into a part, a last stage of split layers on features
+  // around the part's predicted position regresses its remaining offset; the leaf votes x + offset.
+  bool refine_parts = false;
   float division_bandwidth_m = 0.02f;  // mean shift of the offsets at a division
   // Mean shift of the trees' votes per part: T = 16 votes are few, and a narrow kernel picks an
   // outlier as often as not (docs/reproduction/lrf.md: on held-out frames 30 mm gives 27.5 mm mean

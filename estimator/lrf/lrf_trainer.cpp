@@ -107,7 +107,10 @@ class TreeGrower {
 
   Decision decide(Work& w) const {
     Decision d;
-    const LatentOffsetObjective objective(ltm_.children[w.vertex][0], ltm_.children[w.vertex][1]);
+    // A part's refinement stage regresses the part's own offset (twice: the objective is 6-D).
+    const bool part = ltm_.is_leaf(w.vertex);
+    const LatentOffsetObjective objective(part ? w.vertex : ltm_.children[w.vertex][0],
+                                          part ? w.vertex : ltm_.children[w.vertex][1]);
     std::vector<uint32_t>& chooser = w.error_phase ? w.pending[0] : w.active;
     const int cap = w.error_phase ? o_.max_error_depth : o_.max_stage_depth;
     generator::Rng rng(generator::frame_seed(seed_, w.key, w.error_phase ? 5 : 1));
@@ -135,7 +138,7 @@ class TreeGrower {
         }
       }
     }
-    if (!w.error_phase && o_.error_regressor && !w.pending.empty() &&
+    if (!part && !w.error_phase && o_.error_regressor && !w.pending.empty() &&
         w.pending[0].size() >= 2 * static_cast<size_t>(o_.min_samples_leaf)) {
       d.action = Action::kErrorPhase;
       return d;
@@ -195,6 +198,12 @@ class TreeGrower {
       next.push_back(std::move(side[1]));
       return;
     }
+    if (ltm_.is_leaf(w.vertex)) {  // end of a part's refinement stage: the leaf votes x + offset
+      const float leaf[4] = {static_cast<float>(w.vertex), d.offsets[0], d.offsets[1], d.offsets[2]};
+      tree.nodes[w.node].kind = NodeKind::kLeaf;
+      tree.nodes[w.node].payload = tree.add_payload(std::span<const float>(leaf, 4));
+      return;
+    }
     // Division node (Algorithm 6 line 18): both children continue from the predicted positions,
     // with the next subset joining the training samples (line 19).
     TreeNode& n = tree.nodes[w.node];
@@ -208,7 +217,7 @@ class TreeGrower {
     for (int c = 0; c < 2; ++c) {
       const int vertex = ltm_.children[w.vertex][c];
       const uint32_t node = first + c;
-      if (ltm_.is_leaf(vertex)) {
+      if (ltm_.is_leaf(vertex) && !o_.refine_parts) {
         const float id = static_cast<float>(vertex);
         tree.nodes[node].kind = NodeKind::kLeaf;
         tree.nodes[node].payload = tree.add_payload(std::span<const float>(&id, 1));
@@ -230,7 +239,7 @@ class TreeGrower {
       child.pending.resize(w.pending.empty() ? 0 : w.pending.size() - 1);
       for (size_t j = 1; j < w.pending.size(); ++j) moved(w.pending[j], child.pending[j - 1]);
       // A branch with fewer stages below than subsets left takes the rest in earlier.
-      const size_t allowed = static_cast<size_t>(height(vertex) - 1);
+      const size_t allowed = static_cast<size_t>(std::max(0, height(vertex) - 1));
       while (child.pending.size() > allowed) {
         const std::vector<uint32_t> last = std::move(child.pending.back());
         child.pending.pop_back();
@@ -339,6 +348,7 @@ std::unique_ptr<LatentRegressionForest> train_lrf(const TrainingFrames& frames, 
                                  {"topology", lrf_topology_name(o.topology)},
                                  {"error_regressor", o.error_regressor},
                                  {"stage_subsets", o.stage_subsets},
+                                 {"refine_parts", o.refine_parts},
                                  {"min_gain_m2", o.min_gain_m2}};
   if (summary) {
     summary->frames = n;

@@ -78,6 +78,13 @@ TEST(LatentRegressionForest, ModelBytesDoNotDependOnThreadsAndTheOptionsMatter) 
   o.stage_subsets = false;
   EXPECT_FALSE(train_lrf(train, o)->encode() == two);
   o.stage_subsets = true;
+  // Refined parts: split nodes below the parts and 4-float leaves, which the decoder accepts.
+  o.refine_parts = true;
+  const auto refined = train_lrf(train, o)->encode();
+  EXPECT_FALSE(refined == two);
+  BinaryReader r(refined, "refined.model");
+  EXPECT_TRUE(LatentRegressionForest::decode(r)->encode() == refined);
+  o.refine_parts = false;
   o.topology = LrfTopology::kRandom;
   const auto random = train_lrf(train, o);
   EXPECT_FALSE(random->latent_tree() == train_lrf(train, small_lrf())->latent_tree());
