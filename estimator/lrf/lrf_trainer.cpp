@@ -107,7 +107,8 @@ class TreeGrower {
 
   Decision decide(Work& w) const {
     Decision d;
-    // A part's refinement stage regresses the part's own offset (twice: the objective is 6-D).
+    // A part's refinement stage regresses the part's own offset, entered twice in the 6-D objective:
+    // the gain is twice the 3-D one, so --min-gain stops it at half the 3-D variance reduction.
     const bool part = ltm_.is_leaf(w.vertex);
     const LatentOffsetObjective objective(part ? w.vertex : ltm_.children[w.vertex][0],
                                           part ? w.vertex : ltm_.children[w.vertex][1]);
