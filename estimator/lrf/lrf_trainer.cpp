@@ -105,14 +105,14 @@ class TreeGrower {
     return s;
   }
 
-  Decision decide(Work& w) const {
+  Decision decide(const Work& w) const {
     Decision d;
     // A part's refinement stage regresses the part's own offset, entered twice in the 6-D objective:
     // the gain is twice the 3-D one, so --min-gain stops it at half the 3-D variance reduction.
     const bool part = ltm_.is_leaf(w.vertex);
     const LatentOffsetObjective objective(part ? w.vertex : ltm_.children[w.vertex][0],
                                           part ? w.vertex : ltm_.children[w.vertex][1]);
-    std::vector<uint32_t>& chooser = w.error_phase ? w.pending[0] : w.active;
+    const std::vector<uint32_t>& chooser = w.error_phase ? w.pending[0] : w.active;
     const int cap = w.error_phase ? o_.max_error_depth : o_.max_stage_depth;
     generator::Rng rng(generator::frame_seed(seed_, w.key, w.error_phase ? 5 : 1));
     if (w.depth < cap && chooser.size() >= 2 * static_cast<size_t>(o_.min_samples_leaf)) {

@@ -10,14 +10,6 @@
 
 namespace handforge::estimator {
 
-VertexDistance parse_vertex_distance(const std::string& name) {
-  if (name == "euclidean") return VertexDistance::kEuclidean;
-  if (name == "geodesic") return VertexDistance::kGeodesic;
-  throw Error("distance '" + name + "': expected euclidean or geodesic");
-}
-
-const char* vertex_distance_name(VertexDistance d) { return d == VertexDistance::kEuclidean ? "euclidean" : "geodesic"; }
-
 namespace {
 
 // Mean depth along the Bresenham line from (u0, v0) to (u1, v1), background as kBackgroundDepthM.

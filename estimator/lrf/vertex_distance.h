@@ -8,7 +8,6 @@
 //               then shortest paths in what remains.
 // A pair with no path left in a frame (the graph fell apart) is averaged over the frames where it
 // has one; a pair never connected keeps its mean Euclidean distance.
-#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,9 +18,6 @@
 namespace handforge::estimator {
 
 enum class VertexDistance { kEuclidean, kGeodesic };
-// "euclidean" / "geodesic"; throws Error naming the value otherwise.
-VertexDistance parse_vertex_distance(const std::string& name);
-const char* vertex_distance_name(VertexDistance d);
 
 // One frame's delta(I, x, y) for all pairs; infinity where no path exists. depth_m: the segmented
 // hand (0 = background, which reads as far away); xyz: the vertices, m, camera frame.
