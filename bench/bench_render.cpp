@@ -75,10 +75,12 @@ void BM_RenderFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderFrame)
     ->ArgNames({"width", "mode"})
+    ->Args({320, static_cast<int>(TraceMode::kTile4x4)})
     ->Args({320, static_cast<int>(TraceMode::kPacket8)})
     ->Args({320, static_cast<int>(TraceMode::kPacket16)})
     ->Args({320, static_cast<int>(TraceMode::kStream)})
     ->Args({320, static_cast<int>(TraceMode::kSingle)})
+    ->Args({640, static_cast<int>(TraceMode::kTile4x4)})
     ->Args({640, static_cast<int>(TraceMode::kPacket8)})
     ->Args({640, static_cast<int>(TraceMode::kStream)})
     ->Unit(benchmark::kMicrosecond);
@@ -165,11 +167,12 @@ void BM_RaysOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_RaysOnly)
     ->ArgNames({"mode", "refit"})
+    ->Args({static_cast<int>(TraceMode::kTile4x4), 1})
     ->Args({static_cast<int>(TraceMode::kPacket8), 1})
     ->Args({static_cast<int>(TraceMode::kPacket16), 1})
     ->Args({static_cast<int>(TraceMode::kStream), 1})
     ->Args({static_cast<int>(TraceMode::kSingle), 1})
-    ->Args({static_cast<int>(TraceMode::kPacket8), 0})
+    ->Args({static_cast<int>(TraceMode::kTile4x4), 0})
     ->Args({static_cast<int>(TraceMode::kSingle), 0})
     ->Unit(benchmark::kMicrosecond);
 

@@ -162,6 +162,37 @@ void fill_hit(const RTCRayHit& rh, const std::array<GeometrySlot, kGeometryRoleC
   out.normal = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
 }
 
+// Lane `lane` of a packet: a camera ray from the origin with direction (dx, dy, 1).
+template <typename Packet>
+void init_lane(Packet& p, int lane, float dx, float dy) {
+  p.ray.org_x[lane] = p.ray.org_y[lane] = p.ray.org_z[lane] = 0.0f;
+  p.ray.dir_x[lane] = dx;
+  p.ray.dir_y[lane] = dy;
+  p.ray.dir_z[lane] = 1.0f;
+  p.ray.tnear[lane] = 0.0f;
+  p.ray.tfar[lane] = kInfinity;
+  p.ray.time[lane] = 0.0f;
+  p.ray.mask[lane] = ~0u;
+  p.ray.id[lane] = static_cast<unsigned>(lane);
+  p.ray.flags[lane] = 0;
+  p.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+  p.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+}
+
+template <typename Packet>
+void read_lane(const Packet& p, int lane, const std::array<GeometrySlot, kGeometryRoleCount>& slots, RayHit& o) {
+  const unsigned g = p.hit.geomID[lane];
+  if (g == RTC_INVALID_GEOMETRY_ID) {
+    o = RayHit{};
+    return;
+  }
+  o.t = p.ray.tfar[lane];
+  o.triangle = static_cast<int32_t>(p.hit.primID[lane]);
+  o.role = static_cast<int8_t>(g);
+  o.label = slots[g].labels[p.hit.primID[lane]];
+  o.normal = {p.hit.Ng_x[lane], p.hit.Ng_y[lane], p.hit.Ng_z[lane]};
+}
+
 // A packet of N camera rays along one image row (RTCRayHit8 / RTCRayHit16).
 template <int N, typename Packet, void (*Intersect)(const int*, RTCScene, RTCIntersectContext*, Packet*)>
 void trace_packets(RTCScene scene, const std::array<GeometrySlot, kGeometryRoleCount>& slots,
@@ -174,35 +205,11 @@ void trace_packets(RTCScene scene, const std::array<GeometrySlot, kGeometryRoleC
     alignas(64) Packet p;
     alignas(64) int valid[N];
     for (int lane = 0; lane < N; ++lane) {
-      const int i = k + lane;
-      valid[lane] = i < n ? -1 : 0;
-      p.ray.org_x[lane] = p.ray.org_y[lane] = p.ray.org_z[lane] = 0.0f;
-      p.ray.dir_x[lane] = static_cast<float>((u0 + i - camera.cx) / camera.fx);
-      p.ray.dir_y[lane] = dir_y;
-      p.ray.dir_z[lane] = 1.0f;
-      p.ray.tnear[lane] = 0.0f;
-      p.ray.tfar[lane] = kInfinity;
-      p.ray.time[lane] = 0.0f;
-      p.ray.mask[lane] = ~0u;
-      p.ray.id[lane] = static_cast<unsigned>(lane);
-      p.ray.flags[lane] = 0;
-      p.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-      p.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+      valid[lane] = k + lane < n ? -1 : 0;
+      init_lane(p, lane, static_cast<float>((u0 + k + lane - camera.cx) / camera.fx), dir_y);
     }
     Intersect(valid, scene, &context, &p);
-    for (int lane = 0; lane < N && k + lane < n; ++lane) {
-      RayHit& o = out[k + lane];
-      const unsigned g = p.hit.geomID[lane];
-      if (g == RTC_INVALID_GEOMETRY_ID) {
-        o = RayHit{};
-        continue;
-      }
-      o.t = p.ray.tfar[lane];
-      o.triangle = static_cast<int32_t>(p.hit.primID[lane]);
-      o.role = static_cast<int8_t>(g);
-      o.label = slots[g].labels[p.hit.primID[lane]];
-      o.normal = {p.hit.Ng_x[lane], p.hit.Ng_y[lane], p.hit.Ng_z[lane]};
-    }
+    for (int lane = 0; lane < N && k + lane < n; ++lane) read_lane(p, lane, slots, out[k + lane]);
   }
 }
 
@@ -326,6 +333,8 @@ void RayCaster::trace_row(const CameraIntrinsics& camera, int v, int u0, int n, 
   const RTCScene scene = impl_->scene;
   const auto& slots = impl_->slots;
   switch (mode) {
+    case TraceMode::kTile4x4:
+      throw Error("ray caster: trace_row cannot trace 4x4 tiles, expected trace_tile");
     case TraceMode::kPacket8:
       trace_packets<8, RTCRayHit8, rtcIntersect8>(scene, slots, camera, v, u0, n, out);
       return;
@@ -355,6 +364,21 @@ void RayCaster::trace_row(const CameraIntrinsics& camera, int v, int u0, int n, 
       return;
     }
   }
+}
+
+void RayCaster::trace_tile(const CameraIntrinsics& camera, int u0, int v0, uint16_t lanes, RayHit* out) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRayHit16 p;
+  alignas(64) int valid[kTileLanes];
+  for (int lane = 0; lane < kTileLanes; ++lane) {
+    valid[lane] = (lanes >> lane) & 1u ? -1 : 0;
+    init_lane(p, lane, static_cast<float>((u0 + lane % kTileSize - camera.cx) / camera.fx),
+              static_cast<float>((v0 + lane / kTileSize - camera.cy) / camera.fy));
+  }
+  rtcIntersect16(valid, impl_->scene, &context, &p);
+  for (int lane = 0; lane < kTileLanes; ++lane) read_lane(p, lane, impl_->slots, out[lane]);
 }
 
 void RayCaster::intersect(const std::vector<Eigen::Vector3f>& origins,

@@ -29,12 +29,17 @@ inline constexpr uint8_t kLabelSceneObject = kPartCount + 1;  // 18
 enum class GeometryRole : int { kHand = 0, kForearm = 1, kScene = 2 };
 inline constexpr int kGeometryRoleCount = 3;
 
-// How camera rays are handed to Embree: rtcIntersect8 / rtcIntersect16 packets along a row, an
-// rtcIntersect1M stream, or one rtcIntersect1 per ray (the naive baseline). On the 2-core development
-// machine (AVX-512, 20K-triangle hand, 320x240) whole frames ran within 5% of each other in all
-// four modes (590-620 frames/s, bench/bench_render.cpp), below the noise of that shared machine;
-// kPacket8 is the default. Labels are identical in every mode; depth agrees to 1e-6 m.
-enum class TraceMode { kPacket8, kPacket16, kStream, kSingle };
+// How camera rays are handed to Embree: rtcIntersect16 packets over 4x4 pixel tiles (the default),
+// rtcIntersect8 / rtcIntersect16 packets along a row, an rtcIntersect1M stream, or one
+// rtcIntersect1 per ray (the naive baseline). Square tiles keep a packet's rays close together on
+// the surface, so they share more of the BVH traversal than a row of 16: on the 2-core development
+// machine (AVX-512) the rays of a 128x128 hand took 878 us as tiles against 1203-1428 us in the
+// row modes (bench/bench_render.cpp BM_RegionRays). Labels are identical in every mode; depth agrees
+// to 1e-6 m.
+enum class TraceMode { kTile4x4, kPacket8, kPacket16, kStream, kSingle };
+
+inline constexpr int kTileSize = 4;                       // kTile4x4: pixels per tile side
+inline constexpr int kTileLanes = kTileSize * kTileSize;  // rays per tile packet
 
 // First hit of one ray.
 struct RayHit {
@@ -76,9 +81,15 @@ class RayCaster : public SceneQuery {
   Eigen::AlignedBox3f bounds() const;
 
   // Traces the camera rays through the pixel centres (u, v) = (u0 + k, v), k = 0..n-1 (camera.h
-  // convention), direction ray(u, v) with z = 1 so that t = depth; out has n entries.
+  // convention), direction ray(u, v) with z = 1 so that t = depth; out has n entries. Any mode
+  // but kTile4x4 (see trace_tile).
   void trace_row(const CameraIntrinsics& camera, int v, int u0, int n, TraceMode mode,
                  RayHit* out) const;
+
+  // Traces the 4x4 tile of pixel centres with top-left pixel (u0, v0): lane k is the pixel
+  // (u0 + k % 4, v0 + k / 4), cast when bit k of `lanes` is set; out has 16 entries (no hit for the
+  // lanes not cast).
+  void trace_tile(const CameraIntrinsics& camera, int u0, int v0, uint16_t lanes, RayHit* out) const;
 
   // SceneQuery: arbitrary rays (camera frame, m), t in (t_near, t_far), +infinity when no hit.
   void intersect(const std::vector<Eigen::Vector3f>& origins,

@@ -51,28 +51,33 @@ cv::Rect projected_box(const CameraIntrinsics& camera, const Eigen::AlignedBox3f
 
 namespace {
 
-// Writes one traced row segment into the images.
-void store_row(const std::vector<RayHit>& hits, int v, const cv::Rect& region, RenderOutput& out,
-               const CameraIntrinsics& camera, bool normals, bool triangle_ids) {
-  float* depth = out.depth.ptr<float>(v);
-  uint8_t* labels = out.labels.ptr<uint8_t>(v);
-  uint8_t* mask = out.mask.ptr<uint8_t>(v);
-  for (int k = 0; k < region.width; ++k) {
-    const RayHit& h = hits[k];
-    if (h.label == 0) continue;
-    const int u = region.x + k;
-    depth[u] = h.t;
-    labels[u] = h.label;
-    mask[u] = (h.label >= 1 && h.label < kPartForearm) ? 255 : 0;
-    if (normals) {
-      Eigen::Vector3f n = h.normal.normalized();
-      const Eigen::Vector3f dir = camera.ray(u, v).cast<float>();
-      if (n.dot(dir) > 0.0f) n = -n;  // face the camera: winding-independent
-      out.normals(v, u) = cv::Vec3f(n.x(), n.y(), n.z());
-    }
-    if (triangle_ids && h.role == static_cast<int8_t>(GeometryRole::kHand))
-      out.triangle_ids(v, u) = h.triangle;
+// Writes one traced pixel into the images.
+void store_hit(const RayHit& h, int u, int v, RenderOutput& out, const CameraIntrinsics& camera,
+               bool normals, bool triangle_ids) {
+  if (h.label == 0) return;
+  out.depth(v, u) = h.t;
+  out.labels(v, u) = h.label;
+  out.mask(v, u) = (h.label >= 1 && h.label < kPartForearm) ? 255 : 0;
+  if (normals) {
+    Eigen::Vector3f n = h.normal.normalized();
+    const Eigen::Vector3f dir = camera.ray(u, v).cast<float>();
+    if (n.dot(dir) > 0.0f) n = -n;  // face the camera: winding-independent
+    out.normals(v, u) = cv::Vec3f(n.x(), n.y(), n.z());
   }
+  if (triangle_ids && h.role == static_cast<int8_t>(GeometryRole::kHand)) out.triangle_ids(v, u) = h.triangle;
+}
+
+// The lanes of the 4x4 tile at (u0, v0) to cast: pixels inside `region` and, if given, the mask.
+uint16_t tile_lanes(int u0, int v0, const cv::Rect& region, const cv::Mat1b* mask) {
+  const int w = std::min(kTileSize, region.x + region.width - u0);
+  const int h = std::min(kTileSize, region.y + region.height - v0);
+  uint16_t lanes = 0;
+  for (int dv = 0; dv < h; ++dv) {
+    const uint8_t* m = mask != nullptr ? mask->ptr<uint8_t>(v0 + dv) + u0 : nullptr;
+    for (int du = 0; du < w; ++du)
+      if (m == nullptr || m[du] != 0) lanes |= static_cast<uint16_t>(1u << (dv * kTileSize + du));
+  }
+  return lanes;
 }
 
 }  // namespace
@@ -103,12 +108,31 @@ RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
   const cv::Rect region = out.region;
   if (region.empty()) return out;
 
+  const bool normals = options.normals, triangle_ids = options.triangle_ids;
+  // Work comes in bands: bands of 4 rows traced as 4x4 tiles, or single rows traced in runs.
+  const bool tiles = options.mode == TraceMode::kTile4x4;
+  const int band_height = tiles ? kTileSize : 1;
+  const int bands = (region.height + band_height - 1) / band_height;
   std::atomic<int> cast{0};
-  auto rows = [&](int row_begin, int row_end) {
-    std::vector<RayHit> hits(region.width);
+  auto trace_bands = [&](int band_begin, int band_end) {
+    std::vector<RayHit> hits(std::max(region.width, kTileLanes));
     int n = 0;
-    for (int v = row_begin; v < row_end; ++v) {
-      const int x_end = region.x + region.width;
+    const int x_end = region.x + region.width;
+    for (int b = band_begin; b < band_end; ++b) {
+      const int v = region.y + b * band_height;
+      if (tiles) {
+        for (int u0 = region.x; u0 < x_end; u0 += kTileSize) {
+          const uint16_t lanes = tile_lanes(u0, v, region, mask);
+          if (lanes == 0) continue;
+          caster.trace_tile(camera, u0, v, lanes, hits.data());
+          for (int k = 0; k < kTileLanes; ++k)
+            if ((lanes >> k) & 1u) {
+              store_hit(hits[k], u0 + k % kTileSize, v + k / kTileSize, out, camera, normals, triangle_ids);
+              ++n;
+            }
+        }
+        continue;
+      }
       for (int x0 = region.x; x0 < x_end;) {
         // The next run of pixels to cast on this row: the whole region row, or a run of the mask.
         int x1 = x_end;
@@ -119,26 +143,24 @@ RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
           x1 = x0;
           while (x1 < x_end && m[x1] != 0) ++x1;
         }
-        const cv::Rect span(x0, v, x1 - x0, 1);
-        caster.trace_row(camera, v, span.x, span.width, options.mode, hits.data());
-        store_row(hits, v, span, out, camera, options.normals, options.triangle_ids);
-        n += span.width;
+        caster.trace_row(camera, v, x0, x1 - x0, options.mode, hits.data());
+        for (int k = 0; k < x1 - x0; ++k) store_hit(hits[k], x0 + k, v, out, camera, normals, triangle_ids);
+        n += x1 - x0;
         x0 = x1;
       }
     }
     cast += n;
   };
-  const int y0 = region.y, y1 = region.y + region.height;
   if (options.threads == 1) {
-    rows(y0, y1);
+    trace_bands(0, bands);
     out.cast_pixels = cast;
     return out;
   }
-  // Rows are independent and each pixel is written by exactly one task, so the partition (and the
+  // Bands are independent and each pixel is written by exactly one task, so the partition (and the
   // thread count) cannot change the image.
   auto parallel = [&] {
-    tbb::parallel_for(tbb::blocked_range<int>(y0, y1, 4),
-                      [&](const tbb::blocked_range<int>& r) { rows(r.begin(), r.end()); });
+    tbb::parallel_for(tbb::blocked_range<int>(0, bands, tiles ? 1 : 4),
+                      [&](const tbb::blocked_range<int>& r) { trace_bands(r.begin(), r.end()); });
   };
   if (options.threads == 0) {
     parallel();

@@ -25,9 +25,8 @@ struct RenderOptions {
   const Coverage* coverage = nullptr;
   bool normals = false;       // fill RenderOutput::normals
   bool triangle_ids = false;  // fill RenderOutput::triangle_ids
-  // Embree's ray streams (rtcIntersect1M, coherent) traced the camera rays 30% faster than packets of
-  // 8 on the default mesh (BM_RaysOnly: 576 vs 811 us for 6.5K rays, docs/PERFORMANCE.md).
-  TraceMode mode = TraceMode::kStream;
+  // 4x4 tile packets: fastest of the modes on the default mesh (see TraceMode, docs/PERFORMANCE.md).
+  TraceMode mode = TraceMode::kTile4x4;
 
   void validate() const;  // throws Error naming the field
 };

@@ -271,7 +271,7 @@ TEST(RayCaster, BoxCullingAndEveryTraceModeGiveTheSameImage) {
     EXPECT_LT(a.image.region.area(), b.image.region.area());
     EXPECT_TRUE(same_bits(a.image.depth, b.image.depth));
     EXPECT_TRUE(same(a.image.labels, b.image.labels));
-    for (TraceMode mode : {TraceMode::kPacket8, TraceMode::kPacket16, TraceMode::kSingle}) {
+    for (TraceMode mode : {TraceMode::kPacket8, TraceMode::kPacket16, TraceMode::kStream, TraceMode::kSingle}) {
       HandRenderOptions m;
       m.render.mode = mode;
       const HandRenderResult c = renderer.render(pose, std::nullopt, CameraIntrinsics{}, m);
