@@ -51,6 +51,9 @@ const Verb annotate_fit_verb("annotate fit", [](CLI::App& annotate) {
   cmd->add_option("--side", o.side, "Side of the hand: right, left, or auto (the dataset's recorded side, else right)")
       ->default_val("auto");
   cmd->add_option("--model", o.model, "Hand model file (default: the bundled default hand)");
+  cmd->add_flag("--full-mesh-fit", o.full_mesh_fit,
+                "Render the PSO's hypotheses with the full default mesh (23K triangles) instead of the bundled "
+                "fitting mesh (8.4K, depth within 0.4 mm of it at 95% of the pixels, ~2x faster fits); models given with --model are always used as they are");
   cmd->add_option("--threads", o.threads, "Worker threads, 0 = all cores (results do not depend on it)")->default_val(0);
   cmd->add_option("--seed", o.seed, "Seed of the particle swarm")->default_val(1);
   cmd->add_option("--particles", f.fit.swarm.particles, "PSO particles")->default_val(64);

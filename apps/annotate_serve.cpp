@@ -37,6 +37,8 @@ const Verb annotate_serve_verb("annotate serve", [](CLI::App& annotate) {
   cmd->add_option("--seed", o->seed, "Seed of the particle swarm")->default_val(1);
   cmd->add_option("--particles", o->particles, "PSO particles")->default_val(64);
   cmd->add_option("--generations", o->generations, "PSO generations")->default_val(30);
+  cmd->add_flag("--full-mesh-fit", o->full_mesh_fit,
+                "Render the PSO's hypotheses with the full default mesh instead of the bundled fitting mesh");
   cmd->add_option("--max-energy", o->max_energy, "Flag fits whose total energy exceeds this")->default_val(o->max_energy);
   cmd->add_option("--max-depth-energy", o->max_depth_energy,
                   "Flag fits whose depth term (mean clamped depth error, mm per observed pixel) exceeds this")

@@ -15,9 +15,10 @@ using namespace handforge::render;
 // A 128x128 camera that the hand at 0.4 m nearly fills, so the whole region is cast.
 CameraIntrinsics region_camera() { return {128, 128, 240.0, 240.0, 64.0, 64.0}; }
 
+// range(0): 0 = the default mesh, 1 = the bundled fitting mesh (default_model.h).
 void BM_GoldenEnergyHypothesis(benchmark::State& state) {
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-  HandRenderer renderer(load_model_or_default("", Side::kRight));
+  HandRenderer renderer(load_fitting_model("", Side::kRight, state.range(0) == 0));
   const CameraIntrinsics camera = region_camera();
   const HandPose truth = benchmark_pose(0, 0.4);
   const cv::Mat1f observed_depth = renderer.render(truth, std::nullopt, camera).image.depth.clone();
@@ -36,7 +37,7 @@ void BM_GoldenEnergyHypothesis(benchmark::State& state) {
   state.counters["cast_pixels"] = region / std::max(i, 1);
   state.counters["triangles"] = renderer.model().mesh.triangle_count();
 }
-BENCHMARK(BM_GoldenEnergyHypothesis)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GoldenEnergyHypothesis)->ArgName("fitting_mesh")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -27,6 +27,13 @@ const HandModel& model() {
   return m;
 }
 
+// The PSO's hypotheses on the full mesh (false) or on the bundled fitting mesh (true); the observed
+// frame is always rendered with the full mesh.
+const HandModel& hypothesis_model(bool fitting_mesh) {
+  static const HandModel m = load_fitting_model("", Side::kRight, false);
+  return fitting_mesh ? m : model();
+}
+
 HandPose truth_pose() {
   HandPose p = posture("point");
   p.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY()) *
@@ -58,28 +65,42 @@ HandPose perturbed(uint64_t seed) {
   return clamp_to_limits(q);
 }
 
-// range(0): downscale factor.
+// range(0): downscale factor; range(1): fitting mesh.
 void BM_FitObjective(benchmark::State& state) {
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
   PoseFitOptions o;
   o.downscale = static_cast<int>(state.range(0));
-  const PoseFitter fitter(model(), std::nullopt, o);
+  const PoseFitter fitter(hypothesis_model(state.range(1) != 0), std::nullopt, o);
   const FitTarget t = target();
   int i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(fitter.energy(t, perturbed(i++ % 16)).total);
 }
-BENCHMARK(BM_FitObjective)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FitObjective)
+    ->ArgNames({"downscale", "fitting_mesh"})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({4, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMicrosecond);
 
-// range(0): threads.
+// range(0): threads; range(1): fitting mesh.
 void BM_PsoFit64x30(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
-  const PoseFitter fitter(model(), std::nullopt, PoseFitOptions{});
+  const PoseFitter fitter(hypothesis_model(state.range(1) != 0), std::nullopt, PoseFitOptions{});
   const FitTarget t = target();
   double energy = 0;
   for (auto _ : state) energy = fitter.fit(t, {perturbed(1), perturbed(2)}).summary.best.total;
   state.counters["energy"] = energy;
 }
-BENCHMARK(BM_PsoFit64x30)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PsoFit64x30)
+    ->ArgNames({"threads", "fitting_mesh"})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_IkExactJoints(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);

@@ -95,6 +95,7 @@ json identity_json(const AnnotateRunOptions& o, const generator::DatasetInfo& in
             {"side", o.side},
             {"noisy", o.noisy},
             {"model", o.model},
+            {"full_mesh_fit", o.full_mesh_fit},
             {"seed", o.seed},
             {"temporal_weight", o.temporal_weight},
             {"particles", a.fit.swarm.particles},
@@ -203,6 +204,7 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
         break;
       }
   const render::HandModel model = render::load_model_or_default(o.model, side);
+  const render::HandModel fitting_model = render::load_fitting_model(o.model, side, o.full_mesh_fit);
   // Visible clicks become joint centres with the offsets measured on this model (centre_offset.h).
   ClickObservationOptions click_options = o.annotate.clicks;
   if (o.measure_centre_offsets) click_options.centre_offset_m = measure_centre_offsets(model, click_options.depth);
@@ -267,7 +269,7 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
     annotate.fit.swarm.seed = o.seed;
     if (o.track) annotate.fit.weights.temporal = o.temporal_weight;
     if (db && db->shared_shape()) annotate.nn.fixed_scale = shape.hand_length / db->shape(0).hand_length;
-    FrameAnnotator annotator(model, shape, db ? &*db : nullptr, camera, annotate);
+    FrameAnnotator annotator(model, fitting_model, shape, db ? &*db : nullptr, camera, annotate);
 
     // 3. The work list.
     std::vector<Task> tasks;

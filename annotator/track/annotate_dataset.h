@@ -48,6 +48,9 @@ struct AnnotateRunOptions {
   std::string side = "auto";  // right | left | auto (the dataset's recorded side, else right)
   bool noisy = true;          // fit the noisy depth where a frame has one (synthetic tests: the sensor's view)
   std::string model;          // hand model file ("" = the default hand)
+  // Render the PSO's hypotheses with `model` itself rather than the bundled fitting mesh (used for
+  // the default hand only, render::load_fitting_model).
+  bool full_mesh_fit = false;
   int threads = 0;            // 0 = all cores
   uint64_t seed = 1;          // the swarm's seed
   bool progress = true;

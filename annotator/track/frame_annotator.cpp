@@ -59,13 +59,17 @@ std::array<Eigen::Vector3d, render::kJointCount> fitted_joints(const render::Han
   return render::forward_kinematics(model.skeleton_for(s), pose).joints;
 }
 
-FrameAnnotator::FrameAnnotator(const render::HandModel& model, const render::HandShape& shape,
-                               const generator::PoseDatabase* db, const render::CameraIntrinsics& camera,
-                               const AnnotateOptions& options)
+FrameAnnotator::FrameAnnotator(const render::HandModel& model, const render::HandModel& fitting_model,
+                               const render::HandShape& shape, const generator::PoseDatabase* db,
+                               const render::CameraIntrinsics& camera, const AnnotateOptions& options)
     : model_(model), shape_(shape), db_(db), camera_(camera), options_(options) {
   options_.validate();
   options_.nn.side = shape.side;
-  fitter_ = std::make_unique<PoseFitter>(model_, model_.shape ? std::optional<render::HandShape>(shape_) : std::nullopt,
+  if (generator::skeleton_identity(fitting_model) != generator::skeleton_identity(model))
+    throw Error("fit: the fitting model " + fitting_model.source + " has the skeleton " +
+                generator::skeleton_identity(fitting_model).describe() + ", expected that of " + model.source +
+                " (" + generator::skeleton_identity(model).describe() + ")");
+  fitter_ = std::make_unique<PoseFitter>(fitting_model, model_.shape ? std::optional<render::HandShape>(shape_) : std::nullopt,
                                          options_.fit);
   if (options_.labels) renderer_ = std::make_unique<render::HandRenderer>(model_);
 }

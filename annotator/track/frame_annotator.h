@@ -64,9 +64,12 @@ struct FrameFit {
 
 class FrameAnnotator {
  public:
-  // model: of the hand's side (render::load_model_or_default); shape: the subject's (starting frame);
+  // model: of the hand's side (render::load_model_or_default), for the joints and the label maps;
+  // fitting_model: renders the PSO's hypotheses (render::load_fitting_model: the bundled fitting
+  // mesh for the default hand), with the same skeleton; shape: the subject's (starting frame);
   // db: needed for frames with clicks (may be null in joints mode). The database must outlive this.
-  FrameAnnotator(const render::HandModel& model, const render::HandShape& shape,
+  FrameAnnotator(const render::HandModel& model, const render::HandModel& fitting_model,
+                 const render::HandShape& shape,
                  const generator::PoseDatabase* db, const render::CameraIntrinsics& camera,
                  const AnnotateOptions& options);
   ~FrameAnnotator();

@@ -35,6 +35,7 @@ struct ServeOptions {
   int particles = 64, generations = 30;
   // Review thresholds of the fits (annotate fit's --max-energy ..., frame_annotator.h defaults).
   double max_energy = 40.0, max_depth_energy = 30.0, max_click3d_mm = 12.0, max_click2d_px = 10.0;
+  bool full_mesh_fit = false;  // see FitJobOptions
   void validate() const;       // throws Error naming the option
 };
 

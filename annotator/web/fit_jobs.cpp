@@ -54,6 +54,7 @@ json Job::to_json() const {
 struct FitJobs::Engine {
   render::Side side;
   render::HandModel model;
+  render::HandModel fitting_model;  // renders the PSO's hypotheses
   generator::PoseDatabase db;
   render::CameraIntrinsics camera;
   AnnotateOptions options;
@@ -63,7 +64,8 @@ struct FitJobs::Engine {
   std::unique_ptr<tbb::task_arena> arena;
 
   Engine(const FrameStore& store, const FitJobOptions& o)
-      : side(side_of(store)), model(render::load_model_or_default("", side)), db(generator::read_pose_database(o.posedb)), camera(store.info().camera) {
+      : side(side_of(store)), model(render::load_model_or_default("", side)),
+        fitting_model(render::load_fitting_model("", side, o.full_mesh_fit)), db(generator::read_pose_database(o.posedb)), camera(store.info().camera) {
     db.require_skeleton(generator::skeleton_identity(model), o.posedb, "the hand model " + model.source);
     options.clicks.centre_offset_m = measure_centre_offsets(model, options.clicks.depth);
     options.fit.swarm.seed = o.seed;
@@ -118,7 +120,7 @@ struct FitJobs::Engine {
       }
     }
     if (db.shared_shape()) o.nn.fixed_scale = shape.hand_length / db.shape(0).hand_length;
-    annotator = std::make_unique<FrameAnnotator>(model, shape, &db, camera, o);
+    annotator = std::make_unique<FrameAnnotator>(model, fitting_model, shape, &db, camera, o);
     shape_key = key;
     return *annotator;
   }

@@ -38,6 +38,7 @@ struct FitJobOptions {
   int particles = 64, generations = 30;  // PSO (pose_fitter.h)
   // Review thresholds (AnnotateOptions): a fit above any is flagged.
   double max_energy = 40.0, max_depth_energy = 30.0, max_click3d_mm = 12.0, max_click2d_px = 10.0;
+  bool full_mesh_fit = false;  // PSO hypotheses on the full mesh, not the fitting mesh (render::load_fitting_model)
 };
 
 enum class JobState { kQueued, kRunning, kDone, kFailed, kCancelled };

@@ -11,10 +11,16 @@
 
 namespace handforge::render {
 
+namespace {
+std::string bundled_default_path() { return std::string(HANDFORGE_SOURCE_DIR) + "/assets/models/default_hand.glb"; }
+}  // namespace
+
 std::string default_model_path() {
   if (const char* env = std::getenv("HANDFORGE_MODEL"); env && *env) return env;
-  return std::string(HANDFORGE_SOURCE_DIR) + "/assets/models/default_hand.glb";
+  return bundled_default_path();
 }
+
+std::string fitting_model_path() { return std::string(HANDFORGE_SOURCE_DIR) + "/assets/models/fitting_hand.glb"; }
 
 bool adopt_parametric_skeleton(HandModel& model, double tolerance_m) {
   if (model.shape) return true;
@@ -31,15 +37,28 @@ bool adopt_parametric_skeleton(HandModel& model, double tolerance_m) {
   return true;
 }
 
-HandModel load_model_or_default(const std::string& path_or_empty, Side side) {
-  const std::string path = path_or_empty.empty() ? default_model_path() : path_or_empty;
+namespace {
+
+HandModel load_of_side(const std::string& path, Side side, bool must_be_parametric) {
   HandModel model = load_hand_model(path);
-  const bool is_default = path_or_empty.empty() || path == default_model_path();
-  if (!adopt_parametric_skeleton(model) && is_default)
+  if (!adopt_parametric_skeleton(model) && must_be_parametric)
     throw Error(path + ": its rest joints do not match the parametric hand skeleton, expected the "
                 "output of 'handforge model build' (rebuild it)");
   if (model.skeleton.side != side) model = mirrored(model);
   return model;
+}
+
+}  // namespace
+
+HandModel load_model_or_default(const std::string& path_or_empty, Side side) {
+  const std::string path = path_or_empty.empty() ? default_model_path() : path_or_empty;
+  return load_of_side(path, side, path_or_empty.empty() || path == default_model_path());
+}
+
+HandModel load_fitting_model(const std::string& path_or_empty, Side side, bool full_mesh) {
+  const std::string path = path_or_empty.empty() ? default_model_path() : path_or_empty;
+  if (full_mesh || path != bundled_default_path()) return load_model_or_default(path_or_empty, side);
+  return load_of_side(fitting_model_path(), side, true);
 }
 
 }  // namespace handforge::render

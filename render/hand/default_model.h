@@ -24,4 +24,16 @@ bool adopt_parametric_skeleton(HandModel& model, double tolerance_m = 0.002);
 
 HandModel load_model_or_default(const std::string& path_or_empty, Side side);
 
+// The bundled fitting mesh: the default hand meshed coarser (`handforge model build --resolution
+// 0.003 --distance-bound 0.0004`: 8.4K triangles instead of 23K, the same skeleton and parts), for
+// render-and-compare, whose cost is skinning + BVH refit + rays, all cheaper on fewer triangles
+// (issue "Embree renderer": "a decimated fitting mesh may be offered"). Its surface lies within
+// 0.4 mm of the default's at 95% of the pixels, median 0.06 mm (tests/render/default_model_test.cpp).
+std::string fitting_model_path();
+
+// The model to render hypotheses with when fitting the hand model `path_or_empty` (as in
+// load_model_or_default): the bundled fitting mesh when that is the bundled default hand and
+// `full_mesh` is false, else the model itself.
+HandModel load_fitting_model(const std::string& path_or_empty, Side side, bool full_mesh);
+
 }  // namespace handforge::render

@@ -123,7 +123,7 @@ TEST(TrackNnFit, NnPlusPsoOnAFrameRenderedFromADatabasePoseRecoversThatPose) {
   o.clicks.centre_offset_m = measure_centre_offsets(renderer.model());
   o.fit.swarm.particles = 24;
   o.fit.swarm.generations = 12;
-  FrameAnnotator annotator(renderer.model(), db.shape(index), &db, testing::icvl_camera(), o);
+  FrameAnnotator annotator(renderer.model(), renderer.model(), db.shape(index), &db, testing::icvl_camera(), o);
   FrameInput in;
   in.frame = "00000000";
   in.depth = r.image.depth;

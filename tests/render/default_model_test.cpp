@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <fstream>
 
 #include "render/bench/render_benchmark.h"
@@ -45,6 +47,48 @@ TEST(DefaultModel, PerPartCullingEqualsCastingEveryPixel) {
     ASSERT_EQ(cv::norm(a.image.depth, b.image.depth, cv::NORM_INF), 0.0) << i;
     ASSERT_EQ(cv::norm(a.image.labels, b.image.labels, cv::NORM_INF), 0.0) << i;
   }
+}
+
+// The bundled fitting mesh is the default hand meshed coarser: the same parametric skeleton, a third
+// of the triangles, and renders that agree with the default's to a fraction of a millimetre.
+TEST(DefaultModel, FittingMeshRendersLikeTheDefaultWithFewerTriangles) {
+  const HandModel full = load_model_or_default("", Side::kRight);
+  const HandModel fit = load_fitting_model("", Side::kRight, false);
+  ASSERT_TRUE(fit.shape.has_value());
+  EXPECT_LT(fit.mesh.triangle_count(), full.mesh.triangle_count() / 2);
+  EXPECT_EQ(load_fitting_model("", Side::kRight, true).mesh.triangle_count(), full.mesh.triangle_count());
+  EXPECT_EQ(load_fitting_model("", Side::kLeft, false).skeleton.side, Side::kLeft);
+  // A model given by path is used as it is.
+  EXPECT_EQ(load_fitting_model(fitting_model_path(), Side::kRight, false).mesh.triangle_count(),
+            fit.mesh.triangle_count());
+  HandRenderer a(full), b(fit);
+  const CameraIntrinsics camera;  // ICVL 320x240
+  long both = 0, one = 0, same_label = 0;
+  std::vector<float> diff;
+  for (int i = 0; i < 20; ++i) {
+    const HandPose pose = benchmark_pose(i * 5, 0.3 + 0.01 * i);
+    const HandRenderResult ra = a.render(pose, std::nullopt, camera), rb = b.render(pose, std::nullopt, camera);
+    for (int k = 0; k < kJointCount; ++k) ASSERT_EQ(ra.joints[k], rb.joints[k]);
+    for (int v = 0; v < camera.height; ++v)
+      for (int u = 0; u < camera.width; ++u) {
+        const float da = ra.image.depth(v, u), db = rb.image.depth(v, u);
+        if ((da > 0) != (db > 0)) ++one;
+        if (da > 0 && db > 0) {
+          ++both;
+          diff.push_back(std::abs(da - db));
+          same_label += ra.image.labels(v, u) == rb.image.labels(v, u);
+        }
+      }
+  }
+  ASSERT_GT(both, 20 * 1000);
+  std::sort(diff.begin(), diff.end());
+  const float median = diff[diff.size() / 2], p95 = diff[diff.size() * 95 / 100];
+  EXPECT_LT(median, 0.0002f);
+  EXPECT_LT(p95, 0.001f);
+  EXPECT_LT(double(one) / double(both + one), 0.03);        // silhouettes
+  EXPECT_GT(double(same_label) / double(both), 0.95);       // part labels (boundaries move)
+  std::printf("fitting mesh vs default: median %.3f mm, p95 %.3f mm, silhouette disagreement %.2f %%, labels %.2f %%\n",
+              median * 1e3, p95 * 1e3, 100.0 * one / (both + one), 100.0 * same_label / both);
 }
 
 TEST(DefaultModel, ThirdPartyRigStaysNonParametric) {
