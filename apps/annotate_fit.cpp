@@ -43,7 +43,11 @@ const Verb annotate_fit_verb("annotate fit", [](CLI::App& annotate) {
                 "predecessor's fit (then backwards to the sequence start)");
   cmd->add_option("--starting-frame", a->starting_frame,
                   "Frame id whose visible clicks (or joints) measure the subject's hand shape (thesis §4.1.1 step "
-                  "2); default: the clicked frame with the most visible clicks");
+                  "2); default: the --shape-frames clicked frames with the most visible clicks, fitted together");
+  cmd->add_option("--shape-frames", o.shape_frames,
+                  "Without --starting-frame: fit the hand shape jointly to this many clicked frames (those with the "
+                  "most visible clicks; 1 = the thesis' single starting frame)")
+      ->default_val(o.shape_frames);
   cmd->add_option("--from-joints", o.joints,
                   "IK mode instead of clicks: 'dataset' (each frame's own joints, e.g. imported labels) or a JSONL "
                   "file, one line per frame {\"frame\": id, \"joints_m\": {\"wrist\": [x, y, z], ...}} (m, camera "

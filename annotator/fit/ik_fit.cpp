@@ -99,9 +99,54 @@ struct IkProblem {
   }
 };
 
+// Several frames of one hand: [pose of frame 0, ..., pose of frame K-1, shape], residuals the
+// frames' weighted joint residuals plus the shape prior once (the MAP shape of all the frames).
+struct MultiFrameProblem {
+  const std::vector<IkTarget>& targets;
+  const IkOptions& o;
+  render::HandShape base_shape;
+  std::vector<PoseVector> spaces;         // per frame, about its own rotation
+  std::vector<std::vector<int>> joints;   // per frame
+  int shape_count = kShapeParams;         // 2 or 9 shape parameters after the poses
+  double weight_sum = 0.0;                // over all frames
+  int mean_weight_joints = 0;             // joints over all frames
+  std::atomic<int64_t>* evaluations;
+
+  int pose_dimension() const { return spaces.front().dimension(); }
+  int dimension() const { return pose_dimension() * static_cast<int>(spaces.size()) + shape_count; }
+  int residual_count() const { return 3 * mean_weight_joints + (shape_count > 2 ? kShapeParams - 2 : 0); }
+  render::HandShape shape_of(const Eigen::VectorXd& x) const {
+    return shape_from(x.data() + pose_dimension() * spaces.size(), shape_count, base_shape);
+  }
+  render::HandPose pose_of(const Eigen::VectorXd& x, size_t f) const {
+    render::HandPose p = spaces[f].to_pose(x.segment(pose_dimension() * f, pose_dimension()));
+    if (o.dip_coupling) render::apply_dip_coupling(p);
+    return p;
+  }
+
+  void residuals(const Eigen::VectorXd& x, Eigen::VectorXd& r) const {
+    r.resize(residual_count());
+    const render::RestSkeleton rest = render::make_rest_skeleton(shape_of(x));
+    int k = 0;
+    for (size_t f = 0; f < spaces.size(); ++f) {
+      evaluations->fetch_add(1, std::memory_order_relaxed);
+      const auto j = render::forward_kinematics(rest, pose_of(x, f)).joints;
+      for (int jt : joints[f]) {
+        r.segment<3>(k) = std::sqrt(targets[f].weight[jt]) * (j[jt] - *targets[f].joints[jt]);
+        k += 3;
+      }
+    }
+    if (shape_count <= 2) return;
+    const double prior = std::sqrt(weight_sum / mean_weight_joints) * o.joint_noise_m / o.shape_prior_sigma_m;
+    const int at = pose_dimension() * static_cast<int>(spaces.size());
+    for (int d = 2; d < kShapeParams; ++d) r(k++) = prior * x(at + d);
+  }
+};
+
 // Levenberg-Marquardt (Marquardt's diagonal scaling), forward-difference Jacobian, steps projected
-// onto the box.
-int levenberg_marquardt(const IkProblem& p, Eigen::VectorXd& x, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+// onto the box. Problem: IkProblem or MultiFrameProblem.
+template <typename Problem>
+int levenberg_marquardt(const Problem& p, Eigen::VectorXd& x, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
   const int d = p.dimension();
   Eigen::VectorXd r, r2;
   p.residuals(x, r);
@@ -297,6 +342,75 @@ IkResult fit_shape_to_joints(const IkTarget& target, render::Side side, const Ik
   render::HandShape shape;
   shape.side = side;
   return fit_ik(target, shape, o);
+}
+
+MultiFrameShape fit_shape_to_frames(const std::vector<IkTarget>& targets, render::Side side, const IkOptions& options) {
+  if (targets.empty()) throw Error("ik: no frames to fit the hand shape to");
+  if (targets.size() == 1) {
+    const IkResult r = fit_shape_to_joints(targets[0], side, options);
+    return {r.shape, {r.pose}, r.summary};
+  }
+  const auto start = std::chrono::steady_clock::now();
+  IkOptions o = options;
+  o.fit_shape = true;
+  // Each frame on its own first (its pose and shape), then all together from the mean shape.
+  std::vector<IkResult> single;
+  for (const IkTarget& t : targets) single.push_back(fit_shape_to_joints(t, side, o));
+  std::array<double, kShapeParams> mean{};
+  for (const IkResult& r : single) {
+    const auto v = shape_to_array(r.shape);
+    for (int k = 0; k < kShapeParams; ++k) mean[k] += v[k] / single.size();
+  }
+  render::HandShape base;
+  base.side = side;
+  std::atomic<int64_t> evaluations{0};
+  MultiFrameProblem p{targets, o, base, {}, {}, o.fit_finger_lengths ? kShapeParams : 2, 0.0, 0, &evaluations};
+  for (size_t f = 0; f < targets.size(); ++f) {
+    p.spaces.emplace_back(single[f].pose.rotation, o.extra_thumb_dof);
+    std::vector<int> js;
+    for (int j = 0; j < render::kJointCount; ++j)
+      if (targets[f].joints[j] && targets[f].weight[j] > 0.0) js.push_back(j), p.weight_sum += targets[f].weight[j];
+    p.mean_weight_joints += static_cast<int>(js.size());
+    p.joints.push_back(std::move(js));
+  }
+  const int d = p.dimension(), pd = p.pose_dimension();
+  Eigen::VectorXd x(d), lo(d), hi(d);
+  for (size_t f = 0; f < targets.size(); ++f) {
+    const Eigen::VectorXd xf = p.spaces[f].to_vector(single[f].pose);
+    Eigen::VectorXd plo, phi;
+    p.spaces[f].box(xf, 0.03, 30.0 * kDeg, 0.0, plo, phi);
+    x.segment(pd * f, pd) = xf, lo.segment(pd * f, pd) = plo, hi.segment(pd * f, pd) = phi;
+  }
+  shape_bounds(p.shape_count, lo, hi, pd * static_cast<int>(targets.size()));
+  for (int k = 0; k < p.shape_count; ++k) x(pd * targets.size() + k) = mean[k];
+  x = x.cwiseMax(lo).cwiseMin(hi).eval();
+  const int lm = levenberg_marquardt(p, x, lo, hi);
+
+  MultiFrameShape out;
+  out.shape = p.shape_of(x);
+  render::LimitOptions limits;
+  limits.extra_thumb_dof = o.extra_thumb_dof;
+  limits.dip_coupling = o.dip_coupling;
+  const render::RestSkeleton rest = render::make_rest_skeleton(out.shape);
+  IkSummary& s = out.summary;
+  double wsq = 0.0;
+  for (size_t f = 0; f < targets.size(); ++f) {
+    out.poses.push_back(render::clamp_to_limits(p.pose_of(x, f), limits));
+    const auto fitted = render::forward_kinematics(rest, out.poses.back()).joints;
+    for (int j : p.joints[f]) {
+      const double e = (fitted[j] - *targets[f].joints[j]).norm();
+      s.mean_error_m += e / p.mean_weight_joints;
+      s.max_error_m = std::max(s.max_error_m, e);
+      wsq += targets[f].weight[j] * e * e;
+    }
+  }
+  s.rms_m = std::sqrt(wsq / p.weight_sum);
+  s.lm_iterations = lm;
+  s.joints = p.mean_weight_joints;
+  for (const IkResult& r : single) s.evaluations += r.summary.evaluations, s.swarm_generations += r.summary.swarm_generations;
+  s.evaluations += evaluations.load();
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
 }
 
 }  // namespace handforge::annotator

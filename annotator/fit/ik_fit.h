@@ -16,6 +16,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "annotator/fit/particle_swarm.h"
 #include "render/hand/kinematics.h"
@@ -84,5 +85,19 @@ IkResult fit_ik(const IkTarget& target, const render::RestSkeleton& skeleton, co
 // Thesis §4.1.1 step 2: the subject's shape from a starting-pose frame with all joints visible
 // (the 21 clicked 3D joints, or as many as were clicked). fit_ik with fit_shape = true.
 IkResult fit_shape_to_joints(const IkTarget& target, render::Side side, const IkOptions& options = {});
+
+// The subject's shape from several frames of the same hand (beyond the thesis' single starting
+// frame): each frame is fitted on its own (fit_shape_to_joints), then one Levenberg-Marquardt
+// refines every frame's pose and one shared shape together, from the frames' mean shape, with the
+// shape prior counted once; the shape parameters are those fit_ik fits (options.fit_finger_lengths).
+// More frames average out the click and depth noise of any one of them. One frame =
+// fit_shape_to_joints. Summary over all frames' joints. Throws Error as fit_ik, or on no frames.
+struct MultiFrameShape {
+  render::HandShape shape;
+  std::vector<render::HandPose> poses;  // per target, within limits
+  IkSummary summary;
+};
+MultiFrameShape fit_shape_to_frames(const std::vector<IkTarget>& targets, render::Side side,
+                                    const IkOptions& options = {});
 
 }  // namespace handforge::annotator

@@ -12,6 +12,7 @@
 
 #include "annotator/click/centre_offset.h"
 #include "annotator/click/click_file.h"
+#include "annotator/track/subject_shape.h"
 #include "generator/batch/progress.h"
 #include "generator/dataset/dataset_reader.h"
 #include "generator/posedb/joints_file.h"
@@ -92,6 +93,7 @@ json identity_json(const AnnotateRunOptions& o, const generator::DatasetInfo& in
             {"joints", o.joints.empty() || o.joints == "dataset" ? o.joints : generator::fnv1a64_hex(file_bytes(o.joints))},
             {"track", o.track},
             {"starting_frame", o.starting_frame ? *o.starting_frame : ""},
+            {"shape_frames", o.shape_frames},
             {"side", o.side},
             {"noisy", o.noisy},
             {"model", o.model},
@@ -125,6 +127,8 @@ void AnnotateRunOptions::validate() const {
   if (side != "auto" && side != "right" && side != "left")
     throw Error("--side '" + side + "': expected right, left or auto");
   if (threads < 0) throw Error("--threads " + std::to_string(threads) + ": expected >= 0 (0 = all cores)");
+  if (shape_frames < 1 || shape_frames > 100)
+    throw Error("--shape-frames " + std::to_string(shape_frames) + ": expected 1..100");
   if (!(temporal_weight >= 0.0 && std::isfinite(temporal_weight)))
     throw Error("temporal_weight = " + std::to_string(temporal_weight) + ": expected >= 0");
   annotate.validate();
@@ -143,7 +147,7 @@ std::string AnnotateSummary::brief_report() const {
   if (skipped) s << ", " << skipped << " could not be fitted";
   char buf[160];
   std::snprintf(buf, sizeof buf, "; mean energy %.2f; %.1f s (%.2f frames/s)", mean_energy, seconds, frames_per_second);
-  s << buf << "\n  shape from frame " << (starting_frame.empty() ? "(none: reference)" : starting_frame) << ": "
+  s << buf << "\n  shape from frame(s) " << (starting_frame.empty() ? "(none: reference)" : starting_frame) << ": "
     << render::shape_to_json(shape).dump() << "\n  " << out;
   if (!labels_dir.empty()) s << "\n  " << labels_dir << "/";
   for (const auto& r : skip_reasons) s << "\n  skipped " << r;
@@ -216,51 +220,53 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
 
   tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
   arena.execute([&] {
-    // 2. The subject's shape from the starting frame.
-    std::optional<size_t> start;
+    // 2. The subject's shape from the starting frame(s).
+    std::vector<size_t> starts;
     if (o.starting_frame) {
       auto it = position.find(*o.starting_frame);
       if (it == position.end())
         throw Error("--starting-frame " + *o.starting_frame + ": not in the dataset " + o.data + " (frames " +
                     frame_range() + ")");
-      start = it->second;
+      starts.push_back(it->second);
     } else if (o.joints.empty()) {
-      int most = -1;
-      for (const auto& [pos, c] : clicks_at)
-        if (c->visible_count() > most) most = c->visible_count(), start = pos;
-    } else if (!joints_at.empty()) {
-      start = joints_at.begin()->first;
+      // The clicked frames with the most visible clicks, the earliest on ties.
+      for (const auto& [pos, c] : clicks_at) starts.push_back(pos);
+      std::stable_sort(starts.begin(), starts.end(), [&](size_t a, size_t b) {
+        return clicks_at.at(a)->visible_count() > clicks_at.at(b)->visible_count();
+      });
+    } else {
+      for (const auto& [pos, t] : joints_at) starts.push_back(pos);
     }
+    if (!o.starting_frame && starts.size() > static_cast<size_t>(o.shape_frames)) starts.resize(o.shape_frames);
+    // A frame's joints for the shape fit: its given joints, or its visible clicks in 3D.
+    auto shape_target = [&](size_t pos) {
+      if (!o.joints.empty()) {
+        if (!joints_at.count(pos)) throw Error("--starting-frame " + frames[pos].id + ": has no joints");
+        IkTarget t;
+        t.joints = joints_at[pos];
+        return t;
+      }
+      if (!clicks_at.count(pos)) throw Error("--starting-frame " + frames[pos].id + ": has no clicks");
+      return shape_target_of_clicks(*clicks_at[pos], read_frame_depth(reader, frames[pos], o.noisy), camera,
+                                    click_options, db ? &*db : nullptr, o.annotate.nn, side, clicks_at[pos]->where);
+    };
     render::HandShape shape;
     shape.side = side;
-    if (start) {
-      JointTargets target;
-      if (!o.joints.empty()) {
-        if (!joints_at.count(*start)) throw Error("--starting-frame " + frames[*start].id + ": has no joints");
-        target = joints_at[*start];
-      } else {
-        if (!clicks_at.count(*start)) throw Error("--starting-frame " + frames[*start].id + ": has no clicks");
-        const ClickObservations obs = observe_clicks(*clicks_at[*start], read_frame_depth(reader, frames[*start], o.noisy),
-                                                     camera, click_options);
-        // The NN match's outlier test (nn_fit.h) keeps clicks whose depth came off another surface
-        // out of the shape fit, where they would stretch the bones.
-        ClickObservations clean = obs;
-        if (db && obs.count(JointClick::kVisible) >= 3) {
-          NnFitOptions free_scale = o.annotate.nn;
-          free_scale.side = side;
-          clean = nn_fit(*db, obs, camera, free_scale, clicks_at[*start]->where).clicks;
-        }
-        for (int j = 0; j < render::kJointCount; ++j)
-          if (clean.joints[j].kind == JointClick::kVisible) target[j] = clean.joints[j].xyz;
-      }
-      IkTarget ik;
-      ik.joints = target;
+    std::vector<IkTarget> targets;
+    std::string ids;
+    for (size_t pos : starts) {
+      const IkTarget ik = shape_target(pos);
+      if (target_joint_count(ik) < 4 && !o.starting_frame) continue;  // too few to pose the hand (fit_ik)
+      targets.push_back(ik);
+      ids += (ids.empty() ? "" : ",") + frames[pos].id;
+    }
+    if (!targets.empty()) {
       try {
-        shape = fit_shape_to_joints(ik, side, o.annotate.ik).shape;
-        summary.starting_frame = frames[*start].id;
+        shape = fit_shape_to_frames(targets, side, o.annotate.ik).shape;
+        summary.starting_frame = ids;
       } catch (const Error& e) {
-        if (o.starting_frame) throw Error("--starting-frame " + frames[*start].id + ": " + e.what());
-        summary.warnings.push_back("starting frame " + frames[*start].id + ": " + e.what() + " (reference shape used)");
+        if (o.starting_frame) throw Error("--starting-frame " + ids + ": " + e.what());
+        summary.warnings.push_back("shape frames " + ids + ": " + e.what() + " (reference shape used)");
       }
     }
     summary.shape = shape;

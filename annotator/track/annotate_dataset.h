@@ -7,10 +7,11 @@
 //   1. Inputs are checked before anything is fitted: clicks naming unknown frames, clicks outside
 //      the image, a joints file naming unknown frames, a pose database built for another skeleton
 //      are refused with one line naming the file (and line).
-//   2. The subject's shape (thesis §4.1.1 step 2): fitted by IK (fit_shape_to_joints) to the visible
-//      clicks of the starting frame (`starting_frame`; by default the clicked frame with the most
-//      visible clicks, the earliest on ties), or to its given joints in joints mode. The pose
-//      database's scale is then fixed to subject / database hand length.
+//   2. The subject's shape (thesis §4.1.1 step 2): fitted by IK to the visible clicks of the
+//      starting frame (`starting_frame`), or by default jointly to the `shape_frames` clicked frames
+//      with the most visible clicks (the earliest on ties; fit_shape_to_frames: one frame's click
+//      and depth noise would bias the bones), or to the given joints of the first frames in joints
+//      mode. The pose database's scale is then fixed to subject / database hand length.
 //   3. Frames. Without tracking: every frame with clicks (or joints), independently. With tracking:
 //      each sequence (the dataset's `sequence` ids; frames without one form a single sequence in
 //      file order) holding at least one clicked frame is fitted from its first clicked frame to its
@@ -31,6 +32,7 @@
 #include <vector>
 
 #include "annotator/track/frame_annotator.h"
+#include "annotator/track/subject_shape.h"
 
 namespace handforge::annotator {
 
@@ -45,6 +47,7 @@ struct AnnotateRunOptions {
   std::string joints;
   bool track = false;
   std::optional<std::string> starting_frame;  // frame id for the shape (step 2 above)
+  int shape_frames = kDefaultShapeFrames;     // frames the shape is fitted to without starting_frame, >= 1
   std::string side = "auto";  // right | left | auto (the dataset's recorded side, else right)
   bool noisy = true;          // fit the noisy depth where a frame has one (synthetic tests: the sensor's view)
   std::string model;          // hand model file ("" = the default hand)
@@ -77,7 +80,7 @@ struct AnnotateSummary {
   uint64_t skipped = 0;          // frames that could not be fitted (see skip_reasons)
   std::vector<std::string> skip_reasons;  // "00000003: ..." (at most 20)
   std::vector<std::string> warnings;      // clicks demoted to occluded, ...
-  std::string starting_frame;
+  std::string starting_frame;  // the frame ids the shape was fitted to, comma-separated
   render::HandShape shape;       // the subject's shape used
   double mean_energy = 0.0;
   double seconds = 0.0;

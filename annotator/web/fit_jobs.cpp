@@ -9,6 +9,7 @@
 #include "annotator/fit/ik_fit.h"
 #include "annotator/nn/nn_fit.h"
 #include "annotator/track/frame_annotator.h"
+#include "annotator/track/subject_shape.h"
 #include "generator/posedb/pose_database_file.h"
 #include "render/hand/default_model.h"
 #include "render/image/image_io.h"
@@ -90,31 +91,33 @@ struct FitJobs::Engine {
     return render::Side::kRight;
   }
 
-  // The annotator for the current subject shape (thesis §4.1.1 step 2).
+  // The annotator for the current subject shape (thesis §4.1.1 step 2, over the clicked frames with
+  // the most visible clicks, as `annotate fit`): refitted when those frames or their clicks change.
   FrameAnnotator& annotator_for(const FrameStore& store) {
-    std::optional<FrameState> start;
+    std::vector<FrameState> starts;
     for (const auto& id : store.ids()) {
       FrameState s = store.get(id);
-      if (s.clicks.count() > 0 && (!start || s.clicks.visible_count() > start->clicks.visible_count())) start = std::move(s);
+      if (s.clicks.count() > 0) starts.push_back(std::move(s));
     }
-    const std::string key = start ? start->frame.id + clicks_line(start->clicks) : "";
+    std::stable_sort(starts.begin(), starts.end(), [](const FrameState& a, const FrameState& b) {
+      return a.clicks.visible_count() > b.clicks.visible_count();
+    });
+    if (starts.size() > static_cast<size_t>(kDefaultShapeFrames)) starts.resize(kDefaultShapeFrames);
+    std::string key;
+    for (const FrameState& s : starts) key += s.frame.id + clicks_line(s.clicks) + "\n";
     if (annotator && key == shape_key) return *annotator;
     render::HandShape shape;
     shape.side = side;
     AnnotateOptions o = options;
-    if (start) {
-      const ClickObservations obs = observe_clicks(start->clicks, frame_depth(store, start->frame), camera, o.clicks);
-      ClickObservations clean = obs;
-      if (obs.count(JointClick::kVisible) >= 3) {
-        NnFitOptions free_scale = o.nn;
-        free_scale.side = side;
-        clean = nn_fit(db, obs, camera, free_scale, "frame " + start->frame.id).clicks;
-      }
-      IkTarget ik;
-      for (int j = 0; j < render::kJointCount; ++j)
-        if (clean.joints[j].kind == JointClick::kVisible) ik.joints[j] = clean.joints[j].xyz;
+    std::vector<IkTarget> targets;
+    for (const FrameState& s : starts) {
+      IkTarget t = shape_target_of_clicks(s.clicks, frame_depth(store, s.frame), camera, o.clicks, &db, o.nn, side,
+                                          "frame " + s.frame.id);
+      if (target_joint_count(t) >= 4) targets.push_back(std::move(t));
+    }
+    if (!targets.empty()) {
       try {
-        shape = fit_shape_to_joints(ik, side, o.ik).shape;
+        shape = fit_shape_to_frames(targets, side, o.ik).shape;
       } catch (const Error&) {
         // Too few visible clicks to measure the hand yet: the reference shape until there are.
       }

@@ -30,8 +30,9 @@ void write_text(const std::string& path, const std::string& text) { std::ofstrea
 TEST(AnnotateCli, HelpListsEveryOption) {
   const auto fit = run_cli("annotate fit --help");
   EXPECT_EQ(fit.exit_code, 0);
-  for (const char* opt : {"--data", "--clicks", "--posedb", "--out", "--track", "--starting-frame", "--from-joints",
-                          "--threads", "--seed", "--max-energy", "--max-click-mm", "--no-labels"})
+  for (const char* opt : {"--data", "--clicks", "--posedb", "--out", "--track", "--starting-frame", "--shape-frames",
+                          "--from-joints", "--full-mesh-fit", "--threads", "--seed", "--max-energy", "--max-click-mm",
+                          "--no-labels"})
     EXPECT_NE(fit.out.find(opt), std::string::npos) << opt;
   for (const char* verb : {"annotate report --help", "annotate simulate-clicks --help", "pair --help"})
     EXPECT_EQ(run_cli(verb).exit_code, 0) << verb;
@@ -89,6 +90,17 @@ TEST(AnnotateCli, BadClicksAreOneLineErrorsAndWriteNothing) {
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "ann.jsonl"));
   }
+}
+
+TEST(AnnotateCli, ShapeFramesOutOfRangeIsRefused) {
+  TempDir dir;
+  const auto& f = testing::sequence_fixture();
+  ASSERT_EQ(run_cli("annotate simulate-clicks --data " + q(f.data) + " --every 5 --out " + q(dir / "clicks.jsonl")).exit_code, 0);
+  const auto r = run_cli(fit_args(dir / "clicks.jsonl", dir / "ann.jsonl") + " --shape-frames 0");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(r.error_is_one_line()) << r.err;
+  EXPECT_NE(r.err.find("--shape-frames 0: expected 1..100"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "ann.jsonl"));
 }
 
 TEST(AnnotateCli, ADatabaseOfAnotherSkeletonIsRefused) {

@@ -4,8 +4,11 @@
 
 #include <tbb/global_control.h>
 
+#include <cstdio>
+
 #include "annotator/fit/ik_fit.h"
 #include "generator/sampling/pose_sampler.h"
+#include "generator/sampling/random.h"
 #include "render/hand/joint_limits.h"
 #include "render/hand/kinematics.h"
 #include "render/hand/postures.h"
@@ -85,6 +88,48 @@ TEST(FitIk, ShapeFromAStartingPoseFrame) {
   EXPECT_NEAR(r.shape.hand_length, subject.hand_length, 0.003) << r.summary.brief_report();
   EXPECT_NEAR(r.shape.hand_width, subject.hand_width, 0.004);
   EXPECT_LT(r.summary.mean_error_m, 0.0015) << r.summary.brief_report();
+}
+
+// Several noisy frames of one hand pin its shape down better than any one of them: the joint noise
+// (2 mm, as clicked joints carry) averages out over the frames.
+TEST(FitIk, ShapeFromSeveralNoisyFramesBeatsOneFrame) {
+  HandShape subject{.hand_length = 0.2, .hand_width = 0.08};
+  subject.finger_length_delta = {0.003, -0.002, 0.002, 0.0, -0.003};
+  const RestSkeleton skeleton = make_rest_skeleton(subject);
+  const auto rest_joints = forward_kinematics(skeleton, HandPose{}).joints;
+  auto shape_error = [&](const HandShape& s) {  // mean joint distance of the open hands, m
+    return mean_error(forward_kinematics(make_rest_skeleton(s), HandPose{}).joints, rest_joints);
+  };
+  const char* postures[] = {"open", "spread", "point", "pinch", "open", "spread"};
+  double single_sum = 0.0, multi_sum = 0.0;
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<IkTarget> targets;
+    std::vector<std::array<Eigen::Vector3d, kJointCount>> truths;
+    for (int f = 0; f < 5; ++f) {
+      auto joints = forward_kinematics(skeleton, camera_pose(posture(postures[f]), 0.3 * f - 0.6)).joints;
+      truths.push_back(joints);
+      generator::Rng rng(generator::frame_seed(99, trial, f));
+      for (auto& j : joints) j += 0.002 * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+      targets.push_back(target_of(joints));
+    }
+    const MultiFrameShape multi = fit_shape_to_frames(targets, Side::kRight);
+    ASSERT_EQ(multi.poses.size(), targets.size());
+    EXPECT_LT(multi.summary.mean_error_m, 0.004) << multi.summary.brief_report();
+    for (size_t f = 0; f < targets.size(); ++f)
+      EXPECT_LT(mean_error(forward_kinematics(make_rest_skeleton(multi.shape), multi.poses[f]).joints, truths[f]), 0.004);
+    double single = 0.0;
+    for (const IkTarget& t : targets) single += shape_error(fit_shape_to_joints(t, Side::kRight).shape) / targets.size();
+    single_sum += single;
+    multi_sum += shape_error(multi.shape);
+  }
+  RecordProperty("shape_error_mm_single_vs_multi", std::to_string(single_sum / 3 * 1000) + " / " + std::to_string(multi_sum / 3 * 1000));
+  std::printf("shape error, mean over trials: one frame %.2f mm, five frames %.2f mm\n", single_sum / 3 * 1000, multi_sum / 3 * 1000);
+  EXPECT_LT(multi_sum, 0.8 * single_sum);
+  EXPECT_LT(multi_sum / 3, 0.0012);
+  // One frame is the single-frame fit.
+  EXPECT_EQ(fit_shape_to_frames({target_of(rest_joints)}, Side::kRight).shape,
+            fit_shape_to_joints(target_of(rest_joints), Side::kRight).shape);
+  EXPECT_THROW(fit_shape_to_frames({}, Side::kRight), Error);
 }
 
 TEST(FitIk, DeterministicAtAnyThreadCount) {
