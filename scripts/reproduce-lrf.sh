@@ -32,8 +32,10 @@ train lrf-euclidean --topology euclidean
 for s in 1 2 3 4 5; do train "lrf-random$s" --topology random --topology-seed "$s"; done
 train lrf-no-error-regressor --no-error-regressor
 train lrf-canonical21 --parts canonical21
+# Not the thesis' method: every stage on all frames, a refinement stage per part, 500 x 20 candidates.
+train lrf-refined --refine-parts --all-frames-every-stage --features 500 --thresholds 20
 
-for m in geodesic euclidean random1 random2 random3 random4 random5 no-error-regressor canonical21; do
+for m in geodesic euclidean random1 random2 random3 random4 random5 no-error-regressor canonical21 refined; do
   evaluate "lrf-$m" "$OUT/lrf-$m.model"
 done
 evaluate holistic "$F/icvl-holistic.model"
@@ -42,7 +44,8 @@ for t in 1 2 4 8 12 16; do evaluate "lrf-geodesic-trees$t" "$OUT/lrf-geodesic.mo
 [ -d "$OUT/report-lrf" ] || $H eval --model "$OUT/lrf-geodesic.model" --data "$F/icvl-test" --depth noisy --report "$OUT/report-lrf" --quiet
 
 $H compare --title "LRF against the baselines (20K training, 2K noisy test frames)" --out "$OUT/methods" \
-  --run "LRF=$OUT/lrf-geodesic.json" --run "holistic=$OUT/holistic.json" --run "patch=$OUT/patch.json"
+  --run "LRF=$OUT/lrf-geodesic.json" --run "LRF refined=$OUT/lrf-refined.json" --run "holistic=$OUT/holistic.json" \
+  --run "patch=$OUT/patch.json"
 $H compare --title "Topologies (Fig. 6.10)" --out "$OUT/topologies" --run "geodesic=$OUT/lrf-geodesic.json" \
   --run "euclidean=$OUT/lrf-euclidean.json" $(for s in 1 2 3 4 5; do echo "--run random$s=$OUT/lrf-random$s.json"; done)
 $H compare --title "Cascaded error regressor (Fig. 6.11)" --out "$OUT/error_regressor" \
@@ -51,7 +54,7 @@ $H compare --title "Number of trees (Fig. 6.12)" --out "$OUT/trees" \
   $(for t in 1 2 4 8 12 16; do echo "--run $t-trees=$OUT/lrf-geodesic-trees$t.json"; done)
 $H compare --title "Parts searched for" --out "$OUT/parts" \
   --run "thesis16=$OUT/lrf-geodesic.json" --run "canonical21=$OUT/lrf-canonical21.json"
-[ -n "${SKIP_BENCH:-}" ] || for m in lrf-geodesic.model "$F/icvl-holistic.model" "$F/icvl-patch.model"; do
+[ -n "${SKIP_BENCH:-}" ] || for m in lrf-geodesic.model lrf-refined.model "$F/icvl-holistic.model" "$F/icvl-patch.model"; do
   model=$m; [ -f "$model" ] || model="$OUT/$m"
   $H bench estimate --model "$model" --data "$F/icvl-test" --threads 1 --seconds 3
 done
