@@ -47,6 +47,20 @@ void shape_bounds(int count, Eigen::VectorXd& lo, Eigen::VectorXd& hi, int at) {
   for (int k = 0; k < count; ++k) lo(at + k) = r[k].min, hi(at + k) = r[k].max;
 }
 
+// Adds the distances of `fitted` to the target's `joints` to the summary's mean (over `total`
+// joints) and max; returns their weighted sum of squares.
+double add_joint_errors(IkSummary& s, const std::array<Eigen::Vector3d, render::kJointCount>& fitted,
+                        const IkTarget& target, const std::vector<int>& joints, size_t total) {
+  double wsq = 0.0;
+  for (int j : joints) {
+    const double e = (fitted[j] - *target.joints[j]).norm();
+    s.mean_error_m += e / total;
+    s.max_error_m = std::max(s.max_error_m, e);
+    wsq += target.weight[j] * e * e;
+  }
+  return wsq;
+}
+
 // The problem: pose (and shape) parameters -> weighted joint residuals.
 struct IkProblem {
   const IkTarget& target;
@@ -109,12 +123,12 @@ struct MultiFrameProblem {
   std::vector<std::vector<int>> joints;   // per frame
   int shape_count = kShapeParams;         // 2 or 9 shape parameters after the poses
   double weight_sum = 0.0;                // over all frames
-  int mean_weight_joints = 0;             // joints over all frames
+  int joint_count = 0;                    // target joints over all frames
   std::atomic<int64_t>* evaluations;
 
   int pose_dimension() const { return spaces.front().dimension(); }
   int dimension() const { return pose_dimension() * static_cast<int>(spaces.size()) + shape_count; }
-  int residual_count() const { return 3 * mean_weight_joints + (shape_count > 2 ? kShapeParams - 2 : 0); }
+  int residual_count() const { return 3 * joint_count + (shape_count > 2 ? kShapeParams - 2 : 0); }
   render::HandShape shape_of(const Eigen::VectorXd& x) const {
     return shape_from(x.data() + pose_dimension() * spaces.size(), shape_count, base_shape);
   }
@@ -137,7 +151,7 @@ struct MultiFrameProblem {
       }
     }
     if (shape_count <= 2) return;
-    const double prior = std::sqrt(weight_sum / mean_weight_joints) * o.joint_noise_m / o.shape_prior_sigma_m;
+    const double prior = std::sqrt(weight_sum / joint_count) * o.joint_noise_m / o.shape_prior_sigma_m;
     const int at = pose_dimension() * static_cast<int>(spaces.size());
     for (int d = 2; d < kShapeParams; ++d) r(k++) = prior * x(at + d);
   }
@@ -279,14 +293,7 @@ IkResult solve(const IkTarget& target, const IkOptions& o, std::optional<render:
   const auto fitted = skeleton ? render::forward_kinematics(*skeleton, result.pose).joints
                                : render::forward_kinematics(render::make_rest_skeleton(result.shape), result.pose).joints;
   IkSummary& s = result.summary;
-  double wsq = 0.0;
-  for (int j : joints) {
-    const double e = (fitted[j] - *target.joints[j]).norm();
-    s.mean_error_m += e / joints.size();
-    s.max_error_m = std::max(s.max_error_m, e);
-    wsq += target.weight[j] * e * e;
-  }
-  s.rms_m = std::sqrt(wsq / weight_sum);
+  s.rms_m = std::sqrt(add_joint_errors(s, fitted, target, joints, joints.size()) / weight_sum);
   s.swarm_generations = swarm.generations;
   s.lm_iterations = lm;
   s.evaluations = evaluations.load();
@@ -370,7 +377,7 @@ MultiFrameShape fit_shape_to_frames(const std::vector<IkTarget>& targets, render
     std::vector<int> js;
     for (int j = 0; j < render::kJointCount; ++j)
       if (targets[f].joints[j] && targets[f].weight[j] > 0.0) js.push_back(j), p.weight_sum += targets[f].weight[j];
-    p.mean_weight_joints += static_cast<int>(js.size());
+    p.joint_count += static_cast<int>(js.size());
     p.joints.push_back(std::move(js));
   }
   const int d = p.dimension(), pd = p.pose_dimension();
@@ -396,17 +403,12 @@ MultiFrameShape fit_shape_to_frames(const std::vector<IkTarget>& targets, render
   double wsq = 0.0;
   for (size_t f = 0; f < targets.size(); ++f) {
     out.poses.push_back(render::clamp_to_limits(p.pose_of(x, f), limits));
-    const auto fitted = render::forward_kinematics(rest, out.poses.back()).joints;
-    for (int j : p.joints[f]) {
-      const double e = (fitted[j] - *targets[f].joints[j]).norm();
-      s.mean_error_m += e / p.mean_weight_joints;
-      s.max_error_m = std::max(s.max_error_m, e);
-      wsq += targets[f].weight[j] * e * e;
-    }
+    wsq += add_joint_errors(s, render::forward_kinematics(rest, out.poses.back()).joints, targets[f], p.joints[f],
+                            p.joint_count);
   }
   s.rms_m = std::sqrt(wsq / p.weight_sum);
   s.lm_iterations = lm;
-  s.joints = p.mean_weight_joints;
+  s.joints = p.joint_count;
   for (const IkResult& r : single) s.evaluations += r.summary.evaluations, s.swarm_generations += r.summary.swarm_generations;
   s.evaluations += evaluations.load();
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
