@@ -3,6 +3,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "apps/blob_options.h"
 #include "apps/verb.h"
 #include "estimator/eval/estimate_benchmark.h"
 #include "estimator/model_file/load_estimator.h"
@@ -15,6 +16,7 @@ using namespace handforge::estimator;
 struct BenchEstimateArgs {
   std::string model, data, depth, segment = "labels";
   EstimateBenchmarkOptions options;
+  BlobOptions blob;
   bool json = false;
 };
 
@@ -22,6 +24,7 @@ void run_estimate(const BenchEstimateArgs& a) {
   EstimateBenchmarkOptions o = a.options;
   if (!a.depth.empty()) o.depth = parse_depth_source(a.depth);
   o.segmentation = HandSegmentation::from_name(a.segment, "--segment");
+  a.blob.apply_to(o.segmentation);
   const auto estimator = load_estimator(a.model);
   const EstimateBenchmarkResult r = run_estimate_benchmark(*estimator, a.data, o);
   if (a.json) {
@@ -51,6 +54,7 @@ const Verb bench_estimate_verb("bench estimate", [](CLI::App& bench) {
       ->check(CLI::IsMember({"clean", "noisy"}));
   cmd->add_option("--segment", a->segment, "Segmentation before timing (not timed): labels (ground truth), blob, none or a segmentation model file")
       ->capture_default_str();
+  a->blob.add_to(*cmd);
   cmd->add_option("--frames", a->options.max_frames, "Frames loaded (first N of the dataset; 0 = all)")
       ->capture_default_str();
   cmd->add_option("--threads", a->options.threads, "Threads, each estimating whole frames (the thesis' figures: 1)")

@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include "apps/blob_options.h"
 #include "apps/verb.h"
 #include "estimator/eval/dataset_evaluation.h"
 #include "estimator/eval/evaluation_json.h"
@@ -24,6 +25,7 @@ struct EvalArgs {
   uint64_t frames = 0;
   int trees = 0;
   int threads = 0, max_threshold = 80;
+  BlobOptions blob;
   bool json = false, quiet = false;
 };
 
@@ -76,6 +78,7 @@ void run_dataset(const EvalArgs& a) {
   if (!a.depth.empty()) o.depth = parse_depth_source(a.depth);
   o.joint_set = a.joints;
   o.segmentation = HandSegmentation::from_name(a.segment, "--segment");
+  a.blob.apply_to(o.segmentation);
   o.max_threshold_mm = a.max_threshold;
   o.max_frames = a.frames;
   o.threads = a.threads;
@@ -158,9 +161,10 @@ const Verb eval_verb("eval", [](CLI::App& app) {
       ->capture_default_str();
   eval->add_option("--segment", a->segment,
                    "Hand segmentation before estimation: labels (ground truth 1..16, the thesis' protocol), blob "
-                   "(nearest blob in a depth band), none, or a segmentation model file (handforge train --kind "
+                   "(nearest blob in --band with the wrist cut at --hand-length), none, or a segmentation model file (handforge train --kind "
                    "segmentation); blob and model segmentations are also scored per pixel against the labels")
       ->capture_default_str();
+  a->blob.add_to(*eval);
   eval->add_option("--trees", a->trees, "lrf models: use only the first N trees (the error-vs-trees study, thesis Fig. 6.12); 0 = all")
       ->capture_default_str();
   eval->add_option("--frames", a->frames, "Evaluate only the first N frames (0 = all)")->capture_default_str();

@@ -2,6 +2,7 @@
 // with per-frame latency, frames per second and dropped frames.
 #include <iostream>
 
+#include "apps/blob_options.h"
 #include "apps/verb.h"
 #include "estimator/live/interrupt.h"
 #include "estimator/live/live_runner.h"
@@ -17,7 +18,7 @@ using namespace handforge::estimator;
 
 struct RunArgs {
   std::string model, source, camera, out, segment = "blob", depth;
-  double band_mm = 150.0;
+  BlobOptions blob;
   uint64_t frames = 0;
   int overlay_scale = 2;
   bool json = false, quiet = false;
@@ -31,7 +32,7 @@ void run(const RunArgs& a) {
   const auto source = open_frame_source(a.source, so);
   LiveOptions o;
   o.segmentation = HandSegmentation::from_name(a.segment, "--segment");
-  o.segmentation.blob.band_m = a.band_mm / 1000.0;
+  a.blob.apply_to(o.segmentation);
   o.out_dir = a.out;
   o.overlay_scale = a.overlay_scale;
   o.max_frames = a.frames;
@@ -67,11 +68,11 @@ const Verb run_verb("run", [](CLI::App& app) {
   run_cmd->add_option("--depth", a->depth, "Dataset replay: clean or noisy depth (default: noisy when present)")
       ->check(CLI::IsMember({"clean", "noisy"}));
   run_cmd->add_option("--segment", a->segment,
-                      "Hand segmentation: blob (nearest connected blob within --band of the nearest depth), none "
+                      "Hand segmentation: blob (nearest connected blob within --band of the nearest depth, wrist cut at "
+                      "--hand-length), none "
                       "(frames already segmented), or a segmentation model file (handforge train --kind segmentation)")
       ->capture_default_str();
-  run_cmd->add_option("--band", a->band_mm, "Depth band of the blob segmentation (mm behind the nearest point)")
-      ->capture_default_str();
+  a->blob.add_to(*run_cmd);
   run_cmd->add_option("--out", a->out,
                       "Write an overlay PNG per estimated frame (<index>.png) and estimates.jsonl (joints, latency)");
   run_cmd->add_option("--overlay-scale", a->overlay_scale, "Magnification of the overlays (1..8)")->capture_default_str();

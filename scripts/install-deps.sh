@@ -8,6 +8,9 @@ packages=(
   libtbb-dev libcgal-dev libgmp-dev libmpfr-dev openimageio-tools
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcpp-httplib-dev
   libmatio-dev
+  # `handforge run --source openni2|oni:FILE` (optional in CMake; installed so that path is built and
+  # tested: the package's test device "Dummy" stands in for a sensor)
+  libopenni2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # the annotator's browser test (tests/web): Playwright (playwright-core from npm) drives Debian's Chromium
   chromium

@@ -29,8 +29,8 @@ std::array<Eigen::Vector3d, render::kJointCount> uvd_of(const render::CameraIntr
   return uvd;
 }
 
-SegmentationHints hints_from(const std::array<Eigen::Vector3d, render::kJointCount>& joints) {
-  SegmentationHints h;
+generator::SegmentationHints hints_from(const std::array<Eigen::Vector3d, render::kJointCount>& joints) {
+  generator::SegmentationHints h;
   for (int j = 0; j < render::kJointCount; ++j) h.joints[j] = joints[j];
   return h;
 }
@@ -114,7 +114,7 @@ std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* w
     r.source = "joints";
     r.pose = fitted.pose;
     const auto joints = fitted_joints(model_, shape_, r.pose);
-    const SegmentationResult seg = segment_hand(in.depth, camera_, options_.segmentation, hints_from(joints));
+    const generator::SegmentationResult seg = generator::segment_hand(in.depth, camera_, options_.segmentation, hints_from(joints));
     target.depth = seg.filled_depth;
     for (int j = 0; j < render::kJointCount; ++j) target.joints_xyz[j] = (*in.joints)[j];
     finish(in, target, seg.mask, obs, out);
@@ -151,7 +151,7 @@ std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* w
                                      : "no pose database given");
   r.source = in.clicks && obs.count(JointClick::kNone) < render::kJointCount ? "clicks" : "tracked";
 
-  const SegmentationResult seg = segment_hand(in.depth, camera_, options_.segmentation, hints_from(*estimate));
+  const generator::SegmentationResult seg = generator::segment_hand(in.depth, camera_, options_.segmentation, hints_from(*estimate));
   target.depth = seg.filled_depth;
   const PoseFitResult fitted = fitter_->fit(target, seeds);
   out.fit = fitted.summary;

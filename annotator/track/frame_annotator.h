@@ -1,6 +1,6 @@
 #pragma once
 // The fit of one frame (DESIGN.md §7, thesis §4.1.1): clicks -> pose database match (steps 3-5,
-// annotator/nn/nn_fit.h) -> segmentation with the match's wrist (annotator/segment/) -> PSO
+// annotator/nn/nn_fit.h) -> segmentation with the match's wrist (generator/segment/) -> PSO
 // refinement seeded with the matches and the previous frame's fit (annotator/fit/pose_fitter.h) ->
 // joints, energy, review flags -> the fitted model's labels transferred to the real foreground
 // (annotator/transfer/). In joints mode (IK, thesis §7.7) the pose comes from fit_ik on given 3D
@@ -16,7 +16,7 @@
 #include "annotator/fit/ik_fit.h"
 #include "annotator/fit/pose_fitter.h"
 #include "annotator/nn/nn_fit.h"
-#include "annotator/segment/hand_segmentation.h"
+#include "generator/segment/hand_segmentation.h"
 #include "annotator/track/annotation_record.h"
 #include "annotator/transfer/label_transfer.h"
 #include "generator/posedb/pose_database.h"
@@ -27,7 +27,7 @@ namespace handforge::annotator {
 
 struct AnnotateOptions {
   ClickObservationOptions clicks;
-  SegmentationOptions segmentation;
+  generator::SegmentationOptions segmentation;
   NnFitOptions nn;
   PoseFitOptions fit;             // PSO: 64 x 30 (FORTH) by default
   IkOptions ik;                   // joints mode and the starting frame's shape

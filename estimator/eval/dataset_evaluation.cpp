@@ -141,7 +141,9 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
             labels = render::read_label_png(reader.path(*rec.files.label));
           if (o.segmentation.needs_labels() && labels.empty())
             throw Error(where[i] + ": frame " + rec.id + " has no label map, expected one for --segment labels");
-          out.segmented = o.segmentation.apply(depth_m, labels, camera);
+          SegmentedEstimate se = o.segmentation.segment_and_estimate(estimator, depth_m, labels, camera);
+          out.segmented = std::move(se.segmented);
+          out.estimate = se.estimate;
           if (score_segmentation && !labels.empty()) {
             out.has_depth = depth_m > 0.0f;
             out.hand_predicted = cv::Mat1b(out.segmented > 0.0f) / 255;
@@ -149,7 +151,6 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
             for (int v = 0; v < labels.rows; ++v)
               for (int u = 0; u < labels.cols; ++u) out.hand_truth(v, u) = is_hand_label(labels(v, u)) ? 1 : 0;
           }
-          out.estimate = estimator.estimate(out.segmented, camera);
           if (patch && !labels.empty()) {
             out.part_predicted = patch->classify(out.segmented, camera);
             out.part_truth = labels;

@@ -143,8 +143,7 @@ LiveSummary run_live(FrameSource& source, const Estimator& estimator, const Live
       }
       if (s.frames_estimated == 0) first = frame->captured;
       const auto start = LiveClock::now();
-      const cv::Mat1f hand = o.segmentation.apply(frame->depth_m, cv::Mat1b(), camera);
-      const JointEstimate e = estimator.estimate(hand, camera);
+      const JointEstimate e = o.segmentation.segment_and_estimate(estimator, frame->depth_m, cv::Mat1b(), camera).estimate;
       last = LiveClock::now();
       const double lat = ms_between(frame->captured, last), proc = ms_between(start, last);
       latency.add(lat / 1e3);

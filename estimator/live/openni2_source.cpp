@@ -6,7 +6,9 @@
 #include <OpenNI.h>
 
 #include <cmath>
+#include <chrono>
 #include <mutex>
+#include <thread>
 #endif
 
 namespace handforge::estimator {
@@ -15,10 +17,9 @@ namespace handforge::estimator {
 
 bool openni2_available() { return false; }
 
-std::unique_ptr<FrameSource> open_openni2_source(const std::string& uri,
+std::unique_ptr<FrameSource> open_openni2_source(const std::string&, const std::string& label,
                                                  const std::optional<render::CameraIntrinsics>&) {
-  throw Error((uri.empty() ? std::string("openni2") : "oni:" + uri) +
-              ": this handforge was built without OpenNI2 (install libopenni2-dev and rebuild with "
+  throw Error(label + ": this handforge was built without OpenNI2 (install libopenni2-dev and rebuild with "
               "-DHANDFORGE_OPENNI2=ON)");
 }
 
@@ -48,15 +49,18 @@ void initialize_openni() {
 
 class OpenNi2Source : public FrameSource {
  public:
-  OpenNi2Source(const std::string& uri, const std::optional<render::CameraIntrinsics>& camera) : uri_(uri) {
+  OpenNi2Source(const std::string& uri, const std::string& label, const std::optional<render::CameraIntrinsics>& camera)
+      : label_(label) {
     initialize_openni();
-    const std::string what = uri.empty() ? "openni2" : "oni:" + uri;
+    const std::string& what = label_;
     if (device_.open(uri.empty() ? openni::ANY_DEVICE : uri.c_str()) != openni::STATUS_OK)
       throw Error(what + ": cannot open (" + openni_error() + ")");
     if (depth_.create(device_, openni::SENSOR_DEPTH) != openni::STATUS_OK)
       throw Error(what + ": no depth stream (" + openni_error() + ")");
     openni::VideoMode mode = depth_.getVideoMode();
-    if (!device_.isFile()) {
+    // Only ask for 1 mm units when the stream has others: some drivers (the test device among them)
+    // implement no mode change at all.
+    if (!device_.isFile() && mode.getPixelFormat() != openni::PIXEL_FORMAT_DEPTH_1_MM) {
       mode.setPixelFormat(openni::PIXEL_FORMAT_DEPTH_1_MM);
       if (depth_.setVideoMode(mode) != openni::STATUS_OK)
         throw Error(what + ": depth in 1 mm units not supported (" + openni_error() + ")");
@@ -71,8 +75,15 @@ class OpenNi2Source : public FrameSource {
     }
     camera_.width = mode.getResolutionX();
     camera_.height = mode.getResolutionY();
-    camera_.fx = camera_.width / 2.0 / std::tan(depth_.getHorizontalFieldOfView() / 2.0);
-    camera_.fy = camera_.height / 2.0 / std::tan(depth_.getVerticalFieldOfView() / 2.0);
+    const double hfov = depth_.getHorizontalFieldOfView(), vfov = depth_.getVerticalFieldOfView();
+    const bool fov_known = hfov > 0.0 && hfov < M_PI && vfov > 0.0 && vfov < M_PI;
+    if (!fov_known && !camera)
+      throw Error(what + ": the stream reports no usable field of view (" + std::to_string(hfov) + ", " +
+                  std::to_string(vfov) + " rad); give its intrinsics with --camera");
+    if (fov_known) {
+      camera_.fx = camera_.width / 2.0 / std::tan(hfov / 2.0);
+      camera_.fy = camera_.height / 2.0 / std::tan(vfov / 2.0);
+    }
     camera_.cx = camera_.width / 2.0;
     camera_.cy = camera_.height / 2.0;
     if (camera) {
@@ -87,6 +98,10 @@ class OpenNi2Source : public FrameSource {
 
   ~OpenNi2Source() override {
     depth_.stop();
+    // Some drivers' stop() returns before their frame thread has ended (OpenNI2's own test device
+    // frees the stream under a thread still sleeping out its 33 ms frame period): let a frame
+    // period pass before the stream is destroyed. Files stop synchronously.
+    if (!device_.isFile()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
     depth_.destroy();
     device_.close();
   }
@@ -109,10 +124,16 @@ class OpenNi2Source : public FrameSource {
     if (ref.getWidth() != camera_.width || ref.getHeight() != camera_.height)
       throw Error(describe() + ": frame of " + std::to_string(ref.getWidth()) + "x" + std::to_string(ref.getHeight()) +
                   ", expected " + std::to_string(camera_.width) + "x" + std::to_string(camera_.height));
+    const size_t stride = static_cast<size_t>(ref.getStrideInBytes());
+    if (stride < camera_.width * sizeof(openni::DepthPixel) ||
+        static_cast<size_t>(ref.getDataSize()) < stride * (camera_.height - 1) + camera_.width * sizeof(openni::DepthPixel))
+      throw Error(describe() + ": frame " + std::to_string(ref.getFrameIndex()) + " holds " +
+                  std::to_string(ref.getDataSize()) + " bytes with a stride of " + std::to_string(stride) +
+                  ", too few for " + std::to_string(camera_.width) + "x" + std::to_string(camera_.height) + " depth");
     frame.depth_m.create(camera_.height, camera_.width);
     const auto* base = static_cast<const uint8_t*>(ref.getData());
     for (int v = 0; v < camera_.height; ++v) {
-      const auto* row = reinterpret_cast<const openni::DepthPixel*>(base + static_cast<size_t>(v) * ref.getStrideInBytes());
+      const auto* row = reinterpret_cast<const openni::DepthPixel*>(base + static_cast<size_t>(v) * stride);
       float* out = frame.depth_m[v];
       for (int u = 0; u < camera_.width; ++u) out[u] = static_cast<float>(row[u] * 0.001);  // mm -> m
     }
@@ -124,13 +145,13 @@ class OpenNi2Source : public FrameSource {
 
   render::CameraIntrinsics camera() const override { return camera_; }
   std::string describe() const override {
-    return (uri_.empty() ? std::string("openni2 device") : "oni:" + uri_) + " (" + std::to_string(camera_.width) +
+    return label_ + " (" + std::to_string(camera_.width) +
            "x" + std::to_string(camera_.height) +
            (frames_in_file_ > 0 ? ", " + std::to_string(frames_in_file_) + " frames" : std::string()) + ")";
   }
 
  private:
-  std::string uri_;
+  std::string label_;
   openni::Device device_;
   openni::VideoStream depth_;
   render::CameraIntrinsics camera_;
@@ -142,9 +163,9 @@ class OpenNi2Source : public FrameSource {
 
 bool openni2_available() { return true; }
 
-std::unique_ptr<FrameSource> open_openni2_source(const std::string& uri,
+std::unique_ptr<FrameSource> open_openni2_source(const std::string& uri, const std::string& label,
                                                  const std::optional<render::CameraIntrinsics>& camera) {
-  return std::make_unique<OpenNi2Source>(uri, camera);
+  return std::make_unique<OpenNi2Source>(uri, label, camera);
 }
 
 #endif

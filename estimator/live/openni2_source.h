@@ -15,9 +15,11 @@ namespace handforge::estimator {
 // True when this build has OpenNI2 support.
 bool openni2_available();
 
-// uri: "" = any device, else an .oni file path or a device URI. Throws Error when the build has no
-// OpenNI2 ("built without OpenNI2: ...") or the device / file cannot be opened.
-std::unique_ptr<FrameSource> open_openni2_source(const std::string& uri,
+// uri: "" = any device, else an .oni file path or a device URI (e.g. "Dummy", the test device that
+// Debian's libopenni2 ships). label: how messages name the source (the --source spec). Throws Error
+// when the build has no OpenNI2 ("built without OpenNI2: ...") or the device / file cannot be
+// opened, delivers no 1 mm depth, or reports no field of view and no camera is given.
+std::unique_ptr<FrameSource> open_openni2_source(const std::string& uri, const std::string& label,
                                                  const std::optional<render::CameraIntrinsics>& camera);
 
 }  // namespace handforge::estimator

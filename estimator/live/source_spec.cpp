@@ -48,10 +48,10 @@ std::unique_ptr<FrameSource> open_frame_source(const std::string& spec, const So
   if (starts_with(spec, "oni:")) {
     const std::string file = spec.substr(4);
     if (file.empty()) throw Error("--source " + spec + ": empty path, expected oni:FILE");
-    return open_openni2_source(file, o.camera);
+    return open_openni2_source(file, spec, o.camera);
   }
-  if (spec == "openni2") return open_openni2_source("", o.camera);
-  if (starts_with(spec, "openni2:")) return open_openni2_source(spec.substr(8), o.camera);
+  if (spec == "openni2") return open_openni2_source("", spec, o.camera);
+  if (starts_with(spec, "openni2:")) return open_openni2_source(spec.substr(8), spec, o.camera);
   throw Error("--source '" + spec + "': unknown, expected dir:PATH[:FPS], pipe:PATH, oni:FILE or openni2");
 }
 

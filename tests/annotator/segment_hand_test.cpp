@@ -1,12 +1,17 @@
 #include <gtest/gtest.h>
 
-#include "annotator/segment/hand_segmentation.h"
+#include "generator/segment/hand_segmentation.h"
 #include "tests/annotator/rendered_hand_fixture.h"
 #include "tests/support/error_of.h"
 
 namespace handforge::annotator {
 namespace {
 
+using generator::segment_hand;
+using generator::SegmentationHints;
+using generator::SegmentationOptions;
+using generator::SegmentationResult;
+using generator::WristCut;
 using testing::render_hand;
 
 struct Overlap {

@@ -106,6 +106,7 @@ TEST(EvalDataset, SameNumbersAndExportBytesAtAnyThreadCountAndThroughThePublicFo
   o.joint_set = "nyu14";
   o.export_format = "nyu";
   o.segmentation = HandSegmentation::from_name("blob", "test");
+  o.segmentation.refine_blob = false;  // the centroid "joints" have no hand geometry to cut by
   std::vector<DatasetEvaluation> runs;
   for (int threads : {1, 2}) {
     o.threads = threads;

@@ -11,7 +11,7 @@
 
 #include "estimator/live/frame_mailbox.h"
 #include "estimator/live/latency_histogram.h"
-#include "estimator/live/nearest_blob.h"
+#include "estimator/eval/hand_segmenter.h"
 #include "estimator/live/pipe_source.h"
 #include "tests/support/cli.h"
 #include "tests/support/error_of.h"
@@ -149,26 +149,29 @@ TEST(LiveStreamParts, PipeSourceStopsPromptlyWithoutAWriter) {
   EXPECT_NE(error_of([&] { PipeSource(dir / "absent", small_camera()); }).find("no such file"), std::string::npos);
 }
 
-TEST(LiveStreamParts, NearestBlobKeepsTheClosestConnectedRegion) {
-  // Far wall at 1.5 m, a "hand" square at 0.40-0.45 m, a separate object at 0.50 m, and a few
-  // noise pixels at 0.2 m that must not become the near edge.
+TEST(LiveStreamParts, BlobSegmentationKeepsTheClosestConnectedRegion) {
+  // Far wall at 1.5 m, a "hand" square at 0.40-0.42 m, a separate object at 0.50 m, and a few
+  // noise pixels at 0.2 m that must not become the near edge. (The wrist cut on real hands is
+  // tested in tests/annotator/segment_hand_test.cpp; this square is shorter than a hand.)
   cv::Mat1f depth(60, 80, 1.5f);
   depth(cv::Rect(10, 10, 20, 20)) = 0.40f;
-  depth(cv::Rect(10, 25, 20, 5)) = 0.45f;
+  depth(cv::Rect(10, 25, 20, 5)) = 0.42f;
   depth(cv::Rect(50, 10, 20, 20)) = 0.50f;
   depth(0, 79) = depth(59, 0) = 0.2f;
   depth(30, 40) = 0.0f;
-  const cv::Mat1f hand = segment_nearest_blob(depth);
+  const render::CameraIntrinsics camera{80, 60, 80.0, 80.0, 40.0, 30.0};
+  const HandSegmentation blob = HandSegmentation::from_name("blob", "--segment");
+  const cv::Mat1f hand = blob.apply(depth, {}, camera);
   EXPECT_EQ(cv::countNonZero(hand), 400);
   EXPECT_FLOAT_EQ(hand(12, 12), 0.40f);
-  EXPECT_FLOAT_EQ(hand(27, 12), 0.45f);
+  EXPECT_FLOAT_EQ(hand(27, 12), 0.42f);
   EXPECT_EQ(hand(12, 55), 0.0f);  // the second object is within the band but not connected
   EXPECT_EQ(hand(0, 79), 0.0f);
   cv::Mat1f empty(60, 80, 0.0f);
-  EXPECT_EQ(cv::countNonZero(segment_nearest_blob(empty)), 0);
-  NearestBlobOptions bad;
-  bad.band_m = -1;
-  EXPECT_NE(error_of([&] { segment_nearest_blob(depth, bad); }).find("expected > 0"), std::string::npos);
+  EXPECT_EQ(cv::countNonZero(blob.apply(empty, {}, camera)), 0);
+  HandSegmentation bad = blob;
+  bad.blob.band_m = -1;
+  EXPECT_NE(error_of([&] { bad.validate(); }).find("expected > 0"), std::string::npos);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #pragma once
 // Hand segmentation of a real depth frame (DESIGN.md §7 step 1): the nearest connected blob in a
-// depth band, then a wrist cut that removes the forearm.
+// depth band, then a wrist cut that removes the forearm. Here, below both of its users, because
+// both need it: the annotator (with hints: clicks or a first fit) and the estimators' `--segment
+// blob` for unlabelled and live frames (estimator/eval/hand_segmenter.h, without hints).
 //
 // 1. Band. The near edge d0 is a robust minimum (the depth of the seed_pixels-th nearest valid
 //    pixel, so isolated noise pixels do not set it); pixels in [d0, d0 + band_m] are candidates.
@@ -29,8 +31,6 @@
 //    pixels (depth 0 in the input) inside the mask's morphological closing (radius fill_holes_px) get
 //    the mean depth of the mask's valid pixels in their (2r + 1)^2 window, in `filled_depth`. The
 //    mask itself stays the measured foreground.
-// The options and the result of the first two steps equal estimator/live/nearest_blob.h's when
-// max_step_m is infinite and the cut is off, so this function can replace that one.
 #include <Eigen/Core>
 #include <optional>
 #include <string>
@@ -41,7 +41,7 @@
 #include "render/camera/camera.h"
 #include "render/hand/skeleton.h"
 
-namespace handforge::annotator {
+namespace handforge::generator {
 
 enum class WristCut {
   kOff,   // keep the whole blob
@@ -91,4 +91,4 @@ struct SegmentationResult {
 SegmentationResult segment_hand(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera,
                                 const SegmentationOptions& options = {}, const SegmentationHints& hints = {});
 
-}  // namespace handforge::annotator
+}  // namespace handforge::generator

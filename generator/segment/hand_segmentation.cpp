@@ -1,4 +1,4 @@
-#include "annotator/segment/hand_segmentation.h"
+#include "generator/segment/hand_segmentation.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -10,7 +10,7 @@
 
 #include "render/error.h"
 
-namespace handforge::annotator {
+namespace handforge::generator {
 
 namespace {
 
@@ -237,4 +237,4 @@ SegmentationResult segment_hand(const cv::Mat1f& depth_m, const render::CameraIn
   return r;
 }
 
-}  // namespace handforge::annotator
+}  // namespace handforge::generator
