@@ -14,7 +14,7 @@ using namespace handforge::annotator;
 struct FitArgs {
   AnnotateRunOptions options;
   std::string starting_frame;
-  bool quiet = false, clean = false, no_labels = false;
+  bool quiet = false, clean = false, no_labels = false, forward_only = false;
 };
 
 const Verb annotate_fit_verb("annotate fit", [](CLI::App& annotate) {
@@ -40,7 +40,15 @@ const Verb annotate_fit_verb("annotate fit", [](CLI::App& annotate) {
   cmd->add_option("--out", o.out, "Annotations file to write (JSONL)")->required();
   cmd->add_flag("--track", o.track,
                 "Track through each sequence: every frame from the first clicked one is fitted, seeded by its "
-                "predecessor's fit (then backwards to the sequence start)");
+                "predecessor's fit (then backwards to the sequence start); the frames between two clicked frames are "
+                "also tracked backwards from the later one, the fit from the nearer clicked frame kept and the frame flagged where the "
+                "two tracks disagree");
+  cmd->add_flag("--forward-only", a->forward_only,
+                "Tracking: one track per sequence, no backward tracks between clicked frames (half the fits)");
+  cmd->add_option("--max-track-disagreement", o.max_track_disagreement_mm,
+                  "Tracking: flag frames whose forward and backward fits differ by more than this mean joint "
+                  "distance, mm")
+      ->default_val(o.max_track_disagreement_mm);
   cmd->add_option("--starting-frame", a->starting_frame,
                   "Frame id whose visible clicks (or joints) measure the subject's hand shape (thesis §4.1.1 step "
                   "2); default: the --shape-frames clicked frames with the most visible clicks, fitted together");
@@ -82,6 +90,7 @@ const Verb annotate_fit_verb("annotate fit", [](CLI::App& annotate) {
     AnnotateRunOptions& o = a->options;
     if (!a->starting_frame.empty()) o.starting_frame = a->starting_frame;
     o.noisy = !a->clean;
+    o.two_way = !a->forward_only;
     o.annotate.labels = !a->no_labels;
     o.progress = !a->quiet;
     const AnnotateSummary s = [&] {

@@ -100,6 +100,8 @@ json identity_json(const AnnotateRunOptions& o, const generator::DatasetInfo& in
             {"full_mesh_fit", o.full_mesh_fit},
             {"seed", o.seed},
             {"temporal_weight", o.temporal_weight},
+            {"two_way", o.track && o.two_way},
+            {"max_track_disagreement_mm", o.max_track_disagreement_mm},
             {"particles", a.fit.swarm.particles},
             {"generations", a.fit.swarm.generations},
             {"nn_seeds", a.nn_seeds},
@@ -110,11 +112,65 @@ json identity_json(const AnnotateRunOptions& o, const generator::DatasetInfo& in
 }
 
 // One unit of work: fit frame `pos` (position in the dataset's frame list), seeded by the fit of
-// frame `prev` when it has one.
+// frame `prev` when it has one; `backward`: on a backward track (tracking).
 struct Task {
   size_t pos;
   std::optional<size_t> prev;
+  bool backward = false;
 };
+
+using RecordLine = std::pair<AnnotationRecord, std::string>;  // a record and its JSONL line
+
+double mean_joint_distance_mm(const AnnotationRecord& a, const AnnotationRecord& b) {
+  double sum = 0.0;
+  for (int j = 0; j < render::kJointCount; ++j) sum += (a.xyz_m[j] - b.xyz_m[j]).norm();
+  return 1000.0 * sum / render::kJointCount;
+}
+
+// Frames from a frame between two clicked frames to the forward track's start (the earlier clicked
+// frame) and to the backward track's (the later one).
+struct TrackDistances {
+  size_t forward = 0, backward = 0;
+};
+
+// Adds the backward track's fits to `done`: where both tracks reached a frame, the fit of the track
+// whose clicked frame is nearer is kept (the lower-energy one at equal distances), their
+// disagreement noted and, above max_disagreement_mm, flagged. Why not simply the lower energy: a
+// track's error grows with the distance from its clicked frame while, on noisy depth, the energy of
+// a drifted fit is often no higher (study B, docs/annotator.md: the lower-energy fit was the worse
+// one in 40 % of the frames where it came from the backward track). A backward fit kept
+// brings its labels (<id>.backward.png) to the frame's label file, atomically. Returns the
+// backward label files, to be removed once OUT is written.
+std::vector<std::string> merge_backward_track(std::map<size_t, RecordLine>& done,
+                                              const std::map<size_t, RecordLine>& backward,
+                                              const std::map<size_t, TrackDistances>& distances,
+                                              const std::vector<generator::DatasetFrame>& frames,
+                                              const std::string& labels_dir, double max_disagreement_mm) {
+  std::vector<std::string> backward_labels;
+  for (const auto& [pos, back] : backward) {
+    const std::string id = frames[pos].id;
+    if (back.first.labels) backward_labels.push_back(labels_dir + "/" + id + ".backward.png");
+    auto [it, only_backward] = done.emplace(pos, back);
+    AnnotationRecord& kept = it->second.first;
+    if (!only_backward) {
+      const double d = mean_joint_distance_mm(kept, back.first);
+      const TrackDistances& t = distances.at(pos);
+      if (t.backward < t.forward || (t.backward == t.forward && back.first.energy.total < kept.energy.total))
+        it->second = back;
+      kept.tracks_disagree_mm = d;
+      if (d > max_disagreement_mm) kept.flags.push_back(kFlagTracksDisagree);
+    }
+    if (kept.track == "backward" && kept.labels) {
+      const std::string file = labels_dir + "/" + id + ".png";
+      const std::string tmp = render::temporary_path(file);
+      fs::copy_file(labels_dir + "/" + id + ".backward.png", tmp, fs::copy_options::overwrite_existing);
+      render::commit_temporary(tmp, file);
+      kept.labels = fs::path(labels_dir).filename().string() + "/" + id + ".png";
+    }
+    it->second.second = record_to_json(kept).dump();
+  }
+  return backward_labels;
+}
 
 }  // namespace
 
@@ -131,6 +187,8 @@ void AnnotateRunOptions::validate() const {
     throw Error("--shape-frames " + std::to_string(shape_frames) + ": expected 1..100");
   if (!(temporal_weight >= 0.0 && std::isfinite(temporal_weight)))
     throw Error("temporal_weight = " + std::to_string(temporal_weight) + ": expected >= 0");
+  if (!(max_track_disagreement_mm > 0.0))
+    throw Error("--max-track-disagreement " + std::to_string(max_track_disagreement_mm) + ": expected > 0 mm");
   annotate.validate();
 }
 
@@ -279,6 +337,7 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
 
     // 3. The work list.
     std::vector<Task> tasks;
+    std::map<size_t, TrackDistances> track_distances;  // frames on two tracks
     auto has_input = [&](size_t pos) { return o.joints.empty() ? clicks_at.count(pos) > 0 : joints_at.count(pos) > 0; };
     if (!o.track) {
       for (size_t i = 0; i < frames.size(); ++i)
@@ -292,11 +351,21 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
         groups[it->second].push_back(i);
       }
       for (const auto& g : groups) {
-        auto first = std::find_if(g.begin(), g.end(), has_input);
-        if (first == g.end()) continue;
-        const size_t c = static_cast<size_t>(first - g.begin());
-        for (size_t k = c; k < g.size(); ++k) tasks.push_back({g[k], k > c ? std::optional<size_t>(g[k - 1]) : std::nullopt});
-        for (size_t k = c; k-- > 0;) tasks.push_back({g[k], g[k + 1]});
+        std::vector<size_t> clicked;  // positions within g
+        for (size_t k = 0; k < g.size(); ++k)
+          if (has_input(g[k])) clicked.push_back(k);
+        if (clicked.empty()) continue;
+        const size_t c = clicked.front();
+        for (size_t k = c; k < g.size(); ++k)
+          tasks.push_back({g[k], k > c ? std::optional<size_t>(g[k - 1]) : std::nullopt, false});
+        // Backward tracks: between consecutive clicked frames (two-way), then before the first one.
+        if (o.two_way)
+          for (size_t i = clicked.size(); i-- > 1;)
+            for (size_t k = clicked[i]; k-- > clicked[i - 1] + 1;) {
+              tasks.push_back({g[k], g[k + 1], true});
+              track_distances[g[k]] = {k - clicked[i - 1], clicked[i] - k};
+            }
+        for (size_t k = c; k-- > 0;) tasks.push_back({g[k], g[k + 1], true});
       }
     }
 
@@ -305,7 +374,9 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
     const std::string labels_dir = annotate.labels ? labels_dir_for(o.out) : "";
     summary.labels_dir = labels_dir;
     const json identity = identity_json(o, reader.info());
-    std::map<size_t, std::pair<AnnotationRecord, std::string>> done;  // pos -> record, its line
+    // pos -> record, its line: one map per track direction (untracked runs use `done` only).
+    std::map<size_t, RecordLine> done, done_backward;
+    auto done_for = [&](bool backward) -> std::map<size_t, RecordLine>& { return backward ? done_backward : done; };
     if (fs::exists(partial)) {
       std::ifstream in(partial);
       std::string line;
@@ -321,14 +392,17 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
           try {
             AnnotationRecord r = record_from_json(json::parse(line), partial + ":" + std::to_string(n));
             auto it = position.find(r.frame);
-            if (it != position.end()) done[it->second] = {std::move(r), line};
+            if (it != position.end()) {
+              const bool backward = r.track == "backward";
+              done_for(backward)[it->second] = {std::move(r), line};
+            }
           } catch (const std::exception&) {
             break;  // a torn last line from the interruption
           }
         }
       if (!same) fs::remove(partial);
     }
-    summary.resumed = done.size();
+    summary.resumed = done.size() + done_backward.size();
     if (!labels_dir.empty()) fs::create_directories(labels_dir);
     if (!fs::exists(partial)) {
       std::ofstream(partial, std::ios::trunc) << json{{"identity", identity}}.dump() << "\n";
@@ -338,7 +412,8 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
       {
         std::ofstream w(tmp, std::ios::trunc);
         w << json{{"identity", identity}}.dump() << "\n";
-        for (const auto& [pos, rec] : done) w << rec.second << "\n";
+        for (const auto* m : {&done, &done_backward})
+          for (const auto& [pos, rec] : *m) w << rec.second << "\n";
       }
       render::commit_temporary(tmp, partial);
     }
@@ -346,12 +421,16 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
     if (!append) throw Error(partial + ": cannot write");
 
     uint64_t already = 0;
-    for (const auto& t : tasks) already += done.count(t.pos);
+    for (const auto& t : tasks) already += done_for(t.backward).count(t.pos);
     generator::Progress progress("annotate", tasks.size(), already, o.progress);
     const auto fit_start = std::chrono::steady_clock::now();
     uint64_t computed = 0;
-    // The latest fit along the chain (tracking): a frame that fails keeps its predecessor's.
-    std::map<size_t, render::HandPose> chain_pose;
+    // The latest fit along each chain (tracking): a frame that fails keeps its predecessor's. A
+    // backward track starts from a frame of the forward one (a clicked frame).
+    std::map<size_t, render::HandPose> chain_pose, chain_backward;
+    auto chain_for = [&](bool backward) -> std::map<size_t, render::HandPose>& {
+      return backward ? chain_backward : chain_pose;
+    };
     for (const auto& task : tasks) {
       if (o.cancel && o.cancel->load()) {
         summary.stopped = "interrupted";
@@ -359,11 +438,15 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
       }
       std::optional<render::HandPose> previous;
       if (task.prev) {
-        auto it = chain_pose.find(*task.prev);
-        if (it != chain_pose.end()) previous = it->second;
+        if (auto it = chain_for(task.backward).find(*task.prev); it != chain_for(task.backward).end())
+          previous = it->second;
+        else if (auto jt = chain_pose.find(*task.prev); task.backward && jt != chain_pose.end())
+          previous = jt->second;
       }
-      if (auto it = done.find(task.pos); it != done.end()) {
-        chain_pose[task.pos] = it->second.first.pose;
+      auto& chain = chain_for(task.backward);
+      auto& done_here = done_for(task.backward);
+      if (auto it = done_here.find(task.pos); it != done_here.end()) {
+        chain[task.pos] = it->second.first.pose;
         continue;
       }
       const generator::DatasetFrame& f = frames[task.pos];
@@ -378,21 +461,24 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
       std::optional<FrameFit> fit = annotator.fit(in, &why);
       progress.add();
       if (!fit) {
-        if (previous) chain_pose[task.pos] = *previous;
+        if (previous) chain[task.pos] = *previous;
         ++summary.skipped;
         if (summary.skip_reasons.size() < 20) summary.skip_reasons.push_back(f.id + ": " + why);
         continue;
       }
+      if (fit->record.source == "tracked") fit->record.track = task.backward ? "backward" : "forward";
       if (!labels_dir.empty()) {
-        render::write_label_png(labels_dir + "/" + f.id + ".png", fit->labels);
-        fit->record.labels = fs::path(labels_dir).filename().string() + "/" + f.id + ".png";
+        // A backward fit's labels wait beside the forward one's until the better fit is chosen.
+        const std::string name = f.id + (task.backward ? ".backward.png" : ".png");
+        render::write_label_png(labels_dir + "/" + name, fit->labels);
+        fit->record.labels = fs::path(labels_dir).filename().string() + "/" + name;
       }
       const std::string line = record_to_json(fit->record).dump();
       append << line << "\n";
       append.flush();
       if (!append) throw Error(partial + ": write error");
-      chain_pose[task.pos] = fit->record.pose;
-      done[task.pos] = {std::move(fit->record), line};
+      chain[task.pos] = fit->record.pose;
+      done_here[task.pos] = {std::move(fit->record), line};
       ++computed;
     }
     progress.finish();
@@ -400,6 +486,9 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
     const double fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
     summary.frames_per_second = computed > 0 && fit_seconds > 0 ? computed / fit_seconds : 0.0;
     if (!summary.stopped.empty()) return;
+
+    const std::vector<std::string> backward_labels =
+        merge_backward_track(done, done_backward, track_distances, frames, labels_dir, o.max_track_disagreement_mm);
 
     // 4. OUT in frame order, atomically.
     const std::string tmp = render::temporary_path(o.out);
@@ -420,6 +509,7 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
     }
     render::commit_temporary(tmp, o.out);
     fs::remove(partial);
+    for (const auto& l : backward_labels) fs::remove(l);
     summary.complete = true;
   });
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

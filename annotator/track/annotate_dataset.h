@@ -16,8 +16,14 @@
 //      each sequence (the dataset's `sequence` ids; frames without one form a single sequence in
 //      file order) holding at least one clicked frame is fitted from its first clicked frame to its
 //      end, each frame seeded by the previous frame's fit plus its own clicks' NN matches, then
-//      backwards from there to the sequence's start. Frames whose energy or click residual is high
-//      are flagged (annotation_record.h) for a person to correct.
+//      backwards from there to the sequence's start. Two-way (the default): the frames between two
+//      clicked frames are also tracked backwards from the later one, so each has two fits, one per
+//      direction; the one whose clicked frame is nearer is kept (the lower-energy one at equal
+//      distances), and where they disagree by more than max_track_disagreement_mm (mean joint
+//      distance) the frame is flagged "tracks-disagree": a drifted track rarely drifts the same way
+//      from both ends, while the fit energy of a drifted fit on noisy depth is often no higher than
+//      a good one's. Frames whose energy or click
+//      residual is high are flagged too (annotation_record.h), for a person to correct.
 //   4. Output: OUT (JSONL, one annotation_record.h line per fitted frame, in frame order) and the
 //      transferred part labels as 8-bit PNGs in OUT's folder: <stem>.labels/<id>.png (the dataset
 //      itself is left untouched, so read-only captures and shared datasets can be annotated).
@@ -64,6 +70,9 @@ struct AnnotateRunOptions {
   bool measure_centre_offsets = true;
   // Tracking: the temporal term's weight (pose_fitter.h, per mm of joint motion) for tracked runs.
   double temporal_weight = 0.05;
+  // Tracking: also track backwards between clicked frames (step 3 above); false = one track.
+  bool two_way = true;
+  double max_track_disagreement_mm = 10.0;  // flag where the two tracks' fits differ more, mm
 
   void validate() const;  // throws Error naming the option (--data, --clicks, ...)
 };

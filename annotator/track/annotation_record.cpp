@@ -58,7 +58,8 @@ std::vector<std::string> strings(const json& j, const char* key, const std::stri
 
 bool AnnotationRecord::flagged() const {
   for (const auto& f : flags)
-    if (f == kFlagHighEnergy || f == kFlagHighClickResidual || f == kFlagSmallHand) return true;
+    if (f == kFlagHighEnergy || f == kFlagHighClickResidual || f == kFlagSmallHand || f == kFlagTracksDisagree)
+      return true;
   return false;
 }
 
@@ -68,6 +69,8 @@ json record_to_json(const AnnotationRecord& r) {
   j["frame"] = r.frame;
   j["index"] = r.index;
   j["source"] = r.source;
+  j["track"] = r.track.empty() ? json(nullptr) : json(r.track);
+  j["tracks_disagree_mm"] = r.tracks_disagree_mm ? json(*r.tracks_disagree_mm) : json(nullptr);
   j["xyz_m"] = points(r.xyz_m);
   j["uvd"] = points(r.uvd);
   j["pose"] = render::pose_to_json(r.pose);
@@ -99,6 +102,14 @@ AnnotationRecord record_from_json(const json& j, const std::string& where) {
   if (!source.is_string() || (source != "clicks" && source != "tracked" && source != "joints"))
     fail(where, "source " + source.dump() + ": expected clicks, tracked or joints");
   r.source = source.get<std::string>();
+  // Optional (files written before two-way tracking have neither).
+  if (j.contains("track") && !j["track"].is_null()) {
+    if (j["track"] != "forward" && j["track"] != "backward")
+      fail(where, "track " + j["track"].dump() + ": expected forward, backward or null");
+    r.track = j["track"].get<std::string>();
+  }
+  if (j.contains("tracks_disagree_mm") && !j["tracks_disagree_mm"].is_null())
+    r.tracks_disagree_mm = num(j["tracks_disagree_mm"], "tracks_disagree_mm", where);
   read_points(j, "xyz_m", where, r.xyz_m);
   read_points(j, "uvd", where, r.uvd);
   r.pose = render::pose_from_json(at(j, "pose", where), where + ": pose");

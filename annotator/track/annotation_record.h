@@ -4,6 +4,10 @@
 //   {"frame": "00000042", "index": 42,
 //    "source": "clicks" | "tracked" | "joints",   how the frame was fitted: its own clicks, only the
 //                                                  previous frame's fit (tracking), or IK from joints
+//    "track": "forward" | "backward" | null,       tracked frames: the track the fit comes from (where
+//                                                  both reached the frame, the one from the nearer click)
+//    "tracks_disagree_mm": d | null,               where two tracks reached the frame: the mean joint
+//                                                  distance between their fits (annotate_dataset.h)
 //    "xyz_m": [[x, y, z] x 21],  "uvd": [[u, v, d] x 21],   canonical joints: m camera frame; px, px, mm
 //    "pose": {...}, "shape": {...},                render/hand/pose_io.h forms
 //    "energy": {"total": E, "depth": mm/px, "click3d": mm, "click2d": px, "limits": deg,
@@ -38,6 +42,7 @@ inline constexpr const char* kFlagHighClickResidual = "high-click-residual";  //
 inline constexpr const char* kFlagMissingDepth = "visible-click-without-depth";  // a click was demoted
 inline constexpr const char* kFlagOutlierClick = "outlier-click";  // a 3D click was off the NN match
 inline constexpr const char* kFlagSmallHand = "small-segmentation";        // few hand pixels found
+inline constexpr const char* kFlagTracksDisagree = "tracks-disagree";  // forward and backward fits differ
 
 struct NnSummary {
   int index = -1;        // pose database index of the chosen match
@@ -49,6 +54,8 @@ struct AnnotationRecord {
   std::string frame;     // dataset frame id
   uint64_t index = 0;    // global frame index
   std::string source = "clicks";  // clicks | tracked | joints
+  std::string track;              // tracked frames: "forward" | "backward"; else ""
+  std::optional<double> tracks_disagree_mm;
   std::array<Eigen::Vector3d, render::kJointCount> xyz_m{};
   std::array<Eigen::Vector3d, render::kJointCount> uvd{};
   render::HandPose pose;
@@ -61,7 +68,7 @@ struct AnnotationRecord {
   std::vector<std::string> warnings;
   std::optional<std::string> labels;  // relative to the annotations file's folder
 
-  // A review flag is set: high-energy, high-click-residual or small-segmentation. The other flags
+  // A review flag is set: high-energy, high-click-residual, small-segmentation or tracks-disagree. The other flags
   // (visible-click-without-depth, outlier-click) note what was done with a click; their warnings say which.
   bool flagged() const;
 };

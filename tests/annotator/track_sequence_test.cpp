@@ -1,8 +1,10 @@
 // Tracking through a sequence and the dataset run (annotator/track/annotate_dataset.h).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "annotator/click/simulated_clicks.h"
 #include "annotator/track/annotate_dataset.h"
@@ -71,6 +73,98 @@ TEST(TrackSequence, SparseClicksTrackTheWholeSequenceWithinTolerance) {
     EXPECT_GT(cv::countNonZero(labels), 500) << r.frame;
   }
   EXPECT_LT(sum / records.size(), 10.0);
+}
+
+TEST(TrackSequence, TwoWayTracksKeepTheFitFromTheNearerClickAndFlagWhereTheyDisagree) {
+  TempDir dir;
+  SimulatedClickOptions so;
+  so.every = 4;  // frames 0, 4, 8 of 12: 1-3 and 5-7 lie between clicked frames, 9-11 after the last
+  write_clicks_file(dir / "clicks.jsonl", simulate_clicks(testing::sequence_fixture().data, so));
+  std::filesystem::create_directories(dir / "one");
+  std::filesystem::create_directories(dir / "two");
+  AnnotateRunOptions one = fast_run(dir / "clicks.jsonl", dir / "one/ann.jsonl");
+  one.track = true;
+  one.two_way = false;
+  annotate_dataset(one);
+  AnnotateRunOptions two = one;
+  two.out = dir / "two/ann.jsonl";
+  two.two_way = true;
+  two.max_track_disagreement_mm = 1.0;
+  const AnnotateSummary s = annotate_dataset(two);
+  EXPECT_EQ(s.fitted, 12u);
+  const auto forward = read_annotations(one.out), both = read_annotations(two.out);
+  ASSERT_EQ(forward.size(), 12u);
+  ASSERT_EQ(both.size(), 12u);
+  int backward_kept = 0;
+  for (size_t i = 0; i < both.size(); ++i) {
+    const AnnotationRecord &f = forward[i], &b = both[i];
+    ASSERT_EQ(f.frame, b.frame);
+    const int k = std::stoi(b.frame);
+    const bool between = k % 4 != 0 && k < 8;
+    if (k % 4 == 0) {
+      EXPECT_EQ(b.source, "clicks");
+      EXPECT_EQ(b.track, "");
+    } else {
+      EXPECT_EQ(f.track, "forward") << b.frame;
+    }
+    if (between) {
+      // The forward track is the same in both runs. Frames 1 and 5 are nearer the forward track's
+      // clicked frame, 3 and 7 the backward one's, 2 and 6 halfway: the lower energy of the two.
+      ASSERT_TRUE(b.tracks_disagree_mm) << b.frame;
+      EXPECT_EQ(b.track, k % 4 == 1 ? "forward" : k % 4 == 3 ? "backward" : b.track) << b.frame;
+      if (k % 4 == 2) EXPECT_LE(b.energy.total, f.energy.total) << b.frame;
+      const bool flagged = std::count(b.flags.begin(), b.flags.end(), kFlagTracksDisagree) > 0;
+      EXPECT_EQ(flagged, *b.tracks_disagree_mm > 1.0) << b.frame << ": " << *b.tracks_disagree_mm << " mm";
+      EXPECT_EQ(flagged, b.flagged() || flagged);
+      backward_kept += b.track == "backward";
+      if (b.track == "forward") EXPECT_EQ(b.xyz_m, f.xyz_m) << b.frame;
+    } else {
+      EXPECT_FALSE(b.tracks_disagree_mm) << b.frame;
+      EXPECT_EQ(record_to_json(b), record_to_json(f)) << b.frame;
+    }
+    ASSERT_TRUE(b.labels);
+    EXPECT_EQ(*b.labels, "ann.labels/" + b.frame + ".png");
+    EXPECT_TRUE(std::filesystem::exists(dir / ("two/" + *b.labels)));
+  }
+  EXPECT_GE(backward_kept, 2);
+  for (const auto& e : std::filesystem::directory_iterator(dir / "two/ann.labels"))
+    EXPECT_EQ(e.path().string().find(".backward."), std::string::npos) << e.path();
+}
+
+TEST(TrackSequence, TwoWayTrackingResumesToTheSameBytes) {
+  TempDir dir;
+  SimulatedClickOptions so;
+  so.every = 4;
+  write_clicks_file(dir / "clicks.jsonl", simulate_clicks(testing::sequence_fixture().data, so));
+  std::filesystem::create_directories(dir / "a");
+  std::filesystem::create_directories(dir / "b");
+  AnnotateRunOptions a = fast_run(dir / "clicks.jsonl", dir / "a/ann.jsonl");
+  a.track = true;
+  annotate_dataset(a);
+  // Interrupted on the backward track (the 12 forward fits and one backward fit are in the partial
+  // file: 14 lines with its identity line), then run again.
+  AnnotateRunOptions b = a;
+  b.out = dir / "b/ann.jsonl";
+  std::atomic<bool> stop{false}, finished{false};
+  b.cancel = &stop;
+  std::thread watcher([&] {
+    while (!finished) {
+      std::ifstream in(b.out + ".partial");
+      if (std::count(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>(), '\n') >= 14) stop = true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  const AnnotateSummary first = annotate_dataset(b);
+  finished = true;
+  watcher.join();
+  EXPECT_EQ(first.stopped, "interrupted");
+  b.cancel = nullptr;
+  const AnnotateSummary second = annotate_dataset(b);
+  EXPECT_TRUE(second.complete);
+  EXPECT_GE(second.resumed, 13u);
+  EXPECT_LT(second.resumed, 18u);
+  EXPECT_TRUE(slurp(dir / "a/ann.jsonl") == slurp(dir / "b/ann.jsonl"));
+  EXPECT_TRUE(slurp(dir / "a/ann.labels/00000006.png") == slurp(dir / "b/ann.labels/00000006.png"));
 }
 
 TEST(TrackSequence, AFrameThatDoesNotShowTheTrackedHandIsFlagged) {
