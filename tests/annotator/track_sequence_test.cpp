@@ -35,6 +35,13 @@ AnnotateRunOptions fast_run(const std::string& clicks, const std::string& out) {
   return o;
 }
 
+// Simulated clicks on every `every`-th frame of the fixture (frames 0, every, 2 every, ...).
+void write_clicks_every(const std::string& path, int every) {
+  SimulatedClickOptions so;
+  so.every = every;
+  write_clicks_file(path, simulate_clicks(testing::sequence_fixture().data, so));
+}
+
 std::map<std::string, std::array<Eigen::Vector3d, render::kJointCount>> truth() {
   generator::DatasetReader r(testing::sequence_fixture().data);
   std::map<std::string, std::array<Eigen::Vector3d, render::kJointCount>> t;
@@ -50,9 +57,7 @@ double mean_error_mm(const AnnotationRecord& r, const std::array<Eigen::Vector3d
 
 TEST(TrackSequence, SparseClicksTrackTheWholeSequenceWithinTolerance) {
   TempDir dir;
-  SimulatedClickOptions so;
-  so.every = 4;  // frames 0, 4, 8 of 12
-  write_clicks_file(dir / "clicks.jsonl", simulate_clicks(testing::sequence_fixture().data, so));
+  write_clicks_every(dir / "clicks.jsonl", 4);  // frames 0, 4, 8 of 12
   AnnotateRunOptions o = fast_run(dir / "clicks.jsonl", dir / "ann.jsonl");
   o.track = true;
   const AnnotateSummary s = annotate_dataset(o);
@@ -77,9 +82,7 @@ TEST(TrackSequence, SparseClicksTrackTheWholeSequenceWithinTolerance) {
 
 TEST(TrackSequence, TwoWayTracksKeepTheFitFromTheNearerClickAndFlagWhereTheyDisagree) {
   TempDir dir;
-  SimulatedClickOptions so;
-  so.every = 4;  // frames 0, 4, 8 of 12: 1-3 and 5-7 lie between clicked frames, 9-11 after the last
-  write_clicks_file(dir / "clicks.jsonl", simulate_clicks(testing::sequence_fixture().data, so));
+  write_clicks_every(dir / "clicks.jsonl", 4);  // frames 0, 4, 8 of 12: 1-3 and 5-7 lie between clicked frames, 9-11 after the last
   std::filesystem::create_directories(dir / "one");
   std::filesystem::create_directories(dir / "two");
   AnnotateRunOptions one = fast_run(dir / "clicks.jsonl", dir / "one/ann.jsonl");
@@ -133,9 +136,7 @@ TEST(TrackSequence, TwoWayTracksKeepTheFitFromTheNearerClickAndFlagWhereTheyDisa
 
 TEST(TrackSequence, TwoWayTrackingResumesToTheSameBytes) {
   TempDir dir;
-  SimulatedClickOptions so;
-  so.every = 4;
-  write_clicks_file(dir / "clicks.jsonl", simulate_clicks(testing::sequence_fixture().data, so));
+  write_clicks_every(dir / "clicks.jsonl", 4);
   std::filesystem::create_directories(dir / "a");
   std::filesystem::create_directories(dir / "b");
   AnnotateRunOptions a = fast_run(dir / "clicks.jsonl", dir / "a/ann.jsonl");
@@ -194,9 +195,7 @@ TEST(TrackSequence, AFrameThatDoesNotShowTheTrackedHandIsFlagged) {
 
 TEST(TrackSequence, SameSeedSameBytesAtAnyThreadCountAndAfterResume) {
   TempDir dir;
-  SimulatedClickOptions so;
-  so.every = 6;
-  write_clicks_file(dir / "clicks.jsonl", simulate_clicks(testing::sequence_fixture().data, so));
+  write_clicks_every(dir / "clicks.jsonl", 6);
   std::filesystem::create_directories(dir / "a");
   std::filesystem::create_directories(dir / "b");
   std::filesystem::create_directories(dir / "d");
