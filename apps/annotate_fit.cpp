@@ -1,9 +1,13 @@
 // handforge annotate fit: annotate a dataset's frames from clicks (or 3D joints), optionally tracking.
+#include <filesystem>
 #include <iostream>
 
 #include "annotator/track/annotate_dataset.h"
 #include "apps/cancel_on_interrupt.h"
 #include "apps/verb.h"
+#include "estimator/eval/hand_segmenter.h"
+#include "generator/dataset/dataset_info.h"
+#include "generator/formats/layout_io.h"
 #include "render/error.h"
 
 namespace handforge::apps {
@@ -13,7 +17,7 @@ using namespace handforge::annotator;
 
 struct FitArgs {
   AnnotateRunOptions options;
-  std::string starting_frame;
+  std::string starting_frame, segment_model;
   bool quiet = false, clean = false, no_labels = false, forward_only = false;
 };
 
@@ -83,6 +87,9 @@ const Verb annotate_fit_verb("annotate fit", [](CLI::App& annotate) {
       ->default_val(f.max_click3d_mm);
   cmd->add_option("--max-click-px", f.max_click2d_px, "Flag frames whose fit is farther from the occluded clicks, px")
       ->default_val(f.max_click2d_px);
+  cmd->add_option("--segment-model", a->segment_model,
+                  "Segmentation forest ('handforge train --kind segmentation') applied before the blob and its wrist cut: "
+                  "pixels it calls non-hand are removed first (scenes where the hand touches other objects)");
   cmd->add_flag("--no-labels", a->no_labels, "Do not render and transfer part-label maps");
   cmd->add_flag("--clean", a->clean, "Fit the clean depth even where a frame has a noisy one (synthetic datasets)");
   cmd->add_flag("--quiet", a->quiet, "No progress and no summary");
@@ -91,6 +98,14 @@ const Verb annotate_fit_verb("annotate fit", [](CLI::App& annotate) {
     if (!a->starting_frame.empty()) o.starting_frame = a->starting_frame;
     o.noisy = !a->clean;
     o.two_way = !a->forward_only;
+    if (!a->segment_model.empty()) {
+      if (std::error_code ec; !std::filesystem::is_regular_file(a->segment_model, ec))
+        throw Error("--segment-model " + a->segment_model + ": no such file (a model of 'handforge train --kind segmentation')");
+      const auto s = estimator::HandSegmentation::from_name(a->segment_model, "--segment-model");
+      o.annotate.foreground = s.custom;
+      o.annotate.foreground_name =
+          "segmentation forest " + a->segment_model + " " + generator::fnv1a64_hex(generator::read_file_bytes(a->segment_model));
+    }
     o.annotate.labels = !a->no_labels;
     o.progress = !a->quiet;
     const AnnotateSummary s = [&] {

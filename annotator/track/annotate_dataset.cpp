@@ -107,7 +107,8 @@ json identity_json(const AnnotateRunOptions& o, const generator::DatasetInfo& in
             {"nn_seeds", a.nn_seeds},
             {"nn_k", a.nn.k},
             {"thresholds", {a.max_energy, a.max_depth_energy, a.max_click3d_mm, a.max_click2d_px, a.min_hand_pixels}},
-            {"labels", a.labels}};
+            {"labels", a.labels},
+            {"foreground", a.foreground_name}};
   return j;
 }
 

@@ -76,6 +76,16 @@ FrameAnnotator::FrameAnnotator(const render::HandModel& model, const render::Han
 
 FrameAnnotator::~FrameAnnotator() = default;
 
+generator::SegmentationResult FrameAnnotator::segment(const cv::Mat1f& depth,
+                                                     const generator::SegmentationHints& hints) const {
+  if (!options_.foreground) return generator::segment_hand(depth, camera_, options_.segmentation, hints);
+  const cv::Mat1f hand = options_.foreground(depth, camera_);
+  if (hand.size() != depth.size())
+    throw Error(options_.foreground_name + ": returned a " + std::to_string(hand.cols) + "x" + std::to_string(hand.rows) +
+                " image for a " + std::to_string(depth.cols) + "x" + std::to_string(depth.rows) + " frame");
+  return generator::segment_hand(hand, camera_, options_.segmentation, hints);
+}
+
 std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* why) {
   if (in.depth.cols != camera_.width || in.depth.rows != camera_.height)
     throw Error("frame " + in.frame + ": depth is " + std::to_string(in.depth.cols) + "x" + std::to_string(in.depth.rows) +
@@ -114,7 +124,7 @@ std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* w
     r.source = "joints";
     r.pose = fitted.pose;
     const auto joints = fitted_joints(model_, shape_, r.pose);
-    const generator::SegmentationResult seg = generator::segment_hand(in.depth, camera_, options_.segmentation, hints_from(joints));
+    const generator::SegmentationResult seg = segment(in.depth, hints_from(joints));
     target.depth = seg.filled_depth;
     for (int j = 0; j < render::kJointCount; ++j) target.joints_xyz[j] = (*in.joints)[j];
     finish(in, target, seg.mask, obs, out);
@@ -151,7 +161,7 @@ std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* w
                                      : "no pose database given");
   r.source = in.clicks && obs.count(JointClick::kNone) < render::kJointCount ? "clicks" : "tracked";
 
-  const generator::SegmentationResult seg = generator::segment_hand(in.depth, camera_, options_.segmentation, hints_from(*estimate));
+  const generator::SegmentationResult seg = segment(in.depth, hints_from(*estimate));
   target.depth = seg.filled_depth;
   const PoseFitResult fitted = fitter_->fit(target, seeds);
   out.fit = fitted.summary;

@@ -5,6 +5,7 @@
 // joints, energy, review flags -> the fitted model's labels transferred to the real foreground
 // (annotator/transfer/). In joints mode (IK, thesis §7.7) the pose comes from fit_ik on given 3D
 // joints instead, and the energy is evaluated at it.
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -16,10 +17,10 @@
 #include "annotator/fit/ik_fit.h"
 #include "annotator/fit/pose_fitter.h"
 #include "annotator/nn/nn_fit.h"
-#include "generator/segment/hand_segmentation.h"
 #include "annotator/track/annotation_record.h"
 #include "annotator/transfer/label_transfer.h"
 #include "generator/posedb/pose_database.h"
+#include "generator/segment/hand_segmentation.h"
 #include "render/hand/hand_mesh.h"
 #include "render/raycast/hand_renderer.h"
 
@@ -28,6 +29,13 @@ namespace handforge::annotator {
 struct AnnotateOptions {
   ClickObservationOptions clicks;
   generator::SegmentationOptions segmentation;
+  // Optional learned hand / non-hand segmentation run before the blob and its wrist cut: the depth
+  // it returns (non-hand pixels 0) is what the blob is found in. The caller supplies it, e.g. the
+  // segmentation forest (estimator/segmentation, thesis §7.6.2) through `annotate fit
+  // --segment-model`; the annotator itself does not depend on the estimators (DESIGN.md §1).
+  // Clicks still read the raw depth. foreground_name identifies it (resume, reports).
+  std::function<cv::Mat1f(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera)> foreground;
+  std::string foreground_name;
   NnFitOptions nn;
   PoseFitOptions fit;             // PSO: 64 x 30 (FORTH) by default
   IkOptions ik;                   // joints mode and the starting frame's shape
@@ -81,6 +89,8 @@ class FrameAnnotator {
   const render::HandShape& shape() const { return shape_; }
 
  private:
+  // The learned foreground (options.foreground) if any, then the blob and its wrist cut.
+  generator::SegmentationResult segment(const cv::Mat1f& depth, const generator::SegmentationHints& hints) const;
   void finish(const FrameInput& input, const FitTarget& target, const cv::Mat1b& foreground,
               const ClickObservations& obs, FrameFit& out);
 

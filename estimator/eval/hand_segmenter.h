@@ -34,6 +34,7 @@ enum class SegmentationKind { kLabels, kBlob, kNone, kCustom };
 struct HandSegmentation {
   SegmentationKind kind = SegmentationKind::kLabels;
   generator::SegmentationOptions blob = live_blob_options();  // kBlob
+  bool refine_blob = true;   // kBlob with its wrist cut: cut again at the estimate (segment_and_estimate)
   Segmenter custom;          // kCustom
   std::string custom_name;   // kCustom: what it is, for reports ("segmentation forest seg.hfm")
 
@@ -59,7 +60,6 @@ struct HandSegmentation {
   // wrist -> MCPs, instead of the blob's principal axis), and the hand is estimated again from that.
   SegmentedEstimate segment_and_estimate(const Estimator& estimator, const cv::Mat1f& depth_m, const cv::Mat1b& labels,
                                          const render::CameraIntrinsics& camera) const;
-  bool refine_blob = true;
 };
 
 }  // namespace handforge::estimator

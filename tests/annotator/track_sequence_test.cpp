@@ -168,6 +168,30 @@ TEST(TrackSequence, TwoWayTrackingResumesToTheSameBytes) {
   EXPECT_TRUE(slurp(dir / "a/ann.labels/00000006.png") == slurp(dir / "b/ann.labels/00000006.png"));
 }
 
+TEST(TrackSequence, ALearnedForegroundRunsBeforeTheBlob) {
+  TempDir dir;
+  write_clicks_every(dir / "clicks.jsonl", 6);
+  for (const char* sub : {"plain", "same", "blank"}) std::filesystem::create_directories(dir / sub);
+  AnnotateRunOptions plain = fast_run(dir / "clicks.jsonl", dir / "plain/ann.jsonl");
+  annotate_dataset(plain);
+  // A foreground that keeps every pixel changes nothing; one that keeps none leaves no hand.
+  AnnotateRunOptions same = fast_run(dir / "clicks.jsonl", dir / "same/ann.jsonl");
+  same.annotate.foreground = [](const cv::Mat1f& depth, const render::CameraIntrinsics&) { return depth.clone(); };
+  same.annotate.foreground_name = "identity";
+  annotate_dataset(same);
+  EXPECT_TRUE(slurp(dir / "plain/ann.jsonl") == slurp(dir / "same/ann.jsonl"));
+  AnnotateRunOptions blank = fast_run(dir / "clicks.jsonl", dir / "blank/ann.jsonl");
+  blank.annotate.foreground = [](const cv::Mat1f& depth, const render::CameraIntrinsics&) {
+    return cv::Mat1f(depth.size(), 0.0f);
+  };
+  blank.annotate.foreground_name = "nothing";
+  annotate_dataset(blank);
+  const auto records = read_annotations(blank.out);
+  ASSERT_FALSE(records.empty());
+  for (const auto& r : records)
+    EXPECT_NE(std::find(r.flags.begin(), r.flags.end(), kFlagSmallHand), r.flags.end()) << r.frame;
+}
+
 TEST(TrackSequence, AFrameThatDoesNotShowTheTrackedHandIsFlagged) {
   TempDir dir;
   // A copy of the fixture whose frame 6 shows another hand pose: frame 6's depth replaced by frame 0's
