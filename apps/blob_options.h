@@ -17,8 +17,8 @@ struct BlobOptions {
     cmd.add_option("--band", band_mm, "Blob segmentation: depth band kept behind the nearest point (mm)")
         ->capture_default_str();
     cmd.add_option("--hand-length", hand_length_mm,
-                   "Blob segmentation: the wrist cut keeps this length (mm) from the hand's end along the blob's "
-                   "principal axis, removing the forearm; 0 = no cut")
+                   "Blob segmentation: the first wrist cut keeps this length (mm) from the hand's end along the "
+                   "blob's principal axis, then the first estimate's wrist cuts again (the forearm removed); 0 = no cut")
         ->capture_default_str();
   }
 
