@@ -115,12 +115,18 @@ TEST(TrackSequence, TwoWayTracksKeepTheFitFromTheNearerClickAndFlagWhereTheyDisa
       // clicked frame, 3 and 7 the backward one's, 2 and 6 halfway: the lower energy of the two.
       ASSERT_TRUE(b.tracks_disagree_mm) << b.frame;
       EXPECT_EQ(b.track, k % 4 == 1 ? "forward" : k % 4 == 3 ? "backward" : b.track) << b.frame;
-      if (k % 4 == 2) EXPECT_LE(b.energy.total, f.energy.total) << b.frame;
+      if (k % 4 == 2) {
+        EXPECT_LE(b.energy.total, f.energy.total) << b.frame;
+      }
       const bool flagged = std::count(b.flags.begin(), b.flags.end(), kFlagTracksDisagree) > 0;
       EXPECT_EQ(flagged, *b.tracks_disagree_mm > 1.0) << b.frame << ": " << *b.tracks_disagree_mm << " mm";
-      EXPECT_EQ(flagged, b.flagged() || flagged);
+      if (flagged) {
+        EXPECT_TRUE(b.flagged()) << b.frame;  // a review flag
+      }
       backward_kept += b.track == "backward";
-      if (b.track == "forward") EXPECT_EQ(b.xyz_m, f.xyz_m) << b.frame;
+      if (b.track == "forward") {
+        EXPECT_EQ(b.xyz_m, f.xyz_m) << b.frame;
+      }
     } else {
       EXPECT_FALSE(b.tracks_disagree_mm) << b.frame;
       EXPECT_EQ(record_to_json(b), record_to_json(f)) << b.frame;
