@@ -37,7 +37,8 @@ EstimateBenchmarkResult run_estimate_benchmark(const Estimator& estimator, const
       if (!f.files.label) throw Error(where + ": frame " + f.id + " has no label map, expected one for --segment labels");
       labels = render::read_label_png(reader.path(*f.files.label));
     }
-    frames.push_back(o.segmentation.apply(d, labels, camera));
+    // The hand eval and run estimate from (for the blob: cut again at a first estimate; not timed).
+    frames.push_back(o.segmentation.segment_and_estimate(estimator, d, labels, camera).segmented);
   }
   if (frames.empty()) throw Error(reader.frames_path() + ": no frames to benchmark");
 
