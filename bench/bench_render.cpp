@@ -13,6 +13,7 @@
 #include "render/error.h"
 #include "render/hand/default_model.h"
 #include "render/hand/skinning.h"
+#include "render/noise/apply_noise.h"
 #include "render/raycast/coverage.h"
 #include "render/raycast/hand_renderer.h"
 #include "render/raycast/primitive_meshes.h"
@@ -174,6 +175,49 @@ BENCHMARK(BM_RaysOnly)
     ->Args({static_cast<int>(TraceMode::kSingle), 1})
     ->Args({static_cast<int>(TraceMode::kTile4x4), 0})
     ->Args({static_cast<int>(TraceMode::kSingle), 0})
+    ->Unit(benchmark::kMicrosecond);
+
+// The sensor noise of one generated frame (issue 4: generation >= 400 frames/s with noise), one
+// core, on the renders of BM_RenderFrame. Args: noise kind (1 = structured light, 2 = time of
+// flight, noise_model.h), scene (0 = hand alone, 1 = forearm + background plane at 0.8 m).
+// Counter edge_px: depth-edge pixels per frame (time of flight casts supersample^2 rays at each).
+void BM_NoiseFrame(benchmark::State& state) {
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const CameraIntrinsics camera = camera_of(320);
+  NoiseModel noise;
+  noise.kind = static_cast<NoiseKind>(state.range(0));
+  HandRenderer renderer(model());
+  HandRenderOptions options;
+  options.render.threads = 1;
+  options.render.normals = noise.kind == NoiseKind::kTimeOfFlight;
+  options.noise_queries = noise.kind == NoiseKind::kStructuredLight;
+  if (state.range(1) != 0) {
+    options.background_depth_m = 0.8;
+    options.forearm = ForearmParams{0.25, 10.0, 0.0};
+  }
+  std::vector<HandRenderResult> frames;
+  for (int k = 0; k < 8; ++k) frames.push_back(renderer.render(poses()[k], std::nullopt, camera, options));
+  long edge_px = 0;
+  for (const HandRenderResult& f : frames) edge_px += cv::countNonZero(depth_edge_mask(f.image.depth, 0.015));
+  size_t i = 0;
+  for (auto _ : state) {
+    // The scene query answers for the last render: render the frame again untimed.
+    state.PauseTiming();
+    const HandRenderResult r = renderer.render(poses()[i % 8], std::nullopt, camera, options);
+    state.ResumeTiming();
+    const cv::Mat1f noisy = apply_noise(noise, camera, r.image.depth, r.image.labels, r.image.normals,
+                                        &renderer.scene(), 1, i++);
+    benchmark::DoNotOptimize(noisy.data);
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["edge_px"] = static_cast<double>(edge_px) / 8.0;
+}
+BENCHMARK(BM_NoiseFrame)
+    ->ArgNames({"kind", "scene"})
+    ->Args({static_cast<int>(NoiseKind::kStructuredLight), 0})
+    ->Args({static_cast<int>(NoiseKind::kStructuredLight), 1})
+    ->Args({static_cast<int>(NoiseKind::kTimeOfFlight), 0})
+    ->Args({static_cast<int>(NoiseKind::kTimeOfFlight), 1})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

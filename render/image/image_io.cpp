@@ -102,17 +102,20 @@ cv::Mat_<uint16_t> depth_to_millimetres(const cv::Mat1f& depth_m, const std::str
   for (int v = 0; v < depth_m.rows; ++v) {
     const float* d = depth_m.ptr<float>(v);
     uint16_t* o = mm.ptr<uint16_t>(v);
+    // Two branch-free passes, so both vectorise (every generated frame writes two depth images).
+    bool bad = false;
+    for (int u = 0; u < depth_m.cols; ++u) bad |= !(d[u] >= 0.0f && d[u] < INFINITY);
+    if (bad)
+      for (int u = 0; u < depth_m.cols; ++u)
+        if (!(d[u] >= 0.0f && d[u] < INFINITY))
+          throw Error(what + ": depth " + std::to_string(d[u]) + " at pixel (" + std::to_string(u) + ", " +
+                      std::to_string(v) + "), expected finite >= 0 m (0 = missing)");
     for (int u = 0; u < depth_m.cols; ++u) {
-      const float z = d[u];
-      if (!std::isfinite(z) || z < 0.0f)
-        throw Error(what + ": depth " + std::to_string(z) + " at pixel (" + std::to_string(u) + ", " +
-                    std::to_string(v) + "), expected finite >= 0 m (0 = missing)");
-      if (z == 0.0f) {
-        o[u] = 0;
-        continue;
-      }
-      const double r = std::round(static_cast<double>(z) * 1000.0);
-      o[u] = static_cast<uint16_t>(std::clamp(r, 1.0, 65535.0));
+      // round(z * 1000) clamped to 1..65535, 0 kept for missing: for x = z * 1000 >= 1, x + 0.5 is
+      // exact, so truncating it is std::round; below 1 both give 0 or 1 and the clamp makes it 1.
+      const double x = std::min(static_cast<double>(d[u]) * 1000.0 + 0.5, 65535.0);
+      const uint16_t r = static_cast<uint16_t>(std::max(static_cast<int>(x), 1));
+      o[u] = d[u] == 0.0f ? uint16_t{0} : r;
     }
   }
   return mm;

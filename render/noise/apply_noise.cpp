@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "render/error.h"
 #include "render/noise/frame_rng.h"
@@ -40,29 +41,40 @@ cv::Mat1f sanitize_depth(const cv::Mat1f& depth) {
   return out;
 }
 
+namespace {
+// 255 when a and b are on two sides of an edge: exactly one of them valid, or both valid and further
+// apart than jump. Branch-free, so the row loops below vectorise (the mask runs on every pixel of
+// every noisy frame, twice for structured light).
+inline uchar differ(float a, float b, double jump) {
+  const bool va = a > 0.0f, vb = b > 0.0f;
+  const bool far = std::abs(static_cast<double>(b) - static_cast<double>(a)) > jump;
+  return static_cast<uchar>(-static_cast<int>((va != vb) | (va & far)));
+}
+}  // namespace
+
 cv::Mat1b depth_edge_mask(const cv::Mat1f& depth, double jump_m) {
   cv::Mat1b edge(depth.size(), uchar{0});
   const int w = depth.cols, h = depth.rows;
-  const double jump = jump_m;
-  // An edge between a and b: exactly one of them valid, or both valid and further apart than jump.
-  auto differ = [jump](float a, float b) {
-    return (a > 0.0f) != (b > 0.0f) || (a > 0.0f && std::abs(static_cast<double>(b) - a) > jump);
-  };
-  // Each unordered neighbour pair is tested once and marks both pixels: right, down-left, down,
-  // down-right of every pixel cover all eight directions.
+  if (w == 0 || h == 0) return edge;
+  // Each unordered neighbour pair is tested once and marks both pixels: right, down, down-left and
+  // down-right of every pixel cover all eight directions. pair_*[x] is the pair of pixel x of row y.
+  std::vector<uchar> pair_right(w, 0), pair_down(w, 0), pair_down_left(w, 0), pair_down_right(w, 0);
   for (int y = 0; y < h; ++y) {
     const float* row = depth[y];
-    const float* below = y + 1 < h ? depth[y + 1] : nullptr;
     uchar* e = edge[y];
-    uchar* e_below = y + 1 < h ? edge[y + 1] : nullptr;
-    for (int x = 0; x < w; ++x) {
-      const float z = row[x];
-      if (x + 1 < w && differ(z, row[x + 1])) e[x] = e[x + 1] = 255;
-      if (below == nullptr) continue;
-      if (x > 0 && differ(z, below[x - 1])) e[x] = e_below[x - 1] = 255;
-      if (differ(z, below[x])) e[x] = e_below[x] = 255;
-      if (x + 1 < w && differ(z, below[x + 1])) e[x] = e_below[x + 1] = 255;
-    }
+    for (int x = 0; x + 1 < w; ++x) pair_right[x] = differ(row[x], row[x + 1], jump_m);
+    e[0] |= pair_right[0];
+    for (int x = 1; x < w; ++x) e[x] |= pair_right[x] | pair_right[x - 1];
+    if (y + 1 == h) break;
+    const float* below = depth[y + 1];
+    uchar* e_below = edge[y + 1];
+    for (int x = 0; x < w; ++x) pair_down[x] = differ(row[x], below[x], jump_m);
+    for (int x = 1; x < w; ++x) pair_down_left[x] = differ(row[x], below[x - 1], jump_m);
+    for (int x = 0; x + 1 < w; ++x) pair_down_right[x] = differ(row[x], below[x + 1], jump_m);
+    for (int x = 0; x < w; ++x) e[x] |= pair_down[x] | pair_down_left[x] | pair_down_right[x];
+    for (int x = 0; x < w; ++x) e_below[x] |= pair_down[x];
+    for (int x = 0; x + 1 < w; ++x) e_below[x] |= pair_down_left[x + 1];
+    for (int x = 1; x < w; ++x) e_below[x] |= pair_down_right[x - 1];
   }
   return edge;
 }

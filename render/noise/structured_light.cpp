@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "render/noise/apply_noise.h"
+#include "render/rounding.h"
 
 namespace handforge::render {
 
@@ -57,7 +58,7 @@ double quantise_structured_light_depth(const StructuredLightParams& params, doub
   const double fb = params.disparity_focal_px * params.baseline_m;
   double d = fb / z;
   if (params.disparity_step_px > 0.0)
-    d = std::round(d / params.disparity_step_px) * params.disparity_step_px;
+    d = round_half_away(d / params.disparity_step_px) * params.disparity_step_px;
   return d > 0.0 ? fb / d : 0.0;
 }
 
@@ -226,7 +227,7 @@ cv::Mat1f apply_structured_light(const StructuredLightParams& params, const Came
         const double sigma_d = sigma_g * fb / (z * z);  // first order: |dd/dz| = f b / z^2
         d += sigma_d * rng.normal(kAxial, static_cast<uint64_t>(y) * w + x);
       }
-      if (step > 0.0) d = std::round(d / step) * step;
+      if (step > 0.0) d = round_half_away(d / step) * step;
       const double zq = d > 0.0 ? fb / d : 0.0;
       out(y, x) = std::isfinite(zq) ? static_cast<float>(zq) : 0.0f;
     }

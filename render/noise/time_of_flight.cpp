@@ -24,6 +24,9 @@ cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& cam
                             const cv::Mat1f& depth, const SceneQuery& scene) {
   const int s = params.supersample;
   const cv::Mat1b edge = depth_edge_mask(depth, params.edge_jump_m);
+  // With an odd supersample the centre sub-ray is the pixel's own camera ray, whose hit distance
+  // is its clean depth (z = 1 rays): it is not cast again (1 / s^2 of the rays).
+  const int centre = s % 2 == 1 ? (s / 2) * s + s / 2 : -1;
   std::vector<Eigen::Vector3f> origins, directions;
   std::vector<int> pixel;
   for (int y = 0; y < depth.rows; ++y)
@@ -32,6 +35,7 @@ cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& cam
       pixel.push_back(y * depth.cols + x);
       for (int b = 0; b < s; ++b)
         for (int a = 0; a < s; ++a) {
+          if (b * s + a == centre) continue;
           const double u = x + (a + 0.5) / s - 0.5, v = y + (b + 0.5) / s - 0.5;
           directions.push_back(camera.ray(u, v).cast<float>());
         }
@@ -42,24 +46,26 @@ cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& cam
   std::vector<float> t;
   std::vector<uint8_t> label;
   scene.intersect(origins, directions, 0.0f, std::numeric_limits<float>::infinity(), t, label);
-  const size_t per_pixel = static_cast<size_t>(s) * s;
+  const size_t per_pixel = static_cast<size_t>(s) * s, cast_per_pixel = per_pixel - (centre >= 0 ? 1 : 0);
   for (size_t k = 0; k < pixel.size(); ++k) {
     // The phase of the summed return of a pixel footprint: for small phase differences, the
     // amplitude-weighted mean of the sub-returns; amplitude falls as 1 / t^2. Sub-rays that hit
     // nothing return no light (they do not pull the mix towards the range limit).
     double weight_sum = 0.0, weighted = 0.0;
     size_t hits = 0;
-    for (size_t r = k * per_pixel; r < (k + 1) * per_pixel && r < t.size(); ++r) {
-      const double ti = t[r];
-      if (!(std::isfinite(ti) && ti > 0.0)) continue;
+    auto add_return = [&](double ti) {
+      if (!(std::isfinite(ti) && ti > 0.0)) return;
       const double wgt = 1.0 / (ti * ti);
       weight_sum += wgt;
       weighted += wgt * ti;
       ++hits;
-    }
+    };
+    const int py = pixel[k] / depth.cols, px = pixel[k] % depth.cols;
+    for (size_t r = k * cast_per_pixel; r < (k + 1) * cast_per_pixel; ++r) add_return(t[r]);
+    if (centre >= 0) add_return(depth(py, px));
     const bool enough = hits > 0 && static_cast<double>(hits) >= params.min_return_fraction * per_pixel;
     const double z = enough ? weighted / weight_sum : 0.0;
-    out(pixel[k] / depth.cols, pixel[k] % depth.cols) = std::isfinite(z) ? static_cast<float>(z) : 0.0f;
+    out(py, px) = std::isfinite(z) ? static_cast<float>(z) : 0.0f;
   }
   return out;
 }
@@ -68,17 +74,23 @@ cv::Mat1b grazing_mask(const TofParams& params, const CameraIntrinsics& camera,
                        const cv::Mat3f& normals) {
   cv::Mat1b mask(normals.size(), uchar{0});
   const double cos_limit = std::cos(params.grazing_dropout_deg * std::numbers::pi / 180.0);
-  for (int y = 0; y < normals.rows; ++y)
+  // The angle of incidence exceeds the limit when |n . r| < cos_limit |n| |r| (either orientation
+  // of the normal n; r the pixel's ray); both sides are non-negative, so compare squares: no square
+  // root or division per pixel (this runs on every pixel of a time-of-flight frame).
+  const double c2 = cos_limit * cos_limit;
+  for (int y = 0; y < normals.rows; ++y) {
+    const double ry = (y - camera.cy) / camera.fy;
+    const cv::Vec3f* row = normals[y];
+    uchar* out = mask[y];
     for (int x = 0; x < normals.cols; ++x) {
-      const cv::Vec3f& n = normals(y, x);
-      const Eigen::Vector3d normal(n[0], n[1], n[2]);
-      const double length = normal.norm();
-      if (!(std::isfinite(length) && length > 1e-6)) continue;
-      const Eigen::Vector3d view = camera.ray(x, y).normalized();
-      // Either orientation of the normal: the angle to the ray is the angle of incidence.
-      const double cos_incidence = std::abs(normal.dot(view)) / length;
-      if (cos_incidence < cos_limit) mask(y, x) = 255;
+      const double nx = row[x][0], ny = row[x][1], nz = row[x][2];
+      const double n2 = nx * nx + ny * ny + nz * nz;
+      if (!(n2 > 1e-12 && n2 < INFINITY)) continue;  // no surface (zero or non-finite normal)
+      const double rx = (x - camera.cx) / camera.fx;
+      const double dot = nx * rx + ny * ry + nz;
+      if (dot * dot < c2 * n2 * (rx * rx + ry * ry + 1.0)) out[x] = 255;
     }
+  }
   return mask;
 }
 

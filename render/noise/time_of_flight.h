@@ -22,7 +22,8 @@ double tof_sigma(const TofParams& params, double z);
 
 // Depth with every edge pixel (depth_edge_mask) replaced by the mix of its sub-pixel returns: sub-ray
 // (a, b) of pixel (x, y) goes through (x + (a + 0.5) / S - 0.5, y + (b + 0.5) / S - 0.5) from the
-// camera centre with z = 1, so its hit distance is depth. One batched scene query.
+// camera centre with z = 1, so its hit distance is depth. One batched scene query; for odd S the
+// centre sub-ray is the pixel's own ray and takes `depth` instead of being cast again.
 cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& camera,
                             const cv::Mat1f& depth, const SceneQuery& scene);
 

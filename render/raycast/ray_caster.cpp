@@ -393,20 +393,42 @@ void RayCaster::intersect(const std::vector<Eigen::Vector3f>& origins,
   const size_t n = origins.size();
   t.assign(n, kInfinity);
   label.assign(n, 0);
+  // Packets of 16: the noise models' batches are coherent runs (the sub-pixel rays of neighbouring
+  // edge pixels, shadow rays along a row towards one emitter), which packets trace ~2x faster than
+  // single rays (bench_render BM_NoiseFrame, docs/PERFORMANCE.md).
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-  constexpr size_t kChunk = 256;
-  std::vector<RTCRayHit> rays(std::min(n, kChunk));
-  for (size_t k = 0; k < n; k += kChunk) {
-    const size_t m = std::min(kChunk, n - k);
-    for (size_t i = 0; i < m; ++i) init_ray(rays[i], origins[k + i], directions[k + i], t_near, t_far);
-    rtcIntersect1M(impl_->scene, &context, rays.data(), static_cast<unsigned>(m), sizeof(RTCRayHit));
-    for (size_t i = 0; i < m; ++i) {
-      const RTCRayHit& rh = rays[i];
-      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-      t[k + i] = rh.ray.tfar;
-      label[k + i] = impl_->slots[rh.hit.geomID].labels[rh.hit.primID];
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  constexpr size_t kLanes = 16;
+  for (size_t k = 0; k < n; k += kLanes) {
+    alignas(64) RTCRayHit16 p;
+    alignas(64) int valid[kLanes];
+    for (size_t lane = 0; lane < kLanes; ++lane) {
+      const bool used = k + lane < n;
+      valid[lane] = used ? -1 : 0;
+      const Eigen::Vector3f& o = origins[used ? k + lane : k];
+      const Eigen::Vector3f& d = directions[used ? k + lane : k];
+      p.ray.org_x[lane] = o.x();
+      p.ray.org_y[lane] = o.y();
+      p.ray.org_z[lane] = o.z();
+      p.ray.dir_x[lane] = d.x();
+      p.ray.dir_y[lane] = d.y();
+      p.ray.dir_z[lane] = d.z();
+      p.ray.tnear[lane] = t_near;
+      p.ray.tfar[lane] = t_far;
+      p.ray.time[lane] = 0.0f;
+      p.ray.mask[lane] = ~0u;
+      p.ray.id[lane] = static_cast<unsigned>(lane);
+      p.ray.flags[lane] = 0;
+      p.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+      p.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, impl_->scene, &context, &p);
+    for (size_t lane = 0; lane < kLanes && k + lane < n; ++lane) {
+      const unsigned g = p.hit.geomID[lane];
+      if (g == RTC_INVALID_GEOMETRY_ID) continue;
+      t[k + lane] = p.ray.tfar[lane];
+      label[k + lane] = impl_->slots[g].labels[p.hit.primID[lane]];
     }
   }
 }

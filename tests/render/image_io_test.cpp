@@ -3,6 +3,7 @@
 
 #include "tests/support/error_of.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -77,6 +78,28 @@ TEST_F(ImageIo, DepthPngRoundTripsAtMillimetrePrecision) {
   write_depth_png(path("d2.png"), back);
   const cv::Mat1f again = read_depth_png(path("d2.png"));
   EXPECT_EQ(cv::norm(again, back, cv::NORM_INF), 0.0);
+}
+
+// The vectorised conversion against its definition: round(z * 1000) clamped to 1..65535, 0 = missing,
+// on random depths and on the floats next to every half millimetre up to 2 m.
+TEST_F(ImageIo, DepthToMillimetresEqualsRoundedMillimetres) {
+  std::vector<float> zs = {0.0f, 1e-30f, 0.0004f, 0.0005f, 0.0015f, 65.535f, 65.5355f, 70.0f, 3e38f};
+  for (int k = 0; k < 2000; ++k) {
+    const float half = static_cast<float>((k + 0.5) / 1000.0);
+    zs.insert(zs.end(), {std::nextafter(half, 0.0f), half, std::nextafter(half, 10.0f)});
+  }
+  std::mt19937 gen(4);
+  std::uniform_real_distribution<float> any(0.0f, 80.0f);
+  for (int i = 0; i < 20000; ++i) zs.push_back(any(gen));
+  const cv::Mat1f depth(1, static_cast<int>(zs.size()), zs.data());
+  const cv::Mat_<uint16_t> mm = depth_to_millimetres(depth, "test");
+  for (size_t i = 0; i < zs.size(); ++i) {
+    const double expected = zs[i] == 0.0f ? 0.0 : std::clamp(std::round(double(zs[i]) * 1000.0), 1.0, 65535.0);
+    ASSERT_EQ(mm(0, static_cast<int>(i)), expected) << zs[i];
+  }
+  cv::Mat1f bad(2, 3, 1.0f);
+  bad(1, 2) = INFINITY;
+  EXPECT_NE(error_of([&] { depth_to_millimetres(bad, "x.png"); }).find("(2, 1)"), std::string::npos);
 }
 
 TEST_F(ImageIo, DepthPngRejectsNanAndNegative) {

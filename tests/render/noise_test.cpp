@@ -9,6 +9,7 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <random>
 #include <set>
 #include <vector>
 
@@ -491,6 +492,85 @@ TEST(TimeOfFlight, FlyingPixelsLieStrictlyBetweenForegroundAndBackground) {
   EXPECT_TRUE(same_bytes(noisy(m, cam, clean.depth, nullptr), clean.depth));
 }
 
+// Flying pixels against casting all S x S sub-rays of every edge pixel (the centre one is taken from
+// the clean depth, not cast again), for odd and even S.
+TEST(TimeOfFlight, FlyingPixelsEqualCastingEverySubRay) {
+  const CameraIntrinsics cam;
+  AnalyticScene scene;
+  scene.plane_z = 1.1f;
+  scene.boxes.push_back({{-0.13f, -0.07f, 0.55f}, {0.021f, 0.093f, 0.6f}});
+  scene.boxes.push_back({{0.0123f, -0.2f, 0.7f}, {0.05f, 0.031f, 0.75f}});
+  const Clean clean = render(scene, cam);
+  NoiseModel m = quiet_tof();
+  m.tof.min_return_fraction = 0.4;
+  for (int s : {1, 2, 3, 4, 5}) {
+    m.tof.supersample = s;
+    const cv::Mat1f out = tof_flying_pixels(m.tof, cam, clean.depth, scene);
+    const cv::Mat1b edge = depth_edge_mask(clean.depth, m.tof.edge_jump_m);
+    int checked = 0;
+    for (int y = 0; y < cam.height; ++y)
+      for (int x = 0; x < cam.width; ++x) {
+        if (!edge(y, x)) {
+          ASSERT_EQ(out(y, x), clean.depth(y, x));
+          continue;
+        }
+        double weight_sum = 0, weighted = 0;
+        int hits = 0;
+        for (int b = 0; b < s; ++b)
+          for (int a = 0; a < s; ++a) {
+            uint8_t label;
+            Eigen::Vector3f n;
+            const Eigen::Vector3f dir = cam.ray(x + (a + 0.5) / s - 0.5, y + (b + 0.5) / s - 0.5).cast<float>();
+            const float t = scene.hit(Eigen::Vector3f::Zero(), dir, 0.0f, kInf, label, n);
+            if (!std::isfinite(t)) continue;
+            weight_sum += 1.0 / (double(t) * t);
+            weighted += 1.0 / t;
+            ++hits;
+          }
+        const double expected = hits > 0 && hits >= 0.4 * s * s ? weighted / weight_sum : 0.0;
+        ASSERT_NEAR(out(y, x), expected, 1e-6) << "S " << s << " at " << x << "," << y;
+        ++checked;
+      }
+    EXPECT_GT(checked, 500) << s;
+  }
+}
+
+// The squared-cosine test of grazing_mask against the angle itself, on random normals.
+TEST(TimeOfFlight, GrazingMaskEqualsTheAngleDefinition) {
+  const CameraIntrinsics cam;
+  TofParams p;
+  std::mt19937 gen(9);
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  cv::Mat3f normals(cam.height, cam.width);
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const float scale = (x + y) % 7 == 0 ? 0.0f : 0.5f + std::abs(g(gen));  // some zero normals
+      normals(y, x) = cv::Vec3f(g(gen), g(gen), g(gen)) * scale;
+    }
+  normals(3, 4) = cv::Vec3f(NAN, 0, 1);
+  normals(5, 6) = cv::Vec3f(INFINITY, 0, 1);
+  for (double limit : {60.0, 78.0, 89.0}) {
+    p.grazing_dropout_deg = limit;
+    const cv::Mat1b mask = grazing_mask(p, cam, normals);
+    int dropped = 0;
+    for (int y = 0; y < cam.height; ++y)
+      for (int x = 0; x < cam.width; ++x) {
+        const cv::Vec3f& v = normals(y, x);
+        const Eigen::Vector3d n(v[0], v[1], v[2]);
+        if (!(n.allFinite() && n.norm() > 1e-6)) {
+          ASSERT_EQ(mask(y, x), 0) << x << "," << y;
+          continue;
+        }
+        const double incidence =
+            std::acos(std::min(1.0, std::abs(n.normalized().dot(cam.ray(x, y).normalized())))) * 180 / std::numbers::pi;
+        if (std::abs(incidence - limit) < 1e-6) continue;
+        ASSERT_EQ(mask(y, x) == 255, incidence > limit) << x << "," << y << " incidence " << incidence;
+        dropped += mask(y, x) == 255;
+      }
+    EXPECT_GT(dropped, 100) << limit;
+  }
+}
+
 TEST(TimeOfFlight, NoReturnDoesNotPullTowardsTheRangeLimit) {
   const CameraIntrinsics cam;
   AnalyticScene scene;  // a bar and nothing behind it; its image spans u in (150.1, 169.9)
@@ -573,6 +653,41 @@ struct FullScene {
     clean = render(scene, cam);
   }
 };
+
+// The vectorised edge mask against its definition, on images with holes, steps and slopes.
+TEST(ApplyNoise, DepthEdgeMaskEqualsTheNeighbourDefinition) {
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<float> depth(0.3f, 1.2f), slope(-0.004f, 0.004f);
+  for (int trial = 0; trial < 6; ++trial) {
+    const int w = 7 + trial * 9, h = 5 + trial * 7;
+    cv::Mat1f d(h, w, 0.0f);
+    const float base = depth(gen), sx = slope(gen), sy = slope(gen);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) d(y, x) = base + sx * x + sy * y;
+    // Random blocks nearer or missing.
+    std::uniform_int_distribution<int> px(0, w - 1), py(0, h - 1);
+    for (int b = 0; b < 4; ++b) {
+      const int x0 = px(gen), y0 = py(gen), x1 = std::min(w, x0 + 1 + px(gen) / 2), y1 = std::min(h, y0 + 1 + py(gen) / 2);
+      const float z = b % 2 == 0 ? 0.0f : depth(gen);
+      d(cv::Range(y0, y1), cv::Range(x0, x1)).setTo(z);
+    }
+    for (double jump : {0.002, 0.015, 0.3}) {
+      const cv::Mat1b mask = depth_edge_mask(d, jump);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          bool edge = false;
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int nx = x + dx, ny = y + dy;
+              if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+              const float a = d(y, x), b = d(ny, nx);
+              if ((a > 0) != (b > 0) || (a > 0 && std::abs(double(a) - double(b)) > jump)) edge = true;
+            }
+          ASSERT_EQ(mask(y, x), edge ? 255 : 0) << "trial " << trial << " jump " << jump << " at " << x << "," << y;
+        }
+    }
+  }
+}
 
 TEST(ApplyNoise, SameSeedSameBytesOtherSeedOrFrameDiffers) {
   const FullScene f;
