@@ -30,6 +30,7 @@ struct TrainArgs {
   std::optional<double> vote_radius;
   std::string objective = "parts";
   std::string topology = "geodesic", parts = "thesis16";
+  std::optional<std::string> topology_points;
   std::optional<uint64_t> topology_seed;
   std::optional<double> min_gain_mm2;
   std::optional<int> error_depth;
@@ -142,6 +143,10 @@ void run(const TrainArgs& a) {
       o.topology_seed = *a.topology_seed;
     }
     o.parts = a.parts;
+    // Phalanx centres are defined for thesis16; canonical21 measures at its own parts.
+    o.topology_points = a.topology_points ? parse_lrf_topology_points(*a.topology_points)
+                        : o.parts == "thesis16" ? LrfTopologyPoints::kPhalanges
+                                                : LrfTopologyPoints::kParts;
     if (a.min_gain_mm2) o.min_gain_m2 = *a.min_gain_mm2 * 1e-6;
     if (a.error_depth) o.max_error_depth = *a.error_depth;
     o.error_regressor = !a.no_error_regressor;
@@ -237,6 +242,11 @@ const Verb train_verb("train", [](CLI::App& app) {
       ->check(CLI::IsMember({"geodesic", "euclidean", "random"}))
       ->capture_default_str();
   cmd->add_option("--topology-seed", a->topology_seed, "lrf, --topology random: seed of the random tree (default 1)");
+  cmd->add_option("--topology-points", a->topology_points,
+                  "lrf: where CLNJ's vertex distances (eq. 6.2) are measured: phalanges (thesis16: at the centres of "
+                  "the bones the thesis names its parts after, Fig. 6.4-6.7: P proximal, I intermediate, D distal "
+                  "phalanx; the default) or parts (at the regressed joints themselves; the default for canonical21)")
+      ->check(CLI::IsMember({"parts", "phalanges"}));
   cmd->add_option("--parts", a->parts,
                   "lrf: the parts searched for: thesis16 (the thesis' 16, ICVL's joints; DIPs and thumb CMC "
                   "interpolated for the 21-joint output) or canonical21")

@@ -29,13 +29,15 @@ evaluate() {  # evaluate NAME MODEL [OPTIONS...]: noisy test frames, JSON metric
 
 train lrf-geodesic
 train lrf-euclidean --topology euclidean
+# The distances of eq. 6.2 at the regressed joints instead of the bones' centres (Fig. 6.7b).
+train lrf-geodesic-at-joints --topology-points parts
 for s in 1 2 3 4 5; do train "lrf-random$s" --topology random --topology-seed "$s"; done
 train lrf-no-error-regressor --no-error-regressor
 train lrf-canonical21 --parts canonical21
 # Not the thesis' method: every stage on all frames, a refinement stage per part, 500 x 20 candidates.
 train lrf-refined --refine-parts --all-frames-every-stage --features 500 --thresholds 20
 
-for m in geodesic euclidean random1 random2 random3 random4 random5 no-error-regressor canonical21 refined; do
+for m in geodesic geodesic-at-joints euclidean random1 random2 random3 random4 random5 no-error-regressor canonical21 refined; do
   evaluate "lrf-$m" "$OUT/lrf-$m.model"
 done
 evaluate holistic "$F/icvl-holistic.model"
@@ -52,6 +54,8 @@ $H compare --title "Cascaded error regressor (Fig. 6.11)" --out "$OUT/error_regr
   --run "with error regressor=$OUT/lrf-geodesic.json" --run "without=$OUT/lrf-no-error-regressor.json"
 $H compare --title "Number of trees (Fig. 6.12)" --out "$OUT/trees" \
   $(for t in 1 2 4 8 12 16; do echo "--run $t-trees=$OUT/lrf-geodesic-trees$t.json"; done)
+$H compare --title "Where the LTM's distances are measured (Fig. 6.7b)" --out "$OUT/topology_points" \
+  --run "bone centres (phalanges)=$OUT/lrf-geodesic.json" --run "joints (parts)=$OUT/lrf-geodesic-at-joints.json"
 $H compare --title "Parts searched for" --out "$OUT/parts" \
   --run "thesis16=$OUT/lrf-geodesic.json" --run "canonical21=$OUT/lrf-canonical21.json"
 [ -n "${SKIP_BENCH:-}" ] || for m in lrf-geodesic.model lrf-refined.model "$F/icvl-holistic.model" "$F/icvl-patch.model"; do

@@ -83,10 +83,22 @@ const char* lrf_topology_name(LrfTopology t) {
   return t == LrfTopology::kGeodesic ? "geodesic" : t == LrfTopology::kEuclidean ? "euclidean" : "random";
 }
 
+LrfTopologyPoints parse_lrf_topology_points(const std::string& name) {
+  if (name == "parts") return LrfTopologyPoints::kParts;
+  if (name == "phalanges") return LrfTopologyPoints::kPhalanges;
+  throw Error("topology points '" + name + "': expected parts or phalanges");
+}
+
+const char* lrf_topology_points_name(LrfTopologyPoints p) {
+  return p == LrfTopologyPoints::kParts ? "parts" : "phalanges";
+}
+
 void LrfOptions::validate() const {
   if (trees < 1 || trees > 1024) throw Error("trees " + std::to_string(trees) + ", expected 1..1024");
   if (threads < 0) throw Error("threads " + std::to_string(threads) + ", expected >= 0 (0 = all cores)");
   check_part_set(parts);
+  if (topology_points == LrfTopologyPoints::kPhalanges && parts != "thesis16")
+    throw Error("topology points phalanges: defined for the thesis16 parts, expected parts with " + parts);
   search.validate();
   if (!(min_gain_m2 >= 0)) throw Error("min gain " + std::to_string(min_gain_m2) + " m^2, expected >= 0");
   if (max_stage_depth < 0 || max_stage_depth > 32) throw Error("max stage depth " + std::to_string(max_stage_depth) + ", expected 0..32");

@@ -43,6 +43,15 @@ enum class LrfTopology { kGeodesic, kEuclidean, kRandom };
 LrfTopology parse_lrf_topology(const std::string& name);
 const char* lrf_topology_name(LrfTopology t);
 
+// Where eq. 6.2's vertex distances are measured for CLNJ: at the parts themselves, or (thesis16)
+// at the centres of the bones the thesis names its parts after (part_set.h phalanx_centres; the
+// distances of Fig. 6.4-6.7 are between "P: proximal phalanx, I: intermediate phalanx, D: distal
+// phalanx"). The forest regresses the parts either way; only the learnt tree differs.
+enum class LrfTopologyPoints { kParts, kPhalanges };
+// "parts" / "phalanges"; throws Error naming the value otherwise.
+LrfTopologyPoints parse_lrf_topology_points(const std::string& name);
+const char* lrf_topology_points_name(LrfTopologyPoints p);
+
 struct LrfOptions {
   int trees = 16;                  // §6.6.1: "a reasonable choice ... is 16 trees"
   uint64_t seed = 0;
@@ -51,6 +60,7 @@ struct LrfOptions {
   size_t frames_per_tree = 0;      // reservoir sample of the frames per tree (0 = all)
   LrfTopology topology = LrfTopology::kGeodesic;
   uint64_t topology_seed = 1;      // random topology: its seed
+  LrfTopologyPoints topology_points = LrfTopologyPoints::kPhalanges;
   double merge_tolerance_m = 0.0;  // CLNJ: contract latent nodes closer than this to a neighbour
   std::string parts = "thesis16";  // part_set.h
   SplitSearchOptions search = default_search();

@@ -32,7 +32,7 @@ struct LrfFrame {
   DepthCrop crop;
   HandCentroid centroid;
   std::vector<Eigen::Vector3d> observable;  // centroid, then the parts
-  Eigen::MatrixXd geodesic, euclidean;      // eq. 6.2's delta(I, x, y)
+  Eigen::MatrixXd geodesic, euclidean;      // eq. 6.2's delta(I, x, y), at the topology points
 };
 
 uint64_t child_key(uint64_t parent, int side) { return generator::splitmix64(parent * 2 + 1 + side); }
@@ -282,8 +282,13 @@ std::unique_ptr<LatentRegressionForest> train_lrf(const TrainingFrames& frames, 
     CanonicalXyz joints;
     std::copy(f.joints_xyz().begin(), f.joints_xyz().end(), joints.begin());
     for (const auto& p : parts_from_joints(o.parts, joints)) lf.observable.push_back(p);
-    lf.geodesic = frame_vertex_distances(hand, camera, lf.observable, VertexDistance::kGeodesic);
-    lf.euclidean = frame_vertex_distances(hand, camera, lf.observable, VertexDistance::kEuclidean);
+    std::vector<Eigen::Vector3d> points{c.xyz_m};
+    if (o.topology_points == LrfTopologyPoints::kPhalanges)
+      for (const auto& p : phalanx_centres(joints)) points.push_back(p);
+    else
+      points = lf.observable;
+    lf.geodesic = frame_vertex_distances(hand, camera, points, VertexDistance::kGeodesic);
+    lf.euclidean = frame_vertex_distances(hand, camera, points, VertexDistance::kEuclidean);
     slots[i] = std::move(lf);
   });
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -347,6 +352,7 @@ std::unique_ptr<LatentRegressionForest> train_lrf(const TrainingFrames& frames, 
                                  {"trees", o.trees},
                                  {"parts", o.parts},
                                  {"topology", lrf_topology_name(o.topology)},
+                                 {"topology_points", lrf_topology_points_name(o.topology_points)},
                                  {"error_regressor", o.error_regressor},
                                  {"stage_subsets", o.stage_subsets},
                                  {"refine_parts", o.refine_parts},

@@ -3,6 +3,7 @@
 #include "generator/formats/joint_conversion.h"
 #include "render/error.h"
 #include "render/hand/joint_sets.h"
+#include "render/hand/skeleton.h"
 
 namespace handforge::estimator {
 
@@ -26,6 +27,19 @@ std::vector<Eigen::Vector3d> parts_from_joints(const std::string& set, const Can
   check_part_set(set);
   if (set == "canonical21") return {joints.begin(), joints.end()};
   return render::map_joints(render::joint_set("thesis16"), joints);
+}
+
+std::vector<Eigen::Vector3d> phalanx_centres(const CanonicalXyz& joints) {
+  using namespace render;
+  static constexpr int kChains[5][4] = {{kThumbCmc, kThumbMcp, kThumbIp, kThumbTip},
+                                        {kIndexMcp, kIndexPip, kIndexDip, kIndexTip},
+                                        {kMiddleMcp, kMiddlePip, kMiddleDip, kMiddleTip},
+                                        {kRingMcp, kRingPip, kRingDip, kRingTip},
+                                        {kLittleMcp, kLittlePip, kLittleDip, kLittleTip}};
+  std::vector<Eigen::Vector3d> out{parts_from_joints("thesis16", joints).front()};
+  for (const auto& chain : kChains)
+    for (int bone = 0; bone < 3; ++bone) out.push_back(0.5 * (joints[chain[bone]] + joints[chain[bone + 1]]));
+  return out;
 }
 
 CanonicalXyz joints_from_parts(const std::string& set, const std::vector<Eigen::Vector3d>& parts) {

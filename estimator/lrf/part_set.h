@@ -21,6 +21,11 @@ using CanonicalXyz = std::array<Eigen::Vector3d, render::kJointCount>;
 void check_part_set(const std::string& name);
 std::vector<std::string> part_names(const std::string& set);
 std::vector<Eigen::Vector3d> parts_from_joints(const std::string& set, const CanonicalXyz& joints);
+// thesis16's slots at the centres of the bones the thesis names its parts after (Fig. 6.4: P
+// proximal, I intermediate, D distal phalanx): the palm vertex stays at P, then per finger from the
+// root the midpoints of its three bones (thumb: metacarpal, proximal, distal; the other fingers:
+// proximal, intermediate, distal), same order as parts_from_joints("thesis16").
+std::vector<Eigen::Vector3d> phalanx_centres(const CanonicalXyz& joints);
 CanonicalXyz joints_from_parts(const std::string& set, const std::vector<Eigen::Vector3d>& parts);
 
 }  // namespace handforge::estimator

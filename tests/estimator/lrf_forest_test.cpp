@@ -6,6 +6,7 @@
 
 #include "estimator/baselines/mean_pose.h"
 #include "estimator/lrf/latent_regression_forest.h"
+#include "estimator/lrf/part_set.h"
 #include "estimator/model_file/binary_reader.h"
 #include "estimator/model_file/load_estimator.h"
 #include "estimator/segmentation/label_segmentation.h"
@@ -131,6 +132,11 @@ TEST(LatentRegressionForest, CliTrainsWritesTheTreePictureAndRefusesBadOptions) 
       handforge::testing::run_cli("train --kind lrf --data " + data + " --topology-seed 3 --out " + (tmp / "x.model")),
       "--topology-seed applies to --topology random only");
   EXPECT_FALSE(std::filesystem::exists(tmp / "x.model"));
+  handforge::testing::expect_error(
+      handforge::testing::run_cli("train --kind lrf --data " + data + " --parts canonical21 --topology-points phalanges --out " +
+                                  (tmp / "x.model")),
+      "topology points phalanges: defined for the thesis16 parts");
+  EXPECT_FALSE(std::filesystem::exists(tmp / "x.model"));
 }
 
 }  // namespace
@@ -153,11 +159,36 @@ TEST(LatentRegressionForest, GeodesicTopologyGroupsFingersBetterThanEuclidean) {
   const TrainingFrames train = testing::corpus_frames(true);
   LrfOptions o = small_lrf();
   o.trees = 1;
-  const int geodesic = fingers_grouped(train_lrf(train, o)->latent_tree());
+  // Distances between the bones' centres (the parts Fig. 6.4-6.7 name, the default): every finger
+  // under its own latent vertex, as Fig. 6.7b.
+  ASSERT_EQ(o.topology_points, LrfTopologyPoints::kPhalanges);
+  const int phalanges = fingers_grouped(train_lrf(train, o)->latent_tree());
+  o.topology_points = LrfTopologyPoints::kParts;
+  const int joints = fingers_grouped(train_lrf(train, o)->latent_tree());
   o.topology = LrfTopology::kEuclidean;
+  o.topology_points = LrfTopologyPoints::kPhalanges;
   const int euclidean = fingers_grouped(train_lrf(train, o)->latent_tree());
-  EXPECT_GE(geodesic, 3) << "euclidean " << euclidean;
-  EXPECT_GT(geodesic, euclidean);
+  EXPECT_EQ(phalanges, 5) << "at the joints " << joints << ", euclidean " << euclidean;
+  EXPECT_GE(joints, 3);
+  EXPECT_GT(phalanges, euclidean);
+}
+
+TEST(LatentRegressionForest, PhalanxCentresAreTheBonesMidpoints) {
+  CanonicalXyz j;
+  for (int k = 0; k < render::kJointCount; ++k) j[k] = Eigen::Vector3d(k, 2.0 * k, -k);
+  const std::vector<Eigen::Vector3d> c = phalanx_centres(j);
+  ASSERT_EQ(c.size(), 16u);
+  EXPECT_EQ(c[0], parts_from_joints("thesis16", j)[0]);
+  EXPECT_EQ(c[1], 0.5 * (j[render::kThumbCmc] + j[render::kThumbMcp]));   // thumb metacarpal
+  EXPECT_EQ(c[3], 0.5 * (j[render::kThumbIp] + j[render::kThumbTip]));    // thumb distal phalanx
+  EXPECT_EQ(c[4], 0.5 * (j[render::kIndexMcp] + j[render::kIndexPip]));   // index proximal
+  EXPECT_EQ(c[9], 0.5 * (j[render::kMiddleDip] + j[render::kMiddleTip]));  // middle distal
+  EXPECT_EQ(c[15], 0.5 * (j[render::kLittleDip] + j[render::kLittleTip]));  // little distal
+  LrfOptions o;
+  o.parts = "canonical21";
+  EXPECT_THROW(o.validate(), Error);  // phalanx centres are thesis16's
+  o.topology_points = LrfTopologyPoints::kParts;
+  EXPECT_NO_THROW(o.validate());
 }
 
 }  // namespace

@@ -125,7 +125,7 @@ TEST(Clnj, RejectsAnInvalidDistanceMatrix) {
 
 std::vector<std::string> names(int parts) {
   std::vector<std::string> n{"C"};
-  for (int p = 1; p <= parts; ++p) n.push_back("p" + std::to_string(p));
+  for (int p = 1; p <= parts; ++p) n.push_back(std::string("p").append(std::to_string(p)));  // not "p" + ...: GCC 12 -Wrestrict false positive
   return n;
 }
 
