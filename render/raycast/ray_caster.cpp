@@ -162,21 +162,29 @@ void fill_hit(const RTCRayHit& rh, const std::array<GeometrySlot, kGeometryRoleC
   out.normal = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
 }
 
-// Lane `lane` of a packet: a camera ray from the origin with direction (dx, dy, 1).
+// Lane `lane` of a packet: the ray o + t d, t in (t_near, t_far).
 template <typename Packet>
-void init_lane(Packet& p, int lane, float dx, float dy) {
-  p.ray.org_x[lane] = p.ray.org_y[lane] = p.ray.org_z[lane] = 0.0f;
-  p.ray.dir_x[lane] = dx;
-  p.ray.dir_y[lane] = dy;
-  p.ray.dir_z[lane] = 1.0f;
-  p.ray.tnear[lane] = 0.0f;
-  p.ray.tfar[lane] = kInfinity;
+void init_lane(Packet& p, int lane, const Eigen::Vector3f& o, const Eigen::Vector3f& d, float t_near, float t_far) {
+  p.ray.org_x[lane] = o.x();
+  p.ray.org_y[lane] = o.y();
+  p.ray.org_z[lane] = o.z();
+  p.ray.dir_x[lane] = d.x();
+  p.ray.dir_y[lane] = d.y();
+  p.ray.dir_z[lane] = d.z();
+  p.ray.tnear[lane] = t_near;
+  p.ray.tfar[lane] = t_far;
   p.ray.time[lane] = 0.0f;
   p.ray.mask[lane] = ~0u;
   p.ray.id[lane] = static_cast<unsigned>(lane);
   p.ray.flags[lane] = 0;
   p.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
   p.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+}
+
+// A camera ray from the origin with direction (dx, dy, 1).
+template <typename Packet>
+void init_lane(Packet& p, int lane, float dx, float dy) {
+  init_lane(p, lane, Eigen::Vector3f::Zero(), Eigen::Vector3f(dx, dy, 1.0f), 0.0f, kInfinity);
 }
 
 template <typename Packet>
@@ -406,22 +414,7 @@ void RayCaster::intersect(const std::vector<Eigen::Vector3f>& origins,
     for (size_t lane = 0; lane < kLanes; ++lane) {
       const bool used = k + lane < n;
       valid[lane] = used ? -1 : 0;
-      const Eigen::Vector3f& o = origins[used ? k + lane : k];
-      const Eigen::Vector3f& d = directions[used ? k + lane : k];
-      p.ray.org_x[lane] = o.x();
-      p.ray.org_y[lane] = o.y();
-      p.ray.org_z[lane] = o.z();
-      p.ray.dir_x[lane] = d.x();
-      p.ray.dir_y[lane] = d.y();
-      p.ray.dir_z[lane] = d.z();
-      p.ray.tnear[lane] = t_near;
-      p.ray.tfar[lane] = t_far;
-      p.ray.time[lane] = 0.0f;
-      p.ray.mask[lane] = ~0u;
-      p.ray.id[lane] = static_cast<unsigned>(lane);
-      p.ray.flags[lane] = 0;
-      p.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-      p.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+      init_lane(p, static_cast<int>(lane), origins[used ? k + lane : k], directions[used ? k + lane : k], t_near, t_far);
     }
     rtcIntersect16(valid, impl_->scene, &context, &p);
     for (size_t lane = 0; lane < kLanes && k + lane < n; ++lane) {
