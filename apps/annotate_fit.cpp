@@ -4,6 +4,7 @@
 
 #include "annotator/track/annotate_dataset.h"
 #include "apps/cancel_on_interrupt.h"
+#include "apps/segment_model_option.h"
 #include "apps/verb.h"
 #include "estimator/eval/hand_segmenter.h"
 #include "generator/dataset/dataset_info.h"
@@ -98,14 +99,7 @@ const Verb annotate_fit_verb("annotate fit", [](CLI::App& annotate) {
     if (!a->starting_frame.empty()) o.starting_frame = a->starting_frame;
     o.noisy = !a->clean;
     o.two_way = !a->forward_only;
-    if (!a->segment_model.empty()) {
-      if (std::error_code ec; !std::filesystem::is_regular_file(a->segment_model, ec))
-        throw Error("--segment-model " + a->segment_model + ": no such file (a model of 'handforge train --kind segmentation')");
-      const auto s = estimator::HandSegmentation::from_name(a->segment_model, "--segment-model");
-      o.annotate.foreground = s.custom;
-      o.annotate.foreground_name =
-          "segmentation forest " + a->segment_model + " " + generator::fnv1a64_hex(generator::read_file_bytes(a->segment_model));
-    }
+    if (!a->segment_model.empty()) use_segment_model(a->segment_model, o.annotate);
     o.annotate.labels = !a->no_labels;
     o.progress = !a->quiet;
     const AnnotateSummary s = [&] {

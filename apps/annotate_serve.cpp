@@ -6,6 +6,7 @@
 
 #include "annotator/web/annotate_server.h"
 #include "apps/cancel_on_interrupt.h"
+#include "apps/segment_model_option.h"
 #include "apps/verb.h"
 
 namespace handforge::apps {
@@ -39,6 +40,10 @@ const Verb annotate_serve_verb("annotate serve", [](CLI::App& annotate) {
   cmd->add_option("--generations", o->generations, "PSO generations")->default_val(30);
   cmd->add_flag("--full-mesh-fit", o->full_mesh_fit,
                 "Render the PSO's hypotheses with the full default mesh instead of the bundled fitting mesh");
+  auto segment_model = std::make_shared<std::string>();
+  cmd->add_option("--segment-model", *segment_model,
+                  "Segmentation forest ('handforge train --kind segmentation') applied before the blob and its wrist "
+                  "cut, as in 'annotate fit --segment-model'");
   cmd->add_option("--max-energy", o->max_energy, "Flag fits whose total energy exceeds this")->default_val(o->max_energy);
   cmd->add_option("--max-depth-energy", o->max_depth_energy,
                   "Flag fits whose depth term (mean clamped depth error, mm per observed pixel) exceeds this")
@@ -47,7 +52,13 @@ const Verb annotate_serve_verb("annotate serve", [](CLI::App& annotate) {
       ->default_val(o->max_click3d_mm);
   cmd->add_option("--max-click-px", o->max_click2d_px, "Flag fits farther from the occluded clicks, px (mean)")
       ->default_val(o->max_click2d_px);
-  cmd->callback([o] {
+  cmd->callback([o, segment_model] {
+    if (!segment_model->empty()) {
+      annotator::AnnotateOptions a;
+      use_segment_model(*segment_model, a);
+      o->foreground = a.foreground;
+      o->foreground_name = a.foreground_name;
+    }
     const CancelOnInterrupt interrupt;
     annotator::web::AnnotateServer server(*o);
     std::cout << "handforge annotate serve: " << server.url() << "\n  " << server.summary() << "\n  Ctrl-C stops"

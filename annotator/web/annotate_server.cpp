@@ -147,7 +147,7 @@ struct AnnotateServer::Impl {
         guard(o.data),
         jobs(store, FitJobOptions{o.posedb, o.threads, o.seed, o.max_track_frames, o.particles, o.generations,
                                   o.max_energy, o.max_depth_energy, o.max_click3d_mm, o.max_click2d_px,
-                                  o.full_mesh_fit}) {}
+                                  o.full_mesh_fit, o.foreground, o.foreground_name}) {}
 
   std::shared_ptr<const std::string> depth_bytes(const FrameState& s) {
     {

@@ -17,8 +17,13 @@
 // with a message saying so. Malformed requests get 400, unknown frames 404, paths outside the
 // dataset 403, bodies over the limit 413; a handler error is a 500 with a message, never a crash.
 // Errors are JSON {"error": "one line"}.
+#include <functional>
 #include <memory>
 #include <string>
+
+#include <opencv2/core.hpp>
+
+#include "render/camera/camera.h"
 
 namespace handforge::annotator::web {
 
@@ -36,6 +41,9 @@ struct ServeOptions {
   // Review thresholds of the fits (annotate fit's --max-energy ..., frame_annotator.h defaults).
   double max_energy = 40.0, max_depth_energy = 30.0, max_click3d_mm = 12.0, max_click2d_px = 10.0;
   bool full_mesh_fit = false;  // see FitJobOptions
+  // Learned foreground before the blob (see FitJobOptions; `annotate serve --segment-model`).
+  std::function<cv::Mat1f(const cv::Mat1f&, const render::CameraIntrinsics&)> foreground;
+  std::string foreground_name;
   void validate() const;       // throws Error naming the option
 };
 

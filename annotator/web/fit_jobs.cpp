@@ -77,6 +77,8 @@ struct FitJobs::Engine {
     options.max_depth_energy = o.max_depth_energy;
     options.max_click3d_mm = o.max_click3d_mm;
     options.max_click2d_px = o.max_click2d_px;
+    options.foreground = o.foreground;
+    options.foreground_name = o.foreground_name;
     options.validate();
     renderer = std::make_unique<render::HandRenderer>(model);
     arena = std::make_unique<tbb::task_arena>(o.threads > 0 ? o.threads : int{tbb::task_arena::automatic});

@@ -19,6 +19,10 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
+#include <atomic>
+
 #include "annotator/click/click_file.h"
 #include "annotator/track/annotation_record.h"
 #include "annotator/web/annotate_server.h"
@@ -94,13 +98,14 @@ std::string web_dataset_copy(const TempDir& dir) {
 struct WebRunning {
   std::unique_ptr<AnnotateServer> server;
   std::thread thread;
-  explicit WebRunning(const std::string& data, int particles = 64) {
+  explicit WebRunning(const std::string& data, int particles = 64, const std::function<void(ServeOptions&)>& tune = {}) {
     ServeOptions o;
     o.data = data;
     o.posedb = web_fixture().posedb;
     o.port = 0;
     o.particles = particles;
     o.threads = 1;
+    if (tune) tune(o);
     server = std::make_unique<AnnotateServer>(o);
     thread = std::thread([this] { server->run(); });
     for (int i = 0; i < 200; ++i) {
@@ -408,6 +413,36 @@ TEST(WebServer, ThousandFrameFetchesPerSecondFromAnotherProcess) {
   EXPECT_GT(r["rate_achieved"].get<double>(), 900.0);
 }
 
+// `annotate serve --segment-model`: the learned foreground reaches the server's fits. One that keeps
+// no pixel leaves no hand, which the fit flags.
+TEST(WebServer, TheLearnedForegroundReachesTheFits) {
+  TempDir dir;
+  const std::string data = web_dataset_copy(dir);
+  auto calls = std::make_shared<std::atomic<int>>(0);
+  const WebRunning s(data, 8, [calls](ServeOptions& o) {
+    o.generations = 2;
+    o.foreground = [calls](const cv::Mat1f& depth, const render::CameraIntrinsics&) {
+      ++*calls;
+      return cv::Mat1f(depth.size(), 0.0f);
+    };
+    o.foreground_name = "nothing";
+  });
+  auto c = s.client();
+  const std::string f = "/api/frames/00000000";
+  ASSERT_EQ(web_status(c.Put(f + "/clicks", json{{"version", 0}, {"clicks", web_truth_clicks(data, 0)}}.dump(), "application/json")), 200);
+  const uint64_t id = web_body(c.Post(f + "/fit", R"({"version": 1})", "application/json"))["id"];
+  json j;
+  do {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    j = web_body(c.Get("/api/jobs/" + std::to_string(id)));
+  } while (j["state"] == "queued" || j["state"] == "running");
+  EXPECT_GT(calls->load(), 0);
+  const json fitted = web_body(c.Get(f));
+  ASSERT_TRUE(fitted["annotation"].is_object()) << j.dump();
+  const json flags = fitted["annotation"]["flags"];
+  EXPECT_NE(std::find(flags.begin(), flags.end(), kFlagSmallHand), flags.end()) << flags.dump();
+}
+
 TEST(WebServeCli, BadInputIsOneLine) {
   using handforge::testing::expect_error;
   using handforge::testing::run_cli;
@@ -419,6 +454,8 @@ TEST(WebServeCli, BadInputIsOneLine) {
   expect_error(run_cli("annotate serve --data " + data + " --posedb " + (dir / "bad.hfdb")), "bad.hfdb");
   expect_error(run_cli("annotate serve --data " + data + " --posedb " + (dir / "missing.hfdb")), "missing.hfdb");
   expect_error(run_cli("annotate serve --data " + data + " --posedb " + web_fixture().posedb + " --port 70000"), "--port 70000");
+  expect_error(run_cli("annotate serve --data " + data + " --posedb " + web_fixture().posedb + " --segment-model " + (dir / "no.model")),
+               "--segment-model " + (dir / "no.model") + ": no such file");
   TempDir other;
   const WebRunning busy(web_dataset_copy(other));
   expect_error(run_cli("annotate serve --data " + data + " --posedb " + web_fixture().posedb + " --port " +
