@@ -1,14 +1,10 @@
 // handforge annotate fit: annotate a dataset's frames from clicks (or 3D joints), optionally tracking.
-#include <filesystem>
 #include <iostream>
 
 #include "annotator/track/annotate_dataset.h"
 #include "apps/cancel_on_interrupt.h"
 #include "apps/segment_model_option.h"
 #include "apps/verb.h"
-#include "estimator/eval/hand_segmenter.h"
-#include "generator/dataset/dataset_info.h"
-#include "generator/formats/layout_io.h"
 #include "render/error.h"
 
 namespace handforge::apps {

@@ -282,11 +282,11 @@ std::unique_ptr<LatentRegressionForest> train_lrf(const TrainingFrames& frames, 
     CanonicalXyz joints;
     std::copy(f.joints_xyz().begin(), f.joints_xyz().end(), joints.begin());
     for (const auto& p : parts_from_joints(o.parts, joints)) lf.observable.push_back(p);
-    std::vector<Eigen::Vector3d> points{c.xyz_m};
-    if (o.topology_points == LrfTopologyPoints::kPhalanges)
-      for (const auto& p : phalanx_centres(joints)) points.push_back(p);
-    else
-      points = lf.observable;
+    std::vector<Eigen::Vector3d> points = lf.observable;  // the centroid, then the topology points
+    if (o.topology_points == LrfTopologyPoints::kPhalanges) {
+      const std::vector<Eigen::Vector3d> centres = phalanx_centres(joints);
+      std::copy(centres.begin(), centres.end(), points.begin() + 1);
+    }
     lf.geodesic = frame_vertex_distances(hand, camera, points, VertexDistance::kGeodesic);
     lf.euclidean = frame_vertex_distances(hand, camera, points, VertexDistance::kEuclidean);
     slots[i] = std::move(lf);
