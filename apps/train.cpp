@@ -143,10 +143,7 @@ void run(const TrainArgs& a) {
       o.topology_seed = *a.topology_seed;
     }
     o.parts = a.parts;
-    // Phalanx centres are defined for thesis16; canonical21 measures at its own parts.
-    o.topology_points = a.topology_points ? parse_lrf_topology_points(*a.topology_points)
-                        : o.parts == "thesis16" ? LrfTopologyPoints::kPhalanges
-                                                : LrfTopologyPoints::kParts;
+    if (a.topology_points) o.topology_points = parse_lrf_topology_points(*a.topology_points);
     if (a.min_gain_mm2) o.min_gain_m2 = *a.min_gain_mm2 * 1e-6;
     if (a.error_depth) o.max_error_depth = *a.error_depth;
     o.error_regressor = !a.no_error_regressor;

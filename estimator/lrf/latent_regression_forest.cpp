@@ -93,11 +93,16 @@ const char* lrf_topology_points_name(LrfTopologyPoints p) {
   return p == LrfTopologyPoints::kParts ? "parts" : "phalanges";
 }
 
+LrfTopologyPoints LrfOptions::topology_points_used() const {
+  if (topology_points) return *topology_points;
+  return parts == "thesis16" ? LrfTopologyPoints::kPhalanges : LrfTopologyPoints::kParts;
+}
+
 void LrfOptions::validate() const {
   if (trees < 1 || trees > 1024) throw Error("trees " + std::to_string(trees) + ", expected 1..1024");
   if (threads < 0) throw Error("threads " + std::to_string(threads) + ", expected >= 0 (0 = all cores)");
   check_part_set(parts);
-  if (topology_points == LrfTopologyPoints::kPhalanges && parts != "thesis16")
+  if (topology_points_used() == LrfTopologyPoints::kPhalanges && parts != "thesis16")
     throw Error("topology points phalanges: defined for the thesis16 parts, expected parts with " + parts);
   search.validate();
   if (!(min_gain_m2 >= 0)) throw Error("min gain " + std::to_string(min_gain_m2) + " m^2, expected >= 0");

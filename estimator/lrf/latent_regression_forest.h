@@ -23,6 +23,7 @@
 // s + 1 alone, whose positions come from the tree so far exactly as at test time, and its
 // divisions store that subset's offsets.
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -60,7 +61,8 @@ struct LrfOptions {
   size_t frames_per_tree = 0;      // reservoir sample of the frames per tree (0 = all)
   LrfTopology topology = LrfTopology::kGeodesic;
   uint64_t topology_seed = 1;      // random topology: its seed
-  LrfTopologyPoints topology_points = LrfTopologyPoints::kPhalanges;
+  // nullopt: the bones' centres for thesis16, the parts themselves otherwise (topology_points_used()).
+  std::optional<LrfTopologyPoints> topology_points;
   double merge_tolerance_m = 0.0;  // CLNJ: contract latent nodes closer than this to a neighbour
   std::string parts = "thesis16";  // part_set.h
   SplitSearchOptions search = default_search();
@@ -82,6 +84,7 @@ struct LrfOptions {
   // error and 81.5 mm mean max error, 60 mm 26.2 / 72.0, 100 mm 26.4 / 67.4).
   float vote_bandwidth_m = 0.1f;
   void validate() const;               // throws Error naming the option
+  LrfTopologyPoints topology_points_used() const;
 
   // §6.6: "we train each LRF by evaluating 2000 splitting candidates at each node".
   static SplitSearchOptions default_search() {

@@ -283,7 +283,7 @@ std::unique_ptr<LatentRegressionForest> train_lrf(const TrainingFrames& frames, 
     std::copy(f.joints_xyz().begin(), f.joints_xyz().end(), joints.begin());
     for (const auto& p : parts_from_joints(o.parts, joints)) lf.observable.push_back(p);
     std::vector<Eigen::Vector3d> points = lf.observable;  // the centroid, then the topology points
-    if (o.topology_points == LrfTopologyPoints::kPhalanges) {
+    if (o.topology_points_used() == LrfTopologyPoints::kPhalanges) {
       const std::vector<Eigen::Vector3d> centres = phalanx_centres(joints);
       std::copy(centres.begin(), centres.end(), points.begin() + 1);
     }
@@ -352,7 +352,7 @@ std::unique_ptr<LatentRegressionForest> train_lrf(const TrainingFrames& frames, 
                                  {"trees", o.trees},
                                  {"parts", o.parts},
                                  {"topology", lrf_topology_name(o.topology)},
-                                 {"topology_points", lrf_topology_points_name(o.topology_points)},
+                                 {"topology_points", lrf_topology_points_name(o.topology_points_used())},
                                  {"error_regressor", o.error_regressor},
                                  {"stage_subsets", o.stage_subsets},
                                  {"refine_parts", o.refine_parts},

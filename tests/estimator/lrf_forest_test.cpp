@@ -161,7 +161,7 @@ TEST(LatentRegressionForest, GeodesicTopologyGroupsFingersBetterThanEuclidean) {
   o.trees = 1;
   // Distances between the bones' centres (the parts Fig. 6.4-6.7 name, the default): every finger
   // under its own latent vertex, as Fig. 6.7b.
-  ASSERT_EQ(o.topology_points, LrfTopologyPoints::kPhalanges);
+  ASSERT_EQ(o.topology_points_used(), LrfTopologyPoints::kPhalanges);
   const int phalanges = fingers_grouped(train_lrf(train, o)->latent_tree());
   o.topology_points = LrfTopologyPoints::kParts;
   const int joints = fingers_grouped(train_lrf(train, o)->latent_tree());
@@ -186,9 +186,10 @@ TEST(LatentRegressionForest, PhalanxCentresAreTheBonesMidpoints) {
   EXPECT_EQ(c[15], 0.5 * (j[render::kLittleDip] + j[render::kLittleTip]));  // little distal
   LrfOptions o;
   o.parts = "canonical21";
-  EXPECT_THROW(o.validate(), Error);  // phalanx centres are thesis16's
-  o.topology_points = LrfTopologyPoints::kParts;
+  EXPECT_EQ(o.topology_points_used(), LrfTopologyPoints::kParts);  // the default follows the parts
   EXPECT_NO_THROW(o.validate());
+  o.topology_points = LrfTopologyPoints::kPhalanges;
+  EXPECT_THROW(o.validate(), Error);  // phalanx centres are thesis16's
 }
 
 }  // namespace
