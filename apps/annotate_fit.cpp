@@ -95,7 +95,7 @@ const Verb annotate_fit_verb("annotate fit", [](CLI::App& annotate) {
     if (!a->starting_frame.empty()) o.starting_frame = a->starting_frame;
     o.noisy = !a->clean;
     o.two_way = !a->forward_only;
-    if (!a->segment_model.empty()) use_segment_model(a->segment_model, o.annotate);
+    if (!a->segment_model.empty()) use_segment_model(a->segment_model, o.annotate.foreground, o.annotate.foreground_name);
     o.annotate.labels = !a->no_labels;
     o.progress = !a->quiet;
     const AnnotateSummary s = [&] {

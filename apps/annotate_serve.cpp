@@ -53,12 +53,7 @@ const Verb annotate_serve_verb("annotate serve", [](CLI::App& annotate) {
   cmd->add_option("--max-click-px", o->max_click2d_px, "Flag fits farther from the occluded clicks, px (mean)")
       ->default_val(o->max_click2d_px);
   cmd->callback([o, segment_model] {
-    if (!segment_model->empty()) {
-      annotator::AnnotateOptions a;
-      use_segment_model(*segment_model, a);
-      o->foreground = a.foreground;
-      o->foreground_name = a.foreground_name;
-    }
+    if (!segment_model->empty()) use_segment_model(*segment_model, o->foreground, o->foreground_name);
     const CancelOnInterrupt interrupt;
     annotator::web::AnnotateServer server(*o);
     std::cout << "handforge annotate serve: " << server.url() << "\n  " << server.summary() << "\n  Ctrl-C stops"

@@ -13,13 +13,13 @@
 
 namespace handforge::apps {
 
-// Sets options.foreground and its name (file + content hash: resume refuses another model) from
-// `path`; throws Error naming --segment-model for a missing file or a model of another kind.
-inline void use_segment_model(const std::string& path, annotator::AnnotateOptions& options) {
+// Sets `foreground` and its name (file + content hash: resume refuses another model) from `path`;
+// throws Error naming --segment-model for a missing file or a model of another kind.
+inline void use_segment_model(const std::string& path, annotator::ForegroundFunction& foreground, std::string& name) {
   if (std::error_code ec; !std::filesystem::is_regular_file(path, ec))
     throw Error("--segment-model " + path + ": no such file (a model of 'handforge train --kind segmentation')");
-  options.foreground = estimator::HandSegmentation::from_name(path, "--segment-model").custom;
-  options.foreground_name = "segmentation forest " + path + " " + generator::fnv1a64_hex(generator::read_file_bytes(path));
+  foreground = estimator::HandSegmentation::from_name(path, "--segment-model").custom;
+  name = "segmentation forest " + path + " " + generator::fnv1a64_hex(generator::read_file_bytes(path));
 }
 
 }  // namespace handforge::apps

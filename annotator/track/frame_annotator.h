@@ -26,6 +26,9 @@
 
 namespace handforge::annotator {
 
+// A learned hand / non-hand segmentation: the depth with non-hand pixels set to 0 (AnnotateOptions::foreground).
+using ForegroundFunction = std::function<cv::Mat1f(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera)>;
+
 struct AnnotateOptions {
   ClickObservationOptions clicks;
   generator::SegmentationOptions segmentation;
@@ -34,7 +37,7 @@ struct AnnotateOptions {
   // segmentation forest (estimator/segmentation, thesis §7.6.2) through `annotate fit
   // --segment-model`; the annotator itself does not depend on the estimators (DESIGN.md §1).
   // Clicks still read the raw depth. foreground_name identifies it (resume, reports).
-  std::function<cv::Mat1f(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera)> foreground;
+  ForegroundFunction foreground;
   std::string foreground_name;
   NnFitOptions nn;
   PoseFitOptions fit;             // PSO: 64 x 30 (FORTH) by default

@@ -17,13 +17,10 @@
 // with a message saying so. Malformed requests get 400, unknown frames 404, paths outside the
 // dataset 403, bodies over the limit 413; a handler error is a 500 with a message, never a crash.
 // Errors are JSON {"error": "one line"}.
-#include <functional>
 #include <memory>
 #include <string>
 
-#include <opencv2/core.hpp>
-
-#include "render/camera/camera.h"
+#include "annotator/track/frame_annotator.h"
 
 namespace handforge::annotator::web {
 
@@ -42,7 +39,7 @@ struct ServeOptions {
   double max_energy = 40.0, max_depth_energy = 30.0, max_click3d_mm = 12.0, max_click2d_px = 10.0;
   bool full_mesh_fit = false;  // see FitJobOptions
   // Learned foreground before the blob (see FitJobOptions; `annotate serve --segment-model`).
-  std::function<cv::Mat1f(const cv::Mat1f&, const render::CameraIntrinsics&)> foreground;
+  ForegroundFunction foreground;
   std::string foreground_name;
   void validate() const;       // throws Error naming the option
 };

@@ -17,7 +17,6 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
-#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -27,10 +26,8 @@
 #include <thread>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
+#include "annotator/track/frame_annotator.h"
 #include "annotator/web/frame_store.h"
-#include "render/camera/camera.h"
 
 namespace handforge::annotator::web {
 
@@ -44,7 +41,7 @@ struct FitJobOptions {
   double max_energy = 40.0, max_depth_energy = 30.0, max_click3d_mm = 12.0, max_click2d_px = 10.0;
   bool full_mesh_fit = false;  // PSO hypotheses on the full mesh, not the fitting mesh (render::load_fitting_model)
   // Learned foreground before the blob (AnnotateOptions::foreground; `--segment-model`), none if empty.
-  std::function<cv::Mat1f(const cv::Mat1f&, const render::CameraIntrinsics&)> foreground;
+  ForegroundFunction foreground;
   std::string foreground_name;
 };
 
