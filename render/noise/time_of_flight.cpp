@@ -78,6 +78,8 @@ cv::Mat1b grazing_mask(const TofParams& params, const CameraIntrinsics& camera,
   // of the normal n; r the pixel's ray); both sides are non-negative, so compare squares: no square
   // root or division per pixel (this runs on every pixel of a time-of-flight frame).
   const double c2 = cos_limit * cos_limit;
+  std::vector<double> ray_x(normals.cols);  // the rays' x per column: no division per pixel
+  for (int x = 0; x < normals.cols; ++x) ray_x[x] = (x - camera.cx) / camera.fx;
   for (int y = 0; y < normals.rows; ++y) {
     const double ry = (y - camera.cy) / camera.fy;
     const cv::Vec3f* row = normals[y];
@@ -86,7 +88,7 @@ cv::Mat1b grazing_mask(const TofParams& params, const CameraIntrinsics& camera,
       const double nx = row[x][0], ny = row[x][1], nz = row[x][2];
       const double n2 = nx * nx + ny * ny + nz * nz;
       if (!(n2 > 1e-12 && n2 < INFINITY)) continue;  // no surface (zero or non-finite normal)
-      const double rx = (x - camera.cx) / camera.fx;
+      const double rx = ray_x[x];
       const double dot = nx * rx + ny * ry + nz;
       if (dot * dot < c2 * n2 * (rx * rx + ry * ry + 1.0)) out[x] = 255;
     }
