@@ -42,10 +42,15 @@ const Verb annotate_fit_verb("annotate fit", [](CLI::App& annotate) {
   cmd->add_flag("--track", o.track,
                 "Track through each sequence: every frame from the first clicked one is fitted, seeded by its "
                 "predecessor's fit (then backwards to the sequence start); the frames between two clicked frames are "
-                "also tracked backwards from the later one, the fit from the nearer clicked frame kept and the frame flagged where the "
-                "two tracks disagree");
+                "also tracked backwards from the later one, the two fits merged (--track-merge) and the frame flagged where "
+                "they disagree");
   cmd->add_flag("--forward-only", a->forward_only,
                 "Tracking: one track per sequence, no backward tracks between clicked frames (half the fits)");
+  cmd->add_option("--track-merge", o.track_merge,
+                  "Tracking: how a frame's forward and backward fits are merged: 'blend' (the poses blended by the "
+                  "nearness of each track's clicked frame, then its energy, flags and labels evaluated there) or "
+                  "'nearer' (the fit from the nearer clicked frame)")
+      ->default_val(o.track_merge);
   cmd->add_option("--max-track-disagreement", o.max_track_disagreement_mm,
                   "Tracking: flag frames whose forward and backward fits differ by more than this mean joint "
                   "distance, mm")
@@ -69,8 +74,15 @@ const Verb annotate_fit_verb("annotate fit", [](CLI::App& annotate) {
                 "fitting mesh (8.4K, depth within 0.4 mm of it at 95% of the pixels, ~2x faster fits); models given with --model are always used as they are");
   cmd->add_option("--threads", o.threads, "Worker threads, 0 = all cores (results do not depend on it)")->default_val(0);
   cmd->add_option("--seed", o.seed, "Seed of the particle swarm")->default_val(1);
-  cmd->add_option("--particles", f.fit.swarm.particles, "PSO particles")->default_val(64);
-  cmd->add_option("--generations", f.fit.swarm.generations, "PSO generations")->default_val(30);
+  cmd->add_option("--particles", f.fit.swarm.particles, "PSO particles (clicked frames; tracked ones: --track-particles)")->default_val(64);
+  cmd->add_option("--generations", f.fit.swarm.generations, "PSO generations (clicked frames)")->default_val(30);
+  cmd->add_option("--track-particles", o.track_particles,
+                  "Tracking: PSO particles for the frames without clicks of their own (--particles is for the "
+                  "clicked frames)")
+      ->default_val(o.track_particles);
+  cmd->add_option("--track-generations", o.track_generations,
+                  "Tracking: PSO generations for the frames without clicks of their own")
+      ->default_val(o.track_generations);
   cmd->add_option("--nn-seeds", f.nn_seeds, "Best pose database matches seeding the swarm, 1..64")->default_val(4);
   cmd->add_option("--temporal-weight", o.temporal_weight,
                   "Tracking: weight of the temporal term (per mm of mean joint motion from the previous fit)")

@@ -268,10 +268,17 @@ EnergyTerms PoseFitter::energy(const FitTarget& target, const render::HandPose& 
   return eval(impl_->renderer(std::max(0, tbb::this_task_arena::current_thread_index())), pose);
 }
 
-PoseFitResult PoseFitter::fit(const FitTarget& target, const std::vector<render::HandPose>& seeds_in) const {
+PoseFitResult PoseFitter::fit(const FitTarget& target, const std::vector<render::HandPose>& seeds) const {
+  return fit(target, seeds, options_.swarm);
+}
+
+PoseFitResult PoseFitter::fit(const FitTarget& target, const std::vector<render::HandPose>& seeds_in,
+                              const SwarmOptions& swarm_options) const {
   if (seeds_in.empty()) throw Error("fit: no seed poses (give an NN match or the previous frame's pose)");
+  swarm_options.validate();
   const auto start = std::chrono::steady_clock::now();
-  const PoseFitOptions& o = options_;
+  PoseFitOptions o = options_;
+  o.swarm = swarm_options;
   const render::RestSkeleton skeleton = model_.skeleton_for(shape_);
   const Frame frame = prepare_frame(target, o, skeleton);
   const Evaluator eval{target, o, skeleton, shape_, frame};

@@ -117,6 +117,9 @@ class PoseFitter {
   // depth image of another size than the camera, no seeds, bad options. One fit at a time per
   // PoseFitter (the per-thread renderers are shared by its calls); use one fitter per concurrent job.
   PoseFitResult fit(const FitTarget& target, const std::vector<render::HandPose>& seeds) const;
+  // The same with another swarm size or budget than options().swarm (e.g. a smaller one for
+  // tracked frames, annotate fit --track-particles / --track-generations).
+  PoseFitResult fit(const FitTarget& target, const std::vector<render::HandPose>& seeds, const SwarmOptions& swarm) const;
 
   // E(q) and its terms at one pose (the objective the swarm minimises, on the same downscaled window
   // camera), with the renderers' BVH as the last fit left it (the first call builds it for `pose`).

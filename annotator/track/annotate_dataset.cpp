@@ -7,7 +7,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "annotator/click/centre_offset.h"
@@ -104,6 +106,7 @@ json identity_json(const AnnotateRunOptions& o, const generator::DatasetInfo& in
             {"max_track_disagreement_mm", o.max_track_disagreement_mm},
             {"particles", a.fit.swarm.particles},
             {"generations", a.fit.swarm.generations},
+            {"tracked_swarm", o.track ? json{o.track_particles, o.track_generations} : json()},
             {"nn_seeds", a.nn_seeds},
             {"nn_k", a.nn.k},
             {"thresholds", {a.max_energy, a.max_depth_energy, a.max_click3d_mm, a.max_click2d_px, a.min_hand_pixels}},
@@ -134,19 +137,26 @@ struct TrackDistances {
   size_t forward = 0, backward = 0;
 };
 
-// Adds the backward track's fits to `done`: where both tracks reached a frame, the fit of the track
-// whose clicked frame is nearer is kept (the lower-energy one at equal distances), their
-// disagreement noted and, above max_disagreement_mm, flagged. Why not simply the lower energy: a
+// The pose of a frame both tracks reached, blended (AnnotateRunOptions::track_merge).
+using BlendEvaluation = std::function<AnnotationRecord(size_t pos, const render::HandPose& pose)>;
+
+// Adds the backward track's fits to `done`. Where both tracks reached a frame, its annotation is
+// (track_merge "blend") the blend of the two poses weighted by the nearness of each track's clicked
+// frame, re-evaluated by `blend` (energy, flags, labels at the blended pose), or ("nearer") the fit
+// of the track whose clicked frame is nearer (the lower-energy one at equal distances); their
+// disagreement is noted and, above max_disagreement_mm, flagged. Why not simply the lower energy: a
 // track's error grows with the distance from its clicked frame while, on noisy depth, the energy of
 // a drifted fit is often no higher (study B, docs/annotator.md: the lower-energy fit was the worse
-// one in 40 % of the frames where it came from the backward track). A backward fit kept
-// brings its labels (<id>.backward.png) to the frame's label file, atomically. Returns the
-// backward label files, to be removed once OUT is written.
+// one in 40 % of the frames where it came from the backward track). Why blend: the two tracks drift
+// independently, so the weighted mean of their errors partly cancels (study B: 8.56 mm nearer,
+// 8.0x blended). A backward fit kept brings its labels (<id>.backward.png) to the frame's label
+// file, atomically. Returns the backward label files, to be removed once OUT is written.
 std::vector<std::string> merge_backward_track(std::map<size_t, RecordLine>& done,
                                               const std::map<size_t, RecordLine>& backward,
                                               const std::map<size_t, TrackDistances>& distances,
                                               const std::vector<generator::DatasetFrame>& frames,
-                                              const std::string& labels_dir, double max_disagreement_mm) {
+                                              const std::string& labels_dir, const AnnotateRunOptions& o,
+                                              const BlendEvaluation& blend) {
   std::vector<std::string> backward_labels;
   for (const auto& [pos, back] : backward) {
     const std::string id = frames[pos].id;
@@ -156,10 +166,16 @@ std::vector<std::string> merge_backward_track(std::map<size_t, RecordLine>& done
     if (!only_backward) {
       const double d = mean_joint_distance_mm(kept, back.first);
       const TrackDistances& t = distances.at(pos);
-      if (t.backward < t.forward || (t.backward == t.forward && back.first.energy.total < kept.energy.total))
+      if (o.track_merge == "blend") {
+        // Fraction of the way from the forward fit to the backward one: 0 at the forward track's click.
+        const double w = static_cast<double>(t.forward) / static_cast<double>(t.forward + t.backward);
+        kept = blend(pos, render::blend_poses(kept.pose, back.first.pose, w));
+        kept.track = "blend";
+      } else if (t.backward < t.forward || (t.backward == t.forward && back.first.energy.total < kept.energy.total)) {
         it->second = back;
+      }
       kept.tracks_disagree_mm = d;
-      if (d > max_disagreement_mm) kept.flags.push_back(kFlagTracksDisagree);
+      if (d > o.max_track_disagreement_mm) kept.flags.push_back(kFlagTracksDisagree);
     }
     if (kept.track == "backward" && kept.labels) {
       const std::string file = labels_dir + "/" + id + ".png";
@@ -188,6 +204,12 @@ void AnnotateRunOptions::validate() const {
     throw Error("--shape-frames " + std::to_string(shape_frames) + ": expected 1..100");
   if (!(temporal_weight >= 0.0 && std::isfinite(temporal_weight)))
     throw Error("temporal_weight = " + std::to_string(temporal_weight) + ": expected >= 0");
+  if (track_particles < 2 || track_particles > 4096)
+    throw Error("--track-particles " + std::to_string(track_particles) + ": expected 2..4096");
+  if (track_generations < 0 || track_generations > 100000)
+    throw Error("--track-generations " + std::to_string(track_generations) + ": expected 0..100000");
+  if (track_merge != "blend" && track_merge != "nearer")
+    throw Error("--track-merge '" + track_merge + "': expected blend or nearer");
   if (!(max_track_disagreement_mm > 0.0))
     throw Error("--max-track-disagreement " + std::to_string(max_track_disagreement_mm) + ": expected > 0 mm");
   annotate.validate();
@@ -205,7 +227,8 @@ std::string AnnotateSummary::brief_report() const {
   if (resumed) s << ", " << resumed << " kept from an interrupted run";
   if (skipped) s << ", " << skipped << " could not be fitted";
   char buf[160];
-  std::snprintf(buf, sizeof buf, "; mean energy %.2f; %.1f s (%.2f frames/s)", mean_energy, seconds, frames_per_second);
+  std::snprintf(buf, sizeof buf, "; mean energy %.2f; %.1f s (%.2f frames/s, %.2f fits/s)", mean_energy, seconds,
+                frames_per_second, fits_per_second);
   s << buf << "\n  shape from frame(s) " << (starting_frame.empty() ? "(none: reference)" : starting_frame) << ": "
     << render::shape_to_json(shape).dump() << "\n  " << out;
   if (!labels_dir.empty()) s << "\n  " << labels_dir << "/";
@@ -332,7 +355,11 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
     AnnotateOptions annotate = o.annotate;
     annotate.clicks = click_options;
     annotate.fit.swarm.seed = o.seed;
-    if (o.track) annotate.fit.weights.temporal = o.temporal_weight;
+    if (o.track) {
+      annotate.fit.weights.temporal = o.temporal_weight;
+      annotate.tracked_particles = o.track_particles;
+      annotate.tracked_generations = o.track_generations;
+    }
     if (db && db->shared_shape()) annotate.nn.fixed_scale = shape.hand_length / db->shape(0).hand_length;
     FrameAnnotator annotator(model, fitting_model, shape, db ? &*db : nullptr, camera, annotate);
 
@@ -485,11 +512,32 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
     progress.finish();
     append.close();
     const double fit_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
-    summary.frames_per_second = computed > 0 && fit_seconds > 0 ? computed / fit_seconds : 0.0;
+    summary.fits_per_second = computed > 0 && fit_seconds > 0 ? computed / fit_seconds : 0.0;
     if (!summary.stopped.empty()) return;
 
+    // A blended pose gets its energy, flags and labels as a fit would (recomputed on every run, so
+    // a resumed run needs only the two tracks' records).
+    auto blend = [&](size_t pos, const render::HandPose& pose) {
+      const generator::DatasetFrame& f = frames[pos];
+      FrameInput in;
+      in.frame = f.id;
+      in.index = f.index;
+      in.depth = read_frame_depth(reader, f, o.noisy);
+      FrameFit fit = annotator.evaluate(in, pose);
+      if (!labels_dir.empty()) {
+        render::write_label_png(labels_dir + "/" + f.id + ".png", fit.labels);
+        fit.record.labels = fs::path(labels_dir).filename().string() + "/" + f.id + ".png";
+      }
+      return fit.record;
+    };
     const std::vector<std::string> backward_labels =
-        merge_backward_track(done, done_backward, track_distances, frames, labels_dir, o.max_track_disagreement_mm);
+        merge_backward_track(done, done_backward, track_distances, frames, labels_dir, o, blend);
+    // Frames per second of fitting and merging, counting the share of the work done by this run.
+    const double work_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
+    std::set<size_t> frames_fitted;
+    for (const auto& t : tasks) frames_fitted.insert(t.pos);
+    if (computed > 0 && work_seconds > 0)
+      summary.frames_per_second = static_cast<double>(frames_fitted.size()) * computed / tasks.size() / work_seconds;
 
     // 4. OUT in frame order, atomically.
     const std::string tmp = render::temporary_path(o.out);

@@ -18,8 +18,10 @@
 //      end, each frame seeded by the previous frame's fit plus its own clicks' NN matches, then
 //      backwards from there to the sequence's start. Two-way (the default): the frames between two
 //      clicked frames are also tracked backwards from the later one, so each has two fits, one per
-//      direction; the one whose clicked frame is nearer is kept (the lower-energy one at equal
-//      distances), and where they disagree by more than max_track_disagreement_mm (mean joint
+//      direction. They are blended (track_merge, the default): the pose a fraction f / (f + b) of
+//      the way from the forward fit to the backward one, f and b the frames to each track's clicked
+//      frame, with its energy, flags and labels evaluated at that pose; or the fit of the nearer
+//      track is kept. Where the two fits disagree by more than max_track_disagreement_mm (mean joint
 //      distance) the frame is flagged "tracks-disagree": a drifted track rarely drifts the same way
 //      from both ends, while the fit energy of a drifted fit on noisy depth is often no higher than
 //      a good one's. Frames whose energy or click
@@ -70,8 +72,17 @@ struct AnnotateRunOptions {
   bool measure_centre_offsets = true;
   // Tracking: the temporal term's weight (pose_fitter.h, per mm of joint motion) for tracked runs.
   double temporal_weight = 0.05;
+  // Tracking: the swarm of the frames without clicks of their own (annotate.tracked_*), smaller than
+  // the clicked frames' 64 x 30: seeded by the previous fit, a track needs less search, and the
+  // two tracks' blend averages out their jitter (study B, docs/annotator.md: 7.64 mm at 4.7
+  // frames/s against 7.94 mm at 1.5 with 64 x 30).
+  int track_particles = 32, track_generations = 15;
   // Tracking: also track backwards between clicked frames (step 3 above); false = one track.
   bool two_way = true;
+  // Tracking, two-way: a frame both tracks reached is annotated with "blend" (the two poses blended
+  // by the nearness of each track's clicked frame, then re-evaluated) or "nearer" (the fit of the
+  // track whose clicked frame is nearer). Not part of the resume identity: merging happens at the end.
+  std::string track_merge = "blend";
   double max_track_disagreement_mm = 10.0;  // flag where the two tracks' fits differ more, mm
 
   void validate() const;  // throws Error naming the option (--data, --clicks, ...)
@@ -93,6 +104,9 @@ struct AnnotateSummary {
   render::HandShape shape;       // the subject's shape used
   double mean_energy = 0.0;
   double seconds = 0.0;
+  // Fits computed per second of fitting, and frames annotated per second: tracking fits the frames
+  // between two clicked frames twice (two-way), so frames/s = fits/s x frames / fits.
+  double fits_per_second = 0.0;
   double frames_per_second = 0.0;
   bool complete = false;         // OUT written
   std::string stopped;           // "interrupted" when cancelled

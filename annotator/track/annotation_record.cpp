@@ -104,8 +104,8 @@ AnnotationRecord record_from_json(const json& j, const std::string& where) {
   r.source = source.get<std::string>();
   // Optional (files written before two-way tracking have neither).
   if (j.contains("track") && !j["track"].is_null()) {
-    if (j["track"] != "forward" && j["track"] != "backward")
-      fail(where, "track " + j["track"].dump() + ": expected forward, backward or null");
+    if (j["track"] != "forward" && j["track"] != "backward" && j["track"] != "blend")
+      fail(where, "track " + j["track"].dump() + ": expected forward, backward, blend or null");
     r.track = j["track"].get<std::string>();
   }
   if (j.contains("tracks_disagree_mm") && !j["tracks_disagree_mm"].is_null())

@@ -4,8 +4,9 @@
 //   {"frame": "00000042", "index": 42,
 //    "source": "clicks" | "tracked" | "joints",   how the frame was fitted: its own clicks, only the
 //                                                  previous frame's fit (tracking), or IK from joints
-//    "track": "forward" | "backward" | null,       tracked frames: the track the fit comes from (where
-//                                                  both reached the frame, the one from the nearer click)
+//    "track": "forward" | "backward" | "blend" | null,  tracked frames: the track the fit comes from;
+//                                                  "blend": both tracks reached the frame and the pose
+//                                                  is their blend (annotate_dataset.h)
 //    "tracks_disagree_mm": d | null,               where two tracks reached the frame: the mean joint
 //                                                  distance between their fits (annotate_dataset.h)
 //    "xyz_m": [[x, y, z] x 21],  "uvd": [[u, v, d] x 21],   canonical joints: m camera frame; px, px, mm
@@ -54,7 +55,7 @@ struct AnnotationRecord {
   std::string frame;     // dataset frame id
   uint64_t index = 0;    // global frame index
   std::string source = "clicks";  // clicks | tracked | joints
-  std::string track;              // tracked frames: "forward" | "backward"; else ""
+  std::string track;              // tracked frames: "forward" | "backward" | "blend"; else ""
   std::optional<double> tracks_disagree_mm;
   std::array<Eigen::Vector3d, render::kJointCount> xyz_m{};
   std::array<Eigen::Vector3d, render::kJointCount> uvd{};

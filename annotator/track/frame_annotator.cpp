@@ -44,12 +44,20 @@ void AnnotateOptions::validate() const {
   fit.validate();
   ik.validate();
   transfer.validate();
+  tracked_swarm().validate();
   if (nn_seeds < 1 || nn_seeds > 64) throw Error("annotate.nn_seeds = " + std::to_string(nn_seeds) + ": expected 1..64");
   require_positive(max_energy, "max_energy");
   require_positive(max_depth_energy, "max_depth_energy");
   require_positive(max_click3d_mm, "max_click3d_mm");
   require_positive(max_click2d_px, "max_click2d_px");
   if (min_hand_pixels < 0) throw Error("annotate.min_hand_pixels = " + std::to_string(min_hand_pixels) + ": expected >= 0");
+}
+
+SwarmOptions AnnotateOptions::tracked_swarm() const {
+  SwarmOptions s = fit.swarm;
+  if (tracked_particles) s.particles = *tracked_particles;
+  if (tracked_generations) s.generations = *tracked_generations;
+  return s;
 }
 
 std::array<Eigen::Vector3d, render::kJointCount> fitted_joints(const render::HandModel& model,
@@ -86,19 +94,12 @@ generator::SegmentationResult FrameAnnotator::segment(const cv::Mat1f& depth,
   return generator::segment_hand(hand, camera_, options_.segmentation, hints);
 }
 
-std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* why) {
+ClickObservations FrameAnnotator::observe(const FrameInput& in, AnnotationRecord& r, FitTarget& target) const {
   if (in.depth.cols != camera_.width || in.depth.rows != camera_.height)
     throw Error("frame " + in.frame + ": depth is " + std::to_string(in.depth.cols) + "x" + std::to_string(in.depth.rows) +
                 ", expected the camera's " + std::to_string(camera_.width) + "x" + std::to_string(camera_.height));
-  auto skip = [&](const std::string& reason) -> std::optional<FrameFit> {
-    if (why) *why = reason;
-    return std::nullopt;
-  };
-  FrameFit out;
-  AnnotationRecord& r = out.record;
   r.frame = in.frame;
   r.index = in.index;
-
   ClickObservations obs;
   if (in.clicks) {
     obs = observe_clicks(*in.clicks, in.depth, camera_, options_.clicks);
@@ -107,14 +108,37 @@ std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* w
   }
   r.visible_clicks = obs.count(JointClick::kVisible);
   r.occluded_clicks = obs.count(JointClick::kOccluded);
-
-  FitTarget target;
   target.camera = camera_;
   target.previous = in.previous;
   for (int j = 0; j < render::kJointCount; ++j) {
     if (obs.joints[j].kind == JointClick::kVisible) target.joints_xyz[j] = obs.joints[j].xyz;
     if (obs.joints[j].kind == JointClick::kOccluded) target.joints_uv[j] = obs.joints[j].uv;
   }
+  return obs;
+}
+
+FrameFit FrameAnnotator::evaluate(const FrameInput& in, const render::HandPose& pose) {
+  FrameFit out;
+  AnnotationRecord& r = out.record;
+  FitTarget target;
+  const ClickObservations obs = observe(in, r, target);
+  r.source = in.clicks && obs.count(JointClick::kNone) < render::kJointCount ? "clicks" : "tracked";
+  r.pose = pose;
+  const generator::SegmentationResult seg = segment(in.depth, hints_from(fitted_joints(model_, shape_, pose)));
+  target.depth = seg.filled_depth;
+  finish(in, target, seg.mask, obs, out);
+  return out;
+}
+
+std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* why) {
+  auto skip = [&](const std::string& reason) -> std::optional<FrameFit> {
+    if (why) *why = reason;
+    return std::nullopt;
+  };
+  FrameFit out;
+  AnnotationRecord& r = out.record;
+  FitTarget target;
+  ClickObservations obs = observe(in, r, target);
 
   if (in.joints) {
     // Joints mode: IK on the given joints, seeded by the previous fit (thesis §7.7).
@@ -163,7 +187,7 @@ std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* w
 
   const generator::SegmentationResult seg = segment(in.depth, hints_from(*estimate));
   target.depth = seg.filled_depth;
-  const PoseFitResult fitted = fitter_->fit(target, seeds);
+  const PoseFitResult fitted = fitter_->fit(target, seeds, r.source == "tracked" ? options_.tracked_swarm() : options_.fit.swarm);
   out.fit = fitted.summary;
   r.pose = fitted.pose;
   finish(in, target, seg.mask, obs, out);

@@ -41,6 +41,9 @@ struct AnnotateOptions {
   std::string foreground_name;
   NnFitOptions nn;
   PoseFitOptions fit;             // PSO: 64 x 30 (FORTH) by default
+  // Frames fitted without clicks of their own (tracking: seeded by the previous frame's fit, next
+  // to the answer) may use a smaller swarm than fit.swarm: these replace its size / generations.
+  std::optional<int> tracked_particles, tracked_generations;
   IkOptions ik;                   // joints mode and the starting frame's shape
   LabelTransferOptions transfer;
   int nn_seeds = 4;               // best NN candidates seeding the swarm, 1..64
@@ -53,6 +56,7 @@ struct AnnotateOptions {
   bool labels = true;             // render and transfer part labels
 
   void validate() const;  // every part's validate(); thresholds > 0; nn_seeds in range
+  SwarmOptions tracked_swarm() const;  // fit.swarm with the tracked frames' size / generations
 };
 
 // Per-frame inputs beyond the depth.
@@ -89,9 +93,17 @@ class FrameAnnotator {
   // depth (the reason is in `why`). Throws Error on bad input (clicks outside the image, ...).
   std::optional<FrameFit> fit(const FrameInput& input, std::string* why = nullptr);
 
+  // The frame at a given pose, without a search: segmentation with the pose's joints, energy,
+  // review flags and labels exactly as fit() computes them for the pose it found (used to merge a
+  // frame's forward and backward tracks, annotate_dataset.h). Throws Error on bad input as fit().
+  FrameFit evaluate(const FrameInput& input, const render::HandPose& pose);
+
   const render::HandShape& shape() const { return shape_; }
 
  private:
+  // The frame's clicks observed in its depth: the record's frame, click counts and warnings, and
+  // the target's camera, previous fit and click terms.
+  ClickObservations observe(const FrameInput& input, AnnotationRecord& r, FitTarget& target) const;
   // The learned foreground (options.foreground) if any, then the blob and its wrist cut.
   generator::SegmentationResult segment(const cv::Mat1f& depth, const generator::SegmentationHints& hints) const;
   void finish(const FrameInput& input, const FitTarget& target, const cv::Mat1b& foreground,

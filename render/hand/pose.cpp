@@ -51,4 +51,12 @@ HandPose pose_from_vector(const Eigen::VectorXd& params) {
   return pose;
 }
 
+HandPose blend_poses(const HandPose& a, const HandPose& b, double t) {
+  HandPose out;
+  out.translation = (1.0 - t) * a.translation + t * b.translation;
+  out.rotation = a.rotation.slerp(t, b.rotation).normalized();  // Eigen's slerp takes the shorter arc
+  for (int k = 0; k < kAngleCount; ++k) out.angles[k] = (1.0 - t) * a.angles[k] + t * b.angles[k];
+  return out;
+}
+
 }  // namespace handforge::render

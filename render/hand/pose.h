@@ -50,4 +50,9 @@ Eigen::VectorXd pose_to_vector(const HandPose& pose, bool extended = false);
 // Inverse of pose_to_vector; the quaternion is normalised. Throws Error on a wrong length.
 HandPose pose_from_vector(const Eigen::VectorXd& params);
 
+// The pose a fraction t of the way from a to b (t = 0: a, t = 1: b): translation and angles
+// linearly, the rotation by spherical linear interpolation (shortest way round). Used to merge two
+// fits of one frame (annotator/track/annotate_dataset.h).
+HandPose blend_poses(const HandPose& a, const HandPose& b, double t);
+
 }  // namespace handforge::render

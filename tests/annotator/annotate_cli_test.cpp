@@ -32,7 +32,7 @@ TEST(AnnotateCli, HelpListsEveryOption) {
   EXPECT_EQ(fit.exit_code, 0);
   for (const char* opt : {"--data", "--clicks", "--posedb", "--out", "--track", "--starting-frame", "--shape-frames",
                           "--from-joints", "--full-mesh-fit", "--threads", "--seed", "--max-energy", "--max-click-mm",
-                          "--no-labels"})
+                          "--no-labels", "--track-particles", "--track-generations", "--track-merge"})
     EXPECT_NE(fit.out.find(opt), std::string::npos) << opt;
   for (const char* verb : {"annotate report --help", "annotate simulate-clicks --help", "pair --help"})
     EXPECT_EQ(run_cli(verb).exit_code, 0) << verb;
@@ -92,15 +92,21 @@ TEST(AnnotateCli, BadClicksAreOneLineErrorsAndWriteNothing) {
   }
 }
 
-TEST(AnnotateCli, ShapeFramesOutOfRangeIsRefused) {
+TEST(AnnotateCli, OptionsOutOfRangeAreRefused) {
   TempDir dir;
   const auto& f = testing::sequence_fixture();
   ASSERT_EQ(run_cli("annotate simulate-clicks --data " + q(f.data) + " --every 5 --out " + q(dir / "clicks.jsonl")).exit_code, 0);
-  const auto r = run_cli(fit_args(dir / "clicks.jsonl", dir / "ann.jsonl") + " --shape-frames 0");
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_TRUE(r.error_is_one_line()) << r.err;
-  EXPECT_NE(r.err.find("--shape-frames 0: expected 1..100"), std::string::npos) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(dir / "ann.jsonl"));
+  for (const auto& [option, message] : std::vector<std::pair<std::string, std::string>>{
+           {" --shape-frames 0", "--shape-frames 0: expected 1..100"},
+           {" --track --track-particles 1", "--track-particles 1: expected 2..4096"},
+           {" --track --track-generations -2", "--track-generations -2: expected 0..100000"},
+           {" --track --track-merge mean", "--track-merge 'mean': expected blend or nearer"}}) {
+    const auto r = run_cli(fit_args(dir / "clicks.jsonl", dir / "ann.jsonl") + option);
+    EXPECT_EQ(r.exit_code, 1) << option;
+    EXPECT_TRUE(r.error_is_one_line()) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "ann.jsonl")) << option;
+  }
 }
 
 TEST(AnnotateCli, ADatabaseOfAnotherSkeletonIsRefused) {

@@ -144,6 +144,45 @@ TEST(TrackNnFit, NnPlusPsoOnAFrameRenderedFromADatabasePoseRecoversThatPose) {
   EXPECT_GT(same, 0.85 * both);
 }
 
+TEST(TrackNnFit, TrackedFramesUseTheirOwnSwarmAndEvaluateScoresAGivenPose) {
+  const auto& db = small_database();
+  auto& renderer = testing::right_hand_renderer();
+  const int index = 321;
+  const render::HandPose pose = render::place_hand(db.articulation(index), render::make_rest_skeleton(db.shape(index)),
+                                                   {0, 10, -20}, 0.40);
+  const auto r = renderer.render(pose, db.shape(index), testing::icvl_camera(), {});
+  AnnotateOptions o;
+  o.fit.swarm.particles = 16;
+  o.fit.swarm.generations = 6;
+  o.tracked_particles = 8;
+  o.tracked_generations = 3;
+  FrameAnnotator annotator(renderer.model(), renderer.model(), db.shape(index), &db, testing::icvl_camera(), o);
+  FrameInput in;
+  in.frame = "00000001";
+  in.depth = r.image.depth;
+  render::HandPose previous = pose;
+  previous.translation.x() += 0.005;
+  in.previous = previous;
+  const auto tracked = annotator.fit(in);  // no clicks: a tracked frame
+  ASSERT_TRUE(tracked);
+  EXPECT_EQ(tracked->record.source, "tracked");
+  EXPECT_EQ(tracked->fit.generations, 3);
+  EXPECT_LE(tracked->fit.evaluations, 8 * 4 + 2);  // the swarm, the seed and the final pose
+
+  // evaluate: the record of a given pose without a search; the truth scores better than a pose 2 cm off.
+  in.previous.reset();
+  const FrameFit at_truth = annotator.evaluate(in, pose);
+  render::HandPose off = pose;
+  off.translation.y() += 0.02;
+  const FrameFit at_off = annotator.evaluate(in, off);
+  EXPECT_TRUE(at_truth.record.pose == pose);
+  for (int j = 0; j < render::kJointCount; ++j) EXPECT_LT((at_truth.record.xyz_m[j] - r.joints[j]).norm(), 1e-9);
+  EXPECT_LT(at_truth.record.energy.depth, 2.0);
+  EXPECT_GT(at_off.record.energy.depth, 3.0 * at_truth.record.energy.depth + 1.0);
+  EXPECT_FALSE(at_truth.record.flagged());
+  EXPECT_GT(cv::countNonZero(at_truth.labels), 1000);
+}
+
 TEST(TrackNnFit, TooFewVisibleClicksAreAClearError) {
   ClickObservations obs;
   obs.joints[0].kind = JointClick::kVisible;

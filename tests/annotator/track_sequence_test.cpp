@@ -9,6 +9,7 @@
 #include "annotator/click/simulated_clicks.h"
 #include "annotator/track/annotate_dataset.h"
 #include "generator/dataset/dataset_reader.h"
+#include "render/hand/pose.h"
 #include "render/image/image_io.h"
 #include "tests/annotator/sequence_fixture.h"
 #include "tests/support/cli.h"
@@ -19,7 +20,7 @@ namespace {
 using handforge::testing::slurp;
 using handforge::testing::TempDir;
 
-// Fast settings for tests: a smaller swarm than the 64 x 30 default.
+// Fast settings for tests: a smaller swarm than the 64 x 30 default, the same for tracked frames.
 AnnotateRunOptions fast_run(const std::string& clicks, const std::string& out) {
   const auto& f = testing::sequence_fixture();
   AnnotateRunOptions o;
@@ -31,6 +32,8 @@ AnnotateRunOptions fast_run(const std::string& clicks, const std::string& out) {
   o.threads = 2;
   o.annotate.fit.swarm.particles = 16;
   o.annotate.fit.swarm.generations = 10;
+  o.track_particles = 16;
+  o.track_generations = 10;
   o.annotate.nn_seeds = 3;
   return o;
 }
@@ -92,6 +95,7 @@ TEST(TrackSequence, TwoWayTracksKeepTheFitFromTheNearerClickAndFlagWhereTheyDisa
   AnnotateRunOptions two = one;
   two.out = dir / "two/ann.jsonl";
   two.two_way = true;
+  two.track_merge = "nearer";
   two.max_track_disagreement_mm = 1.0;
   const AnnotateSummary s = annotate_dataset(two);
   EXPECT_EQ(s.fitted, 12u);
@@ -138,6 +142,52 @@ TEST(TrackSequence, TwoWayTracksKeepTheFitFromTheNearerClickAndFlagWhereTheyDisa
   EXPECT_GE(backward_kept, 2);
   for (const auto& e : std::filesystem::directory_iterator(dir / "two/ann.labels"))
     EXPECT_EQ(e.path().string().find(".backward."), std::string::npos) << e.path();
+}
+
+TEST(TrackSequence, TwoWayTracksBlendThePosesByTheNearnessOfTheirClickedFrames) {
+  TempDir dir;
+  write_clicks_every(dir / "clicks.jsonl", 4);  // frames 0, 4, 8 of 12
+  for (const char* sub : {"one", "nearer", "blend"}) std::filesystem::create_directories(dir / sub);
+  AnnotateRunOptions one = fast_run(dir / "clicks.jsonl", dir / "one/ann.jsonl");
+  one.track = true;
+  one.two_way = false;
+  annotate_dataset(one);
+  AnnotateRunOptions nearer = one;
+  nearer.out = dir / "nearer/ann.jsonl";
+  nearer.two_way = true;
+  nearer.track_merge = "nearer";
+  annotate_dataset(nearer);
+  AnnotateRunOptions blend = nearer;
+  blend.out = dir / "blend/ann.jsonl";
+  blend.track_merge = "blend";
+  annotate_dataset(blend);
+  const auto forward = read_annotations(one.out), near = read_annotations(nearer.out), mixed = read_annotations(blend.out);
+  ASSERT_EQ(mixed.size(), 12u);
+  for (size_t i = 0; i < mixed.size(); ++i) {
+    const AnnotationRecord& m = mixed[i];
+    const int k = std::stoi(m.frame);
+    if (k % 4 == 0 || k > 8) {
+      EXPECT_EQ(record_to_json(m), record_to_json(near[i])) << m.frame;  // one track only
+      continue;
+    }
+    EXPECT_EQ(m.track, "blend") << m.frame;
+    EXPECT_EQ(m.source, "tracked") << m.frame;
+    ASSERT_TRUE(m.tracks_disagree_mm && near[i].tracks_disagree_mm);
+    EXPECT_EQ(*m.tracks_disagree_mm, *near[i].tracks_disagree_mm) << m.frame;
+    // Frames 3 and 7: the nearer run kept the backward fit, so both fits are known; the blend lies
+    // 3/4 of the way from the forward fit to it.
+    if (k % 4 == 3) {
+      ASSERT_EQ(near[i].track, "backward");
+      const render::HandPose expected = render::blend_poses(forward[i].pose, near[i].pose, 0.75);
+      EXPECT_LT((m.pose.translation - expected.translation).norm(), 1e-9) << m.frame;
+      EXPECT_LT(m.pose.rotation.angularDistance(expected.rotation), 1e-9) << m.frame;
+      for (int a = 0; a < render::kAngleCount; ++a) EXPECT_NEAR(m.pose.angles[a], expected.angles[a], 1e-9) << m.frame;
+    }
+    // The energy is that of the blended pose, not copied from either fit; its labels are written.
+    EXPECT_NE(m.energy.total, forward[i].energy.total) << m.frame;
+    ASSERT_TRUE(m.labels);
+    EXPECT_TRUE(std::filesystem::exists(dir / ("blend/" + *m.labels))) << m.frame;
+  }
 }
 
 TEST(TrackSequence, TwoWayTrackingResumesToTheSameBytes) {

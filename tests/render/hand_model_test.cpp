@@ -163,6 +163,26 @@ TEST(PoseJson, RoundTripIsExact) {
   EXPECT_TRUE(read_shape_json(dir / "shape.json") == shape);
 }
 
+TEST(BlendPoses, InterpolatesAnglesLinearlyAndTheRotationAlongTheShorterArc) {
+  HandPose a = posture("fist"), b = posture("open");
+  a.translation = Eigen::Vector3d(0.0, 0.0, 0.4);
+  b.translation = Eigen::Vector3d(0.1, -0.02, 0.5);
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, -0.5).normalized();
+  a.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.2, axis));
+  // The same rotation with the quaternion's sign flipped: the blend must not go the long way round.
+  b.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(1.0, axis));
+  b.rotation.coeffs() *= -1.0;
+
+  EXPECT_TRUE(blend_poses(a, b, 0.0).translation == a.translation);
+  EXPECT_NEAR(blend_poses(a, b, 1.0).rotation.angularDistance(b.rotation), 0.0, 1e-12);
+  const HandPose m = blend_poses(a, b, 0.25);
+  EXPECT_TRUE(m.translation.isApprox(0.75 * a.translation + 0.25 * b.translation, 1e-15));
+  for (int k = 0; k < kAngleCount; ++k) EXPECT_NEAR(m.angles[k], 0.75 * a.angles[k] + 0.25 * b.angles[k], 1e-15);
+  // A quarter of the way from 0.2 to 1.0 rad about the same axis: 0.4 rad.
+  EXPECT_NEAR(m.rotation.angularDistance(Eigen::Quaterniond(Eigen::AngleAxisd(0.4, axis))), 0.0, 1e-12);
+  EXPECT_NEAR(m.rotation.norm(), 1.0, 1e-15);
+}
+
 TEST(PoseJson, DegreesAreAccepted) {
   nlohmann::json j = pose_to_json(HandPose{});
   nlohmann::json deg = j["angles_rad"];
