@@ -149,7 +149,7 @@ using BlendEvaluation = std::function<AnnotationRecord(size_t pos, const render:
 // a drifted fit is often no higher (study B, docs/annotator.md: the lower-energy fit was the worse
 // one in 40 % of the frames where it came from the backward track). Why blend: the two tracks drift
 // independently, so the weighted mean of their errors partly cancels (study B: 8.56 mm nearer,
-// 8.0x blended). A backward fit kept brings its labels (<id>.backward.png) to the frame's label
+// 7.94 mm blended). A backward fit kept brings its labels (<id>.backward.png) to the frame's label
 // file, atomically. Returns the backward label files, to be removed once OUT is written.
 std::vector<std::string> merge_backward_track(std::map<size_t, RecordLine>& done,
                                               const std::map<size_t, RecordLine>& backward,
