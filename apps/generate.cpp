@@ -71,7 +71,8 @@ const Verb generate_verb("generate", [](CLI::App& app) {
   cmd->add_option("--cy", o.intrinsics.cy, "Override the principal point cy (px)");
   cmd->add_option("--noise", o.noise,
                   "Noise of the noisy depth: preset (the camera preset's model), none, "
-                  "structured-light or tof; clean depth and labels are always written")
+                  "structured-light or tof (overrides the config's kind, keeps its noise parameters); clean depth "
+                  "and labels are always written")
       ->check(CLI::IsMember({"preset", "none", "structured-light", "tof"}));
   cmd->add_option("--seed", o.seed, "Run seed (overrides the config's seed)");
   cmd->add_option("--threads", o.threads, "Worker threads, 0 = all cores (the output does not depend on it)")

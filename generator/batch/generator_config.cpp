@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "generator/dataset/noise_json.h"
 #include "render/error.h"
 #include "render/hand/pose_io.h"
 
@@ -44,7 +45,12 @@ void GeneratorConfig::validate() const {
   if (count < 0) throw Error("count: " + std::to_string(count) + ", expected >= 0 frames");
   const render::CameraPreset& p = preset();
   (void)render::apply_overrides(p.intrinsics, intrinsics);
-  if (noise != "preset") (void)render::noise_kind_from_name(noise);
+  const render::NoiseModel noise_used = noise_model();  // an unknown name: "noise: 'x', expected ..."
+  try {
+    noise_used.validate();
+  } catch (const Error& e) {
+    throw Error(std::string("noise.") + e.what());
+  }
   if (!model.empty() && model != "default")
     throw Error("model: '" + model + "': the generator renders the parametric default hand only "
                 "(\"\" or \"default\"); an imported rig is not parametric, while sampled shapes, "
@@ -65,7 +71,7 @@ render::CameraIntrinsics GeneratorConfig::intrinsics_used() const {
 render::NoiseModel GeneratorConfig::noise_model() const {
   render::NoiseModel m = preset().noise;
   if (noise != "preset") m.kind = render::noise_kind_from_name(noise);
-  return m;
+  return noise_model_with_overrides(m, noise_params, "config");
 }
 
 std::string GeneratorConfig::camera_name() const {
@@ -102,10 +108,26 @@ GeneratorConfig generator_config_from_json(const json& j, const std::string& sou
       get_number(cam, "cy", source, "camera", c.intrinsics.cy);
     }
   }
-  for (const char* key : {"noise", "model"}) {
-    if (!j.contains(key)) continue;
-    if (!j[key].is_string()) fail(source, key, "expected a string, got " + j[key].dump());
-    (std::string(key) == "noise" ? c.noise : c.model) = j[key].get<std::string>();
+  if (j.contains("model")) {
+    if (!j["model"].is_string()) fail(source, "model", "expected a string, got " + j["model"].dump());
+    c.model = j["model"].get<std::string>();
+  }
+  if (j.contains("noise")) {
+    const json& n = j["noise"];
+    if (n.is_object()) {
+      check_keys(n, source, "noise", {"kind", "tof", "structured_light"});
+      if (n.contains("kind")) {
+        if (!n["kind"].is_string()) fail(source, "noise.kind", "expected preset, none, structured-light or tof");
+        c.noise = n["kind"].get<std::string>();
+      }
+      c.noise_params = n;
+      c.noise_params.erase("kind");
+      (void)noise_model_with_overrides(render::NoiseModel{}, c.noise_params, source);  // names, types
+    } else if (n.is_string()) {
+      c.noise = n.get<std::string>();
+    } else {
+      fail(source, "noise", "expected a name or {\"kind\": name, \"tof\": {...}, ...}, got " + n.dump());
+    }
   }
   if (j.contains("output")) {
     const json& o = j["output"];
@@ -145,10 +167,15 @@ json generator_config_to_json(const GeneratorConfig& c) {
   if (k.fy) camera["fy"] = *k.fy;
   if (k.cx) camera["cx"] = *k.cx;
   if (k.cy) camera["cy"] = *k.cy;
+  json noise = c.noise;
+  if (!c.noise_params.empty()) {
+    noise = c.noise_params;
+    noise["kind"] = c.noise;
+  }
   return {{"count", c.count},
           {"seed", c.seed},
           {"camera", camera},
-          {"noise", c.noise},
+          {"noise", noise},
           {"model", c.model},
           {"output", {{"format", std::string(layout_name(c.format))}, {"exr", c.exr},
                       {"frames_per_shard", c.frames_per_shard}}},

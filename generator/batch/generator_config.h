@@ -8,7 +8,10 @@
 //               "width": 320, "height": 240, "fx": ..., "fy": ..., "cx": ..., "cy": ...},
 //                                        optional intrinsics overrides (px)
 //    "noise": "preset",                  preset (the camera preset's model), none,
-//                                        structured-light or tof (preset's parameters)
+//                                        structured-light or tof (preset's parameters); or
+//             {"kind": "tof", "tof": {"supersample": 2, ...}, "structured_light": {...}}:
+//                                        the kind (as above) with some parameters replaced
+//                                        (generator/dataset/noise_json.h names them, docs/noise.md)
 //    "model": "",                        "" or "default": the parametric default hand (the only
 //                                        model the generator supports, see generate.h)
 //    "output": {"format": "native",      native | webdataset
@@ -32,6 +35,8 @@ struct GeneratorConfig {
   std::string camera = "icvl";
   render::IntrinsicsOverrides intrinsics;
   std::string noise = "preset";
+  // Noise parameters replacing the kind's: {"tof": {...}, "structured_light": {...}} (object, may be empty).
+  nlohmann::json noise_params = nlohmann::json::object();
   std::string model;
   DatasetLayout format = DatasetLayout::kNative;
   bool exr = false;
@@ -39,7 +44,7 @@ struct GeneratorConfig {
   SamplingConfig sampling;
 
   // Throws Error naming the field: count >= 0, a known camera preset and valid intrinsics, a known
-  // noise name, frames_per_shard >= 1, exr only with the native format, a valid sampling section.
+  // noise name with valid parameters, frames_per_shard >= 1, exr only with the native format, a valid sampling section.
   void validate() const;
   // The camera preset, intrinsics (with overrides) and the noise model actually used.
   const render::CameraPreset& preset() const;

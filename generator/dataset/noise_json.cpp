@@ -49,9 +49,9 @@ json params_json(Params p) {
   return j;
 }
 
+// The parameters of j over `p` (keys j does not have keep p's values).
 template <class Params>
-Params params_from_json(const json& j, const std::string& source, const std::string& prefix) {
-  Params p;
+Params params_from_json(const json& j, const std::string& source, const std::string& prefix, Params p = {}) {
   if (!j.is_object()) throw Error(source + ": " + prefix + ": expected a JSON object");
   std::set<std::string> known;
   for_each_param(p, [&](const char* name, auto& v) {
@@ -88,6 +88,19 @@ render::NoiseModel noise_model_from_json(const json& j, const std::string& sourc
       m.tof = params_from_json<render::TofParams>(value, source, "noise.tof");
     else
       throw Error(source + ": noise." + key + ": unknown key, expected kind, structured_light or tof");
+  }
+  return m;
+}
+
+render::NoiseModel noise_model_with_overrides(render::NoiseModel m, const json& overrides, const std::string& source) {
+  if (!overrides.is_object()) throw Error(source + ": noise: expected a JSON object of parameter sections");
+  for (const auto& [key, value] : overrides.items()) {
+    if (key == "structured_light")
+      m.structured_light = params_from_json(value, source, "noise.structured_light", m.structured_light);
+    else if (key == "tof")
+      m.tof = params_from_json(value, source, "noise.tof", m.tof);
+    else
+      throw Error(source + ": noise." + key + ": unknown key, expected structured_light or tof");
   }
   return m;
 }

@@ -14,5 +14,11 @@ namespace handforge::generator {
 nlohmann::json noise_model_to_json(const render::NoiseModel& model);
 // Inverse of noise_model_to_json (unknown keys are errors); `source` prefixes every error.
 render::NoiseModel noise_model_from_json(const nlohmann::json& j, const std::string& source);
+// `base` with some of its parameters replaced: overrides = {"tof": {"supersample": 2, ...},
+// "structured_light": {...}} (either section optional, any subset of its keys). Unknown sections or
+// keys and non-numbers are errors naming "noise.<section>.<key>"; the values are not validated here
+// (NoiseModel::validate).
+render::NoiseModel noise_model_with_overrides(render::NoiseModel base, const nlohmann::json& overrides,
+                                              const std::string& source);
 
 }  // namespace handforge::generator

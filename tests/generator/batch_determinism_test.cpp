@@ -8,6 +8,7 @@
 #include "generator/dataset/dataset_reader.h"
 #include "generator/dataset/dataset_verify.h"
 #include "render/image/image_io.h"
+#include "render/noise/apply_noise.h"
 #include "tests/generator/batch_support.h"
 
 namespace handforge::generator {
@@ -82,6 +83,61 @@ TEST(BatchDeterminism, FramesReadBackConsistently) {
   EXPECT_GT(forearm_frames, 0);
   EXPECT_GT(background_frames, 0);
   EXPECT_GT(forearm_pixels_with, 0);
+}
+
+TEST(GeneratorConfigNoise, ParametersOverrideThePresetsAndRoundTrip) {
+  const GeneratorConfig c = generator_config_from_json(
+      nlohmann::json::parse(R"({"camera": "icvl", "noise": {"kind": "preset", "tof": {"supersample": 2, "sigma_base_m": 0.002}}})"),
+      "test.json");
+  GeneratorConfig plain;
+  plain.camera = "icvl";
+  const render::NoiseModel base = plain.noise_model(), m = c.noise_model();
+  ASSERT_EQ(m.kind, render::NoiseKind::kTimeOfFlight);  // the icvl preset's kind
+  EXPECT_EQ(m.tof.supersample, 2);
+  EXPECT_EQ(m.tof.sigma_base_m, 0.002);
+  // The parameters not named keep the preset's values, not the struct's defaults.
+  EXPECT_EQ(m.tof.max_range_m, base.tof.max_range_m);
+  EXPECT_EQ(m.tof.sigma_quad_m, base.tof.sigma_quad_m);
+  EXPECT_EQ(m.tof.edge_jump_m, base.tof.edge_jump_m);
+  // The canonical form reads back to the same model; a plain name stays a plain name.
+  const GeneratorConfig back = generator_config_from_json(generator_config_to_json(c), "again.json");
+  EXPECT_EQ(generator_config_to_json(back), generator_config_to_json(c));
+  EXPECT_EQ(back.noise_model().tof.supersample, 2);
+  EXPECT_TRUE(generator_config_to_json(plain)["noise"].is_string());
+}
+
+TEST(BatchDeterminism, NoiseParametersReachTheFrames) {
+  // Supersample 1: no flying pixels (one sub-ray, the pixel's own), so the noisy depth differs from
+  // the default's (3 x 3 sub-rays) at the edges only; the run records the parameter it used.
+  TempDir tmp;
+  GeneratorConfig one = testing::small_config(3);
+  one.noise = "tof";
+  one.sampling.background.probability = 0.0;
+  GeneratorConfig three = one;
+  one.noise_params = {{"tof", {{"supersample", 1}}}};
+  GenerateOptions a = small_run(tmp / "one", 3), b = small_run(tmp / "three", 3);
+  a.config = one;
+  b.config = three;
+  generate(a);
+  generate(b);
+  DatasetReader ra(tmp / "one"), rb(tmp / "three");
+  EXPECT_EQ(ra.info().noise.tof.supersample, 1);
+  EXPECT_EQ(rb.info().noise.tof.supersample, 3);
+  int differ = 0;
+  for (int i = 0; i < 3; ++i) {
+    const cv::Mat1f da = render::read_depth_png(tmp / ("one/depth/" + frame_id(i) + ".noisy.png"));
+    const cv::Mat1f db = render::read_depth_png(tmp / ("three/depth/" + frame_id(i) + ".noisy.png"));
+    const cv::Mat1f clean = render::read_depth_png(tmp / ("one/depth/" + frame_id(i) + ".png"));
+    // The edges of the millimetre PNG: rounding moves a jump by up to 1 mm.
+    const cv::Mat1b edge = render::depth_edge_mask(clean, one.noise_model().tof.edge_jump_m - 0.0011);
+    for (int y = 0; y < da.rows; ++y)
+      for (int x = 0; x < da.cols; ++x)
+        if (da(y, x) != db(y, x)) {
+          ++differ;
+          EXPECT_TRUE(edge(y, x)) << "frame " << i << " pixel " << x << ", " << y;
+        }
+  }
+  EXPECT_GT(differ, 30);
 }
 
 TEST(BatchDeterminism, ForearmAddsForearmPixels) {

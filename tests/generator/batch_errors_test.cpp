@@ -22,10 +22,16 @@ TEST(BatchErrors, BadConfigAndOptionsAreOneLineErrors) {
     std::ofstream(tmp / "typo.json") << R"({"count": 10, "sampling": {"view": {"mdoe": "grid"}}})";
     std::ofstream(tmp / "top.json") << R"({"cuont": 10})";
     std::ofstream(tmp / "neg.json") << R"({"count": -5})";
+    std::ofstream(tmp / "noisekey.json") << R"({"noise": {"kind": "tof", "tof": {"supersampel": 2}}})";
+    std::ofstream(tmp / "noiserange.json") << R"({"noise": {"kind": "tof", "tof": {"supersample": 0}}})";
+    std::ofstream(tmp / "noisesection.json") << R"({"noise": {"kind": "tof", "kinect": {}}})";
   }
   expect_error(run_cli("generate --config " + tmp / "typo.json" + " --out " + tmp / "a"), "view.mdoe");
   expect_error(run_cli("generate --config " + tmp / "top.json" + " --out " + tmp / "a"), "cuont");
   expect_error(run_cli("generate --config " + tmp / "neg.json" + " --out " + tmp / "a"), "count");
+  expect_error(run_cli("generate --config " + tmp / "noisekey.json" + " --out " + tmp / "a"), "noise.tof.supersampel: unknown key");
+  expect_error(run_cli("generate --config " + tmp / "noiserange.json" + " --out " + tmp / "a"), "noise.tof.supersample: 0");
+  expect_error(run_cli("generate --config " + tmp / "noisesection.json" + " --out " + tmp / "a"), "noise.kinect: unknown key");
   expect_error(run_cli("generate --count -3 --out " + tmp / "a"), "count");
   expect_error(run_cli("generate --count 3 --shard 4/4 --out " + tmp / "a"), "--shard");
   expect_error(run_cli("generate --count 3 --shard 1/0 --out " + tmp / "a"), "--shard");
