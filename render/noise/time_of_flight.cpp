@@ -99,7 +99,10 @@ cv::Mat1b grazing_mask(const TofParams& params, const CameraIntrinsics& camera,
 cv::Mat1f apply_time_of_flight(const TofParams& params, const CameraIntrinsics& camera,
                                const cv::Mat1f& depth, const cv::Mat3f& normals,
                                const SceneQuery* scene, const FrameRng& rng) {
-  cv::Mat1f measured = scene != nullptr ? tof_flying_pixels(params, camera, depth, *scene) : depth.clone();
+  // supersample 1: a pixel's only sub-ray is its own ray, so there is nothing to mix (and the edge
+  // mask and the pass over the image would be wasted, ~0.3 ms a frame at 320x240).
+  cv::Mat1f measured =
+      scene != nullptr && params.supersample > 1 ? tof_flying_pixels(params, camera, depth, *scene) : depth.clone();
   // Little light comes back from a surface seen edge-on: those pixels fail the amplitude test.
   if (!normals.empty()) measured.setTo(0.0f, grazing_mask(params, camera, normals));
   cv::Mat1f out(depth.size(), 0.0f);

@@ -3,7 +3,8 @@
 // flying pixels of MSHD, thesis §4.2.2 / §5.2, Sharp et al. 2015; Lefloch et al. 2013;
 // Sarbolandi et al. 2015). Stages, in order (docs/noise.md has the formulas and sources):
 //   1. flying pixels: on depth edges, supersample x supersample sub-pixel rays are cast and their
-//      returns mixed (1 / t^2 weighted mean of the hits); too few returns -> missing;
+//      returns mixed (1 / t^2 weighted mean of the hits); too few returns -> missing; none with
+//      supersample 1;
 //   2. grazing-angle dropout from the normals (skipped when they are empty);
 //   3. axial Gaussian noise sigma(z) = base + lin * z + quad * z^2;
 //   4. working range.

@@ -923,5 +923,20 @@ TEST(NoiseOnHandRender, TimeOfFlightMixesOnlyDepthsOfThePixelFootprint) {
   EXPECT_LT(cv::countNonZero(grazed), cv::countNonZero(out));
 }
 
+// supersample 1 has no flying pixels: the frame equals the one without a scene (which skips them),
+// and differs from supersample 3's at the edges.
+TEST(TimeOfFlight, SupersampleOneHasNoFlyingPixels) {
+  const FullScene f;
+  NoiseModel m;
+  m.kind = NoiseKind::kTimeOfFlight;
+  m.tof.supersample = 1;
+  const cv::Mat1f one = apply_noise(m, f.cam, f.clean.depth, f.clean.labels, f.clean.normals, &f.scene, 7, 3);
+  const cv::Mat1f sceneless = apply_noise(m, f.cam, f.clean.depth, f.clean.labels, f.clean.normals, nullptr, 7, 3);
+  EXPECT_TRUE(same_bytes(one, sceneless));
+  m.tof.supersample = 3;
+  const cv::Mat1f three = apply_noise(m, f.cam, f.clean.depth, f.clean.labels, f.clean.normals, &f.scene, 7, 3);
+  EXPECT_FALSE(same_bytes(one, three));
+}
+
 }  // namespace
 }  // namespace handforge::render
