@@ -1,6 +1,6 @@
 // Annotator fitting (annotator/fit): one PSO fit of 64 particles x 30 generations at 320x240
-// (issue 5 goal: <= 0.5 s per frame on two cores), the objective of one hypothesis at full and
-// reduced resolution, and IK from exact 3D joints.
+// (issue 5 goal: <= 0.5 s per frame on two cores), a tracked frame's 32 x 15 fit, the objective of
+// one hypothesis at full and reduced resolution, and IK from exact 3D joints.
 //   build/release/bench/bench_fit
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -101,6 +101,28 @@ BENCHMARK(BM_PsoFit64x30)
     ->Args({2, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// A tracked frame (annotate fit --track, frames without clicks of their own): no click terms, the
+// previous frame's fit as the seed and the temporal term, the tracked frames' 32 x 15 swarm on the
+// fitting mesh. range(0): threads.
+void BM_PsoFitTracked32x15(benchmark::State& state) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
+  PoseFitOptions o;
+  o.weights.temporal = 0.05;
+  SwarmOptions tracked = o.swarm;
+  tracked.particles = 32;
+  tracked.generations = 15;
+  const PoseFitter fitter(hypothesis_model(true), std::nullopt, o);
+  FitTarget t = target();
+  t.joints_xyz = {};
+  t.joints_uv = {};
+  const HandPose previous = perturbed(4);
+  t.previous = previous;
+  double energy = 0;
+  for (auto _ : state) energy = fitter.fit(t, {previous}, tracked).summary.best.total;
+  state.counters["energy"] = energy;
+}
+BENCHMARK(BM_PsoFitTracked32x15)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_IkExactJoints(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
