@@ -126,7 +126,7 @@ FrameFit FrameAnnotator::evaluate(const FrameInput& in, const render::HandPose& 
   r.pose = pose;
   const generator::SegmentationResult seg = segment(in.depth, hints_from(fitted_joints(model_, shape_, pose)));
   target.depth = seg.filled_depth;
-  finish(in, target, seg.mask, obs, out);
+  finish(target, seg.mask, obs, out);
   return out;
 }
 
@@ -151,7 +151,7 @@ std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* w
     const generator::SegmentationResult seg = segment(in.depth, hints_from(joints));
     target.depth = seg.filled_depth;
     for (int j = 0; j < render::kJointCount; ++j) target.joints_xyz[j] = (*in.joints)[j];
-    finish(in, target, seg.mask, obs, out);
+    finish(target, seg.mask, obs, out);
     return out;
   }
 
@@ -190,12 +190,12 @@ std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* w
   const PoseFitResult fitted = fitter_->fit(target, seeds, r.source == "tracked" ? options_.tracked_swarm() : options_.fit.swarm);
   out.fit = fitted.summary;
   r.pose = fitted.pose;
-  finish(in, target, seg.mask, obs, out);
+  finish(target, seg.mask, obs, out);
   return out;
 }
 
-void FrameAnnotator::finish(const FrameInput& in, const FitTarget& target, const cv::Mat1b& foreground,
-                            const ClickObservations& obs, FrameFit& out) {
+void FrameAnnotator::finish(const FitTarget& target, const cv::Mat1b& foreground, const ClickObservations& obs,
+                            FrameFit& out) {
   AnnotationRecord& r = out.record;
   r.shape = shape_;
   r.xyz_m = fitted_joints(model_, shape_, r.pose);
@@ -223,7 +223,6 @@ void FrameAnnotator::finish(const FrameInput& in, const FitTarget& target, const
     const render::HandRenderResult rendered = renderer_->render(r.pose, s, camera_);
     out.labels = transfer_labels(rendered.image.labels, foreground, options_.transfer);
   }
-  (void)in;
 }
 
 }  // namespace handforge::annotator

@@ -106,8 +106,8 @@ class FrameAnnotator {
   ClickObservations observe(const FrameInput& input, AnnotationRecord& r, FitTarget& target) const;
   // The learned foreground (options.foreground) if any, then the blob and its wrist cut.
   generator::SegmentationResult segment(const cv::Mat1f& depth, const generator::SegmentationHints& hints) const;
-  void finish(const FrameInput& input, const FitTarget& target, const cv::Mat1b& foreground,
-              const ClickObservations& obs, FrameFit& out);
+  // The record of out.record.pose: joints, energy, click residuals, review flags, labels.
+  void finish(const FitTarget& target, const cv::Mat1b& foreground, const ClickObservations& obs, FrameFit& out);
 
   render::HandModel model_;
   render::HandShape shape_;
