@@ -44,7 +44,8 @@ struct GeneratorConfig {
   SamplingConfig sampling;
 
   // Throws Error naming the field: count >= 0, a known camera preset and valid intrinsics, a known
-  // noise name with valid parameters, frames_per_shard >= 1, exr only with the native format, a valid sampling section.
+  // noise name with valid parameters, frames_per_shard >= 1, exr only with the native format, a
+  // valid sampling section.
   void validate() const;
   // The camera preset, intrinsics (with overrides) and the noise model actually used.
   const render::CameraPreset& preset() const;
