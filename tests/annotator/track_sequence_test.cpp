@@ -83,23 +83,47 @@ TEST(TrackSequence, SparseClicksTrackTheWholeSequenceWithinTolerance) {
   EXPECT_LT(sum / records.size(), 10.0);
 }
 
-TEST(TrackSequence, TwoWayTracksKeepTheFitFromTheNearerClickAndFlagWhereTheyDisagree) {
+// One forward-only run and two two-way runs (the nearer track kept / the tracks blended) of the
+// same clicks, frames 0, 4, 8 of 12: 1-3 and 5-7 lie between clicked frames, 9-11 after the last.
+// Made once for the tests below; tracks disagree above 1 mm is flagged.
+struct TwoWayRuns {
   TempDir dir;
-  write_clicks_every(dir / "clicks.jsonl", 4);  // frames 0, 4, 8 of 12: 1-3 and 5-7 lie between clicked frames, 9-11 after the last
-  std::filesystem::create_directories(dir / "one");
-  std::filesystem::create_directories(dir / "two");
-  AnnotateRunOptions one = fast_run(dir / "clicks.jsonl", dir / "one/ann.jsonl");
-  one.track = true;
-  one.two_way = false;
-  annotate_dataset(one);
-  AnnotateRunOptions two = one;
-  two.out = dir / "two/ann.jsonl";
-  two.two_way = true;
-  two.track_merge = "nearer";
-  two.max_track_disagreement_mm = 1.0;
-  const AnnotateSummary s = annotate_dataset(two);
-  EXPECT_EQ(s.fitted, 12u);
-  const auto forward = read_annotations(one.out), both = read_annotations(two.out);
+  std::vector<AnnotationRecord> forward, nearer, blend;
+  uint64_t nearer_fitted = 0;
+};
+
+const TwoWayRuns& two_way_runs() {
+  static const TwoWayRuns runs = [] {
+    TwoWayRuns r;
+    write_clicks_every(r.dir / "clicks.jsonl", 4);
+    for (const char* sub : {"one", "nearer", "blend"}) std::filesystem::create_directories(r.dir / sub);
+    AnnotateRunOptions one = fast_run(r.dir / "clicks.jsonl", r.dir / "one/ann.jsonl");
+    one.track = true;
+    one.two_way = false;
+    annotate_dataset(one);
+    AnnotateRunOptions nearer = one;
+    nearer.out = r.dir / "nearer/ann.jsonl";
+    nearer.two_way = true;
+    nearer.track_merge = "nearer";
+    nearer.max_track_disagreement_mm = 1.0;
+    r.nearer_fitted = annotate_dataset(nearer).fitted;
+    AnnotateRunOptions blend = nearer;
+    blend.out = r.dir / "blend/ann.jsonl";
+    blend.track_merge = "blend";
+    annotate_dataset(blend);
+    r.forward = read_annotations(one.out);
+    r.nearer = read_annotations(nearer.out);
+    r.blend = read_annotations(blend.out);
+    return r;
+  }();
+  return runs;
+}
+
+TEST(TrackSequence, TwoWayTracksKeepTheFitFromTheNearerClickAndFlagWhereTheyDisagree) {
+  const TwoWayRuns& runs = two_way_runs();
+  const TempDir& dir = runs.dir;
+  EXPECT_EQ(runs.nearer_fitted, 12u);
+  const auto &forward = runs.forward, &both = runs.nearer;
   ASSERT_EQ(forward.size(), 12u);
   ASSERT_EQ(both.size(), 12u);
   int backward_kept = 0;
@@ -137,31 +161,17 @@ TEST(TrackSequence, TwoWayTracksKeepTheFitFromTheNearerClickAndFlagWhereTheyDisa
     }
     ASSERT_TRUE(b.labels);
     EXPECT_EQ(*b.labels, "ann.labels/" + b.frame + ".png");
-    EXPECT_TRUE(std::filesystem::exists(dir / ("two/" + *b.labels)));
+    EXPECT_TRUE(std::filesystem::exists(dir / ("nearer/" + *b.labels)));
   }
   EXPECT_GE(backward_kept, 2);
-  for (const auto& e : std::filesystem::directory_iterator(dir / "two/ann.labels"))
+  for (const auto& e : std::filesystem::directory_iterator(dir / "nearer/ann.labels"))
     EXPECT_EQ(e.path().string().find(".backward."), std::string::npos) << e.path();
 }
 
 TEST(TrackSequence, TwoWayTracksBlendThePosesByTheNearnessOfTheirClickedFrames) {
-  TempDir dir;
-  write_clicks_every(dir / "clicks.jsonl", 4);  // frames 0, 4, 8 of 12
-  for (const char* sub : {"one", "nearer", "blend"}) std::filesystem::create_directories(dir / sub);
-  AnnotateRunOptions one = fast_run(dir / "clicks.jsonl", dir / "one/ann.jsonl");
-  one.track = true;
-  one.two_way = false;
-  annotate_dataset(one);
-  AnnotateRunOptions nearer = one;
-  nearer.out = dir / "nearer/ann.jsonl";
-  nearer.two_way = true;
-  nearer.track_merge = "nearer";
-  annotate_dataset(nearer);
-  AnnotateRunOptions blend = nearer;
-  blend.out = dir / "blend/ann.jsonl";
-  blend.track_merge = "blend";
-  annotate_dataset(blend);
-  const auto forward = read_annotations(one.out), near = read_annotations(nearer.out), mixed = read_annotations(blend.out);
+  const TwoWayRuns& runs = two_way_runs();
+  const TempDir& dir = runs.dir;
+  const auto &forward = runs.forward, &near = runs.nearer, &mixed = runs.blend;
   ASSERT_EQ(mixed.size(), 12u);
   for (size_t i = 0; i < mixed.size(); ++i) {
     const AnnotationRecord& m = mixed[i];
