@@ -9,7 +9,6 @@
 #include <fstream>
 #include <functional>
 #include <map>
-#include <set>
 #include <sstream>
 
 #include "annotator/click/centre_offset.h"
@@ -534,10 +533,8 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
         merge_backward_track(done, done_backward, track_distances, frames, labels_dir, o, blend);
     // Frames per second of fitting and merging, counting the share of the work done by this run.
     const double work_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
-    std::set<size_t> frames_fitted;
-    for (const auto& t : tasks) frames_fitted.insert(t.pos);
     if (computed > 0 && work_seconds > 0)
-      summary.frames_per_second = static_cast<double>(frames_fitted.size()) * computed / tasks.size() / work_seconds;
+      summary.frames_per_second = static_cast<double>(done.size()) * computed / tasks.size() / work_seconds;
 
     // 4. OUT in frame order, atomically.
     const std::string tmp = render::temporary_path(o.out);

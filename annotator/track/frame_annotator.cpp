@@ -108,6 +108,7 @@ ClickObservations FrameAnnotator::observe(const FrameInput& in, AnnotationRecord
   }
   r.visible_clicks = obs.count(JointClick::kVisible);
   r.occluded_clicks = obs.count(JointClick::kOccluded);
+  r.source = in.clicks && obs.count(JointClick::kNone) < render::kJointCount ? "clicks" : "tracked";
   target.camera = camera_;
   target.previous = in.previous;
   for (int j = 0; j < render::kJointCount; ++j) {
@@ -122,7 +123,6 @@ FrameFit FrameAnnotator::evaluate(const FrameInput& in, const render::HandPose& 
   AnnotationRecord& r = out.record;
   FitTarget target;
   const ClickObservations obs = observe(in, r, target);
-  r.source = in.clicks && obs.count(JointClick::kNone) < render::kJointCount ? "clicks" : "tracked";
   r.pose = pose;
   const generator::SegmentationResult seg = segment(in.depth, hints_from(fitted_joints(model_, shape_, pose)));
   target.depth = seg.filled_depth;
@@ -183,7 +183,6 @@ std::optional<FrameFit> FrameAnnotator::fit(const FrameInput& in, std::string* w
     return skip(r.visible_clicks < 3 ? std::to_string(r.visible_clicks) +
                                            " visible clicks with depth (the pose database needs 3) and no previous fit"
                                      : "no pose database given");
-  r.source = in.clicks && obs.count(JointClick::kNone) < render::kJointCount ? "clicks" : "tracked";
 
   const generator::SegmentationResult seg = segment(in.depth, hints_from(*estimate));
   target.depth = seg.filled_depth;

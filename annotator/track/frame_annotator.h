@@ -101,8 +101,8 @@ class FrameAnnotator {
   const render::HandShape& shape() const { return shape_; }
 
  private:
-  // The frame's clicks observed in its depth: the record's frame, click counts and warnings, and
-  // the target's camera, previous fit and click terms.
+  // The frame's clicks observed in its depth: the record's frame, source (clicks / tracked), click
+  // counts and warnings, and the target's camera, previous fit and click terms.
   ClickObservations observe(const FrameInput& input, AnnotationRecord& r, FitTarget& target) const;
   // The learned foreground (options.foreground) if any, then the blob and its wrist cut.
   generator::SegmentationResult segment(const cv::Mat1f& depth, const generator::SegmentationHints& hints) const;
