@@ -92,7 +92,9 @@ TEST(BlobSegmentation, OtherSegmentationsAreNotRefined) {
   cv::Mat1f depth(24, 32, 0.5f);
   cv::Mat1b labels(24, 32, uint8_t{0});
   labels(cv::Rect(4, 4, 8, 8)) = 1;
-  const OracleEstimator oracle({});
+  std::array<Eigen::Vector3d, render::kJointCount> zero;
+  zero.fill(Eigen::Vector3d::Zero());  // Eigen does not zero-initialise: {} would copy indeterminate values
+  const OracleEstimator oracle(zero);
   const auto s = HandSegmentation::from_name("labels", "--segment").segment_and_estimate(oracle, depth, labels,
                                                                                         render::CameraIntrinsics{32, 24, 30, 30, 16, 12});
   EXPECT_EQ(cv::countNonZero(s.segmented), 64);
