@@ -430,6 +430,8 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
       if (!same) fs::remove(partial);
     }
     summary.resumed = done.size() + done_backward.size();
+    // OUT's folder may be new (the inputs are all checked by now, so a bad command creates nothing).
+    if (const fs::path parent = fs::path(o.out).parent_path(); !parent.empty()) fs::create_directories(parent);
     if (!labels_dir.empty()) fs::create_directories(labels_dir);
     if (!fs::exists(partial)) {
       std::ofstream(partial, std::ios::trunc) << json{{"identity", identity}}.dump() << "\n";

@@ -92,6 +92,16 @@ TEST(AnnotateCli, BadClicksAreOneLineErrorsAndWriteNothing) {
   }
 }
 
+TEST(AnnotateCli, TheAnnotationsFolderIsCreated) {
+  TempDir dir;
+  const auto& f = testing::sequence_fixture();
+  ASSERT_EQ(run_cli("annotate simulate-clicks --data " + q(f.data) + " --every 6 --out " + q(dir / "clicks.jsonl")).exit_code, 0);
+  // Without labels too (the labels folder beside OUT used to be what created OUT's folder).
+  const auto r = run_cli(fit_args(dir / "clicks.jsonl", dir / "new/sub/ann.jsonl") + " --no-labels");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "new/sub/ann.jsonl"));
+}
+
 TEST(AnnotateCli, OptionsOutOfRangeAreRefused) {
   TempDir dir;
   const auto& f = testing::sequence_fixture();
