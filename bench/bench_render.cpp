@@ -179,13 +179,15 @@ BENCHMARK(BM_RaysOnly)
 
 // The sensor noise of one generated frame (issue 4: generation >= 400 frames/s with noise), one
 // core, on the renders of BM_RenderFrame. Args: noise kind (1 = structured light, 2 = time of
-// flight, noise_model.h), scene (0 = hand alone, 1 = forearm + background plane at 0.8 m).
-// Counter edge_px: depth-edge pixels per frame (time of flight casts supersample^2 rays at each).
+// flight, noise_model.h), scene (0 = hand alone, 1 = forearm + background plane at 0.8 m), sub-rays
+// (time of flight: 0 = only those facing an edge, the default; 1 = all, TofParams::cast_all_subrays).
+// Counter edge_px: depth-edge pixels per frame (time of flight casts up to supersample^2 - 1 rays at each).
 void BM_NoiseFrame(benchmark::State& state) {
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
   const CameraIntrinsics camera = camera_of(320);
   NoiseModel noise;
   noise.kind = static_cast<NoiseKind>(state.range(0));
+  noise.tof.cast_all_subrays = state.range(2) != 0;
   HandRenderer renderer(model());
   HandRenderOptions options;
   options.render.threads = 1;
@@ -213,11 +215,13 @@ void BM_NoiseFrame(benchmark::State& state) {
   state.counters["edge_px"] = static_cast<double>(edge_px) / 8.0;
 }
 BENCHMARK(BM_NoiseFrame)
-    ->ArgNames({"kind", "scene"})
-    ->Args({static_cast<int>(NoiseKind::kStructuredLight), 0})
-    ->Args({static_cast<int>(NoiseKind::kStructuredLight), 1})
-    ->Args({static_cast<int>(NoiseKind::kTimeOfFlight), 0})
-    ->Args({static_cast<int>(NoiseKind::kTimeOfFlight), 1})
+    ->ArgNames({"kind", "scene", "all_subrays"})
+    ->Args({static_cast<int>(NoiseKind::kStructuredLight), 0, 0})
+    ->Args({static_cast<int>(NoiseKind::kStructuredLight), 1, 0})
+    ->Args({static_cast<int>(NoiseKind::kTimeOfFlight), 0, 0})
+    ->Args({static_cast<int>(NoiseKind::kTimeOfFlight), 1, 0})
+    ->Args({static_cast<int>(NoiseKind::kTimeOfFlight), 0, 1})
+    ->Args({static_cast<int>(NoiseKind::kTimeOfFlight), 1, 1})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

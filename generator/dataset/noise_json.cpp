@@ -1,6 +1,7 @@
 #include "generator/dataset/noise_json.h"
 
 #include <set>
+#include <type_traits>
 
 #include "render/error.h"
 
@@ -32,6 +33,7 @@ void for_each_param(render::StructuredLightParams& p, F&& f) {
 template <class F>
 void for_each_param(render::TofParams& p, F&& f) {
   f("supersample", p.supersample);
+  f("cast_all_subrays", p.cast_all_subrays);
   f("min_return_fraction", p.min_return_fraction);
   f("sigma_base_m", p.sigma_base_m);
   f("sigma_lin_m", p.sigma_lin_m);
@@ -58,8 +60,13 @@ Params params_from_json(const json& j, const std::string& source, const std::str
     known.insert(name);
     auto it = j.find(name);
     if (it == j.end()) return;
-    if (!it->is_number()) throw Error(source + ": " + prefix + "." + name + ": expected a number");
-    v = it->template get<std::remove_reference_t<decltype(v)>>();
+    using Value = std::remove_reference_t<decltype(v)>;
+    if constexpr (std::is_same_v<Value, bool>) {
+      if (!it->is_boolean()) throw Error(source + ": " + prefix + "." + name + ": expected true or false");
+    } else if (!it->is_number()) {
+      throw Error(source + ": " + prefix + "." + name + ": expected a number");
+    }
+    v = it->template get<Value>();
   });
   for (const auto& [key, value] : j.items())
     if (!known.count(key)) throw Error(source + ": " + prefix + "." + key + ": unknown key");

@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -42,39 +43,59 @@ cv::Mat1f sanitize_depth(const cv::Mat1f& depth) {
 }
 
 namespace {
-// 255 when a and b are on two sides of an edge: exactly one of them valid, or both valid and further
-// apart than jump. Branch-free, so the row loops below vectorise (the mask runs on every pixel of
-// every noisy frame, twice for structured light).
+// 255 when a and b are on two sides of an edge. Branch-free, so the row loops below vectorise (the
+// mask runs on every pixel of every noisy frame, twice for structured light).
 inline uchar differ(float a, float b, double jump) {
-  const bool va = a > 0.0f, vb = b > 0.0f;
-  const bool far = std::abs(static_cast<double>(b) - static_cast<double>(a)) > jump;
-  return static_cast<uchar>(-static_cast<int>((va != vb) | (va & far)));
+  return static_cast<uchar>(-static_cast<int>(depths_differ(a, b, jump)));
 }
 }  // namespace
 
+cv::Rect valid_bounds(const cv::Mat1f& depth) {
+  int x0 = depth.cols, x1 = 0, y0 = depth.rows, y1 = 0;
+  for (int y = 0; y < depth.rows; ++y) {
+    const float* row = depth[y];
+    int first = 0;
+    while (first < depth.cols && !(row[first] > 0.0f)) ++first;
+    if (first == depth.cols) continue;
+    int last = depth.cols - 1;
+    while (!(row[last] > 0.0f)) --last;
+    x0 = std::min(x0, first);
+    x1 = std::max(x1, last + 1);
+    y0 = std::min(y0, y);
+    y1 = y + 1;
+  }
+  return x1 > x0 ? cv::Rect(x0, y0, x1 - x0, y1 - y0) : cv::Rect();
+}
+
 cv::Mat1b depth_edge_mask(const cv::Mat1f& depth, double jump_m) {
   cv::Mat1b edge(depth.size(), uchar{0});
-  const int w = depth.cols, h = depth.rows;
-  if (w == 0 || h == 0) return edge;
+  // Two missing pixels never differ, so only pairs with a valid pixel can mark: the valid pixels'
+  // bounding box grown by one (a hand alone fills a third of a 320x240 frame or less).
+  const cv::Rect valid = valid_bounds(depth);
+  if (valid.empty()) return edge;
+  const cv::Rect region = cv::Rect(valid.x - 1, valid.y - 1, valid.width + 2, valid.height + 2) &
+                          cv::Rect(0, 0, depth.cols, depth.rows);
+  const int x0 = region.x, x1 = region.x + region.width, y0 = region.y, y1 = region.y + region.height;
   // Each unordered neighbour pair is tested once and marks both pixels: right, down, down-left and
   // down-right of every pixel cover all eight directions. pair_*[x] is the pair of pixel x of row y.
+  const int w = depth.cols;
   std::vector<uchar> pair_right(w, 0), pair_down(w, 0), pair_down_left(w, 0), pair_down_right(w, 0);
-  for (int y = 0; y < h; ++y) {
+  for (int y = y0; y < y1; ++y) {
     const float* row = depth[y];
     uchar* e = edge[y];
-    for (int x = 0; x + 1 < w; ++x) pair_right[x] = differ(row[x], row[x + 1], jump_m);
-    e[0] |= pair_right[0];
-    for (int x = 1; x < w; ++x) e[x] |= pair_right[x] | pair_right[x - 1];
-    if (y + 1 == h) break;
+    for (int x = x0; x + 1 < x1; ++x) pair_right[x] = differ(row[x], row[x + 1], jump_m);
+    e[x0] |= pair_right[x0];
+    for (int x = x0 + 1; x < x1; ++x) e[x] |= pair_right[x] | pair_right[x - 1];
+    if (y + 1 == y1) break;
     const float* below = depth[y + 1];
     uchar* e_below = edge[y + 1];
-    for (int x = 0; x < w; ++x) pair_down[x] = differ(row[x], below[x], jump_m);
-    for (int x = 1; x < w; ++x) pair_down_left[x] = differ(row[x], below[x - 1], jump_m);
-    for (int x = 0; x + 1 < w; ++x) pair_down_right[x] = differ(row[x], below[x + 1], jump_m);
-    for (int x = 0; x < w; ++x) e[x] |= pair_down[x] | pair_down_left[x] | pair_down_right[x];
-    for (int x = 0; x < w; ++x) e_below[x] |= pair_down[x];
-    for (int x = 0; x + 1 < w; ++x) e_below[x] |= pair_down_left[x + 1];
-    for (int x = 1; x < w; ++x) e_below[x] |= pair_down_right[x - 1];
+    for (int x = x0; x < x1; ++x) pair_down[x] = differ(row[x], below[x], jump_m);
+    for (int x = x0 + 1; x < x1; ++x) pair_down_left[x] = differ(row[x], below[x - 1], jump_m);
+    for (int x = x0; x + 1 < x1; ++x) pair_down_right[x] = differ(row[x], below[x + 1], jump_m);
+    for (int x = x0; x < x1; ++x) e[x] |= pair_down[x] | pair_down_left[x] | pair_down_right[x];
+    for (int x = x0; x < x1; ++x) e_below[x] |= pair_down[x];
+    for (int x = x0; x + 1 < x1; ++x) e_below[x] |= pair_down_left[x + 1];
+    for (int x = x0 + 1; x < x1; ++x) e_below[x] |= pair_down_right[x - 1];
   }
   return edge;
 }

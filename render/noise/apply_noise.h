@@ -4,6 +4,7 @@
 // docs/noise.md.
 #include <opencv2/core.hpp>
 
+#include <cmath>
 #include <cstdint>
 
 #include "render/camera/camera.h"
@@ -35,8 +36,19 @@ void check_noise_inputs(const CameraIntrinsics& camera, const cv::Mat1f& depth,
 // Copy of `depth` with non-finite and negative values set to 0 (missing).
 cv::Mat1f sanitize_depth(const cv::Mat1f& depth);
 
-// 255 where a pixel lies on a depth edge: one of its 8 neighbours differs by more than `jump_m`, or
-// exactly one of the two is missing. Both sides of an edge are marked.
+// Bounding rectangle of the pixels with depth > 0 (empty when none).
+cv::Rect valid_bounds(const cv::Mat1f& depth);
+
+// Whether depths a and b (m, 0 = missing) lie on two sides of an edge: exactly one of them is missing,
+// or both are valid and further apart than jump_m.
+inline bool depths_differ(float a, float b, double jump_m) {
+  const bool va = a > 0.0f, vb = b > 0.0f;
+  const bool far = std::abs(static_cast<double>(b) - static_cast<double>(a)) > jump_m;
+  return (va != vb) | (va & far);
+}
+
+// 255 where a pixel lies on a depth edge: one of its 8 neighbours differs from it (depths_differ).
+// Both sides of an edge are marked.
 cv::Mat1b depth_edge_mask(const cv::Mat1f& depth, double jump_m);
 
 // 0 outside [min_m, max_m] (the sensor's working range), in place.

@@ -44,6 +44,10 @@ struct StructuredLightParams {
 // flying pixels of MSHD, thesis §4.2.2 / §5.2, Sharp et al. 2015).
 struct TofParams {
   int supersample = 3;                 // rays per pixel side for flying pixels at edges (1..16)
+  // false: an edge pixel casts only the sub-rays that face a neighbour across the edge and takes the
+  // others from the surface through its neighbours (exact on planes, time_of_flight.h); true: casts
+  // every sub-ray (the reference, ~2.5x the rays).
+  bool cast_all_subrays = false;
   // A pixel needs returns from at least this fraction of its footprint to give a value (the
   // amplitude threshold of a real ToF camera): without it every silhouette would grow by a pixel.
   double min_return_fraction = 0.3;

@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -14,84 +15,151 @@ namespace handforge::render {
 
 namespace {
 enum TofStream : uint64_t { kTofAxial = 0x7101 };
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
 }  // namespace
 
 double tof_sigma(const TofParams& params, double z) {
   return params.sigma_base_m + params.sigma_lin_m * z + params.sigma_quad_m * z * z;
 }
 
+namespace {
+
+// Sub-ray a of a pixel side of S: offset (a + 0.5) / S - 0.5 px from the centre, and its sign.
+double subray_offset(int a, int s) { return (a + 0.5) / s - 0.5; }
+int subray_side(int a, int s) { return (2 * a + 1 > s) - (2 * a + 1 < s); }
+
+}  // namespace
+
 cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& camera,
                             const cv::Mat1f& depth, const SceneQuery& scene) {
-  const int s = params.supersample;
+  const int s = params.supersample, w = depth.cols, h = depth.rows;
   const cv::Mat1b edge = depth_edge_mask(depth, params.edge_jump_m);
-  // With an odd supersample the centre sub-ray is the pixel's own camera ray, whose hit distance
-  // is its clean depth (z = 1 rays): it is not cast again (1 / s^2 of the rays).
-  const int centre = s % 2 == 1 ? (s / 2) * s + s / 2 : -1;
-  std::vector<Eigen::Vector3f> origins, directions;
-  std::vector<int> pixel;
-  for (int y = 0; y < depth.rows; ++y)
-    for (int x = 0; x < depth.cols; ++x) {
-      if (!edge(y, x)) continue;
-      pixel.push_back(y * depth.cols + x);
-      for (int b = 0; b < s; ++b)
-        for (int a = 0; a < s; ++a) {
-          if (b * s + a == centre) continue;
-          const double u = x + (a + 0.5) / s - 0.5, v = y + (b + 0.5) / s - 0.5;
-          directions.push_back(camera.ray(u, v).cast<float>());
+  const size_t per_pixel = static_cast<size_t>(s) * s;
+  // Edge pixels block by block, so that a packet of sub-rays covers a small patch of the image: in
+  // row order, one packet holds both sides of a finger and traces slower (docs/PERFORMANCE.md).
+  std::vector<int> pixel;  // y * w + x
+  pixel.reserve(static_cast<size_t>(cv::countNonZero(edge)));
+  constexpr int kBlock = 4;
+  for (int by = 0; by < h; by += kBlock)
+    for (int bx = 0; bx < w; bx += kBlock)
+      for (int y = by; y < std::min(by + kBlock, h); ++y)
+        for (int x = bx; x < std::min(bx + kBlock, w); ++x)
+          if (edge(y, x)) pixel.push_back(y * w + x);
+  // Each sub-return is kept as u = 1 / t (0 = no return): the mix below needs only u, and the
+  // interpolation of the uncast sub-rays works on 1 / z.
+  std::vector<float> inverse(pixel.size() * per_pixel, 0.0f);
+  std::vector<size_t> cast_into;  // for each cast sub-ray, its place in `inverse`
+  std::vector<Eigen::Vector3f> directions;
+  cast_into.reserve(inverse.size());
+  directions.reserve(inverse.size());
+  for (size_t k = 0; k < pixel.size(); ++k) {
+    const int y = pixel[k] / w, x = pixel[k] % w;
+    const float zp = depth(y, x);
+    // Of the pixel and its neighbours (x + dx, y + dy): across[1 + dy][1 + dx], outside the image or
+    // across an edge from the pixel; inv, 1 / z (0 where missing or outside).
+    bool across[3][3];
+    float inv[3][3];
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        const bool inside = nx >= 0 && ny >= 0 && nx < w && ny < h;
+        const float z = inside ? depth(ny, nx) : 0.0f;
+        across[1 + dy][1 + dx] = !inside || depths_differ(zp, z, params.edge_jump_m);
+        inv[1 + dy][1 + dx] = z > 0.0f ? 1.0f / z : 0.0f;
+      }
+    float* u = &inverse[k * per_pixel];
+    for (int b = 0; b < s; ++b)
+      for (int a = 0; a < s; ++a, ++u) {
+        const int sx = subray_side(a, s), sy = subray_side(b, s);
+        // The centre sub-ray (odd S) is the pixel's own camera ray: its hit is the clean depth.
+        if (sx == 0 && sy == 0) {
+          *u = inv[1][1];
+          continue;
         }
-    }
+        // The sub-ray lies in the square of the pixel and its neighbours towards (sx, sy). If none
+        // of them is across an edge, no straight edge separates it from the pixel's surface (it is
+        // inside their convex hull), so it is taken from that surface: 1 / z is affine in the image
+        // on a plane, so bilinear interpolation of the neighbours' 1 / z is exact there. (Beside a
+        // missing pixel they are all missing: no return.)
+        const bool cast = params.cast_all_subrays || across[1][1 + sx] || across[1 + sy][1] ||
+                          across[1 + sy][1 + sx];
+        if (cast) {
+          cast_into.push_back(static_cast<size_t>(u - inverse.data()));
+          directions.push_back(camera.ray(x + subray_offset(a, s), y + subray_offset(b, s)).cast<float>());
+          continue;
+        }
+        const float fx = static_cast<float>(std::abs(subray_offset(a, s)));
+        const float fy = static_cast<float>(std::abs(subray_offset(b, s)));
+        *u = (1 - fx) * (1 - fy) * inv[1][1] + fx * (1 - fy) * inv[1][1 + sx] +
+             (1 - fx) * fy * inv[1 + sy][1] + fx * fy * inv[1 + sy][1 + sx];
+      }
+  }
+  if (!directions.empty()) {
+    const std::vector<Eigen::Vector3f> origins(directions.size(), Eigen::Vector3f::Zero());
+    std::vector<float> t;
+    std::vector<uint8_t> label;
+    scene.intersect(origins, directions, 0.0f, kInfinity, t, label);
+    for (size_t i = 0; i < cast_into.size(); ++i)
+      inverse[cast_into[i]] = std::isfinite(t[i]) && t[i] > 0.0f ? 1.0f / t[i] : 0.0f;
+  }
   cv::Mat1f out = depth.clone();
-  if (pixel.empty()) return out;
-  origins.assign(directions.size(), Eigen::Vector3f::Zero());
-  std::vector<float> t;
-  std::vector<uint8_t> label;
-  scene.intersect(origins, directions, 0.0f, std::numeric_limits<float>::infinity(), t, label);
-  const size_t per_pixel = static_cast<size_t>(s) * s, cast_per_pixel = per_pixel - (centre >= 0 ? 1 : 0);
   for (size_t k = 0; k < pixel.size(); ++k) {
     // The phase of the summed return of a pixel footprint: for small phase differences, the
-    // amplitude-weighted mean of the sub-returns; amplitude falls as 1 / t^2. Sub-rays that hit
-    // nothing return no light (they do not pull the mix towards the range limit).
-    double weight_sum = 0.0, weighted = 0.0;
+    // amplitude-weighted mean of the sub-returns t_i, amplitude falling as 1 / t_i^2:
+    // z = sum(t_i / t_i^2) / sum(1 / t_i^2) = sum(u_i) / sum(u_i^2). Sub-rays that hit nothing
+    // return no light (they do not pull the mix towards the range limit).
+    double sum = 0.0, sum_squares = 0.0;
     size_t hits = 0;
-    auto add_return = [&](double ti) {
-      if (!(std::isfinite(ti) && ti > 0.0)) return;
-      const double wgt = 1.0 / (ti * ti);
-      weight_sum += wgt;
-      weighted += wgt * ti;
+    for (const float* u = &inverse[k * per_pixel]; u != &inverse[(k + 1) * per_pixel]; ++u) {
+      if (!(*u > 0.0f)) continue;
+      sum += *u;
+      sum_squares += static_cast<double>(*u) * *u;
       ++hits;
-    };
-    const int py = pixel[k] / depth.cols, px = pixel[k] % depth.cols;
-    for (size_t r = k * cast_per_pixel; r < (k + 1) * cast_per_pixel; ++r) add_return(t[r]);
-    if (centre >= 0) add_return(depth(py, px));
+    }
     const bool enough = hits > 0 && static_cast<double>(hits) >= params.min_return_fraction * per_pixel;
-    const double z = enough ? weighted / weight_sum : 0.0;
-    out(py, px) = std::isfinite(z) ? static_cast<float>(z) : 0.0f;
+    const double z = enough ? sum / sum_squares : 0.0;
+    out(pixel[k] / w, pixel[k] % w) = std::isfinite(z) ? static_cast<float>(z) : 0.0f;
   }
   return out;
 }
 
+namespace {
+
+// The grazing test of one pixel: the angle of incidence exceeds the limit when
+// |n . r| < cos_limit |n| |r| (either orientation of the normal n; r = (rx, ry, 1) the pixel's ray).
+// Both sides are non-negative, so squares are compared: no square root or division per pixel.
+// Zero or non-finite normals (no surface) never exceed it.
+inline bool beyond_grazing(const cv::Vec3f& normal, double rx, double ry, double cos_limit_squared) {
+  const double nx = normal[0], ny = normal[1], nz = normal[2];
+  const double n2 = nx * nx + ny * ny + nz * nz;
+  if (!(n2 > 1e-12 && n2 < INFINITY)) return false;
+  const double dot = nx * rx + ny * ry + nz;
+  return dot * dot < cos_limit_squared * n2 * (rx * rx + ry * ry + 1.0);
+}
+
+double cos_squared(double degrees) {
+  const double c = std::cos(degrees * std::numbers::pi / 180.0);
+  return c * c;
+}
+
+// The rays' x per column: no division per pixel.
+std::vector<double> ray_columns(const CameraIntrinsics& camera, int width) {
+  std::vector<double> ray_x(width);
+  for (int x = 0; x < width; ++x) ray_x[x] = (x - camera.cx) / camera.fx;
+  return ray_x;
+}
+
+}  // namespace
+
 cv::Mat1b grazing_mask(const TofParams& params, const CameraIntrinsics& camera,
                        const cv::Mat3f& normals) {
   cv::Mat1b mask(normals.size(), uchar{0});
-  const double cos_limit = std::cos(params.grazing_dropout_deg * std::numbers::pi / 180.0);
-  // The angle of incidence exceeds the limit when |n . r| < cos_limit |n| |r| (either orientation
-  // of the normal n; r the pixel's ray); both sides are non-negative, so compare squares: no square
-  // root or division per pixel (this runs on every pixel of a time-of-flight frame).
-  const double c2 = cos_limit * cos_limit;
-  std::vector<double> ray_x(normals.cols);  // the rays' x per column: no division per pixel
-  for (int x = 0; x < normals.cols; ++x) ray_x[x] = (x - camera.cx) / camera.fx;
+  const double c2 = cos_squared(params.grazing_dropout_deg);
+  const std::vector<double> ray_x = ray_columns(camera, normals.cols);
   for (int y = 0; y < normals.rows; ++y) {
     const double ry = (y - camera.cy) / camera.fy;
-    const cv::Vec3f* row = normals[y];
-    uchar* out = mask[y];
-    for (int x = 0; x < normals.cols; ++x) {
-      const double nx = row[x][0], ny = row[x][1], nz = row[x][2];
-      const double n2 = nx * nx + ny * ny + nz * nz;
-      if (!(n2 > 1e-12 && n2 < INFINITY)) continue;  // no surface (zero or non-finite normal)
-      const double rx = ray_x[x];
-      const double dot = nx * rx + ny * ry + nz;
-      if (dot * dot < c2 * n2 * (rx * rx + ry * ry + 1.0)) out[x] = 255;
-    }
+    for (int x = 0; x < normals.cols; ++x)
+      if (beyond_grazing(normals(y, x), ray_x[x], ry, c2)) mask(y, x) = 255;
   }
   return mask;
 }
@@ -101,22 +169,28 @@ cv::Mat1f apply_time_of_flight(const TofParams& params, const CameraIntrinsics& 
                                const SceneQuery* scene, const FrameRng& rng) {
   // supersample 1: a pixel's only sub-ray is its own ray, so there is nothing to mix (and the edge
   // mask and the pass over the image would be wasted, ~0.3 ms a frame at 320x240).
-  cv::Mat1f measured =
-      scene != nullptr && params.supersample > 1 ? tof_flying_pixels(params, camera, depth, *scene) : depth.clone();
-  // Little light comes back from a surface seen edge-on: those pixels fail the amplitude test.
-  if (!normals.empty()) measured.setTo(0.0f, grazing_mask(params, camera, normals));
+  const cv::Mat1f measured =
+      scene != nullptr && params.supersample > 1 ? tof_flying_pixels(params, camera, depth, *scene) : depth;
+  // Stages 2-4 in one pass over the valid pixels: grazing dropout (little light comes back from a
+  // surface seen edge-on: the amplitude test fails), axial noise, working range.
+  const bool grazing = !normals.empty();
+  const double c2 = cos_squared(params.grazing_dropout_deg);
+  const std::vector<double> ray_x = ray_columns(camera, depth.cols);
   cv::Mat1f out(depth.size(), 0.0f);
   const int w = depth.cols;
   tbb::parallel_for(tbb::blocked_range<int>(0, depth.rows), [&](const tbb::blocked_range<int>& rows) {
-    for (int y = rows.begin(); y < rows.end(); ++y)
+    for (int y = rows.begin(); y < rows.end(); ++y) {
+      const double ry = (y - camera.cy) / camera.fy;
       for (int x = 0; x < w; ++x) {
         const double z = measured(y, x);
         if (!(z > 0.0)) continue;
+        if (grazing && beyond_grazing(normals(y, x), ray_x[x], ry, c2)) continue;
         const double noisy = z + tof_sigma(params, z) * rng.normal(kTofAxial, static_cast<uint64_t>(y) * w + x);
-        out(y, x) = std::isfinite(noisy) && noisy > 0.0 ? static_cast<float>(noisy) : 0.0f;
+        const float value = std::isfinite(noisy) && noisy > 0.0 ? static_cast<float>(noisy) : 0.0f;
+        if (value >= params.min_range_m && value <= params.max_range_m) out(y, x) = value;
       }
+    }
   });
-  apply_working_range(out, params.min_range_m, params.max_range_m);
   return out;
 }
 

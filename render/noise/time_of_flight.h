@@ -2,8 +2,8 @@
 // Time-of-flight sensor noise, Kinect v2 / Senz3D class (DESIGN.md §5; the explicitly modelled
 // flying pixels of MSHD, thesis §4.2.2 / §5.2, Sharp et al. 2015; Lefloch et al. 2013;
 // Sarbolandi et al. 2015). Stages, in order (docs/noise.md has the formulas and sources):
-//   1. flying pixels: on depth edges, supersample x supersample sub-pixel rays are cast and their
-//      returns mixed (1 / t^2 weighted mean of the hits); too few returns -> missing; none with
+//   1. flying pixels: on depth edges, the returns of supersample x supersample sub-pixel rays are
+//      mixed (1 / t^2 weighted mean of the hits); too few returns -> missing; none with
 //      supersample 1;
 //   2. grazing-angle dropout from the normals (skipped when they are empty);
 //   3. axial Gaussian noise sigma(z) = base + lin * z + quad * z^2;
@@ -23,8 +23,12 @@ double tof_sigma(const TofParams& params, double z);
 
 // Depth with every edge pixel (depth_edge_mask) replaced by the mix of its sub-pixel returns: sub-ray
 // (a, b) of pixel (x, y) goes through (x + (a + 0.5) / S - 0.5, y + (b + 0.5) / S - 0.5) from the
-// camera centre with z = 1, so its hit distance is depth. One batched scene query; for odd S the
-// centre sub-ray is the pixel's own ray and takes `depth` instead of being cast again.
+// camera centre with z = 1, so its hit distance is depth. For odd S the centre sub-ray is the pixel's
+// own ray and takes `depth`. Unless params.cast_all_subrays, a sub-ray is cast (one batched scene
+// query) only if one of the (up to three) neighbours on its side of the pixel -- (sx, 0), (0, sy),
+// (sx, sy) for its offset signs -- is across an edge (depths_differ) or outside the image; otherwise
+// its hit is interpolated from the 1 / z of the pixel and those neighbours, which equals the cast on
+// any plane (docs/noise.md). On a hand at 0.25-0.5 m that casts ~40 % of the sub-rays.
 cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& camera,
                             const cv::Mat1f& depth, const SceneQuery& scene);
 

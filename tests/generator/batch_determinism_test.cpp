@@ -87,7 +87,7 @@ TEST(BatchDeterminism, FramesReadBackConsistently) {
 
 TEST(GeneratorConfigNoise, ParametersOverrideThePresetsAndRoundTrip) {
   const GeneratorConfig c = generator_config_from_json(
-      nlohmann::json::parse(R"({"camera": "icvl", "noise": {"kind": "preset", "tof": {"supersample": 2, "sigma_base_m": 0.002}}})"),
+      nlohmann::json::parse(R"({"camera": "icvl", "noise": {"kind": "preset", "tof": {"supersample": 2, "sigma_base_m": 0.002, "cast_all_subrays": true}}})"),
       "test.json");
   GeneratorConfig plain;
   plain.camera = "icvl";
@@ -95,6 +95,7 @@ TEST(GeneratorConfigNoise, ParametersOverrideThePresetsAndRoundTrip) {
   ASSERT_EQ(m.kind, render::NoiseKind::kTimeOfFlight);  // the icvl preset's kind
   EXPECT_EQ(m.tof.supersample, 2);
   EXPECT_EQ(m.tof.sigma_base_m, 0.002);
+  EXPECT_TRUE(m.tof.cast_all_subrays);
   // The parameters not named keep the preset's values, not the struct's defaults.
   EXPECT_EQ(m.tof.max_range_m, base.tof.max_range_m);
   EXPECT_EQ(m.tof.sigma_quad_m, base.tof.sigma_quad_m);
@@ -103,6 +104,7 @@ TEST(GeneratorConfigNoise, ParametersOverrideThePresetsAndRoundTrip) {
   const GeneratorConfig back = generator_config_from_json(generator_config_to_json(c), "again.json");
   EXPECT_EQ(generator_config_to_json(back), generator_config_to_json(c));
   EXPECT_EQ(back.noise_model().tof.supersample, 2);
+  EXPECT_TRUE(back.noise_model().tof.cast_all_subrays);
   EXPECT_TRUE(generator_config_to_json(plain)["noise"].is_string());
 }
 

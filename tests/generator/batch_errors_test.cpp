@@ -25,6 +25,7 @@ TEST(BatchErrors, BadConfigAndOptionsAreOneLineErrors) {
     std::ofstream(tmp / "noisekey.json") << R"({"noise": {"kind": "tof", "tof": {"supersampel": 2}}})";
     std::ofstream(tmp / "noiserange.json") << R"({"noise": {"kind": "tof", "tof": {"supersample": 0}}})";
     std::ofstream(tmp / "noisesection.json") << R"({"noise": {"kind": "tof", "kinect": {}}})";
+    std::ofstream(tmp / "noisebool.json") << R"({"noise": {"kind": "tof", "tof": {"cast_all_subrays": 1}}})";
   }
   expect_error(run_cli("generate --config " + tmp / "typo.json" + " --out " + tmp / "a"), "view.mdoe");
   expect_error(run_cli("generate --config " + tmp / "top.json" + " --out " + tmp / "a"), "cuont");
@@ -32,6 +33,8 @@ TEST(BatchErrors, BadConfigAndOptionsAreOneLineErrors) {
   expect_error(run_cli("generate --config " + tmp / "noisekey.json" + " --out " + tmp / "a"), "noise.tof.supersampel: unknown key");
   expect_error(run_cli("generate --config " + tmp / "noiserange.json" + " --out " + tmp / "a"), "noise.tof.supersample: 0");
   expect_error(run_cli("generate --config " + tmp / "noisesection.json" + " --out " + tmp / "a"), "noise.kinect: unknown key");
+  expect_error(run_cli("generate --config " + tmp / "noisebool.json" + " --out " + tmp / "a"),
+               "noise.tof.cast_all_subrays: expected true or false");
   expect_error(run_cli("generate --count -3 --out " + tmp / "a"), "count");
   expect_error(run_cli("generate --count 3 --shard 4/4 --out " + tmp / "a"), "--shard");
   expect_error(run_cli("generate --count 3 --shard 1/0 --out " + tmp / "a"), "--shard");

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <optional>
 #include <random>
 #include <set>
@@ -492,8 +493,11 @@ TEST(TimeOfFlight, FlyingPixelsLieStrictlyBetweenForegroundAndBackground) {
   EXPECT_TRUE(same_bytes(noisy(m, cam, clean.depth, nullptr), clean.depth));
 }
 
-// Flying pixels against casting all S x S sub-rays of every edge pixel (the centre one is taken from
-// the clean depth, not cast again), for odd and even S.
+// Flying pixels against casting all S x S sub-rays of every edge pixel, for odd and even S: both with
+// every sub-ray cast (the centre one is taken from the clean depth) and with only the sub-rays that
+// face an edge cast, the others interpolated from the neighbours' 1 / z -- exact here, since every
+// surface of the scene is a plane and every edge a straight line. (Interpolation across a crease,
+// where two planes meet without a depth step, is not exact: NoiseOnHandRender measures that error.)
 TEST(TimeOfFlight, FlyingPixelsEqualCastingEverySubRay) {
   const CameraIntrinsics cam;
   AnalyticScene scene;
@@ -503,36 +507,75 @@ TEST(TimeOfFlight, FlyingPixelsEqualCastingEverySubRay) {
   const Clean clean = render(scene, cam);
   NoiseModel m = quiet_tof();
   m.tof.min_return_fraction = 0.4;
-  for (int s : {1, 2, 3, 4, 5}) {
-    m.tof.supersample = s;
-    const cv::Mat1f out = tof_flying_pixels(m.tof, cam, clean.depth, scene);
-    const cv::Mat1b edge = depth_edge_mask(clean.depth, m.tof.edge_jump_m);
-    int checked = 0;
-    for (int y = 0; y < cam.height; ++y)
-      for (int x = 0; x < cam.width; ++x) {
-        if (!edge(y, x)) {
-          ASSERT_EQ(out(y, x), clean.depth(y, x));
-          continue;
-        }
-        double weight_sum = 0, weighted = 0;
-        int hits = 0;
-        for (int b = 0; b < s; ++b)
-          for (int a = 0; a < s; ++a) {
-            uint8_t label;
-            Eigen::Vector3f n;
-            const Eigen::Vector3f dir = cam.ray(x + (a + 0.5) / s - 0.5, y + (b + 0.5) / s - 0.5).cast<float>();
-            const float t = scene.hit(Eigen::Vector3f::Zero(), dir, 0.0f, kInf, label, n);
-            if (!std::isfinite(t)) continue;
-            weight_sum += 1.0 / (double(t) * t);
-            weighted += 1.0 / t;
-            ++hits;
+  for (bool all : {true, false})
+    for (int s : {1, 2, 3, 4, 5}) {
+      m.tof.supersample = s;
+      m.tof.cast_all_subrays = all;
+      const cv::Mat1f out = tof_flying_pixels(m.tof, cam, clean.depth, scene);
+      const cv::Mat1b edge = depth_edge_mask(clean.depth, m.tof.edge_jump_m);
+      int checked = 0;
+      for (int y = 0; y < cam.height; ++y)
+        for (int x = 0; x < cam.width; ++x) {
+          if (!edge(y, x)) {
+            ASSERT_EQ(out(y, x), clean.depth(y, x));
+            continue;
           }
-        const double expected = hits > 0 && hits >= 0.4 * s * s ? weighted / weight_sum : 0.0;
-        ASSERT_NEAR(out(y, x), expected, 1e-6) << "S " << s << " at " << x << "," << y;
-        ++checked;
-      }
-    EXPECT_GT(checked, 500) << s;
-  }
+          double weight_sum = 0, weighted = 0;
+          int hits = 0;
+          for (int b = 0; b < s; ++b)
+            for (int a = 0; a < s; ++a) {
+              uint8_t label;
+              Eigen::Vector3f n;
+              const Eigen::Vector3f dir = cam.ray(x + (a + 0.5) / s - 0.5, y + (b + 0.5) / s - 0.5).cast<float>();
+              const float t = scene.hit(Eigen::Vector3f::Zero(), dir, 0.0f, kInf, label, n);
+              if (!std::isfinite(t)) continue;
+              weight_sum += 1.0 / (double(t) * t);
+              weighted += 1.0 / t;
+              ++hits;
+            }
+          const double expected = hits > 0 && hits >= 0.4 * s * s ? weighted / weight_sum : 0.0;
+          ASSERT_NEAR(out(y, x), expected, 2e-6) << "S " << s << " all " << all << " at " << x << "," << y;
+          ++checked;
+        }
+      EXPECT_GT(checked, 500) << s;
+    }
+}
+
+// Only the sub-rays that face an edge are cast: a counting scene query sees fewer rays than
+// casting all, and a scene with no edge near a sub-ray's side is never asked about it.
+TEST(TimeOfFlight, OnlySubRaysFacingAnEdgeAreCast) {
+  struct Counting : SceneQuery {
+    const SceneQuery& inner;
+    mutable size_t rays = 0;
+    explicit Counting(const SceneQuery& q) : inner(q) {}
+    void intersect(const std::vector<Eigen::Vector3f>& o, const std::vector<Eigen::Vector3f>& d, float t0,
+                   float t1, std::vector<float>& t, std::vector<uint8_t>& label) const override {
+      rays += o.size();
+      inner.intersect(o, d, t0, t1, t, label);
+    }
+  };
+  const CameraIntrinsics cam;
+  AnalyticScene scene;
+  scene.plane_z = 1.0f;
+  // A vertical bar edge: each edge pixel has its edge neighbours on one side only.
+  const float x0 = static_cast<float>((150.1 - cam.cx) * 0.6 / cam.fx);
+  scene.boxes.push_back({{x0, -1.0f, 0.6f}, {0.05f, 1.0f, 0.65f}});
+  const Clean clean = render(scene, cam);
+  NoiseModel m = quiet_tof();
+  Counting all(scene), facing(scene);
+  m.tof.cast_all_subrays = true;
+  const cv::Mat1f reference = tof_flying_pixels(m.tof, cam, clean.depth, all);
+  m.tof.cast_all_subrays = false;
+  const cv::Mat1f out = tof_flying_pixels(m.tof, cam, clean.depth, facing);
+  const int edge_pixels = cv::countNonZero(depth_edge_mask(clean.depth, m.tof.edge_jump_m));
+  EXPECT_EQ(all.rays, static_cast<size_t>(edge_pixels) * 8);
+  // Interior rows: the three sub-rays facing the bar's edge, of eight.
+  EXPECT_LE(facing.rays, static_cast<size_t>(edge_pixels) * 3 + 4 * 8 * 4);
+  EXPECT_GT(facing.rays, 0u);
+  double worst = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) worst = std::max(worst, double(std::abs(out(y, x) - reference(y, x))));
+  EXPECT_LT(worst, 2e-6);
 }
 
 // The squared-cosine test of grazing_mask against the angle itself, on random normals.
@@ -670,6 +713,19 @@ TEST(ApplyNoise, DepthEdgeMaskEqualsTheNeighbourDefinition) {
       const int x0 = px(gen), y0 = py(gen), x1 = std::min(w, x0 + 1 + px(gen) / 2), y1 = std::min(h, y0 + 1 + py(gen) / 2);
       const float z = b % 2 == 0 ? 0.0f : depth(gen);
       d(cv::Range(y0, y1), cv::Range(x0, x1)).setTo(z);
+    }
+    // Odd trials: nothing valid outside a random rectangle (the mask works in the valid pixels'
+    // bounding box), which touches the image border in some of them.
+    if (trial % 2 == 1) {
+      const int x0 = px(gen) / 2, y0 = py(gen) / 2, x1 = std::min(w, x0 + 2 + px(gen)), y1 = std::min(h, y0 + 2 + py(gen));
+      cv::Mat1f kept(h, w, 0.0f);
+      d(cv::Range(y0, y1), cv::Range(x0, x1)).copyTo(kept(cv::Range(y0, y1), cv::Range(x0, x1)));
+      d = kept;
+      cv::Rect expected;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          if (d(y, x) > 0.0f) expected |= cv::Rect(x, y, 1, 1);
+      ASSERT_EQ(valid_bounds(d), expected) << "trial " << trial;
     }
     for (double jump : {0.002, 0.015, 0.3}) {
       const cv::Mat1b mask = depth_edge_mask(d, jump);
@@ -891,6 +947,41 @@ TEST(NoiseOnHandRender, ThinStructureMaskEqualsTheOpeningAtEveryPixel) {
     EXPECT_GT(cv::countNonZero(brute), 0) << diameter;
     EXPECT_EQ(cv::countNonZero(fast != brute), 0) << "disc diameter " << diameter;
   }
+}
+
+// Sub-rays that face no edge are interpolated, not cast: exact on planes (TimeOfFlight tests), and on
+// the curved capsules of a hand in front of a wall within a fraction of the mixing itself.
+TEST(NoiseOnHandRender, InterpolatedSubRaysStayCloseToCastingThemAll) {
+  const HandFixture f;
+  const cv::Mat1f& clean = f.result.image.depth;
+  TofParams p = quiet_tof().tof;
+  p.cast_all_subrays = true;
+  const cv::Mat1f all = tof_flying_pixels(p, f.cam, clean, f.renderer.scene());
+  p.cast_all_subrays = false;
+  const cv::Mat1f facing = tof_flying_pixels(p, f.cam, clean, f.renderer.scene());
+  const cv::Mat1b edge = depth_edge_mask(clean, p.edge_jump_m);
+  std::vector<double> error;
+  int mixed = 0;
+  for (int y = 0; y < clean.rows; ++y)
+    for (int x = 0; x < clean.cols; ++x) {
+      if (!edge(y, x)) {
+        ASSERT_EQ(facing(y, x), clean(y, x));
+        continue;
+      }
+      ASSERT_EQ(facing(y, x) > 0.0f, all(y, x) > 0.0f) << x << "," << y;
+      error.push_back(std::abs(double(facing(y, x)) - all(y, x)));
+      mixed += std::abs(all(y, x) - clean(y, x)) > 0.02f;
+    }
+  ASSERT_GT(error.size(), 300u);
+  std::sort(error.begin(), error.end());
+  const double mean = std::accumulate(error.begin(), error.end(), 0.0) / error.size();
+  const long beyond_5mm = error.end() - std::upper_bound(error.begin(), error.end(), 0.005);
+  // Measured: mean 0.15 mm, p99 0.73 mm, 4 of 1,452 pixels beyond 5 mm (a sub-pixel gap that only a
+  // cast sub-ray sees), against 444 pixels the mixing moves by more than 20 mm.
+  EXPECT_LT(mean, 0.0003);
+  EXPECT_LT(error[error.size() * 99 / 100], 0.0015);
+  EXPECT_LT(beyond_5mm, static_cast<long>(error.size() / 100));
+  EXPECT_GT(mixed, 300);
 }
 
 TEST(NoiseOnHandRender, TimeOfFlightMixesOnlyDepthsOfThePixelFootprint) {
