@@ -212,22 +212,27 @@ cv::Mat1f apply_structured_light(const StructuredLightParams& params, const Came
   // 4. Axial noise in disparity, then quantisation. sigma(z) of Nguyen et al. is the total spread
   // of real Kinect depth, quantisation included, so the Gaussian gets the rest of the variance:
   // sigma_g^2 = sigma^2 - q^2 / 12 (a rounding error uniform over one step q has variance q^2 / 12).
+  // Per pixel one division for 1 / z and one for the depth of the quantised disparity: with a
+  // background plane this loop runs on all 76,800 pixels of a 320x240 frame.
   const double fb = params.disparity_focal_px * params.baseline_m;
   const double step = params.disparity_step_px;
+  const double per_step = step > 0.0 ? 1.0 / step : 0.0;
+  const double step_per_fb = step / fb;  // structured_light_depth_step(z) = z^2 step / (f b)
   cv::Mat1f out(depth.size(), 0.0f);
   for_rows(h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       const double z = measured(y, x);
       if (!(z > 0.0)) continue;
+      const double inverse_z = 1.0 / z;
       const double sigma = structured_light_sigma(params, z);
-      const double q = step > 0.0 ? structured_light_depth_step(params, z) : 0.0;
-      const double sigma_g = std::sqrt(std::max(0.0, sigma * sigma - q * q / 12.0));
-      double d = fb / z;
-      if (sigma_g > 0.0) {
-        const double sigma_d = sigma_g * fb / (z * z);  // first order: |dd/dz| = f b / z^2
+      const double q = z * z * step_per_fb;
+      const double variance_g = sigma * sigma - q * q / 12.0;
+      double d = fb * inverse_z;
+      if (variance_g > 0.0) {
+        const double sigma_d = std::sqrt(variance_g) * d * inverse_z;  // first order: |dd/dz| = f b / z^2
         d += sigma_d * rng.normal(kAxial, static_cast<uint64_t>(y) * w + x);
       }
-      if (step > 0.0) d = round_half_away(d / step) * step;
+      if (step > 0.0) d = round_half_away(d * per_step) * step;
       const double zq = d > 0.0 ? fb / d : 0.0;
       out(y, x) = std::isfinite(zq) ? static_cast<float>(zq) : 0.0f;
     }
