@@ -110,7 +110,8 @@ cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& cam
     // return no light (they do not pull the mix towards the range limit).
     double sum = 0.0, sum_squares = 0.0;
     size_t hits = 0;
-    for (const float* u = &inverse[k * per_pixel]; u != &inverse[(k + 1) * per_pixel]; ++u) {
+    const float* first = inverse.data() + k * per_pixel;
+    for (const float* u = first; u != first + per_pixel; ++u) {
       if (!(*u > 0.0f)) continue;
       sum += *u;
       sum_squares += static_cast<double>(*u) * *u;
