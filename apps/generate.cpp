@@ -1,5 +1,6 @@
 // handforge generate: batch-renders a training corpus (dataset format v1 or WebDataset tars) from a
 // generator config, resumably and deterministically (generator/batch/generate.h).
+#include <iomanip>
 #include <iostream>
 
 #include "apps/cancel_on_interrupt.h"
@@ -41,9 +42,10 @@ void run(GenerateArgs& a) {
   }
   std::cout << "generated " << s.out << ": frames [" << s.first << ", " << s.end << ") of " << s.count
             << ", " << s.rendered << " rendered" << (s.kept ? ", " + std::to_string(s.kept) + " kept from an interrupted run" : "")
-            << ", " << s.threads << " threads, " << s.seconds << " s total (incl. ~3 s building the "
-            << "hand model), " << s.frames_per_second << " frames/s rendered and written, "
-            << "fingerprint " << s.fingerprint << "\n";
+            << ", " << s.threads << " threads, " << std::fixed << std::setprecision(2) << s.seconds
+            << " s total (" << s.setup_seconds << " s before the first frame: config, hand model"
+            << (s.kept ? ", resume scan" : "") << "), " << std::setprecision(1) << s.frames_per_second
+            << " frames/s rendered and written, fingerprint " << s.fingerprint << "\n";
 }
 
 const Verb generate_verb("generate", [](CLI::App& app) {

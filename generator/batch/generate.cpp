@@ -137,6 +137,7 @@ GenerateSummary generate(const GenerateOptions& options) {
   std::atomic<uint64_t> rendered{0};
   std::atomic<bool> stopped{false};
   const auto t_render = std::chrono::steady_clock::now();
+  s.setup_seconds = std::chrono::duration<double>(t_render - t0).count();
   tbb::enumerable_thread_specific<std::unique_ptr<FrameRenderer>> workers;
   tbb::task_arena arena(s.threads);
   arena.execute([&] {

@@ -68,6 +68,7 @@ struct GenerateSummary {
   bool complete = false;          // dataset.json written
   std::string stopped;            // why it stopped early ("interrupted"), empty when complete
   double seconds = 0.0;           // wall time of this invocation
+  double setup_seconds = 0.0;     // of which before the first frame: config, hand model, resume scan
   double frames_per_second = 0.0; // rendered / rendering wall time
   int threads = 0;
   std::string fingerprint;
