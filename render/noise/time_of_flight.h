@@ -33,7 +33,8 @@ cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& cam
                             const cv::Mat1f& depth, const SceneQuery& scene);
 
 // 255 where the angle between the surface normal and the viewing ray exceeds grazing_dropout_deg.
-// Zero or non-finite normals are never dropped.
+// Zero or non-finite normals are never dropped. apply_time_of_flight makes the same per-pixel test
+// inline, on valid pixels only (no mask image); this is its whole-image form, for inspection and tests.
 cv::Mat1b grazing_mask(const TofParams& params, const CameraIntrinsics& camera,
                        const cv::Mat3f& normals);
 
