@@ -59,6 +59,9 @@ struct GeometrySlot {
   std::vector<uint8_t> labels;    // 1 per triangle
   Eigen::AlignedBox3f bounds;
   int vertex_count = 0;
+  // clear() disables the geometry instead of releasing it: the generator's forearm and background
+  // come and go from frame to frame with the same triangles, and re-enabling keeps their BVH to refit.
+  bool enabled = false;
 };
 
 struct RayCaster::Impl {
@@ -113,9 +116,10 @@ struct RayCaster::Impl {
     throw Error(std::string("embree: ") + what + ": " + message);
   }
 
-  RTCBuildQuality quality(GeometryRole role) const {
-    return role == GeometryRole::kHand && refit ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_MEDIUM;
-  }
+  // Every role refits: the forearm and the background plane keep their triangles from frame to
+  // frame too (a refit of the forearm's ~1K triangles costs a third of rebuilding them,
+  // docs/PERFORMANCE.md).
+  RTCBuildQuality quality() const { return refit ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_MEDIUM; }
 
   void release(GeometryRole role) {
     GeometrySlot& s = slots[static_cast<int>(role)];
@@ -268,12 +272,16 @@ void RayCaster::set_mesh(GeometryRole role, const VerticesF& vertices, const Tri
   require_finite(vertices, role);
 
   GeometrySlot& s = impl_->slots[r];
-  // Same topology: refit (or rebuild) in place.
+  // Same topology (also of a cleared mesh): refit (or rebuild) in place.
   if (s.geometry && s.vertex_count == vertices.rows() &&
       s.indices.size() == 3 * static_cast<size_t>(triangles.rows()) &&
       std::equal(s.indices.begin(), s.indices.end(), triangles.data(),
                  [](uint32_t a, int32_t b) { return a == static_cast<uint32_t>(b); })) {
     s.labels = labels.empty() ? std::vector<uint8_t>(triangles.rows(), default_label(role)) : labels;
+    if (!s.enabled) {
+      rtcEnableGeometry(s.geometry);
+      s.enabled = true;
+    }
     update_vertices(role, vertices);
     return;
   }
@@ -287,11 +295,12 @@ void RayCaster::set_mesh(GeometryRole role, const VerticesF& vertices, const Tri
   RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
   impl_->check("rtcNewGeometry");
   slot.geometry = g;
+  slot.enabled = true;
   rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, slot.vertices.data(), 0,
                              3 * sizeof(float), static_cast<size_t>(slot.vertex_count));
   rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, slot.indices.data(), 0,
                              3 * sizeof(uint32_t), static_cast<size_t>(triangles.rows()));
-  rtcSetGeometryBuildQuality(g, impl_->quality(role));
+  rtcSetGeometryBuildQuality(g, impl_->quality());
   rtcCommitGeometry(g);
   rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(r));
   impl_->check("rtcAttachGeometryByID");
@@ -301,7 +310,7 @@ void RayCaster::set_mesh(GeometryRole role, const VerticesF& vertices, const Tri
 void RayCaster::update_vertices(GeometryRole role, const VerticesF& vertices) {
   GeometrySlot& s = impl_->slots[static_cast<int>(role)];
   const std::string what = std::string("ray caster ") + role_name(role) + " mesh";
-  if (!s.geometry) throw Error(what + ": no mesh to update, expected set_mesh first");
+  if (!s.geometry || !s.enabled) throw Error(what + ": no mesh to update, expected set_mesh first");
   if (vertices.rows() != s.vertex_count)
     throw Error(what + ": " + std::to_string(vertices.rows()) + " vertices, expected " +
                 std::to_string(s.vertex_count) + " (a new topology needs set_mesh)");
@@ -309,20 +318,23 @@ void RayCaster::update_vertices(GeometryRole role, const VerticesF& vertices) {
   impl_->copy_vertices(s, vertices);
   // REFIT quality: Embree keeps the tree topology and only recomputes the node bounds. Other
   // qualities rebuild the BVH of this geometry from scratch on commit.
-  rtcSetGeometryBuildQuality(s.geometry, impl_->quality(role));
+  rtcSetGeometryBuildQuality(s.geometry, impl_->quality());
   rtcUpdateGeometryBuffer(s.geometry, RTC_BUFFER_TYPE_VERTEX, 0);
   rtcCommitGeometry(s.geometry);
   impl_->commit_scene("rtcCommitScene (vertex update)");
 }
 
 void RayCaster::clear(GeometryRole role) {
-  if (!impl_->slots[static_cast<int>(role)].geometry) return;
-  impl_->release(role);
+  GeometrySlot& s = impl_->slots[static_cast<int>(role)];
+  if (!s.geometry || !s.enabled) return;
+  rtcDisableGeometry(s.geometry);
+  s.enabled = false;
   impl_->commit_scene("rtcCommitScene (clear)");
 }
 
 bool RayCaster::has(GeometryRole role) const {
-  return impl_->slots[static_cast<int>(role)].geometry != nullptr;
+  const GeometrySlot& s = impl_->slots[static_cast<int>(role)];
+  return s.geometry != nullptr && s.enabled;
 }
 
 void RayCaster::set_refit(bool refit) { impl_->refit = refit; }
@@ -332,7 +344,7 @@ Eigen::AlignedBox3f RayCaster::bounds() const {
   Eigen::AlignedBox3f box;
   box.setEmpty();
   for (const GeometrySlot& s : impl_->slots)
-    if (s.geometry) box.extend(s.bounds);
+    if (s.geometry && s.enabled) box.extend(s.bounds);
   return box;
 }
 

@@ -8,9 +8,10 @@
 //
 // Geometry roles and their labels (DESIGN.md §4 "Parts"):
 //   kHand     the skinned hand mesh, labels = the mesh's triangle_part (1..16, 17 for forearm
-//             triangles of the mesh). Dynamic: the BVH is refit when only vertices change.
-//   kForearm  an optional separate static forearm mesh, label 17 (kPartForearm) on every triangle.
-//   kScene    optional static scene objects (e.g. a background plane), label kLabelSceneObject.
+//             triangles of the mesh).
+//   kForearm  an optional separate forearm mesh, label 17 (kPartForearm) on every triangle.
+//   kScene    optional scene objects (e.g. a background plane), label kLabelSceneObject.
+// Every role is dynamic: when only its vertices change, its BVH is refit.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -61,18 +62,20 @@ class RayCaster : public SceneQuery {
 
   // Sets the mesh of a role and commits the scene. vertices: #V x 3 (m, camera frame); triangles:
   // #F x 3 indices into vertices; labels: #F labels (1..255), or empty for the role's default label
-  // (kHand requires them). For kHand with the same triangles as before only the vertices are
-  // updated and the BVH refit (unless refit is disabled); new triangles rebuild it. Throws Error on
-  // out-of-range indices, non-finite vertices or a label count mismatch.
+  // (kHand requires them). With the same triangles as the role had before (also before a clear)
+  // only the vertices are updated and the BVH refit (unless refit is disabled); new triangles
+  // rebuild it. Throws Error on out-of-range indices, non-finite vertices or a label count mismatch.
   void set_mesh(GeometryRole role, const VerticesF& vertices, const TrianglesI& triangles,
                 const std::vector<uint8_t>& labels = {});
-  // Updates the vertices of a role's mesh (same count, #V x 3, m) and refits its BVH (kHand) or
-  // rebuilds it (static roles, or refit disabled), then commits.
+  // Updates the vertices of a role's mesh (same count, #V x 3, m) and refits its BVH (or rebuilds
+  // it when refit is disabled), then commits.
   void update_vertices(GeometryRole role, const VerticesF& vertices);
+  // Removes the role's mesh from the scene and commits. Its BVH is kept for a later set_mesh with
+  // the same triangles (the generator's forearm and background come and go between frames).
   void clear(GeometryRole role);
   bool has(GeometryRole role) const;
 
-  // When false, every vertex update rebuilds the hand BVH from scratch instead of refitting it (the
+  // When false, every vertex update rebuilds the BVH from scratch instead of refitting it (the
   // naive baseline; images are identical either way). Default true.
   void set_refit(bool refit);
   bool refit() const;
