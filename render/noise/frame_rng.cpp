@@ -56,16 +56,20 @@ FrameRng::FrameRng(uint64_t seed, uint64_t frame_index)
     // Nested mixing: (seed, frame) pairs that differ in any bit give unrelated keys.
     : key_(mix64(mix64(seed) ^ mix64(frame_index + 0x632BE59BD9B4E019ull))) {}
 
-double FrameRng::uniform(uint64_t stream, uint64_t index) const {
-  return static_cast<double>(bits(stream, index) >> 11) * kTwoPow53Inv;
+RngStream FrameRng::stream(uint64_t stream) const {
+  return RngStream(stream_key(stream), stream_key(stream ^ kRetryStream));
 }
 
-double FrameRng::normal(uint64_t stream, uint64_t index) const {
+double RngStream::uniform(uint64_t index) const {
+  return static_cast<double>(bits(index) >> 11) * kTwoPow53Inv;
+}
+
+double RngStream::normal(uint64_t index) const {
   const Ziggurat& z = ziggurat();
-  uint64_t b = bits(stream, index);
+  uint64_t b = bits(index);
   uint64_t retry = 0;
   // Further 64-bit words of this draw, for the rare rejections (~1.2% of draws).
-  auto next = [&] { return mix64(stream_key(stream ^ kRetryStream) + index * 0x9E3779B97F4A7C15ull + ++retry); };
+  auto next = [&] { return mix64(retry_key_ + index * 0x9E3779B97F4A7C15ull + ++retry); };
   for (;;) {
     const auto j = static_cast<int32_t>(static_cast<uint32_t>(b));
     const int i = static_cast<int>((b >> 32) & (Ziggurat::kLayers - 1));

@@ -18,16 +18,32 @@ constexpr uint64_t mix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// The draws of one stream of a frame: FrameRng::stream(s).normal(i) == FrameRng::normal(s, i). A
+// per-pixel loop takes its stream once, so that the stream's keys are not re-derived per draw.
+class RngStream {
+ public:
+  RngStream(uint64_t key, uint64_t retry_key) : key_(key), retry_key_(retry_key) {}
+
+  uint64_t bits(uint64_t index) const { return mix64(key_ + index); }
+  double uniform(uint64_t index) const;
+  double normal(uint64_t index) const;
+
+ private:
+  uint64_t key_, retry_key_;
+};
+
 class FrameRng {
  public:
   FrameRng(uint64_t seed, uint64_t frame_index);
 
-  // 64 random bits for draw `index` of `stream` (a model's named purpose, e.g. "axial noise").
+  // The draws of `stream` (a model's named purpose, e.g. "axial noise").
+  RngStream stream(uint64_t stream) const;
+  // 64 random bits for draw `index` of `stream`.
   uint64_t bits(uint64_t stream, uint64_t index) const { return mix64(stream_key(stream) + index); }
   // Uniform in [0, 1), 53 bits.
-  double uniform(uint64_t stream, uint64_t index) const;
+  double uniform(uint64_t stream, uint64_t index) const { return this->stream(stream).uniform(index); }
   // Standard normal N(0, 1) by the ziggurat method from draws of (stream, index) only.
-  double normal(uint64_t stream, uint64_t index) const;
+  double normal(uint64_t stream, uint64_t index) const { return this->stream(stream).normal(index); }
 
   uint64_t key() const { return key_; }
 

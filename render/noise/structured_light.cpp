@@ -196,12 +196,13 @@ cv::Mat1f apply_structured_light(const StructuredLightParams& params, const Came
   cv::Mat1f measured = seen.clone();
   if (params.lateral_jitter_px > 0.0) {
     const cv::Mat1b edge = depth_edge_mask(seen, params.edge_jump_m);
+    const RngStream jitter_x = rng.stream(kJitterX), jitter_y = rng.stream(kJitterY);
     for_rows(h, [&](int y) {
       for (int x = 0; x < w; ++x) {
         if (!edge(y, x)) continue;
         const uint64_t index = static_cast<uint64_t>(y) * w + x;
-        const double dx = params.lateral_jitter_px * rng.normal(kJitterX, index);
-        const double dy = params.lateral_jitter_px * rng.normal(kJitterY, index);
+        const double dx = params.lateral_jitter_px * jitter_x.normal(index);
+        const double dy = params.lateral_jitter_px * jitter_y.normal(index);
         const int sx = std::clamp(static_cast<int>(std::lround(x + dx)), 0, w - 1);
         const int sy = std::clamp(static_cast<int>(std::lround(y + dy)), 0, h - 1);
         measured(y, x) = seen(sy, sx);
@@ -219,6 +220,7 @@ cv::Mat1f apply_structured_light(const StructuredLightParams& params, const Came
   const double per_step = step > 0.0 ? 1.0 / step : 0.0;
   const double step_per_fb = step / fb;  // structured_light_depth_step(z) = z^2 step / (f b)
   cv::Mat1f out(depth.size(), 0.0f);
+  const RngStream axial = rng.stream(kAxial);
   for_rows(h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       const double z = measured(y, x);
@@ -230,7 +232,7 @@ cv::Mat1f apply_structured_light(const StructuredLightParams& params, const Came
       double d = fb * inverse_z;
       if (variance_g > 0.0) {
         const double sigma_d = std::sqrt(variance_g) * d * inverse_z;  // first order: |dd/dz| = f b / z^2
-        d += sigma_d * rng.normal(kAxial, static_cast<uint64_t>(y) * w + x);
+        d += sigma_d * axial.normal(static_cast<uint64_t>(y) * w + x);
       }
       if (step > 0.0) d = round_half_away(d * per_step) * step;
       const double zq = d > 0.0 ? fb / d : 0.0;

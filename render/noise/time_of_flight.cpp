@@ -179,6 +179,7 @@ cv::Mat1f apply_time_of_flight(const TofParams& params, const CameraIntrinsics& 
   const std::vector<double> ray_x = ray_columns(camera, depth.cols);
   cv::Mat1f out(depth.size(), 0.0f);
   const int w = depth.cols;
+  const RngStream axial = rng.stream(kTofAxial);
   tbb::parallel_for(tbb::blocked_range<int>(0, depth.rows), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y) {
       const double ry = (y - camera.cy) / camera.fy;
@@ -186,7 +187,7 @@ cv::Mat1f apply_time_of_flight(const TofParams& params, const CameraIntrinsics& 
         const double z = measured(y, x);
         if (!(z > 0.0)) continue;
         if (grazing && beyond_grazing(normals(y, x), ray_x[x], ry, c2)) continue;
-        const double noisy = z + tof_sigma(params, z) * rng.normal(kTofAxial, static_cast<uint64_t>(y) * w + x);
+        const double noisy = z + tof_sigma(params, z) * axial.normal(static_cast<uint64_t>(y) * w + x);
         const float value = std::isfinite(noisy) && noisy > 0.0 ? static_cast<float>(noisy) : 0.0f;
         if (value >= params.min_range_m && value <= params.max_range_m) out(y, x) = value;
       }
