@@ -96,6 +96,7 @@ DatasetWriter::DatasetWriter(std::string dir, DatasetInfo info) : dir_(std::move
     render::write_json_file(identity, run_json);
     state_ = State::kFresh;
   }
+  counted_frame_.assign(info_.end() - info_.first(), 0);
   if (state_ == State::kComplete) return;
   if (info_.layout == DatasetLayout::kNative) {
     make_dir(dir_ + "/depth");
@@ -127,6 +128,7 @@ bool DatasetWriter::frame_complete(uint64_t index) const {
 }
 
 void DatasetWriter::write_frame(const DatasetFrame& frame, const FrameImages& images) const {
+  require_in_range(frame);
   if (frame.files != paths(frame.index))
     throw Error("frame " + frame.id + ": file names differ from the dataset layout");
   const bool native = info_.layout == DatasetLayout::kNative;
@@ -146,10 +148,26 @@ void DatasetWriter::write_frame(const DatasetFrame& frame, const FrameImages& im
   }
   // Last: the record marks the frame complete.
   render::write_json_file(record, part(frame.id + ".json"), -1);
+  count(frame);
+}
+
+void DatasetWriter::require_in_range(const DatasetFrame& frame) const {
+  if (frame.index < info_.first() || frame.index >= info_.end())
+    throw Error("frame " + frame.id + ": index " + std::to_string(frame.index) + " outside this dataset's frames " +
+                std::to_string(info_.first()) + ".." + std::to_string(info_.end() - 1));
+}
+
+void DatasetWriter::count(const DatasetFrame& frame) const {
+  {
+    std::lock_guard<std::mutex> lock(counted_mutex_);
+    counted_.add(frame);
+  }
+  counted_frame_[frame.index - info_.first()] = 1;
 }
 
 void DatasetWriter::adopt_frame(const DatasetFrame& frame, const std::string& source_dir) const {
   if (info_.layout != DatasetLayout::kNative) throw Error(dir_ + ": adopt_frame needs the native layout");
+  require_in_range(frame);
   if (frame.files != paths(frame.index))
     throw Error(source_dir + ": frame " + frame.id + ": file names differ from the dataset layout");
   std::vector<std::string> names = {frame.files.depth};
@@ -161,13 +179,15 @@ void DatasetWriter::adopt_frame(const DatasetFrame& frame, const std::string& so
     render::copy_atomic(source_dir + "/" + name, file(name), /*hard_link=*/true);
   }
   render::write_json_file(frame_to_json(frame), part(frame.id + ".json"), -1);
+  count(frame);
 }
 
 DatasetCounts DatasetWriter::finish() {
-  DatasetCounts counts;
   if (state_ == State::kComplete) return info_.counts = read_dataset_info(dir_ + "/dataset.json").counts;
   for (uint64_t i = info_.first(); i < info_.end(); ++i)
-    if (!frame_complete(i)) throw Error(dir_ + ": frame " + frame_id(i) + " is incomplete, cannot finish");
+    if (!counted(i) && !frame_complete(i))
+      throw Error(dir_ + ": frame " + frame_id(i) + " is incomplete, cannot finish");
+  DatasetCounts counts = counted_;
   if (info_.layout == DatasetLayout::kNative) finish_native(counts);
   else finish_webdataset(counts);
   info_.counts = counts;
@@ -188,13 +208,15 @@ void DatasetWriter::finish_native(DatasetCounts& counts) const {
       const std::string record_path = part(frame_id(i) + ".json");
       std::string line = read_bytes(record_path);
       while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-      json j;
-      try {
-        j = json::parse(line);
-      } catch (const json::parse_error& e) {
-        throw Error(record_path + ": invalid JSON (" + std::string(e.what()) + ")");
+      if (!counted(i)) {  // kept from an interrupted run
+        json j;
+        try {
+          j = json::parse(line);
+        } catch (const json::parse_error& e) {
+          throw Error(record_path + ": invalid JSON (" + std::string(e.what()) + ")");
+        }
+        counts.add(frame_from_json(j, record_path));
       }
-      counts.add(frame_from_json(j, record_path));
       out << line << '\n';
     }
     if (!out.flush()) throw Error(path + ": write failed (disk full?)");
@@ -211,7 +233,7 @@ void DatasetWriter::finish_webdataset(DatasetCounts& counts) const {
       const std::string id = frame_id(i);
       const std::string record = read_bytes(part(id + ".json"));
       const DatasetFrame frame = frame_from_json(json::parse(record), part(id + ".json"));
-      counts.add(frame);
+      if (!counted(i)) counts.add(frame);  // kept from an interrupted run
       tar.add(frame.files.depth, read_bytes(part(frame.files.depth)));
       if (frame.files.depth_noisy) tar.add(*frame.files.depth_noisy, read_bytes(part(*frame.files.depth_noisy)));
       if (frame.files.label) tar.add(*frame.files.label, read_bytes(part(*frame.files.label)));

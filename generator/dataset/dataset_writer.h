@@ -12,7 +12,10 @@
 // The finished bytes depend only on the frames' contents, never on the order frames were written in,
 // on interruption or on resume.
 #include <opencv2/core.hpp>
+#include <cstdint>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include "generator/dataset/dataset_frame.h"
 #include "generator/dataset/dataset_info.h"
@@ -60,10 +63,20 @@ class DatasetWriter {
   std::string file(const std::string& relative) const;  // dir/relative (native)
   void finish_native(DatasetCounts& counts) const;
   void finish_webdataset(DatasetCounts& counts) const;
+  void require_in_range(const DatasetFrame& frame) const;
+  // Adds a frame this writer has just completed to the counts.
+  void count(const DatasetFrame& frame) const;
+  bool counted(uint64_t index) const { return counted_frame_[index - info_.first()] != 0; }
 
   std::string dir_;
   DatasetInfo info_;
   State state_ = State::kFresh;
+  // The counts of the frames this writer wrote or adopted, so that finish() parses only the records
+  // an interrupted run left (parsing every record took half of finish(), docs/PERFORMANCE.md).
+  // counted_frame_ has one flag per frame of [first, end); each is set by the one thread writing it.
+  mutable std::mutex counted_mutex_;
+  mutable DatasetCounts counted_;
+  mutable std::vector<uint8_t> counted_frame_;
 };
 
 // dataset.json without its counts: what two runs must share for one to continue the other.
