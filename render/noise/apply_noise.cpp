@@ -54,9 +54,12 @@ cv::Rect valid_bounds(const cv::Mat1f& depth) {
   int x0 = depth.cols, x1 = 0, y0 = depth.rows, y1 = 0;
   for (int y = 0; y < depth.rows; ++y) {
     const float* row = depth[y];
+    // Most rows of a hand alone hold no valid pixel: a branch-free test first (it vectorises).
+    int any = 0;
+    for (int x = 0; x < depth.cols; ++x) any |= row[x] > 0.0f;
+    if (!any) continue;
     int first = 0;
-    while (first < depth.cols && !(row[first] > 0.0f)) ++first;
-    if (first == depth.cols) continue;
+    while (!(row[first] > 0.0f)) ++first;
     int last = depth.cols - 1;
     while (!(row[last] > 0.0f)) --last;
     x0 = std::min(x0, first);
@@ -67,14 +70,21 @@ cv::Rect valid_bounds(const cv::Mat1f& depth) {
   return x1 > x0 ? cv::Rect(x0, y0, x1 - x0, y1 - y0) : cv::Rect();
 }
 
+cv::Rect edge_region(const cv::Mat1f& depth) {
+  const cv::Rect valid = valid_bounds(depth);
+  if (valid.empty()) return {};
+  return cv::Rect(valid.x - 1, valid.y - 1, valid.width + 2, valid.height + 2) & cv::Rect(0, 0, depth.cols, depth.rows);
+}
+
 cv::Mat1b depth_edge_mask(const cv::Mat1f& depth, double jump_m) {
+  return depth_edge_mask(depth, jump_m, edge_region(depth));
+}
+
+cv::Mat1b depth_edge_mask(const cv::Mat1f& depth, double jump_m, const cv::Rect& region) {
   cv::Mat1b edge(depth.size(), uchar{0});
   // Two missing pixels never differ, so only pairs with a valid pixel can mark: the valid pixels'
   // bounding box grown by one (a hand alone fills a third of a 320x240 frame or less).
-  const cv::Rect valid = valid_bounds(depth);
-  if (valid.empty()) return edge;
-  const cv::Rect region = cv::Rect(valid.x - 1, valid.y - 1, valid.width + 2, valid.height + 2) &
-                          cv::Rect(0, 0, depth.cols, depth.rows);
+  if (region.empty()) return edge;
   const int x0 = region.x, x1 = region.x + region.width, y0 = region.y, y1 = region.y + region.height;
   // Each unordered neighbour pair is tested once and marks both pixels: right, down, down-left and
   // down-right of every pixel cover all eight directions. pair_*[x] is the pair of pixel x of row y.

@@ -50,6 +50,11 @@ inline bool depths_differ(float a, float b, double jump_m) {
 // 255 where a pixel lies on a depth edge: one of its 8 neighbours differs from it (depths_differ).
 // Both sides of an edge are marked.
 cv::Mat1b depth_edge_mask(const cv::Mat1f& depth, double jump_m);
+// The pixels depth_edge_mask can mark: valid_bounds grown by one, inside the image (two missing
+// pixels never differ). Empty when no pixel is valid.
+cv::Rect edge_region(const cv::Mat1f& depth);
+// depth_edge_mask when edge_region(depth) is already known.
+cv::Mat1b depth_edge_mask(const cv::Mat1f& depth, double jump_m, const cv::Rect& region);
 
 // 0 outside [min_m, max_m] (the sensor's working range), in place.
 void apply_working_range(cv::Mat1f& depth, double min_m, double max_m);

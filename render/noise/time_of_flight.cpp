@@ -33,18 +33,27 @@ int subray_side(int a, int s) { return (2 * a + 1 > s) - (2 * a + 1 < s); }
 cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& camera,
                             const cv::Mat1f& depth, const SceneQuery& scene) {
   const int s = params.supersample, w = depth.cols, h = depth.rows;
-  const cv::Mat1b edge = depth_edge_mask(depth, params.edge_jump_m);
+  const cv::Rect region = edge_region(depth);
+  const cv::Mat1b edge = depth_edge_mask(depth, params.edge_jump_m, region);
   const size_t per_pixel = static_cast<size_t>(s) * s;
   // Edge pixels block by block, so that a packet of sub-rays covers a small patch of the image: in
   // row order, one packet holds both sides of a finger and traces slower (docs/PERFORMANCE.md).
+  // Blocks on the image's 4x4 grid, only those meeting the region that can hold edges.
   std::vector<int> pixel;  // y * w + x
-  pixel.reserve(static_cast<size_t>(cv::countNonZero(edge)));
   constexpr int kBlock = 4;
-  for (int by = 0; by < h; by += kBlock)
-    for (int bx = 0; bx < w; bx += kBlock)
+  const int x_end = region.x + region.width, y_end = region.y + region.height;
+  for (int by = region.y - region.y % kBlock; by < y_end; by += kBlock)
+    for (int bx = region.x - region.x % kBlock; bx < x_end; bx += kBlock)
       for (int y = by; y < std::min(by + kBlock, h); ++y)
         for (int x = bx; x < std::min(bx + kBlock, w); ++x)
           if (edge(y, x)) pixel.push_back(y * w + x);
+  // Sub-ray directions camera.ray(x + offset_a, y + offset_b) from per-column and per-row tables
+  // (the same doubles rounded to float once, not per sub-ray).
+  std::vector<float> ray_x(static_cast<size_t>(w) * s), ray_y(static_cast<size_t>(h) * s);
+  for (int x = 0; x < w; ++x)
+    for (int a = 0; a < s; ++a) ray_x[x * s + a] = static_cast<float>((x + subray_offset(a, s) - camera.cx) / camera.fx);
+  for (int y = 0; y < h; ++y)
+    for (int b = 0; b < s; ++b) ray_y[y * s + b] = static_cast<float>((y + subray_offset(b, s) - camera.cy) / camera.fy);
   // Each sub-return is kept as u = 1 / t (0 = no return): the mix below needs only u, and the
   // interpolation of the uncast sub-rays works on 1 / z.
   std::vector<float> inverse(pixel.size() * per_pixel, 0.0f);
@@ -85,7 +94,7 @@ cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& cam
                           across[1 + sy][1 + sx];
         if (cast) {
           cast_into.push_back(static_cast<size_t>(u - inverse.data()));
-          directions.push_back(camera.ray(x + subray_offset(a, s), y + subray_offset(b, s)).cast<float>());
+          directions.emplace_back(ray_x[x * s + a], ray_y[y * s + b], 1.0f);
           continue;
         }
         const float fx = static_cast<float>(std::abs(subray_offset(a, s)));
@@ -180,10 +189,11 @@ cv::Mat1f apply_time_of_flight(const TofParams& params, const CameraIntrinsics& 
   cv::Mat1f out(depth.size(), 0.0f);
   const int w = depth.cols;
   const RngStream axial = rng.stream(kTofAxial);
-  tbb::parallel_for(tbb::blocked_range<int>(0, depth.rows), [&](const tbb::blocked_range<int>& rows) {
+  const cv::Rect valid = valid_bounds(measured);  // a hand alone covers a third of the frame or less
+  tbb::parallel_for(tbb::blocked_range<int>(valid.y, valid.y + valid.height), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y) {
       const double ry = (y - camera.cy) / camera.fy;
-      for (int x = 0; x < w; ++x) {
+      for (int x = valid.x; x < valid.x + valid.width; ++x) {
         const double z = measured(y, x);
         if (!(z > 0.0)) continue;
         if (grazing && beyond_grazing(normals(y, x), ray_x[x], ry, c2)) continue;

@@ -386,7 +386,7 @@ void RayCaster::trace_row(const CameraIntrinsics& camera, int v, int u0, int n, 
   }
 }
 
-void RayCaster::trace_tile(const CameraIntrinsics& camera, int u0, int v0, uint16_t lanes, RayHit* out) const {
+void RayCaster::trace_tile(const PixelRays& rays, int u0, int v0, uint16_t lanes, RayHit* out) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -394,8 +394,7 @@ void RayCaster::trace_tile(const CameraIntrinsics& camera, int u0, int v0, uint1
   alignas(64) int valid[kTileLanes];
   for (int lane = 0; lane < kTileLanes; ++lane) {
     valid[lane] = (lanes >> lane) & 1u ? -1 : 0;
-    init_lane(p, lane, static_cast<float>((u0 + lane % kTileSize - camera.cx) / camera.fx),
-              static_cast<float>((v0 + lane / kTileSize - camera.cy) / camera.fy));
+    init_lane(p, lane, rays.x[u0 + lane % kTileSize], rays.y[v0 + lane / kTileSize]);
   }
   rtcIntersect16(valid, impl_->scene, &context, &p);
   for (int lane = 0; lane < kTileLanes; ++lane) read_lane(p, lane, impl_->slots, out[lane]);

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "render/camera/camera.h"
+#include "render/camera/pixel_rays.h"
 #include "render/hand/hand_mesh.h"
 #include "render/raycast/scene_query.h"
 
@@ -91,8 +92,8 @@ class RayCaster : public SceneQuery {
 
   // Traces the 4x4 tile of pixel centres with top-left pixel (u0, v0): lane k is the pixel
   // (u0 + k % 4, v0 + k / 4), cast when bit k of `lanes` is set; out has 16 entries (no hit for the
-  // lanes not cast).
-  void trace_tile(const CameraIntrinsics& camera, int u0, int v0, uint16_t lanes, RayHit* out) const;
+  // lanes not cast). `rays` are the camera's, padded by at least kTileSize - 1.
+  void trace_tile(const PixelRays& rays, int u0, int v0, uint16_t lanes, RayHit* out) const;
 
   // SceneQuery: arbitrary rays (camera frame, m), t in (t_near, t_far), +infinity when no hit.
   void intersect(const std::vector<Eigen::Vector3f>& origins,

@@ -52,15 +52,15 @@ cv::Rect projected_box(const CameraIntrinsics& camera, const Eigen::AlignedBox3f
 namespace {
 
 // Writes one traced pixel into the images.
-void store_hit(const RayHit& h, int u, int v, RenderOutput& out, const CameraIntrinsics& camera,
-               bool normals, bool triangle_ids) {
+void store_hit(const RayHit& h, int u, int v, RenderOutput& out, const PixelRays& rays, bool normals,
+               bool triangle_ids) {
   if (h.label == 0) return;
   out.depth(v, u) = h.t;
   out.labels(v, u) = h.label;
   out.mask(v, u) = (h.label >= 1 && h.label < kPartForearm) ? 255 : 0;
   if (normals) {
     Eigen::Vector3f n = h.normal.normalized();
-    const Eigen::Vector3f dir = camera.ray(u, v).cast<float>();
+    const Eigen::Vector3f dir(rays.x[u], rays.y[v], 1.0f);
     if (n.dot(dir) > 0.0f) n = -n;  // face the camera: winding-independent
     out.normals(v, u) = cv::Vec3f(n.x(), n.y(), n.z());
   }
@@ -109,6 +109,7 @@ RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
   if (region.empty()) return out;
 
   const bool normals = options.normals, triangle_ids = options.triangle_ids;
+  const PixelRays rays(camera, kTileSize);
   // Work comes in bands: bands of 4 rows traced as 4x4 tiles, or single rows traced in runs.
   const bool tiles = options.mode == TraceMode::kTile4x4;
   const int band_height = tiles ? kTileSize : 1;
@@ -124,10 +125,10 @@ RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
         for (int u0 = region.x; u0 < x_end; u0 += kTileSize) {
           const uint16_t lanes = tile_lanes(u0, v, region, mask);
           if (lanes == 0) continue;
-          caster.trace_tile(camera, u0, v, lanes, hits.data());
+          caster.trace_tile(rays, u0, v, lanes, hits.data());
           for (int k = 0; k < kTileLanes; ++k)
             if ((lanes >> k) & 1u) {
-              store_hit(hits[k], u0 + k % kTileSize, v + k / kTileSize, out, camera, normals, triangle_ids);
+              store_hit(hits[k], u0 + k % kTileSize, v + k / kTileSize, out, rays, normals, triangle_ids);
               ++n;
             }
         }
@@ -144,7 +145,7 @@ RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
           while (x1 < x_end && m[x1] != 0) ++x1;
         }
         caster.trace_row(camera, v, x0, x1 - x0, options.mode, hits.data());
-        for (int k = 0; k < x1 - x0; ++k) store_hit(hits[k], x0 + k, v, out, camera, normals, triangle_ids);
+        for (int k = 0; k < x1 - x0; ++k) store_hit(hits[k], x0 + k, v, out, rays, normals, triangle_ids);
         n += x1 - x0;
         x0 = x1;
       }
