@@ -102,9 +102,17 @@ cv::Mat_<uint16_t> depth_to_millimetres(const cv::Mat1f& depth_m, const std::str
   for (int v = 0; v < depth_m.rows; ++v) {
     const float* d = depth_m.ptr<float>(v);
     uint16_t* o = mm.ptr<uint16_t>(v);
-    // Two branch-free passes, so both vectorise (every generated frame writes two depth images).
-    bool bad = false;
-    for (int u = 0; u < depth_m.cols; ++u) bad |= !(d[u] >= 0.0f && d[u] < INFINITY);
+    // Two branch-free passes, so both vectorise (every generated frame writes two depth images);
+    // rows without depth (most rows of a hand alone) skip the second.
+    bool bad = false, any = false;
+    for (int u = 0; u < depth_m.cols; ++u) {
+      bad |= !(d[u] >= 0.0f && d[u] < INFINITY);
+      any |= d[u] != 0.0f;
+    }
+    if (!any) {
+      std::fill(o, o + depth_m.cols, uint16_t{0});
+      continue;
+    }
     if (bad)
       for (int u = 0; u < depth_m.cols; ++u)
         if (!(d[u] >= 0.0f && d[u] < INFINITY))
