@@ -436,6 +436,34 @@ TEST(RayCaster, RejectsBadMeshes) {
   EXPECT_EQ(cv::countNonZero(out.depth), 0);
 }
 
+// The generator's forearm comes and goes between frames: clear() keeps the geometry disabled, and
+// set_mesh with the same triangles re-enables and refits it. The image must be the one a caster
+// built for that mesh alone gives.
+TEST(RayCaster, ClearedMeshSetAgainEqualsAFreshCaster) {
+  VerticesF near_v, far_v;
+  TrianglesI f, f2;
+  make_icosphere(Eigen::Vector3f(-0.02f, 0.01f, 0.45f), 0.05f, 2, near_v, f);
+  make_icosphere(Eigen::Vector3f(0.03f, -0.02f, 0.6f), 0.08f, 2, far_v, f2);
+  ASSERT_TRUE(f == f2);
+  RayCaster reused;
+  reused.set_mesh(GeometryRole::kForearm, near_v, f);
+  EXPECT_GT(cv::countNonZero(render(reused, small_camera()).depth), 100);
+  reused.clear(GeometryRole::kForearm);
+  EXPECT_FALSE(reused.has(GeometryRole::kForearm));
+  EXPECT_EQ(cv::countNonZero(render(reused, small_camera()).depth), 0);
+  EXPECT_THROW(reused.update_vertices(GeometryRole::kForearm, far_v), Error);  // cleared: set_mesh first
+  reused.set_mesh(GeometryRole::kForearm, far_v, f);
+  EXPECT_TRUE(reused.has(GeometryRole::kForearm));
+
+  RayCaster fresh;
+  fresh.set_mesh(GeometryRole::kForearm, far_v, f);
+  const RenderOutput a = render(reused, small_camera()), b = render(fresh, small_camera());
+  EXPECT_GT(cv::countNonZero(a.depth), 100);
+  EXPECT_TRUE(same_bits(a.depth, b.depth));
+  EXPECT_TRUE(same(a.labels, b.labels));
+  EXPECT_TRUE(reused.bounds().isApprox(fresh.bounds()));
+}
+
 TEST(HandRenderer, JointsUvdAndVisibility) {
   HandRenderer renderer(make_capsule_hand_model({}, 12));
   HandPose pose;
