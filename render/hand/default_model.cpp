@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "render/error.h"
+#include "render/hand/mesh_order.h"
 #include "render/hand/rig_loader.h"
 
 #ifndef HANDFORGE_SOURCE_DIR
@@ -41,6 +42,7 @@ namespace {
 
 HandModel load_of_side(const std::string& path, Side side, bool must_be_parametric) {
   HandModel model = load_hand_model(path);
+  model.mesh = spatially_ordered(model.mesh);  // cache-friendly order for skinning and the BVH
   if (!adopt_parametric_skeleton(model) && must_be_parametric)
     throw Error(path + ": its rest joints do not match the parametric hand skeleton, expected the "
                 "output of 'handforge model build' (rebuild it)");

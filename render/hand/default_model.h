@@ -14,7 +14,9 @@ std::string default_model_path();
 
 // Loads `path_or_empty` (default_model_path() when empty) with load_hand_model() and mirrors it
 // (mirrored(), hand_mesh.h) when its side differs from `side`; models authored from the
-// parametric skeleton become parametric (adopt_parametric_skeleton). The bundled default must be. Throws Error as load_hand_model.
+// parametric skeleton become parametric (adopt_parametric_skeleton). The bundled default must be.
+// The mesh comes back in spatial order (spatially_ordered, mesh_order.h), not the file's. Throws
+// Error as load_hand_model.
 // A model authored from the parametric skeleton (`handforge model build`) comes back from a file
 // with a skeleton rebuilt from its joint positions, which can only guess the thumb's twist. When
 // its rest joints match the parametric reference skeleton of its side within `tolerance_m`, this

@@ -15,7 +15,7 @@ namespace handforge::render {
 
 namespace {
 enum TofStream : uint64_t { kTofAxial = 0x7101 };
-constexpr float kInfinity = std::numeric_limits<float>::infinity();
+constexpr float kNoFarLimit = std::numeric_limits<float>::infinity();  // sub-rays search the whole scene
 }  // namespace
 
 double tof_sigma(const TofParams& params, double z) {
@@ -107,7 +107,7 @@ cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& cam
     const std::vector<Eigen::Vector3f> origins(directions.size(), Eigen::Vector3f::Zero());
     std::vector<float> t;
     std::vector<uint8_t> label;
-    scene.intersect(origins, directions, 0.0f, kInfinity, t, label);
+    scene.intersect(origins, directions, 0.0f, kNoFarLimit, t, label);
     for (size_t i = 0; i < cast_into.size(); ++i)
       inverse[cast_into[i]] = std::isfinite(t[i]) && t[i] > 0.0f ? 1.0f / t[i] : 0.0f;
   }
