@@ -1,20 +1,26 @@
 #pragma once
-// The camera rays through the pixel centres as lookup tables: the ray of pixel (u, v) is
-// (x[u], y[v], 1), CameraIntrinsics::ray(u, v) rounded to float. A 320x240 render casts up to
-// 77K rays; the tables take the two divisions per ray out of the tracing loop.
+// The camera rays through points of every pixel as lookup tables: the ray through
+// (u + offsets[a], v + offsets[b]) is (x(u, a), y(v, b), 1), the doubles of CameraIntrinsics::ray.
+// One table per image replaces two divisions per ray: the primary render (pixel centres, up to 77K
+// rays at 320x240), the time-of-flight sub-rays (sub-pixel offsets) and its grazing test.
 #include <vector>
 
 #include "render/camera/camera.h"
 
 namespace handforge::render {
 
-struct PixelRays {
-  // Tables padded by `pad` entries beyond the image, so that a tile reaching over the image edge
-  // reads defined values for its unused lanes.
-  explicit PixelRays(const CameraIntrinsics& camera, int pad = 0);
+class PixelRays {
+ public:
+  // offsets: sub-pixel offsets in px ({0} = the pixel centres). `pad` extra columns and rows beyond
+  // the image, so that a tile reaching over the image edge reads defined values for its unused lanes.
+  explicit PixelRays(const CameraIntrinsics& camera, int pad = 0, const std::vector<double>& offsets = {0.0});
 
-  std::vector<float> x;  // width + pad entries: (u - cx) / fx
-  std::vector<float> y;  // height + pad entries: (v - cy) / fy
+  double x(int u, int a = 0) const { return x_[static_cast<size_t>(u) * n_ + a]; }  // (u + offsets[a] - cx) / fx
+  double y(int v, int b = 0) const { return y_[static_cast<size_t>(v) * n_ + b]; }  // (v + offsets[b] - cy) / fy
+
+ private:
+  size_t n_;
+  std::vector<double> x_, y_;
 };
 
 }  // namespace handforge::render

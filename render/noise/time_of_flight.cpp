@@ -9,6 +9,7 @@
 #include <numbers>
 #include <vector>
 
+#include "render/camera/pixel_rays.h"
 #include "render/noise/apply_noise.h"
 
 namespace handforge::render {
@@ -27,6 +28,13 @@ namespace {
 // Sub-ray a of a pixel side of S: offset (a + 0.5) / S - 0.5 px from the centre, and its sign.
 double subray_offset(int a, int s) { return (a + 0.5) / s - 0.5; }
 int subray_side(int a, int s) { return (2 * a + 1 > s) - (2 * a + 1 < s); }
+
+// The camera with the size of the image at hand (the tables must cover every pixel of it).
+CameraIntrinsics image_camera(CameraIntrinsics camera, const cv::Size& size) {
+  camera.width = size.width;
+  camera.height = size.height;
+  return camera;
+}
 
 }  // namespace
 
@@ -47,13 +55,10 @@ cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& cam
       for (int y = by; y < std::min(by + kBlock, h); ++y)
         for (int x = bx; x < std::min(bx + kBlock, w); ++x)
           if (edge(y, x)) pixel.push_back(y * w + x);
-  // Sub-ray directions camera.ray(x + offset_a, y + offset_b) from per-column and per-row tables
-  // (the same doubles rounded to float once, not per sub-ray).
-  std::vector<float> ray_x(static_cast<size_t>(w) * s), ray_y(static_cast<size_t>(h) * s);
-  for (int x = 0; x < w; ++x)
-    for (int a = 0; a < s; ++a) ray_x[x * s + a] = static_cast<float>((x + subray_offset(a, s) - camera.cx) / camera.fx);
-  for (int y = 0; y < h; ++y)
-    for (int b = 0; b < s; ++b) ray_y[y * s + b] = static_cast<float>((y + subray_offset(b, s) - camera.cy) / camera.fy);
+  // Sub-ray a of a pixel side passes through offset subray_offset(a, s) from the pixel centre.
+  std::vector<double> offsets(s);
+  for (int a = 0; a < s; ++a) offsets[a] = subray_offset(a, s);
+  const PixelRays subrays(image_camera(camera, depth.size()), 0, offsets);
   // Each sub-return is kept as u = 1 / t (0 = no return): the mix below needs only u, and the
   // interpolation of the uncast sub-rays works on 1 / z.
   std::vector<float> inverse(pixel.size() * per_pixel, 0.0f);
@@ -94,7 +99,7 @@ cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& cam
                           across[1 + sy][1 + sx];
         if (cast) {
           cast_into.push_back(static_cast<size_t>(u - inverse.data()));
-          directions.emplace_back(ray_x[x * s + a], ray_y[y * s + b], 1.0f);
+          directions.emplace_back(static_cast<float>(subrays.x(x, a)), static_cast<float>(subrays.y(y, b)), 1.0f);
           continue;
         }
         const float fx = static_cast<float>(std::abs(subray_offset(a, s)));
@@ -152,12 +157,6 @@ double cos_squared(double degrees) {
   return c * c;
 }
 
-// The rays' x per column: no division per pixel.
-std::vector<double> ray_columns(const CameraIntrinsics& camera, int width) {
-  std::vector<double> ray_x(width);
-  for (int x = 0; x < width; ++x) ray_x[x] = (x - camera.cx) / camera.fx;
-  return ray_x;
-}
 
 }  // namespace
 
@@ -165,12 +164,10 @@ cv::Mat1b grazing_mask(const TofParams& params, const CameraIntrinsics& camera,
                        const cv::Mat3f& normals) {
   cv::Mat1b mask(normals.size(), uchar{0});
   const double c2 = cos_squared(params.grazing_dropout_deg);
-  const std::vector<double> ray_x = ray_columns(camera, normals.cols);
-  for (int y = 0; y < normals.rows; ++y) {
-    const double ry = (y - camera.cy) / camera.fy;
+  const PixelRays rays(image_camera(camera, normals.size()));
+  for (int y = 0; y < normals.rows; ++y)
     for (int x = 0; x < normals.cols; ++x)
-      if (beyond_grazing(normals(y, x), ray_x[x], ry, c2)) mask(y, x) = 255;
-  }
+      if (beyond_grazing(normals(y, x), rays.x(x), rays.y(y), c2)) mask(y, x) = 255;
   return mask;
 }
 
@@ -185,18 +182,18 @@ cv::Mat1f apply_time_of_flight(const TofParams& params, const CameraIntrinsics& 
   // surface seen edge-on: the amplitude test fails), axial noise, working range.
   const bool grazing = !normals.empty();
   const double c2 = cos_squared(params.grazing_dropout_deg);
-  const std::vector<double> ray_x = ray_columns(camera, depth.cols);
+  const PixelRays rays(image_camera(camera, depth.size()));
   cv::Mat1f out(depth.size(), 0.0f);
   const int w = depth.cols;
   const RngStream axial = rng.stream(kTofAxial);
   const cv::Rect valid = valid_bounds(measured);  // a hand alone covers a third of the frame or less
   tbb::parallel_for(tbb::blocked_range<int>(valid.y, valid.y + valid.height), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y) {
-      const double ry = (y - camera.cy) / camera.fy;
+      const double ry = rays.y(y);
       for (int x = valid.x; x < valid.x + valid.width; ++x) {
         const double z = measured(y, x);
         if (!(z > 0.0)) continue;
-        if (grazing && beyond_grazing(normals(y, x), ray_x[x], ry, c2)) continue;
+        if (grazing && beyond_grazing(normals(y, x), rays.x(x), ry, c2)) continue;
         const double noisy = z + tof_sigma(params, z) * axial.normal(static_cast<uint64_t>(y) * w + x);
         const float value = std::isfinite(noisy) && noisy > 0.0 ? static_cast<float>(noisy) : 0.0f;
         if (value >= params.min_range_m && value <= params.max_range_m) out(y, x) = value;

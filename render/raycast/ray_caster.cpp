@@ -208,17 +208,18 @@ void read_lane(const Packet& p, int lane, const std::array<GeometrySlot, kGeomet
 // A packet of N camera rays along one image row (RTCRayHit8 / RTCRayHit16).
 template <int N, typename Packet, void (*Intersect)(const int*, RTCScene, RTCIntersectContext*, Packet*)>
 void trace_packets(RTCScene scene, const std::array<GeometrySlot, kGeometryRoleCount>& slots,
-                   const CameraIntrinsics& camera, int v, int u0, int n, RayHit* out) {
+                   const PixelRays& rays, int v, int u0, int n, RayHit* out) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  const float dir_y = static_cast<float>((v - camera.cy) / camera.fy);
+  const auto dir_y = static_cast<float>(rays.y(v));
   for (int k = 0; k < n; k += N) {
     alignas(64) Packet p;
     alignas(64) int valid[N];
     for (int lane = 0; lane < N; ++lane) {
       valid[lane] = k + lane < n ? -1 : 0;
-      init_lane(p, lane, static_cast<float>((u0 + k + lane - camera.cx) / camera.fx), dir_y);
+      // Unused lanes repeat the last pixel: defined values, no read beyond the table.
+      init_lane(p, lane, static_cast<float>(rays.x(u0 + std::min(k + lane, n - 1))), dir_y);
     }
     Intersect(valid, scene, &context, &p);
     for (int lane = 0; lane < N && k + lane < n; ++lane) read_lane(p, lane, slots, out[k + lane]);
@@ -348,38 +349,36 @@ Eigen::AlignedBox3f RayCaster::bounds() const {
   return box;
 }
 
-void RayCaster::trace_row(const CameraIntrinsics& camera, int v, int u0, int n, TraceMode mode,
-                          RayHit* out) const {
+void RayCaster::trace_row(const PixelRays& rays, int v, int u0, int n, TraceMode mode, RayHit* out) const {
   const RTCScene scene = impl_->scene;
   const auto& slots = impl_->slots;
   switch (mode) {
     case TraceMode::kTile4x4:
       throw Error("ray caster: trace_row cannot trace 4x4 tiles, expected trace_tile");
     case TraceMode::kPacket8:
-      trace_packets<8, RTCRayHit8, rtcIntersect8>(scene, slots, camera, v, u0, n, out);
+      trace_packets<8, RTCRayHit8, rtcIntersect8>(scene, slots, rays, v, u0, n, out);
       return;
     case TraceMode::kPacket16:
-      trace_packets<16, RTCRayHit16, rtcIntersect16>(scene, slots, camera, v, u0, n, out);
+      trace_packets<16, RTCRayHit16, rtcIntersect16>(scene, slots, rays, v, u0, n, out);
       return;
     case TraceMode::kStream:
     case TraceMode::kSingle: {
       RTCIntersectContext context;
       rtcInitIntersectContext(&context);
       context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-      const float dir_y = static_cast<float>((v - camera.cy) / camera.fy);
+      const auto dir_y = static_cast<float>(rays.y(v));
       constexpr int kChunk = 64;
-      RTCRayHit rays[kChunk];
+      RTCRayHit chunk[kChunk];
       for (int k = 0; k < n; k += kChunk) {
         const int m = std::min(kChunk, n - k);
         for (int i = 0; i < m; ++i)
-          init_ray(rays[i], Eigen::Vector3f::Zero(),
-                   {static_cast<float>((u0 + k + i - camera.cx) / camera.fx), dir_y, 1.0f}, 0.0f,
-                   kInfinity);
+          init_ray(chunk[i], Eigen::Vector3f::Zero(), {static_cast<float>(rays.x(u0 + k + i)), dir_y, 1.0f},
+                   0.0f, kInfinity);
         if (mode == TraceMode::kStream)
-          rtcIntersect1M(scene, &context, rays, static_cast<unsigned>(m), sizeof(RTCRayHit));
+          rtcIntersect1M(scene, &context, chunk, static_cast<unsigned>(m), sizeof(RTCRayHit));
         else
-          for (int i = 0; i < m; ++i) rtcIntersect1(scene, &context, &rays[i]);
-        for (int i = 0; i < m; ++i) fill_hit(rays[i], slots, out[k + i]);
+          for (int i = 0; i < m; ++i) rtcIntersect1(scene, &context, &chunk[i]);
+        for (int i = 0; i < m; ++i) fill_hit(chunk[i], slots, out[k + i]);
       }
       return;
     }
@@ -394,7 +393,8 @@ void RayCaster::trace_tile(const PixelRays& rays, int u0, int v0, uint16_t lanes
   alignas(64) int valid[kTileLanes];
   for (int lane = 0; lane < kTileLanes; ++lane) {
     valid[lane] = (lanes >> lane) & 1u ? -1 : 0;
-    init_lane(p, lane, rays.x[u0 + lane % kTileSize], rays.y[v0 + lane / kTileSize]);
+    init_lane(p, lane, static_cast<float>(rays.x(u0 + lane % kTileSize)),
+              static_cast<float>(rays.y(v0 + lane / kTileSize)));
   }
   rtcIntersect16(valid, impl_->scene, &context, &p);
   for (int lane = 0; lane < kTileLanes; ++lane) read_lane(p, lane, impl_->slots, out[lane]);

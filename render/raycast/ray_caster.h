@@ -85,9 +85,9 @@ class RayCaster : public SceneQuery {
   Eigen::AlignedBox3f bounds() const;
 
   // Traces the camera rays through the pixel centres (u, v) = (u0 + k, v), k = 0..n-1 (camera.h
-  // convention), direction ray(u, v) with z = 1 so that t = depth; out has n entries. Any mode
+  // convention), direction (rays.x(u), rays.y(v), 1) so that t = depth; out has n entries. Any mode
   // but kTile4x4 (see trace_tile).
-  void trace_row(const CameraIntrinsics& camera, int v, int u0, int n, TraceMode mode,
+  void trace_row(const PixelRays& rays, int v, int u0, int n, TraceMode mode,
                  RayHit* out) const;
 
   // Traces the 4x4 tile of pixel centres with top-left pixel (u0, v0): lane k is the pixel

@@ -60,7 +60,7 @@ void store_hit(const RayHit& h, int u, int v, RenderOutput& out, const PixelRays
   out.mask(v, u) = (h.label >= 1 && h.label < kPartForearm) ? 255 : 0;
   if (normals) {
     Eigen::Vector3f n = h.normal.normalized();
-    const Eigen::Vector3f dir(rays.x[u], rays.y[v], 1.0f);
+    const Eigen::Vector3f dir(static_cast<float>(rays.x(u)), static_cast<float>(rays.y(v)), 1.0f);
     if (n.dot(dir) > 0.0f) n = -n;  // face the camera: winding-independent
     out.normals(v, u) = cv::Vec3f(n.x(), n.y(), n.z());
   }
@@ -144,7 +144,7 @@ RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
           x1 = x0;
           while (x1 < x_end && m[x1] != 0) ++x1;
         }
-        caster.trace_row(camera, v, x0, x1 - x0, options.mode, hits.data());
+        caster.trace_row(rays, v, x0, x1 - x0, options.mode, hits.data());
         for (int k = 0; k < x1 - x0; ++k) store_hit(hits[k], x0 + k, v, out, rays, normals, triangle_ids);
         n += x1 - x0;
         x0 = x1;
