@@ -37,7 +37,7 @@ if(HANDFORGE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Every dependency is a Debian package (DESIGN.md §2, scripts/install-deps.sh).
+# Every dependency is a Debian package (docs/design.md, scripts/install-deps.sh).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -51,24 +51,31 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # NYU joint_data.mat (generator/formats)
 
-# One library target per module folder; sources are every .cpp below it (DESIGN.md §1).
+# One library target per module folder; sources are every .cpp below it (docs/design.md).
 function(handforge_module name)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
-  add_library(handforge_${name} STATIC ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/render/error.h)
+  add_library(handforge_${name} STATIC ${sources})
   add_library(handforge::${name} ALIAS handforge_${name})
   target_include_directories(handforge_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(handforge_${name} ${ARGN})
 endfunction()
 
-configure_file(render/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/handforge/version.h @ONLY)
+configure_file(core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/handforge/version.h @ONLY)
+
+# The ground floor (docs/design.md): errors, units, atomic files, progress, seeds, running
+# statistics; every module may use it, it uses no module.
+find_package(Threads REQUIRED)
+handforge_module(core PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
+target_include_directories(handforge_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 handforge_module(render
-  PUBLIC Eigen3::Eigen TBB::tbb nlohmann_json::nlohmann_json ${OpenCV_LIBS}
+  PUBLIC handforge::core Eigen3::Eigen TBB::tbb ${OpenCV_LIBS}
   PRIVATE assimp::assimp CGAL::CGAL embree OpenImageIO::OpenImageIO)
-target_include_directories(handforge_render PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated ${OpenCV_INCLUDE_DIRS})
+target_include_directories(handforge_render PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(handforge_render PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
-# Dependencies point one way: render <- generator <- {annotator, estimator} (DESIGN.md §1).
+# Dependencies point one way: core <- render <- generator <- {annotator, estimator} <- apps
+# (docs/design.md; tests/core/layering_test.cpp checks every include).
 handforge_module(generator PUBLIC handforge::render PRIVATE OpenImageIO::OpenImageIO PkgConfig::MATIO)
 target_compile_definitions(handforge_generator PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 handforge_module(estimator PUBLIC handforge::generator PRIVATE OpenImageIO::OpenImageIO)

@@ -5,7 +5,7 @@
 #include "apps/cancel_on_interrupt.h"
 #include "apps/segment_model_option.h"
 #include "apps/verb.h"
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::apps {
 namespace {

@@ -6,7 +6,7 @@
 #include "apps/blob_options.h"
 #include "apps/verb.h"
 #include "estimator/eval/estimate_benchmark.h"
-#include "estimator/model_file/load_estimator.h"
+#include "estimator/registry/load_estimator.h"
 
 namespace handforge::apps {
 namespace {

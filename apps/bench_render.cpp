@@ -6,8 +6,8 @@
 
 #include "apps/verb.h"
 #include "render/bench/render_benchmark.h"
-#include "render/camera/camera_presets.h"
 #include "render/hand/default_model.h"
+#include "render/sensor/camera_presets.h"
 
 namespace handforge::apps {
 namespace {

@@ -4,8 +4,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "core/error.h"
 #include "estimator/eval/hand_segmenter.h"
-#include "render/error.h"
 
 namespace handforge::apps {
 

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/verb.h"
-#include "render/camera/camera_presets.h"
+#include "render/sensor/camera_presets.h"
 
 namespace handforge::apps {
 namespace {

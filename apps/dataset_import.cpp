@@ -5,8 +5,8 @@
 
 #include "apps/cancel_on_interrupt.h"
 #include "apps/verb.h"
+#include "core/error.h"
 #include "generator/formats/dataset_import.h"
-#include "render/error.h"
 
 namespace handforge::apps {
 namespace {

@@ -4,8 +4,8 @@
 #include <optional>
 
 #include "apps/verb.h"
+#include "core/error.h"
 #include "generator/report/contact_sheet.h"
-#include "render/error.h"
 
 namespace handforge::apps {
 namespace {

@@ -5,14 +5,14 @@
 
 #include "apps/blob_options.h"
 #include "apps/verb.h"
+#include "core/error.h"
+#include "core/progress.h"
 #include "estimator/eval/dataset_evaluation.h"
 #include "estimator/eval/evaluation_json.h"
 #include "estimator/eval/evaluation_report.h"
 #include "estimator/eval/public_scorer.h"
 #include "estimator/lrf/latent_regression_forest.h"
-#include "estimator/model_file/load_estimator.h"
-#include "generator/batch/progress.h"
-#include "render/error.h"
+#include "estimator/registry/load_estimator.h"
 
 namespace handforge::apps {
 namespace {
@@ -99,7 +99,7 @@ void run_dataset(const EvalArgs& a) {
                {"depth", ev.depth},
                {"joints", ev.joint_set},
                {"segmentation", ev.segmentation},
-               {"time", generator::format_duration(ev.seconds) + " on " + std::to_string(ev.threads) + " threads"}};
+               {"time", format_duration(ev.seconds) + " on " + std::to_string(ev.threads) + " threads"}};
     r.errors = &ev.errors;
     r.segmentation_accuracy = ev.segmentation_accuracy ? &*ev.segmentation_accuracy : nullptr;
     r.part_accuracy = ev.part_accuracy ? &*ev.part_accuracy : nullptr;
@@ -123,7 +123,7 @@ void run_dataset(const EvalArgs& a) {
   } else if (!a.quiet) {
     std::cout << std::fixed << std::setprecision(1);
     std::cout << title << ": " << ev.errors.frames() << " frames (" << ev.depth << " depth, " << ev.joint_set
-              << " joints, segmentation: " << ev.segmentation << ") in " << generator::format_duration(ev.seconds)
+              << " joints, segmentation: " << ev.segmentation << ") in " << format_duration(ev.seconds)
               << "\n"
               << brief_pose_errors(ev.errors);
     if (ev.segmentation_accuracy)

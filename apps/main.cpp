@@ -7,8 +7,8 @@
 #include <string_view>
 
 #include "apps/verb.h"
+#include "core/error.h"
 #include "handforge/version.h"
-#include "render/error.h"
 
 namespace handforge::apps {
 std::vector<VerbEntry>& verb_registry() {

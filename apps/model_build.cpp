@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "apps/verb.h"
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/gltf_writer.h"
 #include "render/hand/mesh_builder.h"
 #include "render/hand/mesh_snapshot.h"

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "apps/verb.h"
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/mesh_checks.h"
 #include "render/hand/rig_loader.h"
 

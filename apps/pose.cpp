@@ -4,7 +4,7 @@
 #include <numbers>
 
 #include "apps/verb.h"
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/joint_limits.h"
 #include "render/hand/joint_sets.h"
 #include "render/hand/kinematics.h"

@@ -5,8 +5,7 @@
 #include <optional>
 
 #include "apps/verb.h"
-#include "render/camera/camera_presets.h"
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/default_model.h"
 #include "render/hand/joint_limits.h"
 #include "render/hand/pose_io.h"
@@ -15,6 +14,7 @@
 #include "render/noise/apply_noise.h"
 #include "render/raycast/hand_placement.h"
 #include "render/raycast/hand_renderer.h"
+#include "render/sensor/camera_presets.h"
 
 namespace handforge::apps {
 namespace {

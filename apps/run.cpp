@@ -8,8 +8,8 @@
 #include "estimator/live/live_runner.h"
 #include "estimator/live/openni2_source.h"
 #include "estimator/live/source_spec.h"
-#include "estimator/model_file/load_estimator.h"
-#include "render/camera/camera_presets.h"
+#include "estimator/registry/load_estimator.h"
+#include "render/sensor/camera_presets.h"
 
 namespace handforge::apps {
 namespace {

@@ -6,10 +6,10 @@
 #include <string>
 
 #include "annotator/track/frame_annotator.h"
+#include "core/error.h"
 #include "estimator/eval/hand_segmenter.h"
 #include "generator/dataset/dataset_info.h"
 #include "generator/formats/layout_io.h"
-#include "render/error.h"
 
 namespace handforge::apps {
 

@@ -4,6 +4,8 @@
 #include <iostream>
 
 #include "apps/verb.h"
+#include "core/error.h"
+#include "core/progress.h"
 #include "estimator/baselines/holistic_forest.h"
 #include "estimator/baselines/mean_pose.h"
 #include "estimator/baselines/patch_forest.h"
@@ -12,8 +14,6 @@
 #include "estimator/segmentation/segmentation_forest.h"
 #include "estimator/training/heldout_error.h"
 #include "estimator/training/training_frames.h"
-#include "generator/batch/progress.h"
-#include "render/error.h"
 
 namespace handforge::apps {
 namespace {
@@ -62,7 +62,7 @@ void print_forest(const std::string& what, const ForestSummary& s, double read_s
               static_cast<unsigned long long>(s.leaves), s.max_depth, frames,
               skipped ? (" (" + std::to_string(skipped) + " without hand pixels skipped)").c_str() : "",
               static_cast<unsigned long long>(s.samples), static_cast<unsigned long long>(s.samples_per_tree),
-              generator::format_duration(read_seconds).c_str(), generator::format_duration(s.seconds).c_str(),
+              format_duration(read_seconds).c_str(), format_duration(s.seconds).c_str(),
               s.threads);
 }
 
@@ -165,14 +165,14 @@ void run(const TrainArgs& a) {
                   o.trees, static_cast<unsigned long long>(s.shape.nodes), static_cast<unsigned long long>(s.shape.forks),
                   static_cast<unsigned long long>(s.shape.leaves), s.stages, lrf_topology_name(o.topology), s.frames,
                   s.skipped ? (" (" + std::to_string(s.skipped) + " without hand pixels skipped)").c_str() : "",
-                  generator::format_duration(s.read_seconds).c_str(), generator::format_duration(s.train_seconds).c_str(),
+                  format_duration(s.read_seconds).c_str(), format_duration(s.train_seconds).c_str(),
                   s.threads, picture.c_str());
     model = std::move(m);
   } else if (a.kind == "mean-pose") {
     MeanPoseSummary s;
     auto m = train_mean_pose(TrainingFrames(a.data, fo), &s);
     m->save(a.out);
-    if (!a.quiet) std::printf("mean pose of %zu frames (%s)\n", s.frames, generator::format_duration(s.seconds).c_str());
+    if (!a.quiet) std::printf("mean pose of %zu frames (%s)\n", s.frames, format_duration(s.seconds).c_str());
     model = std::move(m);
   } else {
     throw Error("--kind " + a.kind + ": expected holistic, patch, lrf, segmentation or mean-pose");

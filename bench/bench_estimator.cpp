@@ -20,9 +20,9 @@
 #include "estimator/baselines/patch_forest.h"
 #include "estimator/hand_centroid.h"
 #include "estimator/lrf/latent_regression_forest.h"
-#include "estimator/model_file/load_estimator.h"
-#include "estimator/segmentation/label_segmentation.h"
+#include "estimator/registry/load_estimator.h"
 #include "estimator/segmentation/segmentation_forest.h"
+#include "estimator/training/label_segmentation.h"
 #include "generator/batch/generate.h"
 
 namespace {

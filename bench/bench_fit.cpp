@@ -9,12 +9,12 @@
 
 #include "annotator/fit/ik_fit.h"
 #include "annotator/fit/pose_fitter.h"
+#include "core/units.h"
 #include "generator/sampling/random.h"
 #include "render/hand/default_model.h"
 #include "render/hand/joint_limits.h"
 #include "render/hand/postures.h"
 #include "render/raycast/hand_renderer.h"
-#include "render/units.h"
 
 namespace {
 

@@ -9,8 +9,8 @@
 
 #include <iostream>
 
+#include "core/error.h"
 #include "render/bench/render_benchmark.h"
-#include "render/error.h"
 #include "render/hand/default_model.h"
 #include "render/hand/skinning.h"
 #include "render/noise/apply_noise.h"

@@ -1,6 +1,6 @@
 find_package(GTest REQUIRED)
-# One test binary per module folder, mirroring the library layout (DESIGN.md §1).
-foreach(module render generator estimator annotator)
+# One test binary per module folder, mirroring the library layout (docs/design.md).
+foreach(module core render generator estimator annotator)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   # tests/support holds header-only helpers shared by every test binary (CLI runner, temp dirs).
   add_executable(test_${module} ${sources})
@@ -8,7 +8,6 @@ foreach(module render generator estimator annotator)
   target_include_directories(test_${module} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(test_${module} PRIVATE
     HANDFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    HANDFORGE_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets"
     HANDFORGE_CLI="$<TARGET_FILE:handforge>")
   add_dependencies(test_${module} handforge)
   # One ctest entry per test suite, not per test: every process start maps ~270 shared libraries

@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "generator/dataset/dataset_frame.h"
-#include "render/error.h"
-#include "render/io/atomic_file.h"
 
 namespace handforge::annotator {
 
@@ -125,14 +125,14 @@ std::vector<FrameClicks> read_clicks_file(const std::string& path) {
 }
 
 void write_clicks_file(const std::string& path, const std::vector<FrameClicks>& frames) {
-  const std::string tmp = render::temporary_path(path);
+  const std::string tmp = temporary_path(path);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw Error(path + ": cannot write the clicks file");
     for (const auto& f : frames) out << clicks_line(f) << "\n";
     if (!out) throw Error(path + ": write error");
   }
-  render::commit_temporary(tmp, path);
+  commit_temporary(tmp, path);
 }
 
 }  // namespace handforge::annotator

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/kinematics.h"
 
 namespace handforge::annotator {

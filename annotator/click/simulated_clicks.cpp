@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.h"
 #include "generator/dataset/dataset_reader.h"
 #include "generator/sampling/random.h"
-#include "render/error.h"
 
 namespace handforge::annotator {
 

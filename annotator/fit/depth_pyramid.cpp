@@ -1,6 +1,6 @@
 #include "annotator/fit/depth_pyramid.h"
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::annotator {
 

@@ -10,12 +10,12 @@
 #include <numbers>
 
 #include "annotator/fit/pose_vector.h"
+#include "core/error.h"
+#include "core/units.h"
 #include "generator/posedb/similarity_alignment.h"
 #include "generator/sampling/random.h"
-#include "render/error.h"
 #include "render/hand/joint_limits.h"
 #include "render/hand/postures.h"
-#include "render/units.h"
 
 namespace handforge::annotator {
 namespace {

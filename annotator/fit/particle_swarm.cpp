@@ -6,8 +6,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/error.h"
 #include "generator/sampling/random.h"
-#include "render/error.h"
 
 namespace handforge::annotator {
 namespace {

@@ -12,12 +12,12 @@
 #include "annotator/fit/depth_pyramid.h"
 #include "annotator/fit/ik_fit.h"
 #include "annotator/fit/pose_vector.h"
+#include "core/error.h"
+#include "core/units.h"
 #include "generator/sampling/random.h"
 #include "render/energy/golden_energy.h"
-#include "render/error.h"
 #include "render/hand/kinematics.h"
 #include "render/raycast/hand_renderer.h"
-#include "render/units.h"
 
 namespace handforge::annotator {
 namespace {

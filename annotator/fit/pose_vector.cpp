@@ -1,5 +1,5 @@
 #include "annotator/fit/pose_vector.h"
-#include "render/units.h"
+#include "core/units.h"
 
 #include <numbers>
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::annotator {
 

@@ -10,15 +10,15 @@
 #include <opencv2/core.hpp>
 
 #include "annotator/track/annotation_record.h"
-#include "generator/batch/progress.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/progress.h"
 #include "generator/dataset/dataset_reader.h"
 #include "generator/dataset/dataset_writer.h"
 #include "generator/report/contact_sheet.h"
 #include "generator/sampling/viewpoint.h"
-#include "render/error.h"
 #include "render/hand/default_model.h"
 #include "render/image/image_io.h"
-#include "render/io/atomic_file.h"
 #include "render/raycast/hand_renderer.h"
 
 namespace handforge::annotator {
@@ -54,7 +54,7 @@ std::string PairSummary::brief_report() const {
   std::ostringstream s;
   s << "wrote " << pairs << " real-synthetic pairs";
   if (left_out_flagged) s << " (" << left_out_flagged << " flagged frames left out)";
-  s << " in " << generator::format_duration(seconds) << "\n  " << out << "/real/\n  " << out << "/synthetic/\n  " << out
+  s << " in " << format_duration(seconds) << "\n  " << out << "/real/\n  " << out << "/synthetic/\n  " << out
     << "/pairs.jsonl";
   return s.str();
 }
@@ -110,7 +110,7 @@ PairSummary write_pairs(const std::string& data_dir, const std::string& annotati
   const bool done = real.state() == generator::DatasetWriter::State::kComplete &&
                     synthetic.state() == generator::DatasetWriter::State::kComplete;
   std::map<render::Side, std::unique_ptr<render::HandRenderer>> renderers;
-  generator::Progress progress("pair", chosen.size(), 0, o.progress);
+  Progress progress("pair", chosen.size(), 0, o.progress);
   std::ostringstream pairs;
   for (uint64_t i = 0; i < chosen.size(); ++i) {
     const AnnotationRecord& r = *chosen[i];
@@ -178,9 +178,9 @@ PairSummary write_pairs(const std::string& data_dir, const std::string& annotati
   if (synthetic.state() != generator::DatasetWriter::State::kComplete) synthetic.finish();
   {
     const std::string path = out_dir + "/pairs.jsonl";
-    const std::string tmp = render::temporary_path(path);
+    const std::string tmp = temporary_path(path);
     std::ofstream(tmp, std::ios::binary | std::ios::trunc) << pairs.str();
-    render::commit_temporary(tmp, path);
+    commit_temporary(tmp, path);
   }
   if (o.preview_frames > 0) {
     generator::ContactSheetOptions sheet;

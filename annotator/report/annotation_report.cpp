@@ -8,10 +8,10 @@
 #include <sstream>
 
 #include "annotator/track/annotation_record.h"
+#include "core/error.h"
 #include "generator/dataset/dataset_reader.h"
 #include "generator/report/plot.h"
 #include "generator/report/text_file.h"
-#include "render/error.h"
 #include "render/hand/kinematics.h"
 #include "render/hand/pose_io.h"
 #include "render/image/image_io.h"

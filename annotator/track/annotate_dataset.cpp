@@ -14,15 +14,15 @@
 #include "annotator/click/centre_offset.h"
 #include "annotator/click/click_file.h"
 #include "annotator/track/subject_shape.h"
-#include "generator/batch/progress.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/progress.h"
 #include "generator/dataset/dataset_reader.h"
 #include "generator/posedb/joints_file.h"
 #include "generator/posedb/pose_database_file.h"
-#include "render/error.h"
 #include "render/hand/default_model.h"
 #include "render/hand/pose_io.h"
 #include "render/image/image_io.h"
-#include "render/io/atomic_file.h"
 
 namespace handforge::annotator {
 
@@ -178,9 +178,9 @@ std::vector<std::string> merge_backward_track(std::map<size_t, RecordLine>& done
     }
     if (kept.track == "backward" && kept.labels) {
       const std::string file = labels_dir + "/" + id + ".png";
-      const std::string tmp = render::temporary_path(file);
+      const std::string tmp = temporary_path(file);
       fs::copy_file(labels_dir + "/" + id + ".backward.png", tmp, fs::copy_options::overwrite_existing);
-      render::commit_temporary(tmp, file);
+      commit_temporary(tmp, file);
       kept.labels = fs::path(labels_dir).filename().string() + "/" + id + ".png";
     }
     it->second.second = record_to_json(kept).dump();
@@ -437,21 +437,21 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
       std::ofstream(partial, std::ios::trunc) << json{{"identity", identity}}.dump() << "\n";
     } else {
       // Rewrite the kept records, dropping any torn line, before appending.
-      const std::string tmp = render::temporary_path(partial);
+      const std::string tmp = temporary_path(partial);
       {
         std::ofstream w(tmp, std::ios::trunc);
         w << json{{"identity", identity}}.dump() << "\n";
         for (const auto* m : {&done, &done_backward})
           for (const auto& [pos, rec] : *m) w << rec.second << "\n";
       }
-      render::commit_temporary(tmp, partial);
+      commit_temporary(tmp, partial);
     }
     std::ofstream append(partial, std::ios::app);
     if (!append) throw Error(partial + ": cannot write");
 
     uint64_t already = 0;
     for (const auto& t : tasks) already += done_for(t.backward).count(t.pos);
-    generator::Progress progress("annotate", tasks.size(), already, o.progress);
+    Progress progress("annotate", tasks.size(), already, o.progress);
     const auto fit_start = std::chrono::steady_clock::now();
     uint64_t computed = 0;
     // The latest fit along each chain (tracking): a frame that fails keeps its predecessor's. A
@@ -539,7 +539,7 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
       summary.frames_per_second = static_cast<double>(done.size()) * computed / tasks.size() / work_seconds;
 
     // 4. OUT in frame order, atomically.
-    const std::string tmp = render::temporary_path(o.out);
+    const std::string tmp = temporary_path(o.out);
     {
       std::ofstream w(tmp, std::ios::binary | std::ios::trunc);
       if (!w) throw Error(o.out + ": cannot write the annotations file");
@@ -555,7 +555,7 @@ AnnotateSummary annotate_dataset(const AnnotateRunOptions& o) {
       summary.mean_energy = summary.fitted ? energy / summary.fitted : 0.0;
       if (!w) throw Error(o.out + ": write error");
     }
-    render::commit_temporary(tmp, o.out);
+    commit_temporary(tmp, o.out);
     fs::remove(partial);
     for (const auto& l : backward_labels) fs::remove(l);
     summary.complete = true;

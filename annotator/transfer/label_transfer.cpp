@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/skeleton.h"
 
 namespace handforge::annotator {

@@ -12,7 +12,7 @@
 #include "annotator/web/frame_store.h"
 #include "annotator/web/path_guard.h"
 #include "annotator/web/static_assets.h"
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/skeleton.h"
 #include "render/image/image_io.h"
 

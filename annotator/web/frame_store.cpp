@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "annotator/click/click_observation.h"
+#include "core/atomic_file.h"
 #include "generator/dataset/dataset_reader.h"
 #include "render/image/image_io.h"
-#include "render/io/atomic_file.h"
 
 namespace handforge::annotator::web {
 
@@ -227,7 +227,7 @@ void FrameStore::persist(const FrameState& s) {
                   {"accepted", s.accepted},
                   {"clicks", clicks_array(s.clicks)},
                   {"annotation", s.record ? record_to_json(*s.record) : json()}};
-  render::write_file_atomic(folder_ + "/frames/" + s.frame.id + ".json", j.dump() + "\n");
+  write_file_atomic(folder_ + "/frames/" + s.frame.id + ".json", j.dump() + "\n");
   // The aggregates must show the new state: the caller assigns it after this returns, so swap in.
   FrameState& live = frames_.at(s.frame.id);
   FrameState old = live;
@@ -247,8 +247,8 @@ void FrameStore::write_aggregates() {
     if (s.clicks.count() > 0) clicks += clicks_line(s.clicks) + "\n";
     if (s.record) annotations += record_to_json(*s.record).dump() + "\n";
   }
-  render::write_file_atomic(clicks_path(), clicks);
-  render::write_file_atomic(annotations_path(), annotations);
+  write_file_atomic(clicks_path(), clicks);
+  write_file_atomic(annotations_path(), annotations);
 }
 
 }  // namespace handforge::annotator::web

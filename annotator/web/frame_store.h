@@ -31,9 +31,9 @@
 
 #include "annotator/click/click_file.h"
 #include "annotator/track/annotation_record.h"
+#include "core/error.h"
 #include "generator/dataset/dataset_frame.h"
 #include "generator/dataset/dataset_info.h"
-#include "render/error.h"
 
 namespace handforge::annotator::web {
 

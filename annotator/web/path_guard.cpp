@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::annotator::web {
 

@@ -5,13 +5,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/error.h"
 #include "estimator/baselines/model_codec.h"
 #include "estimator/hand_centroid.h"
 #include "estimator/model_file/binary_writer.h"
 #include "estimator/model_file/forest_codec.h"
 #include "estimator/model_file/model_file.h"
 #include "estimator/training/segmented_hands.h"
-#include "render/error.h"
 
 namespace handforge::estimator {
 

@@ -6,12 +6,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/error.h"
 #include "estimator/baselines/model_codec.h"
 #include "estimator/hand_centroid.h"
 #include "estimator/model_file/binary_writer.h"
 #include "estimator/model_file/model_file.h"
-#include "estimator/segmentation/label_segmentation.h"
-#include "render/error.h"
+#include "estimator/training/label_segmentation.h"
 
 namespace handforge::estimator {
 

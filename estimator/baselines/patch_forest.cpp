@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/error.h"
 #include "estimator/baselines/model_codec.h"
 #include "estimator/forest/class_histogram_leaf.h"
 #include "estimator/forest/concatenated_leaf.h"
@@ -17,7 +18,6 @@
 #include "estimator/model_file/model_file.h"
 #include "estimator/training/segmented_hands.h"
 #include "generator/frame_seed.h"
-#include "render/error.h"
 
 namespace handforge::estimator {
 

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::estimator {
 

@@ -1,6 +1,6 @@
 #include "estimator/eval/dataset_depth.h"
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::estimator {
 

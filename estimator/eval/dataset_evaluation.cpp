@@ -9,14 +9,14 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "core/error.h"
+#include "core/progress.h"
 #include "estimator/baselines/patch_forest.h"
 #include "estimator/eval/dataset_depth.h"
 #include "estimator/eval/public_format.h"
 #include "estimator/eval/public_prediction_writer.h"
-#include "estimator/segmentation/label_segmentation.h"
-#include "generator/batch/progress.h"
+#include "estimator/training/label_segmentation.h"
 #include "generator/dataset/dataset_reader.h"
-#include "render/error.h"
 #include "render/hand/joint_sets.h"
 #include "render/image/image_io.h"
 
@@ -102,7 +102,7 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
 
   const uint64_t available = info.end() - info.first();
   const uint64_t total = o.max_frames ? std::min<uint64_t>(o.max_frames, available) : available;
-  generator::Progress progress("eval " + dir, total, 0, o.progress);
+  Progress progress("eval " + dir, total, 0, o.progress);
   tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
   ev.threads = arena.max_concurrency();
 

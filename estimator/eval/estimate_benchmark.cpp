@@ -7,9 +7,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "core/error.h"
 #include "estimator/eval/dataset_depth.h"
 #include "generator/dataset/dataset_reader.h"
-#include "render/error.h"
 #include "render/image/image_io.h"
 
 namespace handforge::estimator {

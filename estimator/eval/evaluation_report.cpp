@@ -5,11 +5,11 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/error.h"
 #include "estimator/eval/evaluation_json.h"
 #include "estimator/eval/pose_overlay.h"
 #include "generator/report/plot.h"
 #include "generator/report/text_file.h"
-#include "render/error.h"
 
 namespace handforge::estimator {
 namespace {

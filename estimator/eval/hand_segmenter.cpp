@@ -3,9 +3,9 @@
 #include <filesystem>
 #include <memory>
 
-#include "estimator/segmentation/label_segmentation.h"
+#include "core/error.h"
 #include "estimator/segmentation/segmentation_forest.h"
-#include "render/error.h"
+#include "estimator/training/label_segmentation.h"
 
 namespace handforge::estimator {
 

@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::estimator {
 

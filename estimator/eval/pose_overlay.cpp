@@ -6,7 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/part_palette.h"
 #include "render/image/image_io.h"
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::estimator {
 

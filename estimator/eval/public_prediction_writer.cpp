@@ -3,14 +3,14 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "render/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "render/hand/joint_sets.h"
-#include "render/io/atomic_file.h"
 
 namespace handforge::estimator {
 
 PublicPredictionWriter::PublicPredictionWriter(std::string path, const PublicFormat& format)
-    : path_(std::move(path)), tmp_(render::temporary_path(path_)), format_(format) {
+    : path_(std::move(path)), tmp_(temporary_path(path_)), format_(format) {
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw Error(path_ + ": cannot create for writing");
 }
@@ -45,7 +45,7 @@ void PublicPredictionWriter::finish() {
   out_.flush();
   if (!out_) throw Error(path_ + ": write failed");
   out_.close();
-  render::commit_temporary(tmp_, path_);
+  commit_temporary(tmp_, path_);
   finished_ = true;
 }
 

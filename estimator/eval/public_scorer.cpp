@@ -2,8 +2,8 @@
 
 #include <chrono>
 
+#include "core/error.h"
 #include "estimator/eval/uvd_file_reader.h"
-#include "render/error.h"
 #include "render/hand/joint_sets.h"
 
 namespace handforge::estimator {

@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::estimator {
 namespace {

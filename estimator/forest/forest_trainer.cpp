@@ -10,10 +10,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "core/error.h"
+#include "core/progress.h"
 #include "estimator/forest/reservoir.h"
-#include "generator/batch/progress.h"
 #include "generator/frame_seed.h"
-#include "render/error.h"
 
 namespace handforge::estimator {
 
@@ -35,7 +35,7 @@ Forest train_forest(const TrainingSet& data, const QualityFunction& quality, con
   // Progress in tree levels: every tree reports each level it finishes, and its remaining levels
   // when it stops early.
   const uint64_t levels = static_cast<uint64_t>(o.tree.max_depth) + 1;
-  generator::Progress progress(o.progress_label, levels * o.trees, 0, o.progress);
+  Progress progress(o.progress_label, levels * o.trees, 0, o.progress);
 
   Forest forest;
   forest.trees.resize(o.trees);

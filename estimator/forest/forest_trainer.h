@@ -22,7 +22,7 @@ struct ForestOptions {
   int threads = 0;                // worker threads; 0 = all cores (the result does not depend on it)
   size_t samples_per_tree = 0;    // reservoir sample of the training samples per tree; 0 = all
   TreeOptions tree;
-  bool progress = false;          // progress bar on stderr (generator/batch/progress.h)
+  bool progress = false;          // progress bar on stderr (core/progress.h)
   std::string progress_label = "train";
   void validate() const;          // throws Error naming the option
 };

@@ -16,7 +16,7 @@
 #include <span>
 #include <vector>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::estimator {
 

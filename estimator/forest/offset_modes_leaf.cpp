@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
+#include "core/error.h"
 #include "estimator/forest/reservoir.h"
-#include "render/error.h"
 
 namespace handforge::estimator {
 

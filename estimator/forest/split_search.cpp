@@ -8,7 +8,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::estimator {
 

@@ -6,9 +6,10 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/error.h"
+#include "estimator/forest/node_key.h"
 #include "estimator/forest/reservoir.h"
 #include "generator/frame_seed.h"
-#include "render/error.h"
 
 namespace handforge::estimator {
 
@@ -21,9 +22,6 @@ void TreeOptions::validate() const {
 }
 
 namespace {
-
-// Path key of a child: independent of the order in which nodes are processed.
-uint64_t child_key(uint64_t parent, int side) { return generator::splitmix64(parent * 2 + 1 + side); }
 
 struct Pending {
   uint32_t node;

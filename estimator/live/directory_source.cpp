@@ -6,7 +6,7 @@
 #include <sstream>
 #include <thread>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/image/image_io.h"
 
 namespace handforge::estimator {

@@ -8,12 +8,12 @@
 #include <sstream>
 #include <thread>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "estimator/eval/pose_overlay.h"
 #include "estimator/live/frame_mailbox.h"
 #include "estimator/live/latency_histogram.h"
 #include "generator/dataset/dataset_frame.h"
-#include "render/error.h"
-#include "render/io/atomic_file.h"
 
 namespace handforge::estimator {
 namespace {
@@ -36,7 +36,7 @@ class EstimateLog {
   explicit EstimateLog(const std::string& dir) {
     if (dir.empty()) return;
     path_ = dir + "/estimates.jsonl";
-    tmp_ = render::temporary_path(path_);
+    tmp_ = temporary_path(path_);
     out_.open(tmp_, std::ios::binary | std::ios::trunc);
     if (!out_) throw Error(path_ + ": cannot create for writing");
   }
@@ -67,7 +67,7 @@ class EstimateLog {
     out_.flush();
     if (!out_) throw Error(path_ + ": write failed");
     out_.close();
-    render::commit_temporary(tmp_, path_);
+    commit_temporary(tmp_, path_);
     committed_ = true;
   }
 

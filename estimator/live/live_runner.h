@@ -12,8 +12,8 @@
 #include <string>
 
 #include "estimator/estimator.h"
-#include "estimator/live/frame_source.h"
 #include "estimator/eval/hand_segmenter.h"
+#include "estimator/live/frame_source.h"
 
 namespace handforge::estimator {
 

@@ -1,6 +1,6 @@
 #include "estimator/live/openni2_source.h"
 
-#include "render/error.h"
+#include "core/error.h"
 
 #ifdef HANDFORGE_HAS_OPENNI2
 #include <OpenNI.h>

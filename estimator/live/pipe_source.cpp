@@ -8,7 +8,7 @@
 #include <thread>
 #include <unistd.h>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::estimator {
 

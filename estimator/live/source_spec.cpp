@@ -3,10 +3,10 @@
 #include <charconv>
 #include <filesystem>
 
+#include "core/error.h"
 #include "estimator/live/directory_source.h"
 #include "estimator/live/openni2_source.h"
 #include "estimator/live/pipe_source.h"
-#include "render/error.h"
 
 namespace handforge::estimator {
 namespace {

@@ -5,7 +5,7 @@
 #include <limits>
 #include <set>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::estimator {
 

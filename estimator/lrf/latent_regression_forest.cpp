@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.h"
 #include "estimator/forest/depth_image.h"
 #include "estimator/forest/mean_shift.h"
 #include "estimator/hand_centroid.h"
@@ -10,7 +11,6 @@
 #include "estimator/model_file/binary_writer.h"
 #include "estimator/model_file/forest_codec.h"
 #include "estimator/model_file/model_file.h"
-#include "render/error.h"
 
 namespace handforge::estimator {
 

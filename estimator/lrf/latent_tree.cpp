@@ -4,7 +4,7 @@
 #include <deque>
 #include <limits>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::estimator {
 

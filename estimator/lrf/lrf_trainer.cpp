@@ -10,7 +10,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "core/error.h"
+#include "core/progress.h"
 #include "estimator/forest/mean_shift.h"
+#include "estimator/forest/node_key.h"
 #include "estimator/forest/reservoir.h"
 #include "estimator/hand_centroid.h"
 #include "estimator/lrf/clnj.h"
@@ -19,9 +22,7 @@
 #include "estimator/lrf/part_set.h"
 #include "estimator/lrf/vertex_distance.h"
 #include "estimator/training/segmented_hands.h"
-#include "generator/batch/progress.h"
 #include "generator/frame_seed.h"
-#include "render/error.h"
 
 namespace handforge::estimator {
 
@@ -34,8 +35,6 @@ struct LrfFrame {
   std::vector<Eigen::Vector3d> observable;  // centroid, then the parts
   Eigen::MatrixXd geodesic, euclidean;      // eq. 6.2's delta(I, x, y), at the topology points
 };
-
-uint64_t child_key(uint64_t parent, int side) { return generator::splitmix64(parent * 2 + 1 + side); }
 
 // A node of the tree being grown, with the samples (frame at a current position) reaching it.
 struct Work {
@@ -328,7 +327,7 @@ std::unique_ptr<LatentRegressionForest> train_lrf(const TrainingFrames& frames, 
 
   Forest forest;
   forest.trees.resize(o.trees);
-  generator::Progress progress("train lrf", static_cast<uint64_t>(o.trees), 0, o.progress);
+  Progress progress("train lrf", static_cast<uint64_t>(o.trees), 0, o.progress);
   tbb::task_arena arena(threads);
   arena.execute([&] {
     for (int t = 0; t < o.trees; ++t) {

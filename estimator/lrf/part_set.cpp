@@ -1,7 +1,7 @@
 #include "estimator/lrf/part_set.h"
 
+#include "core/error.h"
 #include "generator/formats/joint_conversion.h"
-#include "render/error.h"
 #include "render/hand/joint_sets.h"
 #include "render/hand/skeleton.h"
 

@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <limits>
 
+#include "core/error.h"
 #include "estimator/forest/depth_image.h"
-#include "render/error.h"
 
 namespace handforge::estimator {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::estimator {
 

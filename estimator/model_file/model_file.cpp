@@ -4,10 +4,10 @@
 #include <fstream>
 #include <iterator>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "estimator/model_file/binary_reader.h"
 #include "estimator/model_file/binary_writer.h"
-#include "render/error.h"
-#include "render/io/atomic_file.h"
 
 namespace handforge::estimator {
 
@@ -31,7 +31,7 @@ void write_model_file(const std::string& path, const std::string& kind, const st
   header.str(kind);
   header.u64(payload.size());
   header.u64(fnv1a64(payload.data(), payload.size()));
-  render::write_file_atomic(path, {std::string_view(reinterpret_cast<const char*>(header.bytes().data()), header.bytes().size()), std::string_view(reinterpret_cast<const char*>(payload.data()), payload.size())});
+  write_file_atomic(path, {std::string_view(reinterpret_cast<const char*>(header.bytes().data()), header.bytes().size()), std::string_view(reinterpret_cast<const char*>(payload.data()), payload.size())});
 }
 
 ModelFile read_model_file(const std::string& path) {

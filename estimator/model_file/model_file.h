@@ -11,7 +11,7 @@
 //
 // Readers refuse a wrong magic, an unknown version, a size that does not match the file, and a
 // checksum mismatch, each with one line naming the file; payload parsers then check every count
-// and index against the bytes and arrays they refer to. Writes are atomic (render/io/atomic_file.h).
+// and index against the bytes and arrays they refer to. Writes are atomic (core/atomic_file.h).
 #include <cstdint>
 #include <string>
 #include <vector>

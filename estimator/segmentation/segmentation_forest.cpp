@@ -9,15 +9,15 @@
 #include <tbb/info.h>
 #include <tbb/task_arena.h>
 
+#include "core/error.h"
 #include "estimator/forest/class_histogram_leaf.h"
 #include "estimator/forest/quality_function.h"
 #include "estimator/forest/reservoir.h"
 #include "estimator/model_file/binary_writer.h"
 #include "estimator/model_file/forest_codec.h"
 #include "estimator/model_file/model_file.h"
-#include "estimator/segmentation/label_segmentation.h"
+#include "estimator/training/label_segmentation.h"
 #include "generator/frame_seed.h"
-#include "render/error.h"
 
 namespace handforge::estimator {
 

@@ -7,7 +7,7 @@
 
 #include <tbb/task_arena.h>
 
-#include "estimator/segmentation/label_segmentation.h"
+#include "estimator/training/label_segmentation.h"
 
 namespace handforge::estimator {
 

@@ -3,7 +3,7 @@
 #include <tbb/info.h>
 #include <tbb/task_arena.h>
 
-#include "estimator/segmentation/label_segmentation.h"
+#include "estimator/training/label_segmentation.h"
 
 namespace handforge::estimator {
 

@@ -3,9 +3,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "generator/batch/progress.h"
+#include "core/error.h"
+#include "core/progress.h"
 #include "generator/dataset/dataset_reader.h"
-#include "render/error.h"
 #include "render/image/image_io.h"
 
 namespace handforge::estimator {
@@ -40,7 +40,7 @@ TrainingFrames::TrainingFrames(std::string dir, const TrainingFrameOptions& opti
 }
 
 void TrainingFrames::for_each(const std::function<void(size_t, const LoadedFrame&)>& fn) const {
-  generator::Progress progress("read " + dir_, records_.size(), 0, options_.progress);
+  Progress progress("read " + dir_, records_.size(), 0, options_.progress);
   const auto path = [&](const std::string& relative) { return dir_ + "/" + relative; };
   tbb::parallel_for(tbb::blocked_range<size_t>(0, records_.size(), 8), [&](const tbb::blocked_range<size_t>& range) {
     for (size_t i = range.begin(); i != range.end(); ++i) {

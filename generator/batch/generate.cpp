@@ -8,10 +8,10 @@
 #include <chrono>
 #include <regex>
 
+#include "core/error.h"
+#include "core/progress.h"
 #include "generator/batch/frame_renderer.h"
-#include "generator/batch/progress.h"
 #include "generator/dataset/dataset_writer.h"
-#include "render/error.h"
 #include "render/hand/default_model.h"
 
 namespace handforge::generator {

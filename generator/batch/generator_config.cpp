@@ -2,8 +2,8 @@
 
 #include <set>
 
+#include "core/error.h"
 #include "generator/dataset/noise_json.h"
-#include "render/error.h"
 #include "render/hand/pose_io.h"
 
 namespace handforge::generator {

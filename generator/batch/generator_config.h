@@ -25,7 +25,7 @@
 
 #include "generator/dataset/dataset_info.h"
 #include "generator/sampling/sampling_config.h"
-#include "render/camera/camera_presets.h"
+#include "render/sensor/camera_presets.h"
 
 namespace handforge::generator {
 

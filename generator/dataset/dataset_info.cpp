@@ -2,9 +2,9 @@
 
 #include <cstdio>
 
+#include "core/error.h"
 #include "generator/dataset/noise_json.h"
 #include "handforge/version.h"
-#include "render/error.h"
 #include "render/hand/pose_io.h"
 #include "render/hand/shape.h"
 #include "render/hand/skeleton.h"

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "generator/dataset/dataset_reader.h"
 #include "generator/dataset/dataset_writer.h"
-#include "render/error.h"
 #include "render/hand/pose_io.h"
-#include "render/io/atomic_file.h"
 
 namespace handforge::generator {
 
@@ -102,7 +102,7 @@ MergeSummary merge_datasets(const std::string& out, const std::vector<std::strin
       for (uint64_t t = s.info.first() / per; t <= (s.info.end() - 1) / per; ++t) {
         char name[32];
         std::snprintf(name, sizeof name, "shard-%06llu.tar", static_cast<unsigned long long>(t));
-        render::copy_atomic(s.dir + "/" + name, out + "/" + name);
+        copy_atomic(s.dir + "/" + name, out + "/" + name);
       }
     const DatasetCounts& c = s.info.counts;
     counts.frames += c.frames;

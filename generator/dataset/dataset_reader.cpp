@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::generator {
 

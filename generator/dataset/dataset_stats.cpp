@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <sstream>
 
-#include "generator/batch/progress.h"
+#include "core/error.h"
+#include "core/number_text.h"
+#include "core/progress.h"
 #include "generator/dataset/dataset_reader.h"
 #include "generator/sampling/sampling_config.h"
-#include "render/error.h"
-#include "render/io/number_text.h"
 #include "render/hand/joint_limits.h"
 #include "render/image/image_io.h"
 

@@ -20,7 +20,7 @@
 #include <optional>
 #include <string>
 
-#include "generator/report/summary_stats.h"
+#include "core/summary_stats.h"
 #include "generator/sampling/viewpoint.h"
 #include "render/hand/pose.h"
 #include "render/hand/skeleton.h"

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/error.h"
 #include "generator/dataset/dataset_reader.h"
 #include "generator/dataset/tar_archive.h"
-#include "render/error.h"
 #include "render/image/image_io.h"
 #include "render/raycast/ray_caster.h"
 

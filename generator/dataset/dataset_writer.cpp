@@ -1,13 +1,13 @@
 #include "generator/dataset/dataset_writer.h"
-#include "render/io/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <vector>
 
+#include "core/error.h"
 #include "generator/dataset/tar_archive.h"
-#include "render/error.h"
 #include "render/hand/pose_io.h"
 #include "render/image/image_io.h"
 
@@ -176,7 +176,7 @@ void DatasetWriter::adopt_frame(const DatasetFrame& frame, const std::string& so
   if (frame.files.exr) names.push_back(*frame.files.exr);
   for (const std::string& name : names) {
     // A hard link shares the bytes at no cost; across file systems, copy.
-    render::copy_atomic(source_dir + "/" + name, file(name), /*hard_link=*/true);
+    copy_atomic(source_dir + "/" + name, file(name), /*hard_link=*/true);
   }
   render::write_json_file(frame_to_json(frame), part(frame.id + ".json"), -1);
   count(frame);
@@ -221,7 +221,7 @@ void DatasetWriter::finish_native(DatasetCounts& counts) const {
     }
     if (!out.flush()) throw Error(path + ": write failed (disk full?)");
   }
-  render::commit_temporary(tmp, path);
+  commit_temporary(tmp, path);
 }
 
 void DatasetWriter::finish_webdataset(DatasetCounts& counts) const {

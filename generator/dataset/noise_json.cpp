@@ -3,7 +3,7 @@
 #include <set>
 #include <type_traits>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::generator {
 

@@ -1,5 +1,5 @@
 #include "generator/dataset/tar_archive.h"
-#include "render/io/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <array>
 #include <cstdio>
@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::generator {
 
@@ -100,7 +100,7 @@ void TarWriter::close() {
   out_.write(zeros.data(), kBlock);
   out_.close();
   if (!out_) throw Error(path_ + ": write failed (disk full?)");
-  render::commit_temporary(tmp_, path_);
+  commit_temporary(tmp_, path_);
   closed_ = true;
 }
 

@@ -3,11 +3,11 @@
 #include <chrono>
 #include <filesystem>
 
-#include "generator/batch/progress.h"
+#include "core/error.h"
+#include "core/progress.h"
 #include "generator/dataset/dataset_reader.h"
 #include "generator/formats/layout.h"
 #include "generator/formats/layout_io.h"
-#include "render/error.h"
 #include "render/image/image_io.h"
 
 namespace handforge::generator {

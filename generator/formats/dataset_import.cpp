@@ -3,12 +3,12 @@
 #include <chrono>
 #include <filesystem>
 
-#include "generator/batch/progress.h"
+#include "core/error.h"
+#include "core/progress.h"
 #include "generator/dataset/dataset_writer.h"
 #include "generator/formats/layout.h"
 #include "generator/formats/layout_io.h"
-#include "render/camera/camera_presets.h"
-#include "render/error.h"
+#include "render/sensor/camera_presets.h"
 
 namespace handforge::generator {
 

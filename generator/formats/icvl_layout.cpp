@@ -7,10 +7,10 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "core/error.h"
 #include "generator/formats/layout.h"
 #include "generator/formats/layout_io.h"
 #include "generator/formats/text_numbers.h"
-#include "render/error.h"
 
 namespace handforge::generator {
 

@@ -3,7 +3,7 @@
 #include <Eigen/Geometry>
 #include <string>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/joint_sets.h"
 #include "render/hand/kinematics.h"
 #include "render/hand/pose.h"

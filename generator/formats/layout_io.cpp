@@ -3,10 +3,10 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "generator/dataset/dataset_verify.h"
-#include "render/error.h"
 #include "render/image/image_io.h"
-#include "render/io/atomic_file.h"
 
 namespace handforge::generator {
 
@@ -50,7 +50,7 @@ void make_parent_dirs(const std::string& path) {
   if (ec) throw Error(parent.string() + ": cannot create the folder (" + ec.message() + ")");
 }
 
-AtomicTextFile::AtomicTextFile(std::string path) : path_(std::move(path)), tmp_(render::temporary_path(path_)) {
+AtomicTextFile::AtomicTextFile(std::string path) : path_(std::move(path)), tmp_(temporary_path(path_)) {
   make_parent_dirs(path_);
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw Error(path_ + ": cannot write file");
@@ -67,7 +67,7 @@ void AtomicTextFile::commit() {
   out_.flush();
   if (!out_) throw Error(path_ + ": write failed (disk full?)");
   out_.close();
-  render::commit_temporary(tmp_, path_);
+  commit_temporary(tmp_, path_);
   committed_ = true;
 }
 

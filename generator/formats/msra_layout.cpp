@@ -18,12 +18,12 @@
 #include <filesystem>
 #include <map>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "generator/formats/layout.h"
 #include "generator/formats/layout_io.h"
 #include "generator/formats/text_numbers.h"
-#include "render/error.h"
 #include "render/hand/skeleton.h"
-#include "render/io/atomic_file.h"
 
 namespace handforge::generator {
 
@@ -140,13 +140,13 @@ class MsraWriter : public LayoutWriter {
         put_u32(bytes, bits);
       }
     make_parent_dirs(path);
-    const std::string tmp = render::temporary_path(path);
+    const std::string tmp = temporary_path(path);
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
       out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
       if (!out.flush()) throw Error(path + ": write failed (disk full?)");
     }
-    render::commit_temporary(tmp, path);
+    commit_temporary(tmp, path);
   }
 
   std::string dir_;

@@ -17,14 +17,14 @@
 #include <filesystem>
 #include <OpenImageIO/imageio.h>
 
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "generator/dataset/dataset_verify.h"
 #include "generator/formats/layout.h"
 #include "generator/formats/layout_io.h"
 #include "generator/formats/text_numbers.h"
-#include "render/error.h"
 #include "render/hand/joint_sets.h"
 #include "render/image/image_io.h"
-#include "render/io/atomic_file.h"
 
 namespace handforge::generator {
 
@@ -143,7 +143,7 @@ class NyuWriter : public LayoutWriter {
   }
 
   void write_mat(const std::string& path) const {
-    const std::string tmp = render::temporary_path(path);
+    const std::string tmp = temporary_path(path);
     {
       MatFile file{Mat_CreateVer(tmp.c_str(), kMatHeader, MAT_FT_MAT5)};
       if (!file.mat) throw Error(path + ": cannot create MAT file");
@@ -160,7 +160,7 @@ class NyuWriter : public LayoutWriter {
       write_variable(file.mat, "joint_uvd", uvd_, path);
       write_variable(file.mat, "joint_xyz", xyz_, path);
     }
-    render::commit_temporary(tmp, path);
+    commit_temporary(tmp, path);
   }
 
   std::string dir_;

@@ -2,8 +2,8 @@
 
 #include <sstream>
 
-#include "render/camera/camera_presets.h"
-#include "render/error.h"
+#include "core/error.h"
+#include "render/sensor/camera_presets.h"
 
 namespace handforge::generator {
 

@@ -1,7 +1,7 @@
 #pragma once
 // The public depth-hand datasets handforge exports to and imports from (thesis §4.2, Table 4.1;
 // docs/formats.md "Public layouts"): ICVL (Tang et al. 2014), NYU (Tompson et al. 2014) and
-// MSRA 2015 (Sun et al. 2015). Each comes with its camera (render/camera/camera_presets.h) and its
+// MSRA 2015 (Sun et al. 2015). Each comes with its camera (render/sensor/camera_presets.h) and its
 // joint order (render/hand/joint_sets.h).
 #include <string>
 #include <string_view>

@@ -1,6 +1,6 @@
 #include "generator/posedb/canonical_frame.h"
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/kinematics.h"
 
 namespace handforge::generator {

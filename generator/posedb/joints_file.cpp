@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/pose_io.h"
 
 namespace handforge::generator {

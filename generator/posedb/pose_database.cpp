@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/kinematics.h"
 
 namespace handforge::generator {

@@ -7,8 +7,8 @@
 #include <memory>
 #include <optional>
 
-#include "generator/batch/progress.h"
-#include "render/error.h"
+#include "core/error.h"
+#include "core/progress.h"
 #include "render/hand/default_model.h"
 #include "render/hand/kinematics.h"
 

@@ -6,9 +6,9 @@
 #include <fstream>
 #include <iterator>
 
-#include "render/error.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "render/hand/skeleton.h"
-#include "render/io/atomic_file.h"
 
 namespace handforge::generator {
 namespace {
@@ -114,7 +114,7 @@ void write_pose_database(const PoseDatabase& db, const std::string& path) {
   h.put<uint32_t>(kPoseDatabaseVersion);
   h.put<uint64_t>(p.bytes().size());
   h.put<uint64_t>(fnv1a64(p.bytes().data(), p.bytes().size()));
-  render::write_file_atomic(path, {std::string_view(reinterpret_cast<const char*>(h.bytes().data()), h.bytes().size()), std::string_view(reinterpret_cast<const char*>(p.bytes().data()), p.bytes().size())});
+  write_file_atomic(path, {std::string_view(reinterpret_cast<const char*>(h.bytes().data()), h.bytes().size()), std::string_view(reinterpret_cast<const char*>(p.bytes().data()), p.bytes().size())});
 }
 
 PoseDatabase read_pose_database(const std::string& path) {

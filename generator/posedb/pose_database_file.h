@@ -16,7 +16,7 @@
 //
 // Readers refuse a wrong magic, an unknown version, a size that does not match the file, a checksum
 // mismatch, another joint set / joint count / parent table, and counts that do not fit the payload,
-// each with one line naming the file. Writes are atomic (render/io/atomic_file.h).
+// each with one line naming the file. Writes are atomic (core/atomic_file.h).
 #include <string>
 
 #include "generator/posedb/pose_database.h"

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::generator {
 namespace {

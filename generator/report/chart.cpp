@@ -3,7 +3,7 @@
 #include <array>
 #include <cmath>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::generator {
 

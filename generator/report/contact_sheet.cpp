@@ -5,10 +5,10 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "core/error.h"
 #include "generator/dataset/dataset_reader.h"
 #include "generator/report/raster_canvas.h"
 #include "generator/sampling/random.h"
-#include "render/error.h"
 #include "render/image/image_io.h"
 #include "render/image/preview.h"
 

@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/error.h"
+#include "core/number_text.h"
 #include "generator/report/plot.h"
 #include "generator/report/text_file.h"
-#include "render/error.h"
-#include "render/io/number_text.h"
 
 namespace handforge::generator {
 

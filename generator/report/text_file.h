@@ -1,6 +1,6 @@
 #pragma once
 // Writes a whole text file (report, SVG, JSON) atomically: `path.tmp`, then rename
-// (render/io/atomic_file.h), so a crash never leaves half a report.
+// (core/atomic_file.h), so a crash never leaves half a report.
 #include <string>
 
 namespace handforge::generator {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::generator {
 

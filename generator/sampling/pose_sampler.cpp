@@ -5,12 +5,12 @@
 #include <fstream>
 #include <numbers>
 
+#include "core/error.h"
+#include "core/units.h"
 #include "generator/sampling/range.h"
-#include "render/error.h"
 #include "render/hand/joint_limits.h"
 #include "render/hand/pose_io.h"
 #include "render/hand/postures.h"
-#include "render/units.h"
 
 namespace handforge::generator {
 namespace {

@@ -4,7 +4,7 @@
 #include <initializer_list>
 #include <set>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::generator {
 namespace {

@@ -6,9 +6,9 @@
 #include <numbers>
 #include <sstream>
 
-#include "render/error.h"
+#include "core/error.h"
+#include "core/units.h"
 #include "render/hand/joint_limits.h"
-#include "render/units.h"
 
 namespace handforge::generator {
 namespace {

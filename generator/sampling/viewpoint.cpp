@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "render/error.h"
-#include "render/units.h"
+#include "core/error.h"
+#include "core/units.h"
 
 namespace handforge::generator {
 namespace {

@@ -8,7 +8,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::generator {
 

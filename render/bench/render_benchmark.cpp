@@ -8,8 +8,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/error.h"
 #include "render/energy/render_compare.h"
-#include "render/error.h"
 #include "render/hand/kinematics.h"
 #include "render/hand/postures.h"
 #include "render/raycast/hand_renderer.h"

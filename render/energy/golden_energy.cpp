@@ -3,7 +3,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 namespace {

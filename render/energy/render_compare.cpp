@@ -1,6 +1,6 @@
 #include "render/energy/render_compare.h"
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 

@@ -7,7 +7,7 @@
 #include <set>
 #include <unordered_map>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <cstdlib>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/mesh_order.h"
 #include "render/hand/rig_loader.h"
 

@@ -1,5 +1,5 @@
 #include "render/hand/gltf_writer.h"
-#include "render/io/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <cstdio>
 #include <cstring>
@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/part_palette.h"
 
 namespace handforge::render {

@@ -2,7 +2,7 @@
 
 #include <map>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 

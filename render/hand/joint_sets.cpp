@@ -1,6 +1,6 @@
 #include "render/hand/joint_sets.h"
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 namespace {

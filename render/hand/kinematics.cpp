@@ -3,8 +3,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "render/error.h"
-#include "render/units.h"
+#include "core/error.h"
+#include "core/units.h"
 
 namespace handforge::render {
 namespace {

@@ -14,7 +14,7 @@
 #include <map>
 #include <sstream>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 namespace {

@@ -1,5 +1,5 @@
 #include "render/hand/mesh_snapshot.h"
-#include "render/io/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -10,7 +10,7 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/part_palette.h"
 #include "render/hand/postures.h"
 #include "render/hand/skinning.h"

@@ -1,6 +1,6 @@
 #include "render/hand/pose.h"
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 namespace {

@@ -1,5 +1,5 @@
 #include "render/hand/pose_io.h"
-#include "render/io/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <cmath>
 #include <filesystem>
@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 namespace {

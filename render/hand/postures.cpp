@@ -3,7 +3,7 @@
 #include <array>
 #include <numbers>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 namespace {

@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <unordered_map>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/part_palette.h"
 
 namespace handforge::render {

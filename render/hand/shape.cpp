@@ -4,7 +4,7 @@
 #include <sstream>
 #include <string>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 namespace {

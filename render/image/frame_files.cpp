@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <system_error>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/pose_io.h"
 #include "render/image/image_io.h"
 #include "render/image/preview.h"

@@ -1,5 +1,5 @@
 #include "render/image/image_io.h"
-#include "render/io/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -10,7 +10,7 @@
 #include <system_error>
 #include <vector>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 

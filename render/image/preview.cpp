@@ -4,7 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/part_palette.h"
 #include "render/image/image_io.h"
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/noise/frame_rng.h"
 #include "render/noise/structured_light.h"
 #include "render/noise/time_of_flight.h"

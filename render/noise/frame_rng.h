@@ -8,15 +8,9 @@
 // noise model (a background plane puts noise on all 76,800 pixels of a 320x240 frame).
 #include <cstdint>
 
-namespace handforge::render {
+#include "core/mix64.h"
 
-// SplitMix64 finaliser (Steele, Lea & Flood 2014): a bijection of 64-bit words with full avalanche.
-constexpr uint64_t mix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+namespace handforge::render {
 
 // The draws of one stream of a frame: FrameRng::stream(s).normal(i) == FrameRng::normal(s, i). A
 // per-pixel loop takes its stream once, so that the stream's keys are not re-derived per draw.

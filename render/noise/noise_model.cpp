@@ -3,8 +3,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "render/error.h"
-#include "render/io/number_text.h"
+#include "core/error.h"
+#include "core/number_text.h"
 
 namespace handforge::render {
 

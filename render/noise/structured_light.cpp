@@ -9,8 +9,8 @@
 #include <limits>
 #include <vector>
 
+#include "core/rounding.h"
 #include "render/noise/apply_noise.h"
-#include "render/rounding.h"
 
 namespace handforge::render {
 

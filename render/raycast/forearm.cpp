@@ -4,7 +4,7 @@
 #include <numbers>
 #include <string>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/raycast/primitive_meshes.h"
 
 namespace handforge::render {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 

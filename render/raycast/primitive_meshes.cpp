@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/kinematics.h"
 
 namespace handforge::render {

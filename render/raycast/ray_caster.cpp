@@ -10,7 +10,7 @@
 #include <mutex>
 #include <string>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 

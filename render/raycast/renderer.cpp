@@ -10,7 +10,7 @@
 #include <cmath>
 #include <vector>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 

@@ -8,13 +8,13 @@
 
 #include "annotator/fit/depth_pyramid.h"
 #include "annotator/fit/pose_fitter.h"
+#include "core/units.h"
 #include "generator/sampling/random.h"
 #include "render/hand/default_model.h"
 #include "render/hand/joint_limits.h"
 #include "render/hand/postures.h"
 #include "render/raycast/hand_renderer.h"
 #include "tests/support/error_of.h"
-#include "render/units.h"
 
 namespace handforge::annotator {
 namespace {

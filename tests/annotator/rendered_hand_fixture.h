@@ -5,11 +5,11 @@
 #include <optional>
 #include <string>
 
-#include "render/camera/camera_presets.h"
 #include "render/hand/default_model.h"
 #include "render/hand/postures.h"
 #include "render/raycast/hand_placement.h"
 #include "render/raycast/hand_renderer.h"
+#include "render/sensor/camera_presets.h"
 
 namespace handforge::annotator::testing {
 

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.h"
 #include "estimator/eval/evaluation_comparison.h"
-#include "render/error.h"
 #include "tests/support/cli.h"
 
 namespace handforge::estimator {

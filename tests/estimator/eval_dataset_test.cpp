@@ -13,7 +13,7 @@
 #include "estimator/eval/dataset_evaluation.h"
 #include "estimator/eval/public_scorer.h"
 #include "estimator/hand_centroid.h"
-#include "estimator/segmentation/label_segmentation.h"
+#include "estimator/training/label_segmentation.h"
 #include "generator/batch/generate.h"
 #include "generator/dataset/dataset_reader.h"
 #include "render/hand/joint_sets.h"

@@ -8,7 +8,7 @@
 #include <mutex>
 
 #include "estimator/eval/hand_segmenter.h"
-#include "estimator/segmentation/label_segmentation.h"
+#include "estimator/training/label_segmentation.h"
 #include "tests/estimator/corpus_fixture.h"
 
 namespace handforge::estimator {

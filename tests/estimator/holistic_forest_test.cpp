@@ -5,9 +5,9 @@
 
 #include "estimator/baselines/holistic_forest.h"
 #include "estimator/baselines/mean_pose.h"
-#include "estimator/model_file/load_estimator.h"
-#include "estimator/segmentation/label_segmentation.h"
+#include "estimator/registry/load_estimator.h"
 #include "estimator/training/heldout_error.h"
+#include "estimator/training/label_segmentation.h"
 #include "tests/estimator/corpus_fixture.h"
 
 namespace handforge::estimator {

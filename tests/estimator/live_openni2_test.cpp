@@ -17,7 +17,7 @@
 
 #include "estimator/live/openni2_source.h"
 #include "estimator/live/source_spec.h"
-#include "render/camera/camera_presets.h"
+#include "render/sensor/camera_presets.h"
 #include "tests/estimator/corpus_fixture.h"
 #include "tests/support/cli.h"
 #include "tests/support/error_of.h"

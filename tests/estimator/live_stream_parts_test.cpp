@@ -9,9 +9,9 @@
 #include <thread>
 #include <unistd.h>
 
+#include "estimator/eval/hand_segmenter.h"
 #include "estimator/live/frame_mailbox.h"
 #include "estimator/live/latency_histogram.h"
-#include "estimator/eval/hand_segmenter.h"
 #include "estimator/live/pipe_source.h"
 #include "tests/support/cli.h"
 #include "tests/support/error_of.h"

@@ -4,14 +4,14 @@
 // refused.
 #include <gtest/gtest.h>
 
+#include "core/error.h"
 #include "estimator/baselines/mean_pose.h"
 #include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/lrf/part_set.h"
 #include "estimator/model_file/binary_reader.h"
-#include "estimator/model_file/load_estimator.h"
-#include "estimator/segmentation/label_segmentation.h"
+#include "estimator/registry/load_estimator.h"
 #include "estimator/training/heldout_error.h"
-#include "render/error.h"
+#include "estimator/training/label_segmentation.h"
 #include "tests/estimator/corpus_fixture.h"
 
 namespace handforge::estimator {

@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.h"
 #include "estimator/lrf/clnj.h"
 #include "estimator/lrf/latent_tree.h"
 #include "estimator/lrf/vertex_distance.h"
 #include "generator/sampling/random.h"
-#include "render/error.h"
 
 namespace handforge::estimator {
 namespace {

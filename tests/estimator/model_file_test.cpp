@@ -8,8 +8,8 @@
 #include "estimator/baselines/mean_pose.h"
 #include "estimator/model_file/binary_reader.h"
 #include "estimator/model_file/binary_writer.h"
-#include "estimator/model_file/load_estimator.h"
 #include "estimator/model_file/model_file.h"
+#include "estimator/registry/load_estimator.h"
 #include "tests/support/cli.h"
 #include "tests/support/error_of.h"
 

@@ -3,7 +3,7 @@
 // is refused.
 #include <gtest/gtest.h>
 
-#include "estimator/model_file/load_estimator.h"
+#include "estimator/registry/load_estimator.h"
 #include "estimator/segmentation/segmentation_forest.h"
 #include "tests/estimator/corpus_fixture.h"
 #include "tests/support/error_of.h"

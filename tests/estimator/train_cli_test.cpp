@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "estimator/model_file/load_estimator.h"
+#include "estimator/registry/load_estimator.h"
 #include "tests/estimator/corpus_fixture.h"
 #include "tests/support/cli.h"
 

@@ -3,9 +3,9 @@
 // refused before anything is written.
 #include <gtest/gtest.h>
 
+#include "core/error.h"
 #include "generator/dataset/dataset_merge.h"
 #include "generator/dataset/dataset_verify.h"
-#include "render/error.h"
 #include "tests/generator/batch_support.h"
 
 namespace handforge::generator {

@@ -4,9 +4,9 @@
 
 #include <cstdio>
 
+#include "core/error.h"
 #include "generator/dataset/dataset_verify.h"
 #include "generator/dataset/tar_archive.h"
-#include "render/error.h"
 #include "tests/generator/batch_support.h"
 
 namespace handforge::generator {

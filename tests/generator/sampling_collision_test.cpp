@@ -3,16 +3,16 @@
 // rejection sampling returns collision-free poses.
 #include <gtest/gtest.h>
 
-#include "render/error.h"
+#include "core/error.h"
 
 #include <cmath>
 #include <numbers>
 
+#include "core/units.h"
 #include "generator/sampling/collision.h"
 #include "generator/sampling/pose_sampler.h"
 #include "render/hand/joint_limits.h"
 #include "render/hand/postures.h"
-#include "render/units.h"
 
 namespace handforge::generator {
 namespace {

@@ -2,16 +2,16 @@
 // from (seed, i) alone, hand inside the image, joint limits.
 #include <gtest/gtest.h>
 
-#include "render/camera/camera_presets.h"
-#include "render/error.h"
+#include "core/error.h"
+#include "render/sensor/camera_presets.h"
 
 #include <cmath>
 #include <numbers>
 
+#include "core/units.h"
 #include "generator/sampling/frame_sampler.h"
 #include "generator/sampling/sequence.h"
 #include "render/hand/joint_limits.h"
-#include "render/units.h"
 
 namespace handforge::generator {
 namespace {

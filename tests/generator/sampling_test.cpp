@@ -2,22 +2,22 @@
 // per-frame contract the batch engine relies on.
 #include <gtest/gtest.h>
 
-#include "render/camera/camera_presets.h"
+#include "render/sensor/camera_presets.h"
 #include "tests/support/error_of.h"
 
-#include "render/error.h"
+#include "core/error.h"
 
 #include <chrono>
 #include <functional>
 #include <fstream>
 #include <numbers>
 
+#include "core/units.h"
 #include "generator/sampling/frame_sampler.h"
 #include "render/hand/joint_limits.h"
 #include "render/hand/pose_io.h"
 #include "render/hand/postures.h"
 #include "tests/support/cli.h"
-#include "render/units.h"
 
 namespace handforge::generator {
 namespace {

@@ -1,8 +1,8 @@
 // Viewpoints, placement and shapes (generator/sampling/viewpoint.h, placement.h, shape_sampler.h).
 #include <gtest/gtest.h>
 
-#include "render/camera/camera_presets.h"
-#include "render/error.h"
+#include "core/error.h"
+#include "render/sensor/camera_presets.h"
 
 #include <cmath>
 #include <numbers>

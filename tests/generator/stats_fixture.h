@@ -4,10 +4,10 @@
 #include <cmath>
 #include <string>
 
+#include "core/units.h"
 #include "generator/batch/generate.h"
 #include "generator/dataset/dataset_writer.h"
 #include "render/hand/pose.h"
-#include "render/units.h"
 
 namespace handforge::generator::testing {
 

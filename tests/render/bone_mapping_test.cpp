@@ -4,7 +4,7 @@
 
 #include <functional>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/kinematics.h"
 
 namespace handforge::render {

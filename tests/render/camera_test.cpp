@@ -6,9 +6,9 @@
 #include <functional>
 #include <set>
 
+#include "core/error.h"
 #include "render/camera/camera.h"
-#include "render/camera/camera_presets.h"
-#include "render/error.h"
+#include "render/sensor/camera_presets.h"
 
 namespace handforge::render {
 namespace {

@@ -10,9 +10,9 @@
 
 #include "render/bench/render_benchmark.h"
 #include "render/hand/postures.h"
-#include "render/raycast/hand_renderer.h"
 #include "render/hand/rig_loader.h"
 #include "render/hand/skinning.h"
+#include "render/raycast/hand_renderer.h"
 
 namespace handforge::render {
 namespace {
@@ -92,8 +92,7 @@ TEST(DefaultModel, FittingMeshRendersLikeTheDefaultWithFewerTriangles) {
 }
 
 TEST(DefaultModel, ThirdPartyRigStaysNonParametric) {
-  const std::string libhand = std::string(HANDFORGE_SHARED_ASSETS) + "/libhand_modelfit/hand_right.dae";
-  if (!std::ifstream(libhand)) GTEST_SKIP() << "third-party asset absent: " << libhand;
+  const std::string libhand = std::string(HANDFORGE_SOURCE_DIR) + "/assets/third_party/libhand/hand_right.dae";
   HandModel m = load_hand_model(libhand);
   EXPECT_FALSE(adopt_parametric_skeleton(m));
   EXPECT_FALSE(m.shape.has_value());

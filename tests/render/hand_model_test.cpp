@@ -3,14 +3,14 @@
 
 #include <numbers>
 
-#include "render/error.h"
+#include "core/error.h"
+#include "core/units.h"
 #include "render/hand/joint_limits.h"
 #include "render/hand/joint_sets.h"
 #include "render/hand/kinematics.h"
 #include "render/hand/pose_io.h"
 #include "render/hand/postures.h"
 #include "tests/support/cli.h"
-#include "render/units.h"
 
 namespace handforge::render {
 namespace {

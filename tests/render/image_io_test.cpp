@@ -11,7 +11,7 @@
 #include <random>
 #include <unistd.h>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/image/image_io.h"
 #include "render/image/preview.h"
 

@@ -4,9 +4,9 @@
 
 #include <numbers>
 
-#include "render/error.h"
+#include "core/error.h"
+#include "core/units.h"
 #include "render/hand/joint_limits.h"
-#include "render/units.h"
 
 namespace handforge::render {
 namespace {

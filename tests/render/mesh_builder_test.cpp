@@ -11,14 +11,14 @@
 #include <numbers>
 #include <string>
 
-#include "render/error.h"
+#include "core/error.h"
+#include "core/units.h"
 #include "render/hand/gltf_writer.h"
 #include "render/hand/mesh_checks.h"
 #include "render/hand/mesh_snapshot.h"
 #include "render/hand/part_palette.h"
 #include "render/hand/postures.h"
 #include "render/hand/skinning.h"
-#include "render/units.h"
 
 namespace handforge::render {
 namespace {

@@ -14,7 +14,7 @@
 #include <set>
 #include <vector>
 
-#include "render/error.h"
+#include "core/error.h"
 #include "render/noise/apply_noise.h"
 #include "render/noise/frame_rng.h"
 #include "render/noise/noise_model.h"

@@ -12,15 +12,15 @@
 #include <unistd.h>
 #include <set>
 
-#include "render/camera/camera_presets.h"
-#include "render/error.h"
+#include "core/error.h"
 #include "render/hand/gltf_writer.h"
-#include "render/image/image_io.h"
 #include "render/hand/skinning.h"
+#include "render/image/image_io.h"
 #include "render/raycast/hand_renderer.h"
 #include "render/raycast/primitive_meshes.h"
 #include "render/raycast/ray_caster.h"
 #include "render/raycast/renderer.h"
+#include "render/sensor/camera_presets.h"
 
 namespace handforge::render {
 namespace {

@@ -10,11 +10,11 @@
 #include <numbers>
 #include <set>
 
-#include "render/error.h"
+#include "core/error.h"
+#include "core/units.h"
 #include "render/hand/default_model.h"
 #include "render/hand/gltf_writer.h"
 #include "render/hand/skinning.h"
-#include "render/units.h"
 #include "tests/support/cli.h"
 #include "tests/support/error_of.h"
 
@@ -24,14 +24,10 @@ namespace {
 using handforge::testing::error_of;
 using handforge::testing::TempDir;
 
+// The committed third-party rig (assets/third_party/libhand/NOTICE.md).
 std::string libhand(const char* file) {
-  return std::string(HANDFORGE_SHARED_ASSETS) + "/libhand_modelfit/" + file;
+  return std::string(HANDFORGE_SOURCE_DIR) + "/assets/third_party/libhand/" + file;
 }
-
-#define REQUIRE_LIBHAND(file)                                                              \
-  if (!std::filesystem::exists(libhand(file)))                                             \
-  GTEST_SKIP() << "third-party LibHand rig not found at " << libhand(file)                 \
-               << " (shared test assets absent)"
 
 bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
@@ -40,7 +36,6 @@ bool contains(const std::string& s, const std::string& part) {
 // ---- the LibHand rig (third-party Collada) ----
 
 TEST(RigLoader, LibHandMapsAllJoints) {
-  REQUIRE_LIBHAND("hand_right.dae");
   RigLoadSummary s;
   const HandModel model = load_hand_model(libhand("hand_right.dae"), {}, &s);
   EXPECT_EQ(s.convention, "LibHand");
@@ -79,7 +74,6 @@ TEST(RigLoader, LibHandMapsAllJoints) {
 // images of their capture setup). The side found from the bind pose is what the files show.
 TEST(RigLoader, LibHandOpenPostureOrdersTipsAcrossThePalm) {
   for (const char* file : {"hand_right.dae", "hand_left.dae"}) {
-    REQUIRE_LIBHAND(file);
     RigLoadSummary s;
     const HandModel model = load_hand_model(libhand(file), {}, &s);
     const Side expected = contains(file, "left") ? Side::kRight : Side::kLeft;
@@ -104,7 +98,6 @@ TEST(RigLoader, LibHandOpenPostureOrdersTipsAcrossThePalm) {
 }
 
 TEST(RigLoader, LibHandFingerFlexionMovesOnlyThatFinger) {
-  REQUIRE_LIBHAND("hand_left.dae");
   const HandModel model = load_hand_model(libhand("hand_left.dae"));
   const VerticesF rest = pose_mesh(model, HandPose{});
   HandPose pose;
@@ -142,7 +135,6 @@ TEST(RigLoader, LibHandFingerFlexionMovesOnlyThatFinger) {
 }
 
 TEST(RigLoader, LibHandBoneMapOverridesAndErrors) {
-  REQUIRE_LIBHAND("hand_right.dae");
   TempDir dir;
   const std::string map = dir / "map.json";
   std::ofstream(map) << R"({"wrist": "carpals"})";

@@ -8,7 +8,7 @@
 
 #include <random>
 
-#include "render/error.h"
+#include "core/error.h"
 
 #include "render/hand/postures.h"
 

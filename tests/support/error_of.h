@@ -3,7 +3,7 @@
 #include <functional>
 #include <string>
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::testing {
 

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-namespace handforge::generator {
+namespace handforge {
 
 struct RunningStats {
   uint64_t count = 0;
@@ -39,4 +39,4 @@ nlohmann::json to_json(const RunningStats& s);
 // {"lo", "hi", "bin_width", "bins": [...], "below", "above"}.
 nlohmann::json to_json(const Histogram& h);
 
-}  // namespace handforge::generator
+}  // namespace handforge

@@ -10,7 +10,7 @@
 #include <string>
 #include <thread>
 
-namespace handforge::generator {
+namespace handforge {
 
 class Progress {
  public:
@@ -43,4 +43,4 @@ class Progress {
 // "1:02:03" / "2:03" / "5 s".
 std::string format_duration(double seconds);
 
-}  // namespace handforge::generator
+}  // namespace handforge

@@ -1,11 +1,11 @@
-#include "render/io/atomic_file.h"
+#include "core/atomic_file.h"
 
 #include <filesystem>
 #include <fstream>
 
-#include "render/error.h"
+#include "core/error.h"
 
-namespace handforge::render {
+namespace handforge {
 
 namespace fs = std::filesystem;
 
@@ -49,4 +49,4 @@ void copy_atomic(const std::string& from, const std::string& to, bool hard_link)
   commit_temporary(tmp, to);
 }
 
-}  // namespace handforge::render
+}  // namespace handforge

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-namespace handforge::render {
+namespace handforge {
 
 inline std::string temporary_path(const std::string& path) { return path + ".tmp"; }
 
@@ -22,4 +22,4 @@ inline void write_file_atomic(const std::string& path, std::string_view bytes) {
 // file system allows it (same bytes, no copy). Throws Error naming the file.
 void copy_atomic(const std::string& from, const std::string& to, bool hard_link = false);
 
-}  // namespace handforge::render
+}  // namespace handforge

@@ -1,5 +1,5 @@
 // round_half_away against std::round: halfway cases, signs, zeros, the 2^52 boundary, non-finite.
-#include "render/rounding.h"
+#include "core/rounding.h"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
-#include "generator/batch/progress.h"
+#include "core/progress.h"
 
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 
-namespace handforge::generator {
+namespace handforge {
 
 std::string format_duration(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
@@ -67,4 +67,4 @@ void Progress::print(bool final) {
   std::fflush(stderr);
 }
 
-}  // namespace handforge::generator
+}  // namespace handforge

@@ -1,12 +1,12 @@
-#include "estimator/model_file/load_estimator.h"
+#include "estimator/registry/load_estimator.h"
 
+#include "core/error.h"
 #include "estimator/baselines/holistic_forest.h"
 #include "estimator/baselines/mean_pose.h"
 #include "estimator/baselines/patch_forest.h"
 #include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/model_file/binary_reader.h"
 #include "estimator/model_file/model_file.h"
-#include "render/error.h"
 
 namespace handforge::estimator {
 

@@ -7,7 +7,7 @@
 // A "segmentation" model is not a pose estimator: load it with load_segmenter()
 // (estimator/segmentation/segmentation_forest.h). Pose estimators expect a SEGMENTED hand (every
 // pixel > 0 is hand, thesis §6.3): segment first with segment_by_labels() (ground truth,
-// estimator/segmentation/label_segmentation.h) or the segmentation forest.
+// estimator/training/label_segmentation.h) or the segmentation forest.
 //
 // Throws Error with one line naming the file: missing, not a model, unknown version or kind,
 // truncated, checksum mismatch, or inconsistent contents.

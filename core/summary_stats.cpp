@@ -1,11 +1,11 @@
-#include "generator/report/summary_stats.h"
+#include "core/summary_stats.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "render/error.h"
+#include "core/error.h"
 
-namespace handforge::generator {
+namespace handforge {
 
 void RunningStats::add(double value) {
   if (std::isnan(value)) return;
@@ -70,4 +70,4 @@ nlohmann::json to_json(const Histogram& h) {
           {"bins", h.bins}, {"below", h.below}, {"above", h.above}};
 }
 
-}  // namespace handforge::generator
+}  // namespace handforge

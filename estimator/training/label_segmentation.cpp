@@ -1,6 +1,6 @@
-#include "estimator/segmentation/label_segmentation.h"
+#include "estimator/training/label_segmentation.h"
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::estimator {
 

@@ -1,6 +1,6 @@
-#include "render/camera/camera_presets.h"
+#include "render/sensor/camera_presets.h"
 
-#include "render/error.h"
+#include "core/error.h"
 
 namespace handforge::render {
 
