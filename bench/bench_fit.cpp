@@ -1,5 +1,5 @@
 // Annotator fitting (annotator/fit): one PSO fit of 64 particles x 30 generations at 320x240
-// (issue 5 goal: <= 0.5 s per frame on two cores), a tracked frame's 32 x 15 fit, the objective of
+// (goal: <= 0.5 s per frame on two cores), a tracked frame's 32 x 15 fit, the objective of
 // one hypothesis at full and reduced resolution, and IK from exact 3D joints.
 //   build/release/bench/bench_fit
 #include <benchmark/benchmark.h>

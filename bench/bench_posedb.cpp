@@ -1,5 +1,5 @@
 // Pose database (generator/posedb): building 65,536 poses and exact masked kNN queries under a
-// similarity transform (issue 5 goals: build <= 5 s, masked exact query <= 2 ms on two cores).
+// similarity transform (goals: build <= 5 s, masked exact query <= 2 ms on two cores).
 //   build/release/bench/bench_posedb
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>

@@ -1,5 +1,5 @@
 #pragma once
-// One interface for every pose estimator (issue 7 "Estimators"): a depth frame and its camera in,
+// One interface for every pose estimator (docs/estimators.md): a depth frame and its camera in,
 // the 21 canonical joints (render/hand/skeleton.h order) with a confidence each out. Baselines,
 // the segmentation-gated live runner and the evaluation all talk to estimators through this.
 #include <Eigen/Core>

@@ -28,7 +28,7 @@ foreach(module core render generator estimator annotator)
   endforeach()
 endforeach()
 
-# The annotator's web server (issue 6): the load generator runs as a second process against a
+# The annotator's web server (docs/annotator.md): the load generator runs as a second process against a
 # server the test starts (tests/annotator/web_server_test.cpp), and the browser test drives
 # Debian's Chromium with Playwright (tests/web/run.sh installs playwright-core with npm ci).
 add_executable(web_load ${CMAKE_CURRENT_SOURCE_DIR}/web/load_frames.cpp)

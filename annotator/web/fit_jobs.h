@@ -1,5 +1,5 @@
 #pragma once
-// The annotator's fit worker (issue 6 "Fit" and "Track forward"): one background thread runs the
+// The annotator's fit worker (docs/annotator.md "Fit" and "Track forward"): one background thread runs the
 // engine (annotator/track/frame_annotator.h, the same per-frame fit as `handforge annotate fit`) so
 // the HTTP threads stay free to serve frames while a fit takes its ~2 s. Jobs run one at a time in
 // submission order; the page polls a job's status.

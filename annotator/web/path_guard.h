@@ -1,5 +1,5 @@
 #pragma once
-// Request path safety of the annotator's web server (issue 6 "Server tests"): every file the server
+// Request path safety of the annotator's web server (docs/annotator.md, browser UI): every file the server
 // reads on behalf of a request is named relative to the dataset folder and must stay inside it.
 // Refused: absolute paths, any ".." component, empty components beyond a trailing slash, NUL or
 // backslash characters, and paths whose resolution (following every symlink) leaves the dataset's

@@ -1,5 +1,5 @@
 #pragma once
-// The "mean pose" reference of issue 7: every frame gets the training set's mean joint offsets
+// The "mean pose" reference (docs/estimators.md): every frame gets the training set's mean joint offsets
 // from the hand centroid, placed at the frame's own centroid. A forest that does not beat it by a
 // wide margin has learnt nothing from the depth image beyond where the hand is.
 #include <array>

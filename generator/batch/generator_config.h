@@ -1,5 +1,5 @@
 #pragma once
-// A generator config file (issue 4 "Batch engine"; examples in assets/configs/): everything that
+// A generator config file (docs/formats.md; examples in assets/configs/): everything that
 // defines the frames of a run. The dataset's bytes are a function of this config only, so it is
 // stored complete in dataset.json and its fingerprint identifies the run.
 //   {"count": 1000,                      frames in the run, >= 0

@@ -1,6 +1,6 @@
 #pragma once
 // POSIX ustar archives (IEEE Std 1003.1-1988 "ustar Interchange Format"), written by hand for the
-// WebDataset layout (issue 4): each member is a 512-byte header (name, mode 0644, uid / gid 0,
+// WebDataset layout (docs/formats.md): each member is a 512-byte header (name, mode 0644, uid / gid 0,
 // size in octal, mtime 0, checksum, type '0', magic "ustar\0" version "00") followed by the data,
 // padded with zeros to a multiple of 512 bytes; the archive ends with two zero blocks. Fixed
 // metadata makes the bytes a function of the member names and contents only (deterministic runs).

@@ -1,5 +1,5 @@
 #pragma once
-// Building a pose database from a pose sampler (issue 5 "Pose database"; thesis §4.1.1 step 1,
+// Building a pose database from a pose sampler (docs/annotator.md "Pose database"; thesis §4.1.1 step 1,
 // §5.4.3): pose i is sample_pose(sampler, seed, i) -- collision-free, within the joint limits --
 // posed by forward kinematics with the reference shape (or a sampled one) and stored in the
 // canonical wrist frame. Parallel over poses (TBB); the database is the same for a seed at any

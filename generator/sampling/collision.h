@@ -1,6 +1,6 @@
 #pragma once
-// Self-intersection test of a posed hand (issue 4: "fingers passing through each other or the
-// palm"), on a capsule model of the skeleton.
+// Self-intersection test of a posed hand (DESIGN.md §6: fingers passing through each other or
+// the palm), on a capsule model of the skeleton.
 //
 // Model (right-hand wrist frame; a left hand is tested as its mirror image, which has the same
 // distances):

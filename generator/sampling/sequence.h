@@ -1,5 +1,5 @@
 #pragma once
-// Sequences (issue 4 `--sequence`): smooth trajectories of articulation, viewpoint and position
+// Sequences (`generate --sequence`): smooth trajectories of articulation, viewpoint and position
 // between random keyframes at a frame rate, the test material for tracking. Frame f of sequence s
 // (run frame i = s * frames + f) is computed from (seed, i) alone: keyframes derive from
 // (seed, s, keyframe index), so shards and resumed runs agree.

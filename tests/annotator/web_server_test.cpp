@@ -1,4 +1,4 @@
-// The annotator's web server (issue 6 "Server tests"): requests outside the dataset are refused,
+// The annotator's web server (docs/annotator.md, browser UI): requests outside the dataset are refused,
 // malformed or oversized requests get 4xx and the server keeps serving, versioned saves refuse a
 // stale save with a clear message, saves persist across a restart in the engine's formats, fits run
 // in the background while frames stay fast, and a second process fetching 1,000 frames/s for 10 s

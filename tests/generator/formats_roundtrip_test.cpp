@@ -1,4 +1,4 @@
-// Export -> import round trips of the public layouts (issue 4 "Must show"): depth exact (whole mm),
+// Export -> import round trips of the public layouts (docs/formats.md): depth exact (whole mm),
 // joints exact to the formats' float precision, and export(import(x)) == x byte for byte.
 #include <gtest/gtest.h>
 

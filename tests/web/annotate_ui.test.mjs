@@ -1,4 +1,4 @@
-// End-to-end test of the annotator's browser UI (issue 6 "Must show"): Playwright (playwright-core
+// End-to-end test of the annotator's browser UI (docs/annotator.md): Playwright (playwright-core
 // from npm) drives Debian's Chromium headless against `handforge annotate serve`.
 //   node annotate_ui.test.mjs HANDFORGE_BINARY WORK_DIR [--screenshots DIR]
 // A synthetic 3-frame sequence and a small pose database are generated in WORK_DIR; every joint of

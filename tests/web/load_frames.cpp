@@ -1,4 +1,4 @@
-// Load generator for `handforge annotate serve` (issue 6 "Server tests"): fetches frames' depth at a
+// Load generator for `handforge annotate serve` (docs/PERFORMANCE.md, web server): fetches frames' depth at a
 // fixed request rate from its own process, over loopback, and reports errors and latency
 // percentiles as one JSON line.
 //   web_load --host 127.0.0.1 --port P --frames ID,ID,... [--rate 1000] [--seconds 10]
