@@ -6,11 +6,13 @@
 #include "apps/verb.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "core/shard.h"
 #include "estimator/baselines/holistic_forest.h"
 #include "estimator/baselines/mean_pose.h"
 #include "estimator/baselines/patch_forest.h"
 #include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/lrf/ltm_picture.h"
+#include "estimator/model_file/model_shard.h"
 #include "estimator/segmentation/segmentation_forest.h"
 #include "estimator/training/heldout_error.h"
 #include "estimator/training/training_frames.h"
@@ -37,6 +39,7 @@ struct TrainArgs {
   bool no_error_regressor = false, all_frames_every_stage = false, refine_parts = false;
   int threads = 0;
   uint64_t seed = 0;
+  std::string shard;  // "K/N": grow only that shard of the trees (core/shard.h)
   bool quiet = false;
 };
 
@@ -52,6 +55,21 @@ void apply(const TrainArgs& a, ForestOptions& f) {
   f.threads = a.threads;
   f.seed = a.seed;
   f.progress = !a.quiet;
+  if (!a.shard.empty()) f.shard = parse_shard(a.shard);
+}
+
+std::string shard_note(const TrainArgs& a) {
+  return a.shard.empty() ? "" : " (model shard " + parse_shard(a.shard).text() + ": join the shards with handforge model merge)";
+}
+
+// The model file, or with --shard the model shard `handforge model merge` joins
+// (estimator/model_file/model_shard.h).
+template <class Model>
+void save(const Model& m, const std::string& kind, const ShardSpec& shard, int trees, const std::string& out) {
+  if (shard.whole())
+    m.save(out);
+  else
+    write_model_shard(out, kind, m.encode(), m.forest(), shard, trees);
 }
 
 void print_forest(const std::string& what, const ForestSummary& s, double read_seconds, size_t frames,
@@ -67,6 +85,8 @@ void print_forest(const std::string& what, const ForestSummary& s, double read_s
 }
 
 void run(const TrainArgs& a) {
+  if (!a.shard.empty() && !a.validate.empty())
+    throw Error("--validate needs the whole model, not a --shard: validate the merged model with handforge eval");
   TrainingFrameOptions fo;
   fo.depth = parse_depth_source(a.depth);
   fo.max_frames = a.frames;
@@ -80,10 +100,10 @@ void run(const TrainArgs& a) {
     o.validate();
     SegmentationTrainingSummary s;
     const auto m = train_segmentation(TrainingFrames(a.data, fo), o, &s);
-    m->save(a.out);
+    save(*m, "segmentation", o.forest.shard, o.forest.trees, a.out);
     if (!a.quiet) {
       print_forest("segmentation forest", s.forest, s.read_seconds, s.frames, s.skipped);
-      std::printf("wrote %s\n", a.out.c_str());
+      std::printf("wrote %s%s\n", a.out.c_str(), shard_note(a).c_str());
     }
     if (!a.validate.empty()) {
       TrainingFrameOptions vo;
@@ -104,7 +124,7 @@ void run(const TrainArgs& a) {
     o.validate();
     HolisticSummary s;
     auto m = train_holistic(TrainingFrames(a.data, fo), o, &s);
-    m->save(a.out);
+    save(*m, m->kind(), o.forest.shard, o.forest.trees, a.out);
     if (!a.quiet) print_forest("holistic forest", s.forest, s.read_seconds, s.frames, s.skipped);
     model = std::move(m);
   } else if (a.kind == "patch") {
@@ -120,7 +140,7 @@ void run(const TrainArgs& a) {
     o.validate();
     PatchSummary s;
     auto m = train_patch(TrainingFrames(a.data, fo), o, &s);
-    m->save(a.out);
+    save(*m, m->kind(), o.forest.shard, o.forest.trees, a.out);
     if (!a.quiet) print_forest("patch forest", s.forest, s.read_seconds, s.frames, s.skipped);
     model = std::move(m);
   } else if (a.kind == "lrf") {
@@ -152,10 +172,11 @@ void run(const TrainArgs& a) {
     o.threads = a.threads;
     o.seed = a.seed;
     o.progress = !a.quiet;
+    if (!a.shard.empty()) o.shard = parse_shard(a.shard);
     o.validate();
     LrfSummary s;
     auto m = train_lrf(TrainingFrames(a.data, fo), o, &s);
-    m->save(a.out);
+    save(*m, m->kind(), o.shard, o.trees, a.out);
     const std::string picture = a.out + ".ltm.png";
     write_latent_tree_png(picture, m->latent_tree(), m->geodesic_distances(), o.parts,
                           std::string("LTM (") + lrf_topology_name(o.topology) + "), geodesic distance matrix (eq. 6.2)");
@@ -169,6 +190,7 @@ void run(const TrainArgs& a) {
                   s.threads, picture.c_str());
     model = std::move(m);
   } else if (a.kind == "mean-pose") {
+    if (!a.shard.empty()) throw Error("--shard applies to forests (holistic, patch, lrf, segmentation), not mean-pose");
     MeanPoseSummary s;
     auto m = train_mean_pose(TrainingFrames(a.data, fo), &s);
     m->save(a.out);
@@ -177,7 +199,7 @@ void run(const TrainArgs& a) {
   } else {
     throw Error("--kind " + a.kind + ": expected holistic, patch, lrf, segmentation or mean-pose");
   }
-  if (!a.quiet) std::printf("wrote %s\n", a.out.c_str());
+  if (!a.quiet) std::printf("wrote %s%s\n", a.out.c_str(), shard_note(a).c_str());
   if (!a.validate.empty()) {
     TrainingFrameOptions vo;
     vo.depth = fo.depth;
@@ -264,6 +286,10 @@ const Verb train_verb("train", [](CLI::App& app) {
   cmd->add_option("--threads", a->threads, "Worker threads, 0 = all cores (the model does not depend on it)")
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "Training seed")->capture_default_str();
+  cmd->add_option("--shard", a->shard,
+                  "K/N (K 0-based): grow only trees [floor(T K / N), floor(T (K + 1) / N)) and write them as a model "
+                  "shard; handforge model merge joins the N shards into the file one run writes, byte for byte "
+                  "(docs/distributed.md)");
   cmd->add_option("--out", a->out, "Model file to write (atomically)")->required();
   cmd->add_option("--validate", a->validate,
                   "Held-out dataset (same --depth): print the mean and mean-max joint error (pose kinds) or the pixel accuracy "

@@ -20,6 +20,7 @@ namespace handforge::estimator {
 void ForestOptions::validate() const {
   if (trees < 1 || trees > 1024) throw Error("trees " + std::to_string(trees) + ", expected 1..1024");
   if (threads < 0) throw Error("threads " + std::to_string(threads) + ", expected >= 0 (0 = all cores)");
+  shard.validate(static_cast<uint64_t>(trees), "tree");
   tree.validate();
 }
 
@@ -35,13 +36,14 @@ Forest train_forest(const TrainingSet& data, const QualityFunction& quality, con
   // Progress in tree levels: every tree reports each level it finishes, and its remaining levels
   // when it stops early.
   const uint64_t levels = static_cast<uint64_t>(o.tree.max_depth) + 1;
-  Progress progress(o.progress_label, levels * o.trees, 0, o.progress);
+  const int first = static_cast<int>(o.shard.first(o.trees)), end = static_cast<int>(o.shard.end(o.trees));
+  Progress progress(o.progress_label, levels * (end - first), 0, o.progress);
 
   Forest forest;
-  forest.trees.resize(o.trees);
+  forest.trees.resize(end - first);
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, o.trees, 1), [&](const tbb::blocked_range<int>& r) {
+    tbb::parallel_for(tbb::blocked_range<int>(first, end, 1), [&](const tbb::blocked_range<int>& r) {
       for (int t = r.begin(); t != r.end(); ++t) {
         const uint64_t tree_seed = generator::frame_seed(o.seed, static_cast<uint64_t>(t), 3);
         std::vector<uint32_t> all(n);
@@ -55,7 +57,7 @@ Forest train_forest(const TrainingSet& data, const QualityFunction& quality, con
           std::sort(mine.begin(), mine.end());
         }
         uint64_t reported = 0;
-        forest.trees[t] = train_tree(data, std::move(mine), quality, leaf_model, o.tree, tree_seed, [&](int) {
+        forest.trees[t - first] = train_tree(data, std::move(mine), quality, leaf_model, o.tree, tree_seed, [&](int) {
           progress.add();
           ++reported;
         });
@@ -67,7 +69,7 @@ Forest train_forest(const TrainingSet& data, const QualityFunction& quality, con
 
   if (summary) {
     const Forest::Shape s = forest.shape();
-    summary->trees = o.trees;
+    summary->trees = end - first;
     summary->threads = threads;
     summary->samples = n;
     summary->samples_per_tree = per_tree;

@@ -100,6 +100,7 @@ LrfTopologyPoints LrfOptions::topology_points_used() const {
 
 void LrfOptions::validate() const {
   if (trees < 1 || trees > 1024) throw Error("trees " + std::to_string(trees) + ", expected 1..1024");
+  shard.validate(static_cast<uint64_t>(trees), "tree");
   if (threads < 0) throw Error("threads " + std::to_string(threads) + ", expected >= 0 (0 = all cores)");
   check_part_set(parts);
   if (topology_points_used() == LrfTopologyPoints::kPhalanges && parts != "thesis16")

@@ -30,6 +30,7 @@
 
 #include <Eigen/Core>
 
+#include "core/shard.h"
 #include "estimator/estimator.h"
 #include "estimator/forest/forest.h"
 #include "estimator/forest/split_search.h"
@@ -59,6 +60,7 @@ struct LrfOptions {
   int threads = 0;                 // 0 = all cores; the model does not depend on it
   bool progress = false;
   size_t frames_per_tree = 0;      // reservoir sample of the frames per tree (0 = all)
+  ShardSpec shard;                 // grow only this shard's trees (forest_trainer.h)
   LrfTopology topology = LrfTopology::kGeodesic;
   uint64_t topology_seed = 1;      // random topology: its seed
   // nullopt: the bones' centres for thesis16, the parts themselves otherwise (topology_points_used()).

@@ -325,12 +325,14 @@ std::unique_ptr<LatentRegressionForest> train_lrf(const TrainingFrames& frames, 
   const size_t n = data.images.size();
   const size_t per_tree = o.frames_per_tree == 0 || o.frames_per_tree >= n ? n : o.frames_per_tree;
 
+  // Only this shard's trees (all by default): tree t depends on (seed, t) alone.
+  const int first = static_cast<int>(o.shard.first(o.trees)), end = static_cast<int>(o.shard.end(o.trees));
   Forest forest;
-  forest.trees.resize(o.trees);
-  Progress progress("train lrf", static_cast<uint64_t>(o.trees), 0, o.progress);
+  forest.trees.resize(end - first);
+  Progress progress("train lrf", static_cast<uint64_t>(end - first), 0, o.progress);
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    for (int t = 0; t < o.trees; ++t) {
+    for (int t = first; t < end; ++t) {
       const uint64_t tree_seed = generator::frame_seed(o.seed, static_cast<uint64_t>(t), 3);
       std::vector<uint32_t> all(n);
       std::iota(all.begin(), all.end(), 0u);
@@ -338,7 +340,7 @@ std::unique_ptr<LatentRegressionForest> train_lrf(const TrainingFrames& frames, 
       std::vector<uint32_t> mine = per_tree == n ? all : reservoir_sample(all, per_tree, rng);
       // A random order: the stage subsets are every stages-th frame of it (disjoint, random).
       for (size_t i = mine.size(); i > 1; --i) std::swap(mine[i - 1], mine[rng.below(i)]);
-      forest.trees[t] = TreeGrower(data, centroid_z, camera, ltm, o, tree_seed).grow(mine).depth_first();
+      forest.trees[t - first] = TreeGrower(data, centroid_z, camera, ltm, o, tree_seed).grow(mine).depth_first();
       progress.add();
     }
   });

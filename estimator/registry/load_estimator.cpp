@@ -7,6 +7,7 @@
 #include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/model_file/binary_reader.h"
 #include "estimator/model_file/model_file.h"
+#include "estimator/model_file/model_shard.h"
 
 namespace handforge::estimator {
 
@@ -42,6 +43,7 @@ std::unique_ptr<Estimator> load_estimator(const std::string& path) {
       BinaryReader r(file.payload, path);
       return e.decode(r);
     }
+  refuse_model_shard(path, file.kind);
   if (file.kind == "segmentation")
     throw Error(path + ": a segmentation model, not a pose estimator (load it with load_segmenter)");
   std::string known;

@@ -16,6 +16,7 @@
 #include "estimator/model_file/binary_writer.h"
 #include "estimator/model_file/forest_codec.h"
 #include "estimator/model_file/model_file.h"
+#include "estimator/model_file/model_shard.h"
 #include "estimator/training/label_segmentation.h"
 #include "generator/frame_seed.h"
 
@@ -116,6 +117,7 @@ void HandSegmenter::save(const std::string& path) const { write_model_file(path,
 
 std::unique_ptr<HandSegmenter> load_segmenter(const std::string& path) {
   const ModelFile file = read_model_file(path);
+  refuse_model_shard(path, file.kind);
   if (file.kind != "segmentation")
     throw Error(path + ": model kind \"" + file.kind + "\", expected a segmentation model (handforge train --kind segmentation)");
   BinaryReader r(file.payload, path);

@@ -6,7 +6,6 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
-#include <regex>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -15,26 +14,6 @@
 #include "render/hand/default_model.h"
 
 namespace handforge::generator {
-
-namespace {
-// floor(frames * k / n) without overflow: frames = q n + r, and r k < n^2 fits in 64 bits.
-uint64_t split_point(uint64_t frames, uint64_t k, uint64_t n) {
-  return frames / n * k + frames % n * k / n;
-}
-}  // namespace
-
-uint64_t ShardSpec::first(uint64_t frames) const { return split_point(frames, index, count); }
-uint64_t ShardSpec::end(uint64_t frames) const { return split_point(frames, index + 1, count); }
-
-ShardSpec parse_shard(const std::string& text) {
-  static const std::regex pattern(R"(^\s*(\d{1,9})\s*/\s*(\d{1,9})\s*$)");
-  std::smatch m;
-  const std::string expected = ": expected K/N with 0 <= K < N (K is 0-based, e.g. 0/4 .. 3/4)";
-  if (!std::regex_match(text, m, pattern)) throw Error("--shard '" + text + "'" + expected);
-  ShardSpec s{std::stoi(m[1]), std::stoi(m[2])};
-  if (s.count < 1 || s.index >= s.count) throw Error("--shard '" + text + "'" + expected);
-  return s;
-}
 
 void GenerateOptions::validate() const {
   if (out.empty()) throw Error("--out: missing, expected an output folder");

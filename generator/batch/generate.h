@@ -16,21 +16,11 @@
 #include <optional>
 #include <string>
 
+#include "core/shard.h"
 #include "generator/batch/generator_config.h"
 #include "generator/dataset/dataset_info.h"
 
 namespace handforge::generator {
-
-struct ShardSpec {
-  int index = 0;  // K, 0-based
-  int count = 1;  // N >= 1
-  bool operator==(const ShardSpec&) const = default;
-  // Frames [first, end) of this shard of a run of `frames` frames.
-  uint64_t first(uint64_t frames) const;
-  uint64_t end(uint64_t frames) const;
-};
-// Parses "K/N"; throws Error "--shard 'x': expected K/N with 0 <= K < N (K is 0-based)".
-ShardSpec parse_shard(const std::string& text);
 
 struct GenerateOptions {
   // The config: read from config_path when set, else `config` (defaults when neither).
