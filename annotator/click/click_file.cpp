@@ -7,6 +7,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_lines.h"
 #include "generator/dataset/dataset_frame.h"
 
 namespace handforge::annotator {
@@ -44,27 +45,7 @@ double coordinate(const json& click, const char* key, const std::string& field, 
   return it->get<double>();
 }
 
-}  // namespace
-
-int FrameClicks::count() const {
-  int n = 0;
-  for (const auto& c : joints) n += c.has_value();
-  return n;
-}
-
-int FrameClicks::visible_count() const {
-  int n = 0;
-  for (const auto& c : joints) n += c && c->visible;
-  return n;
-}
-
-FrameClicks parse_clicks_line(const std::string& line, const std::string& where) {
-  json j;
-  try {
-    j = json::parse(line);
-  } catch (const json::parse_error& e) {
-    fail(where, std::string("not a JSON line (") + e.what() + ")");
-  }
+FrameClicks clicks_from_json(const json& j, const std::string& where) {
   if (!j.is_object()) fail(where, "expected a JSON object {\"frame\": ..., \"clicks\": [...]}");
   for (auto it = j.begin(); it != j.end(); ++it)
     if (it.key() != "frame" && it.key() != "clicks") fail(where, "unknown key '" + it.key() + "' (expected frame, clicks)");
@@ -98,6 +79,24 @@ FrameClicks parse_clicks_line(const std::string& line, const std::string& where)
   return out;
 }
 
+}  // namespace
+
+int FrameClicks::count() const {
+  int n = 0;
+  for (const auto& c : joints) n += c.has_value();
+  return n;
+}
+
+int FrameClicks::visible_count() const {
+  int n = 0;
+  for (const auto& c : joints) n += c && c->visible;
+  return n;
+}
+
+FrameClicks parse_clicks_line(const std::string& line, const std::string& where) {
+  return clicks_from_json(parse_json_line(line, where), where);
+}
+
 std::string clicks_line(const FrameClicks& clicks) {
   json a = json::array();
   for (int j = 0; j < render::kJointCount; ++j)
@@ -108,19 +107,13 @@ std::string clicks_line(const FrameClicks& clicks) {
 }
 
 std::vector<FrameClicks> read_clicks_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot read the clicks file");
   std::vector<FrameClicks> frames;
   std::set<std::string> seen;
-  std::string line;
-  for (uint64_t n = 1; std::getline(in, line); ++n) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::string where = path + ":" + std::to_string(n);
-    FrameClicks f = parse_clicks_line(line, where);
-    if (!seen.insert(f.frame).second) fail(where, "frame " + f.frame + ": appears on an earlier line too");
+  for (JsonLinesReader in(path, "the clicks file", BlankLines::kSkip); in.next();) {
+    FrameClicks f = clicks_from_json(in.value(), in.where());
+    if (!seen.insert(f.frame).second) fail(in.where(), "frame " + f.frame + ": appears on an earlier line too");
     frames.push_back(std::move(f));
   }
-  if (in.bad()) throw Error(path + ": read error");
   return frames;
 }
 

@@ -1,9 +1,9 @@
 #include "annotator/track/annotation_record.h"
 
 #include <cmath>
-#include <fstream>
 
 #include "core/error.h"
+#include "core/json_lines.h"
 #include "render/hand/pose_io.h"
 
 namespace handforge::annotator {
@@ -145,21 +145,9 @@ AnnotationRecord record_from_json(const json& j, const std::string& where) {
 }
 
 std::vector<AnnotationRecord> read_annotations(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot read the annotations file");
   std::vector<AnnotationRecord> out;
-  std::string line;
-  for (uint64_t n = 1; std::getline(in, line); ++n) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::string where = path + ":" + std::to_string(n);
-    json j;
-    try {
-      j = json::parse(line);
-    } catch (const json::parse_error& e) {
-      fail(where, std::string("not a JSON line (") + e.what() + ")");
-    }
-    out.push_back(record_from_json(j, where));
-  }
+  for (JsonLinesReader in(path, "the annotations file", BlankLines::kSkip); in.next();)
+    out.push_back(record_from_json(in.value(), in.where()));
   return out;
 }
 

@@ -6,31 +6,30 @@
 
 namespace handforge::generator {
 
-DatasetReader::DatasetReader(std::string dir) : dir_(std::move(dir)) {
-  const std::string info_path = dir_ + "/dataset.json";
+namespace {
+
+DatasetInfo read_native_info(const std::string& dir) {
+  const std::string info_path = dir + "/dataset.json";
   std::error_code ec;
   if (!std::filesystem::exists(info_path, ec))
     throw Error(info_path + ": no such file (not a finished handforge dataset)");
-  info_ = read_dataset_info(info_path);
-  if (info_.layout != DatasetLayout::kNative)
-    throw Error(info_path + ": layout " + std::string(layout_name(info_.layout)) +
+  DatasetInfo info = read_dataset_info(info_path);
+  if (info.layout != DatasetLayout::kNative)
+    throw Error(info_path + ": layout " + std::string(layout_name(info.layout)) +
                 ", expected native (read webdataset shards as tar files)");
-  in_.open(frames_path(), std::ios::binary);
-  if (!in_) throw Error(frames_path() + ": cannot open file");
+  return info;
 }
 
+}  // namespace
+
+DatasetReader::DatasetReader(std::string dir)
+    : dir_(std::move(dir)),
+      info_(read_native_info(dir_)),
+      frames_(frames_path(), "the frame records", BlankLines::kInvalid) {}
+
 bool DatasetReader::next(DatasetFrame& frame) {
-  std::string line;
-  if (!std::getline(in_, line)) return false;
-  ++line_;
-  const std::string source = frames_path() + ":" + std::to_string(line_);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(line);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error(source + ": invalid JSON (" + std::string(e.what()) + ")");
-  }
-  frame = frame_from_json(j, source);
+  if (!frames_.next()) return false;
+  frame = frame_from_json(frames_.value(), frames_.where());
   return true;
 }
 

@@ -3,9 +3,9 @@
 // frames.jsonl streamed one line at a time (memory does not grow with the frame count). Errors name
 // the file and line: "out/frames.jsonl:17: joints.uvd: expected 21 [x, y, z] triples".
 #include <cstdint>
-#include <fstream>
 #include <string>
 
+#include "core/json_lines.h"
 #include "generator/dataset/dataset_frame.h"
 #include "generator/dataset/dataset_info.h"
 
@@ -22,7 +22,7 @@ class DatasetReader {
   // Next frame of frames.jsonl; false at the end of the file.
   bool next(DatasetFrame& frame);
   // 1-based number of the line next() returned last.
-  uint64_t line() const { return line_; }
+  uint64_t line() const { return frames_.line(); }
   // Absolute path of a file named in a frame record.
   std::string path(const std::string& relative) const { return dir_ + "/" + relative; }
   std::string frames_path() const { return dir_ + "/frames.jsonl"; }
@@ -30,8 +30,7 @@ class DatasetReader {
  private:
   std::string dir_;
   DatasetInfo info_;
-  std::ifstream in_;
-  uint64_t line_ = 0;
+  JsonLinesReader frames_;
 };
 
 }  // namespace handforge::generator

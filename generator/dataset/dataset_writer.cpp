@@ -1,12 +1,13 @@
 #include "generator/dataset/dataset_writer.h"
-#include "core/atomic_file.h"
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_lines.h"
 #include "generator/dataset/tar_archive.h"
 #include "render/hand/pose_io.h"
 #include "render/image/image_io.h"
@@ -208,15 +209,8 @@ void DatasetWriter::finish_native(DatasetCounts& counts) const {
       const std::string record_path = part(frame_id(i) + ".json");
       std::string line = read_bytes(record_path);
       while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-      if (!counted(i)) {  // kept from an interrupted run
-        json j;
-        try {
-          j = json::parse(line);
-        } catch (const json::parse_error& e) {
-          throw Error(record_path + ": invalid JSON (" + std::string(e.what()) + ")");
-        }
-        counts.add(frame_from_json(j, record_path));
-      }
+      if (!counted(i))  // kept from an interrupted run
+        counts.add(frame_from_json(parse_json_line(line, record_path), record_path));
       out << line << '\n';
     }
     if (!out.flush()) throw Error(path + ": write failed (disk full?)");
@@ -232,7 +226,7 @@ void DatasetWriter::finish_webdataset(DatasetCounts& counts) const {
     for (uint64_t i = std::max(info_.first(), t * per); i < std::min(info_.end(), (t + 1) * per); ++i) {
       const std::string id = frame_id(i);
       const std::string record = read_bytes(part(id + ".json"));
-      const DatasetFrame frame = frame_from_json(json::parse(record), part(id + ".json"));
+      const DatasetFrame frame = frame_from_json(parse_json_line(record, part(id + ".json")), part(id + ".json"));
       if (!counted(i)) counts.add(frame);  // kept from an interrupted run
       tar.add(frame.files.depth, read_bytes(part(frame.files.depth)));
       if (frame.files.depth_noisy) tar.add(*frame.files.depth_noisy, read_bytes(part(*frame.files.depth_noisy)));

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numbers>
 
 #include "core/error.h"
+#include "core/json_lines.h"
 #include "core/units.h"
 #include "generator/sampling/range.h"
 #include "render/hand/joint_limits.h"
@@ -109,24 +109,11 @@ class ListSampler final : public PoseSampler {
  public:
   explicit ListSampler(const PoseSamplerOptions& o) {
     const std::string& path = o.sampler;
-    std::ifstream in(path);
-    if (!in) throw Error(path + ": cannot open the pose list (expected a JSONL file of poses)");
-    std::string line;
-    int number = 0;
-    while (std::getline(in, line)) {
-      ++number;
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank lines
-      const std::string source = path + ":" + std::to_string(number);
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(line);
-      } catch (const nlohmann::json::exception& e) {
-        throw Error(source + ": not valid JSON (" + std::string(e.what()) + ")");
-      }
-      HandPose pose = pose_from_json(j, source);
+    for (JsonLinesReader in(path, "the pose list (expected a JSONL file of poses)", BlankLines::kSkip); in.next();) {
+      HandPose pose = pose_from_json(in.value(), in.where());
       pose.translation.setZero();
       pose.rotation.setIdentity();
-      require_within_limits(pose, source, limit_options(o));
+      require_within_limits(pose, in.where(), limit_options(o));
       poses_.push_back(pose);
     }
     if (poses_.empty()) throw Error(path + ": no poses in the list, expected one pose JSON per line");
