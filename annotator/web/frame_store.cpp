@@ -7,6 +7,7 @@
 
 #include "annotator/click/click_observation.h"
 #include "core/atomic_file.h"
+#include "core/json_lines.h"
 #include "generator/dataset/dataset_reader.h"
 #include "render/image/image_io.h"
 
@@ -33,6 +34,13 @@ FrameClicks clicks_from_array(const std::string& frame, const json& array, const
   FrameClicks c = parse_clicks_line(json{{"frame", frame}, {"clicks", array}}.dump(), where);
   c.where = where;
   return c;
+}
+
+// The dataset's frames, and its dataset.json into `info`.
+generator::DatasetIndex read_dataset(const std::string& data, generator::DatasetInfo& info) {
+  generator::DatasetReader reader(data);
+  info = reader.info();
+  return generator::DatasetIndex(reader);
 }
 
 }  // namespace
@@ -66,15 +74,13 @@ json FrameState::to_json() const {
           {"silhouette", has_silhouette}};
 }
 
-FrameStore::FrameStore(const std::string& data) : data_(data) {
-  generator::DatasetReader reader(data);
-  info_ = reader.info();
-  for (generator::DatasetFrame f; reader.next(f);) {
+FrameStore::FrameStore(const std::string& data) : data_(data), index_(read_dataset(data, info_)) {
+  for (const generator::DatasetFrame& f : index_.frames()) {
     order_.push_back(f.id);
     FrameState s;
     s.frame = f;
     s.clicks.frame = f.id;
-    frames_.emplace(f.id, std::move(s));
+    states_.push_back(std::move(s));
   }
   if (order_.empty()) fail(data + "/frames.jsonl", "no frames; expected a dataset with at least one frame");
   folder_ = data + "/annotate";
@@ -88,40 +94,31 @@ void FrameStore::load() {
   // Earlier engine files first, then the frame commit records (newer) over them.
   if (fs::exists(clicks_path()))
     for (auto& c : read_clicks_file(clicks_path()))
-      if (auto it = frames_.find(c.frame); it != frames_.end()) it->second.clicks = c;
+      if (const auto pos = index_.find(c.frame)) states_[*pos].clicks = c;
   if (fs::exists(annotations_path()))
     for (auto& r : read_annotations(annotations_path()))
-      if (auto it = frames_.find(r.frame); it != frames_.end()) it->second.record = r;
+      if (const auto pos = index_.find(r.frame)) states_[*pos].record = r;
   for (const auto& entry : fs::directory_iterator(folder_ + "/frames")) {
     const std::string path = entry.path().string();
     if (entry.path().extension() != ".json") continue;  // *.tmp of an interrupted write
-    json j;
-    try {
-      j = json::parse(read_text(path));
-    } catch (const json::parse_error& e) {
-      fail(path, std::string("not JSON (") + e.what() + ")");
-    }
+    const json j = parse_json_line(read_text(path), path);
     if (!j.is_object() || !j.contains("frame") || !j["frame"].is_string())
       fail(path, "frame", "expected the frame id string");
-    auto it = frames_.find(j["frame"].get<std::string>());
-    if (it == frames_.end()) continue;  // a frame of another dataset version: left alone
-    FrameState& s = it->second;
+    const auto pos = index_.find(j["frame"].get<std::string>());
+    if (!pos) continue;  // a frame of another dataset version: left alone
+    FrameState& s = states_[*pos];
     s.version = j.value("version", uint64_t{0});
     s.accepted = j.value("accepted", false);
     s.clicks = clicks_from_array(s.frame.id, j.value("clicks", json::array()), path);
     s.record.reset();
     if (j.contains("annotation") && !j["annotation"].is_null()) s.record = record_from_json(j["annotation"], path);
   }
-  for (auto& [id, s] : frames_) s.has_silhouette = fs::exists(silhouette_path(id));
+  for (FrameState& s : states_) s.has_silhouette = fs::exists(silhouette_path(s.frame.id));
   write_aggregates();
 }
 
-FrameState& FrameStore::at(const std::string& id) {
-  auto it = frames_.find(id);
-  if (it == frames_.end()) throw UnknownFrame("frame '" + id + "': not in the dataset " + data_);
-  return it->second;
-}
-const FrameState& FrameStore::at(const std::string& id) const { return const_cast<FrameStore*>(this)->at(id); }
+FrameState& FrameStore::at(const std::string& id) { return states_[index_.position(id, "")]; }
+const FrameState& FrameStore::at(const std::string& id) const { return states_[index_.position(id, "")]; }
 
 FrameState FrameStore::get(const std::string& id) const {
   std::shared_lock lock(mutex_);
@@ -132,11 +129,10 @@ json FrameStore::list() const {
   std::shared_lock lock(mutex_);
   json frames = json::array();
   std::map<std::string, int> counts{{"new", 0}, {"clicked", 0}, {"fitted", 0}, {"flagged", 0}, {"accepted", 0}};
-  for (const auto& id : order_) {
-    const FrameState& s = frames_.at(id);
+  for (const FrameState& s : states_) {
     const char* st = status_name(s.status());
     counts[st]++;
-    frames.push_back({{"id", id}, {"index", s.frame.index}, {"sequence", s.frame.sequence}, {"status", st},
+    frames.push_back({{"id", s.frame.id}, {"index", s.frame.index}, {"sequence", s.frame.sequence}, {"status", st},
                       {"version", s.version}});
   }
   return {{"frames", frames}, {"counts", counts}, {"total", order_.size()}};
@@ -147,9 +143,9 @@ std::vector<std::string> FrameStore::following(const std::string& id) const {
   const int64_t seq = at(id).frame.sequence;
   std::vector<std::string> out;
   bool after = false;
-  for (const auto& f : order_) {
-    if (after && frames_.at(f).frame.sequence == seq) out.push_back(f);
-    if (f == id) after = true;
+  for (const FrameState& s : states_) {
+    if (after && s.frame.sequence == seq) out.push_back(s.frame.id);
+    if (s.frame.id == id) after = true;
   }
   return out;
 }
@@ -229,7 +225,7 @@ void FrameStore::persist(const FrameState& s) {
                   {"annotation", s.record ? record_to_json(*s.record) : json()}};
   write_file_atomic(folder_ + "/frames/" + s.frame.id + ".json", j.dump() + "\n");
   // The aggregates must show the new state: the caller assigns it after this returns, so swap in.
-  FrameState& live = frames_.at(s.frame.id);
+  FrameState& live = at(s.frame.id);
   FrameState old = live;
   live = s;
   try {
@@ -242,8 +238,7 @@ void FrameStore::persist(const FrameState& s) {
 
 void FrameStore::write_aggregates() {
   std::string clicks, annotations;
-  for (const auto& id : order_) {
-    const FrameState& s = frames_.at(id);
+  for (const FrameState& s : states_) {
     if (s.clicks.count() > 0) clicks += clicks_line(s.clicks) + "\n";
     if (s.record) annotations += record_to_json(*s.record).dump() + "\n";
   }

@@ -20,7 +20,6 @@
 // frame's current one is refused (StaleVersion), so two people (or two tabs) saving the same frame
 // cannot silently overwrite each other. Thread-safe: readers share, writers exclude.
 #include <cstdint>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <shared_mutex>
@@ -33,6 +32,7 @@
 #include "annotator/track/annotation_record.h"
 #include "core/error.h"
 #include "generator/dataset/dataset_frame.h"
+#include "generator/dataset/dataset_index.h"
 #include "generator/dataset/dataset_info.h"
 
 namespace handforge::annotator::web {
@@ -43,10 +43,7 @@ class StaleVersion : public Error {
   using Error::Error;
 };
 // A request naming no frame of the dataset (HTTP 404).
-class UnknownFrame : public Error {
- public:
-  using Error::Error;
-};
+using UnknownFrame = generator::FrameNotInDataset;
 // A request the frame's state does not allow (HTTP 409), e.g. accepting an unfitted frame.
 class Conflict : public Error {
  public:
@@ -115,8 +112,9 @@ class FrameStore {
 
   std::string data_, folder_;
   generator::DatasetInfo info_;
-  std::vector<std::string> order_;
-  std::map<std::string, FrameState> frames_;
+  generator::DatasetIndex index_;
+  std::vector<std::string> order_;   // frame ids in dataset order
+  std::vector<FrameState> states_;   // by position in index_
   mutable std::shared_mutex mutex_;
 };
 
