@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "annotator/track/annotation_record.h"
 #include "core/error.h"
+#include "generator/dataset/dataset_index.h"
 #include "generator/dataset/dataset_reader.h"
 #include "generator/report/plot.h"
 #include "generator/report/text_file.h"
@@ -44,57 +44,24 @@ std::string fmt(const std::optional<double>& v, int digits = 2, const std::strin
 
 json opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
-}  // namespace
-
-void ReportOptions::validate() const {
-  if (overlays < 0 || overlays > 1000) throw Error("--overlays " + std::to_string(overlays) + ": expected 0..1000");
-  if (!(bad_error_mm > 0.0)) throw Error("--bad-error-mm " + std::to_string(bad_error_mm) + ": expected > 0 mm");
-}
-
-std::string ReportSummary::brief_report() const {
-  std::ostringstream s;
-  s << frames << " annotated frames, " << flagged << " flagged, mean energy " << fmt(mean_energy);
-  if (with_truth)
-    s << "; against the dataset's joints (" << with_truth << " frames): mean error " << fmt(mean_error_mm, 2, " mm")
-      << ", occluded joints " << fmt(mean_occluded_error_mm, 2, " mm") << ", " << bad << " frames > 15 mm, flag recall "
-      << fmt(flag_recall, 3);
-  s << "\n  " << out << "/report.md";
-  return s.str();
-}
-
-ReportSummary write_annotation_report(const std::string& data_dir, const std::string& annotations,
-                                      const std::string& out_dir, const ReportOptions& o) {
-  o.validate();
-  generator::DatasetReader reader(data_dir);
-  const render::CameraIntrinsics camera = reader.info().camera;
-  std::vector<generator::DatasetFrame> frames;
-  for (generator::DatasetFrame f; reader.next(f);) frames.push_back(f);
-  std::map<std::string, size_t> position;
-  for (size_t i = 0; i < frames.size(); ++i) position[frames[i].id] = i;
-  const std::vector<AnnotationRecord> records = read_annotations(annotations);
-  if (records.empty()) throw Error(annotations + ": no annotation records");
-
-  std::vector<FrameRow> rows;
-  for (size_t i = 0; i < records.size(); ++i) {
-    auto it = position.find(records[i].frame);
-    if (it == position.end())
-      throw Error(annotations + ": frame " + records[i].frame + ": not in the dataset " + data_dir);
-    FrameRow row;
-    row.record = &records[i];
-    row.frame = &frames[it->second];
-    if (row.frame->joints) {
-      double sum = 0.0, occ = 0.0;
-      for (int j = 0; j < render::kJointCount; ++j) {
-        const double e = (records[i].xyz_m[j] - row.frame->joints->xyz_m[j]).norm() * 1000.0;
-        sum += e;
-        if (row.frame->joints->visible && !(*row.frame->joints->visible)[j]) occ += e, ++row.occluded;
-      }
-      row.error_mm = sum / render::kJointCount;
-      if (row.occluded) row.occluded_error_mm = occ / row.occluded;
-    }
-    rows.push_back(row);
+// A record beside its dataset frame, with its errors against the frame's joints where it has them.
+FrameRow frame_row(const AnnotationRecord& record, const generator::DatasetFrame& frame) {
+  FrameRow row;
+  row.record = &record;
+  row.frame = &frame;
+  if (!frame.joints) return row;
+  double sum = 0.0, occ = 0.0;
+  for (int j = 0; j < render::kJointCount; ++j) {
+    const double e = (record.xyz_m[j] - frame.joints->xyz_m[j]).norm() * 1000.0;
+    sum += e;
+    if (frame.joints->visible && !(*frame.joints->visible)[j]) occ += e, ++row.occluded;
   }
+  row.error_mm = sum / render::kJointCount;
+  if (row.occluded) row.occluded_error_mm = occ / row.occluded;
+  return row;
+}
 
+ReportSummary summarize(const std::vector<FrameRow>& rows, const std::string& out_dir, const ReportOptions& o) {
   ReportSummary s;
   s.out = out_dir;
   s.frames = rows.size();
@@ -118,9 +85,11 @@ ReportSummary write_annotation_report(const std::string& data_dir, const std::st
     if (s.bad) s.flag_recall = static_cast<double>(bad_flagged) / s.bad;
     if (s.flagged) s.flag_precision = static_cast<double>(bad_flagged) / s.flagged;
   }
+  return s;
+}
 
-  fs::create_directories(out_dir);
-  // Charts.
+// energy.png, click_residual.png and, with ground truth, error.png.
+void write_charts(const std::vector<FrameRow>& rows, const ReportSummary& s, const ReportOptions& o) {
   std::vector<double> x, e_all, e_flag, click, error;
   for (const auto& r : rows) {
     x.push_back(static_cast<double>(r.record->index));
@@ -139,7 +108,7 @@ ReportSummary write_annotation_report(const std::string& data_dir, const std::st
     flagged.markers = true;
     flagged.width_px = 1.0;
     c.lines.push_back(flagged);
-    generator::render_png(c, out_dir + "/energy.png");
+    generator::render_png(c, s.out + "/energy.png");
   }
   {
     generator::Chart c;
@@ -149,7 +118,7 @@ ReportSummary write_annotation_report(const std::string& data_dir, const std::st
     generator::LineSeries l("visible clicks", x, click);
     l.markers = true;
     c.lines.push_back(l);
-    generator::render_png(c, out_dir + "/click_residual.png");
+    generator::render_png(c, s.out + "/click_residual.png");
   }
   if (s.with_truth) {
     generator::Chart c;
@@ -160,10 +129,14 @@ ReportSummary write_annotation_report(const std::string& data_dir, const std::st
     c.lines.push_back({std::to_string(static_cast<int>(o.bad_error_mm)) + " mm", {x.front(), x.back()},
                        {o.bad_error_mm, o.bad_error_mm}});
     c.lines.back().dashed = true;
-    generator::render_png(c, out_dir + "/error.png");
+    generator::render_png(c, s.out + "/error.png");
   }
+}
 
-  // Overlays of the highest-energy frames.
+// overlays/<id>.png of the highest-energy frames; returns their names relative to the report folder.
+std::vector<std::string> write_overlays(const std::vector<FrameRow>& rows, const generator::DatasetReader& reader,
+                                        const std::string& annotations, const std::string& out_dir,
+                                        const ReportOptions& o) {
   std::vector<size_t> order(rows.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
@@ -185,13 +158,15 @@ ReportSummary write_annotation_report(const std::string& data_dir, const std::st
     std::array<Eigen::Vector2d, render::kJointCount> uv;
     for (int j = 0; j < render::kJointCount; ++j) uv[j] = r.record->uvd[j].head<2>();
     const auto radius = render::make_rest_skeleton(r.record->shape).radius;
-    const auto visible = render::joint_visibility(depth, camera, r.record->xyz_m, radius, 0.010);
+    const auto visible = render::joint_visibility(depth, reader.info().camera, r.record->xyz_m, radius, 0.010);
     const std::string name = "overlays/" + f.id + ".png";
     render::write_preview_png(out_dir + "/" + name, depth, labels, uv, visible);
     overlay_files.push_back(name);
   }
+  return overlay_files;
+}
 
-  // metrics.json and report.md.
+void write_metrics(const std::vector<FrameRow>& rows, const ReportSummary& s, const ReportOptions& o) {
   json per_frame = json::array();
   for (const auto& r : rows)
     per_frame.push_back({{"frame", r.record->frame},
@@ -215,8 +190,13 @@ ReportSummary write_annotation_report(const std::string& data_dir, const std::st
                   {"flag_recall", opt(s.flag_recall)},
                   {"flag_precision", opt(s.flag_precision)},
                   {"per_frame", per_frame}};
-  render::write_json_file(metrics, out_dir + "/metrics.json");
+  render::write_json_file(metrics, s.out + "/metrics.json");
+}
 
+// report.md: the counts and errors, the charts, the flagged frames, the overlays.
+void write_markdown(const std::vector<FrameRow>& rows, const ReportSummary& s, const ReportOptions& o,
+                    const std::string& data_dir, const std::string& annotations,
+                    const std::vector<std::string>& overlay_files) {
   std::ostringstream md;
   md << "# Annotation report\n\nDataset `" << data_dir << "`, annotations `" << annotations << "`.\n\n";
   md << "| quantity | value |\n|---|---|\n";
@@ -248,7 +228,42 @@ ReportSummary write_annotation_report(const std::string& data_dir, const std::st
     }
   md << "\n## Highest-energy fits\n\n";
   for (const auto& f : overlay_files) md << "![" << f << "](" << f << ")\n";
-  generator::write_text_file(out_dir + "/report.md", md.str());
+  generator::write_text_file(s.out + "/report.md", md.str());
+}
+
+}  // namespace
+
+void ReportOptions::validate() const {
+  if (overlays < 0 || overlays > 1000) throw Error("--overlays " + std::to_string(overlays) + ": expected 0..1000");
+  if (!(bad_error_mm > 0.0)) throw Error("--bad-error-mm " + std::to_string(bad_error_mm) + ": expected > 0 mm");
+}
+
+std::string ReportSummary::brief_report() const {
+  std::ostringstream s;
+  s << frames << " annotated frames, " << flagged << " flagged, mean energy " << fmt(mean_energy);
+  if (with_truth)
+    s << "; against the dataset's joints (" << with_truth << " frames): mean error " << fmt(mean_error_mm, 2, " mm")
+      << ", occluded joints " << fmt(mean_occluded_error_mm, 2, " mm") << ", " << bad << " frames > 15 mm, flag recall "
+      << fmt(flag_recall, 3);
+  s << "\n  " << out << "/report.md";
+  return s.str();
+}
+
+ReportSummary write_annotation_report(const std::string& data_dir, const std::string& annotations,
+                                      const std::string& out_dir, const ReportOptions& o) {
+  o.validate();
+  generator::DatasetReader reader(data_dir);
+  const generator::DatasetIndex index(reader);
+  const std::vector<AnnotationRecord> records = read_annotations(annotations);
+  if (records.empty()) throw Error(annotations + ": no annotation records");
+  std::vector<FrameRow> rows;
+  for (const auto& r : records) rows.push_back(frame_row(r, index.frame(r.frame, annotations)));
+  const ReportSummary s = summarize(rows, out_dir, o);
+  fs::create_directories(out_dir);
+  write_charts(rows, s, o);
+  const std::vector<std::string> overlay_files = write_overlays(rows, reader, annotations, out_dir, o);
+  write_metrics(rows, s, o);
+  write_markdown(rows, s, o, data_dir, annotations, overlay_files);
   return s;
 }
 
