@@ -30,7 +30,7 @@
 //      transferred part labels as 8-bit PNGs in OUT's folder: <stem>.labels/<id>.png (the dataset
 //      itself is left untouched, so read-only captures and shared datasets can be annotated).
 // Resumable: each fitted frame's labels are written atomically, then its record is appended to
-// OUT.partial (the record is the completion marker); a run on the same inputs and options continues
+// OUT.partial (core/resume_journal.h; the record is the completion marker); a run on the same inputs and options continues
 // after the last complete record, an interrupted run's changed inputs start over. OUT is written
 // atomically at the end. The bytes depend on inputs and seed only, at any thread count.
 #include <atomic>
