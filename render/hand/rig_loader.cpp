@@ -62,7 +62,7 @@ std::vector<SceneNode> flatten(const aiScene* scene) {
   std::function<void(const aiNode*, int)> walk = [&](const aiNode* n, int parent) {
     std::string name = n->mName.C_Str();
     if (name.empty()) name = "node" + std::to_string(out.size());
-    if (int& count = seen[name]; count++ > 0) name += "#" + std::to_string(count);
+    if (int& count = seen[name]; count++ > 0) name.append("#").append(std::to_string(count));
     SceneNode s{n, parent, name, to_eigen(n->mTransformation), Matrix4d::Identity(), {}, false};
     s.global = parent < 0 ? s.local : Matrix4d(out[parent].global * s.local);
     out.push_back(s);
@@ -126,26 +126,459 @@ void compute_bind(std::vector<SceneNode>& nodes, const std::vector<MeshInstance>
   }
 }
 
-// Palm frame (columns x, y, z) of the reference right hand in the model frame, built as the rig's:
-// y from the middle MCP to the wrist, x across the knuckles (little -> index), z = x cross y.
-Matrix3d palm_frame(const std::array<Vector3d, kJointCount>& j) {
+// The palm axes of a hand as a right hand's: y from the middle MCP to the wrist, x across the
+// knuckles (little -> index), z = x cross y the back of the hand.
+struct PalmAxes {
+  Vector3d x_right, y;
+  Vector3d z_right() const { return x_right.cross(y); }
+  // Columns x, y, z of the palm frame of a `side` hand (x mirrored for a left one).
+  Matrix3d frame(Side side) const {
+    const Vector3d x = side == Side::kRight ? x_right : Vector3d(-x_right);
+    Matrix3d f;
+    f << x, y, x.cross(y);
+    return f;
+  }
+};
+
+PalmAxes palm_axes(const std::array<Vector3d, kJointCount>& j) {
   const Vector3d y = (j[kWrist] - j[kMiddleMcp]).normalized();
   Vector3d x = j[kIndexMcp] - j[kLittleMcp];
   x = (x - x.dot(y) * y).normalized();
-  Matrix3d f;
-  f << x, y, x.cross(y);
-  return f;
+  return {x, y};
 }
 
+// Palm frame of the reference right hand in the model frame.
 const Matrix3d& reference_palm_frame() {
   static const Matrix3d f =
-      palm_frame(forward_kinematics(make_rest_skeleton(HandShape{}), HandPose{}).joints);
+      palm_axes(forward_kinematics(make_rest_skeleton(HandShape{}), HandPose{}).joints).frame(Side::kRight);
   return f;
 }
 
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+
+// ---- read ----------------------------------------------------------------------------------------
+
+const aiScene* read_scene(Assimp::Importer& importer, const std::string& path) {
+  // Welding: drop the attributes that split vertices at seams (normals, UVs, tangents) so that
+  // the merged mesh is as closed as the source surface; keep colours (parts) and weights.
+  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TEXCOORDS |
+                                                          aiComponent_TANGENTS_AND_BITANGENTS);
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
+  const aiScene* scene = importer.ReadFile(
+      path, aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_SortByPType |
+                aiProcess_JoinIdenticalVertices | aiProcess_ValidateDataStructure);
+  if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
+    std::string why = importer.GetErrorString();
+    std::replace(why.begin(), why.end(), '\n', ' ');
+    throw Error(path + ": cannot read as a 3D model (assimp: " +
+                (why.empty() ? std::string("incomplete scene") : why) + ")");
+  }
+  return scene;
+}
+
+void require_skinned_triangles(const std::vector<MeshInstance>& meshes, const std::string& path) {
+  int bone_count = 0;
+  size_t triangle_total = 0;
+  for (const auto& mi : meshes) {
+    bone_count += static_cast<int>(mi.mesh->mNumBones);
+    for (unsigned f = 0; f < mi.mesh->mNumFaces; ++f)
+      triangle_total += mi.mesh->mFaces[f].mNumIndices == 3;
+  }
+  if (meshes.empty() || triangle_total == 0)
+    throw Error(path + ": the model has no triangle mesh");
+  if (bone_count == 0)
+    throw Error(path + ": the model has no bones (expected a skinned hand mesh with an armature)");
+}
+
+// The scene's nodes at their bind pose and the meshes hanging from them.
+struct RigScene {
+  std::vector<SceneNode> nodes;
+  std::unordered_map<std::string, int> by_name;  // assimp name -> first node of that name
+  std::vector<MeshInstance> meshes;
+  bool mirror = false;  // the file displays its mesh mirrored (displays_mirrored)
+  // Applied to every mesh-space position: the displayed hand.
+  Vector3d reflect() const { return mirror ? Vector3d(-1, 1, 1) : Vector3d(1, 1, 1); }
+};
+
+// A file may display its mesh mirrored: skinning matrices G_bone * offset with a negative
+// determinant (relative to the mesh node), e.g. a mirroring armature or Collada bind-shape
+// matrix (the NYU ModelFit LibHand files differ only by such a mirror). The model is the hand
+// as displayed, so then the mesh-space geometry is mirrored (x -> -x) and the winding flipped.
+bool displays_mirrored(const RigScene& rs) {
+  int negative = 0, total = 0;
+  for (const auto& mi : rs.meshes)
+    for (unsigned b = 0; b < mi.mesh->mNumBones; ++b) {
+      const aiBone* bone = mi.mesh->mBones[b];
+      const Matrix4d skin = rs.nodes[rs.by_name.at(bone->mName.C_Str())].global *
+                            to_eigen(bone->mOffsetMatrix);
+      negative += skin.topLeftCorner<3, 3>().determinant() *
+                      rs.nodes[mi.node].global.topLeftCorner<3, 3>().determinant() < 0.0;
+      ++total;
+    }
+  return 2 * negative > total;
+}
+
+RigScene rig_scene_of(const aiScene* scene, const std::string& path) {
+  RigScene rs;
+  rs.nodes = flatten(scene);
+  for (int i = 0; i < (int)rs.nodes.size(); ++i) rs.by_name.emplace(rs.nodes[i].node->mName.C_Str(), i);
+  rs.meshes = mesh_instances(scene, rs.nodes);
+  require_skinned_triangles(rs.meshes, path);
+  compute_bind(rs.nodes, rs.meshes, rs.by_name, path);
+  rs.mirror = displays_mirrored(rs);
+  return rs;
+}
+
+// ---- map bones -----------------------------------------------------------------------------------
+
+std::vector<RigNode> rig_nodes_of(const RigScene& rs) {
+  std::vector<RigNode> rig(rs.nodes.size());
+  for (size_t i = 0; i < rs.nodes.size(); ++i) {
+    const SceneNode& n = rs.nodes[i];
+    rig[i].name = n.name;
+    rig[i].parent = n.parent < 0 ? "" : rs.nodes[n.parent].name;
+    rig[i].position = rs.reflect().cwiseProduct(n.bind->block<3, 1>(0, 3));
+    rig[i].skin_bone = n.skin_bone;
+  }
+  return rig;
+}
+
+// map_bones() on the rig, its errors naming the bone map file or the model; every joint but the
+// tips (which extrapolated_tip() supplies) must be mapped.
+BoneMapping map_rig_bones(const std::vector<RigNode>& rig, const RigLoadOptions& options,
+                          const std::string& path) {
+  std::map<std::string, std::string> bone_map;
+  if (!options.bone_map.empty()) bone_map = read_bone_map(options.bone_map);
+  BoneMapping mapping;
+  try {
+    mapping = map_bones(rig, bone_map, options.side);
+  } catch (const Error& e) {
+    std::string msg = e.what();
+    const std::string prefix = "bone map: ";
+    if (msg.rfind(prefix, 0) == 0)
+      throw Error(options.bone_map + ": " + msg.substr(prefix.size()) + " (" + path + ")");
+    throw Error(path + ": " + msg);
+  }
+  std::vector<std::string> missing;
+  for (int j : mapping.unmapped_joints())
+    if (joint_index_in_finger(j) != 3) missing.emplace_back(joint_name(j));
+  if (!missing.empty())
+    throw Error(path + ": joints left unmapped: " + joined(missing) +
+                " (name them in a bone map: canonical joint name -> rig bone name)");
+  return mapping;
+}
+
+// Per scene node: the canonical joint at it (-1: none) and the canonical bone it drives.
+struct NodeBones {
+  std::vector<int> joint, bone;
+};
+
+// Canonical bone of each node: that of its own or its nearest mapped ancestor's joint (a node at
+// a tip drives the finger's last bone); nodes above the wrist drive the palm.
+NodeBones node_bones_of(const std::vector<SceneNode>& nodes, const BoneMapping& mapping) {
+  NodeBones nb{std::vector<int>(nodes.size(), -1), std::vector<int>(nodes.size(), 0)};
+  for (int j = 0; j < kJointCount; ++j)
+    if (mapping.node[j] >= 0) nb.joint[mapping.node[j]] = j;
+  for (size_t i = 0; i < nodes.size(); ++i) {  // parents come first
+    const int j = nb.joint[i];
+    if (j >= 0) nb.bone[i] = joint_index_in_finger(j) == 3 ? joint_bone(j - 1) : joint_bone(j);
+    else nb.bone[i] = nodes[i].parent >= 0 ? nb.bone[nodes[i].parent] : 0;
+  }
+  return nb;
+}
+
+// ---- merge meshes (file units, bind pose, scene frame) -------------------------------------------
+
+struct MergedMesh {
+  std::vector<Vector3d> verts;
+  std::vector<std::array<int, 3>> tris;
+  std::vector<std::array<float, kBoneCount>> weights;  // per canonical bone
+  std::vector<int> colour_part;
+  bool colours = true;  // every vertex so far has a palette colour (colour_part is valid)
+
+  int dominant_bone(int v) const {
+    return static_cast<int>(std::max_element(weights[v].begin(), weights[v].end()) -
+                            weights[v].begin());
+  }
+};
+
+void append_geometry(const RigScene& rs, const MeshInstance& mi, MergedMesh& out) {
+  const aiMesh* mesh = mi.mesh;
+  const int base = static_cast<int>(out.verts.size());
+  for (unsigned v = 0; v < mesh->mNumVertices; ++v)
+    out.verts.push_back(rs.reflect().cwiseProduct(apply(rs.nodes[mi.node].global, mesh->mVertices[v])));
+  for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+    const aiFace& face = mesh->mFaces[f];
+    if (face.mNumIndices != 3) continue;
+    const int b = rs.mirror ? 2 : 1, c = rs.mirror ? 1 : 2;
+    out.tris.push_back({base + (int)face.mIndices[0], base + (int)face.mIndices[b],
+                        base + (int)face.mIndices[c]});
+  }
+}
+
+// Rig bone weights summed onto the canonical bones; unweighted vertices (or an unskinned mesh)
+// follow the node the mesh hangs from.
+void append_weights(const RigScene& rs, const MeshInstance& mi, const std::vector<int>& node_bone,
+                    int base, MergedMesh& out) {
+  const aiMesh* mesh = mi.mesh;
+  out.weights.resize(out.verts.size(), std::array<float, kBoneCount>{});
+  for (unsigned b = 0; b < mesh->mNumBones; ++b) {
+    const aiBone* bone = mesh->mBones[b];
+    const int cb = node_bone[rs.by_name.at(bone->mName.C_Str())];
+    for (unsigned k = 0; k < bone->mNumWeights; ++k)
+      out.weights[base + bone->mWeights[k].mVertexId][cb] += bone->mWeights[k].mWeight;
+  }
+  for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+    auto& w = out.weights[base + v];
+    float sum = 0.f;
+    for (float x : w) sum += x;
+    if (!(sum > 0.f)) w[node_bone[mi.node]] = 1.f;
+  }
+}
+
+// Parts from COLOR_0 while every vertex so far has a palette colour (part_palette.h).
+void append_colour_parts(const aiMesh* mesh, MergedMesh& out) {
+  out.colours = out.colours && mesh->HasVertexColors(0);
+  for (unsigned v = 0; v < mesh->mNumVertices && out.colours; ++v) {
+    const aiColor4D& c = mesh->mColors[0][v];
+    auto q = [](float x) { return static_cast<uint8_t>(std::clamp(std::lround(x * 255.f), 0L, 255L)); };
+    const int part = part_from_colour(Rgb8{q(c.r), q(c.g), q(c.b)});
+    if (part < 1) out.colours = false;
+    out.colour_part.push_back(part);
+  }
+}
+
+MergedMesh merge_meshes(const RigScene& rs, const std::vector<int>& node_bone) {
+  MergedMesh out;
+  for (const auto& mi : rs.meshes) {
+    const int base = static_cast<int>(out.verts.size());
+    append_geometry(rs, mi, out);
+    append_weights(rs, mi, node_bone, base, out);
+    append_colour_parts(mi.mesh, out);
+  }
+  return out;
+}
+
+// ---- joints (file units) and extrapolated tips ---------------------------------------------------
+
+struct RigJoints {
+  std::array<Vector3d, kJointCount> position;
+  std::array<bool, kJointCount> extrapolated{};
+};
+
+// A tip without a node (rig_loader.h "Tips"): along the direction from the last joint to the
+// centroid of the vertices its bone dominates, as far as the farthest of them; with none, along the
+// last bone's parent direction by the distal/middle phalanx ratio.
+Vector3d extrapolated_tip(int finger, const std::array<Vector3d, kJointCount>& joints,
+                          const MergedMesh& merged) {
+  const int tip = finger_root_joint(finger) + 3;
+  const int nv = static_cast<int>(merged.verts.size());
+  const Vector3d last = joints[tip - 1], before = joints[tip - 2];
+  const int bone = joint_bone(tip - 1);
+  Vector3d centroid = Vector3d::Zero();
+  int count = 0;
+  for (int v = 0; v < nv; ++v)
+    if (merged.dominant_bone(v) == bone) centroid += merged.verts[v], ++count;
+  Vector3d dir = count ? Vector3d((centroid / count - last).normalized()) : Vector3d::Zero();
+  double reach = 0.0;
+  if (count && dir.allFinite()) {
+    for (int v = 0; v < nv; ++v)
+      if (merged.dominant_bone(v) == bone) reach = std::max(reach, (merged.verts[v] - last).dot(dir));
+  }
+  if (!(reach > 0.0)) {
+    dir = (last - before).normalized();
+    reach = (last - before).norm() * kDistalRatio[finger];
+  }
+  return last + reach * dir;
+}
+
+RigJoints rig_joints_of(const std::vector<RigNode>& rig, const BoneMapping& mapping,
+                        const MergedMesh& merged) {
+  RigJoints out;
+  for (int j = 0; j < kJointCount; ++j)
+    if (mapping.node[j] >= 0) out.position[j] = rig[mapping.node[j]].position;
+  for (int f = 0; f < kFingerCount; ++f) {
+    const int tip = finger_root_joint(f) + 3;
+    if (mapping.node[tip] >= 0) continue;
+    out.extrapolated[tip] = true;
+    out.position[tip] = extrapolated_tip(f, out.position, merged);
+  }
+  return out;
+}
+
+// ---- units ---------------------------------------------------------------------------------------
+
+struct FileUnits {
+  double scale;        // metres per file unit
+  std::string reason;  // RigLoadSummary::units_reason
+};
+
+FileUnits file_units(const std::array<Vector3d, kJointCount>& joints, double units_scale,
+                     const std::string& path) {
+  const double length_file = (joints[kMiddleTip] - joints[kWrist]).norm();
+  if (!(length_file > 0.0))
+    throw Error(path + ": the wrist and the middle fingertip coincide; cannot size the hand");
+  if (units_scale != 0.0) return {units_scale, "option"};
+  const std::pair<double, const char*> units[] = {
+      {1.0, "metres"}, {0.01, "centimetres"}, {0.001, "millimetres"}};
+  for (const auto& [s, name] : units)
+    if (length_file * s >= kPlausibleLength[0] && length_file * s <= kPlausibleLength[1])
+      return {s, name};
+  return {kReferenceHandLength / length_file, "normalised"};
+}
+
+// ---- frame and side ------------------------------------------------------------------------------
+
+// The rig's palm axes (scene frame, file units).
+PalmAxes palm_axes_of(const std::array<Vector3d, kJointCount>& joints, const std::string& path) {
+  const PalmAxes palm = palm_axes(joints);
+  if (!palm.y.allFinite() || !palm.x_right.allFinite())
+    throw Error(path + ": degenerate palm (wrist, index, middle and little MCP are collinear)");
+  return palm;
+}
+
+struct SideChoice {
+  Side side;
+  std::string reason;  // RigLoadSummary::side_reason
+};
+
+// The side, from the first that tells: the option, the bone names, the mesh node names, the bind
+// pose, the file name; else right.
+SideChoice rig_side(const RigLoadOptions& options, const BoneMapping& mapping, const RigScene& rs,
+                    const RigJoints& joints, const PalmAxes& palm, const std::string& path) {
+  if (options.side) return {*options.side, "option"};
+  if (mapping.side_from_names) return {*mapping.side_from_names, "bone names"};
+  // handforge's own files name their mesh node "right_hand" / "left_hand" (gltf_writer.cpp).
+  if (auto s = side_of_mesh_nodes(rs.nodes, rs.meshes)) return {*s, "mesh node name"};
+  // Fingers and thumb of a bind pose curl towards the palm: -z of a right hand's frame.
+  double curl = 0.0;
+  for (int f = 0; f < kFingerCount; ++f) {
+    const int root = finger_root_joint(f);
+    curl += (joints.position[root + 3] - joints.position[root]).normalized().dot(palm.z_right()) /
+            kFingerCount;
+  }
+  if (std::abs(curl) > kSideCurlThreshold) return {curl < 0 ? Side::kRight : Side::kLeft, "bind pose"};
+  if (auto s = side_from_name(std::filesystem::path(path).stem().string())) return {*s, "file name"};
+  return {Side::kRight, "default"};
+}
+
+// File units, scene frame -> model frame (m): the rig's palm frame goes where the reference hand's
+// palm frame is in the model frame, so that a rig shaped like the reference hand lands exactly on
+// it (its palm y axis is tilted from the model's -y by the middle MCP's offset).
+struct ToModelFrame {
+  double scale;
+  Matrix3d to_palm;
+  Vector3d origin;  // the wrist
+  Vector3d operator()(const Vector3d& p) const { return scale * (to_palm * (p - origin)); }
+};
+
+ToModelFrame to_model_frame(const PalmAxes& palm, Side side, double scale, const Vector3d& wrist) {
+  const Matrix3d reference = side == Side::kRight ? reference_palm_frame()
+                                                  : Matrix3d(mirror_x() * reference_palm_frame() * mirror_x());
+  return {scale, reference * palm.frame(side).transpose(), wrist};
+}
+
+// ---- mesh ----------------------------------------------------------------------------------------
+
+// The kMaxInfluences largest canonical bone weights of each vertex, renormalised.
+void keep_largest_influences(const MergedMesh& merged, HandMesh& mesh) {
+  const int nv = static_cast<int>(merged.verts.size());
+  mesh.bone_index.setZero(nv, kMaxInfluences);
+  mesh.bone_weight.setZero(nv, kMaxInfluences);
+  for (int v = 0; v < nv; ++v) {
+    const auto& weights = merged.weights[v];
+    std::array<int, kBoneCount> order;
+    for (int b = 0; b < kBoneCount; ++b) order[b] = b;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return weights[a] > weights[b]; });
+    float sum = 0.f;
+    for (int k = 0; k < kMaxInfluences; ++k) sum += weights[order[k]];
+    for (int k = 0; k < kMaxInfluences; ++k) {
+      const float w = weights[order[k]] / sum;
+      mesh.bone_index(v, k) = static_cast<uint8_t>(w > 0.f ? order[k] : 0);
+      mesh.bone_weight(v, k) = w;
+    }
+  }
+}
+
+// Decoded colours, else the dominant canonical bone's part, palm-dominated vertices below the
+// wrist being forearm (rig_loader.h "Parts").
+void assign_vertex_parts(const MergedMesh& merged, double hand_length, HandMesh& mesh) {
+  const int nv = mesh.vertex_count();
+  mesh.vertex_part.resize(nv);
+  for (int v = 0; v < nv; ++v) {
+    if (merged.colours) {
+      mesh.vertex_part[v] = static_cast<uint8_t>(merged.colour_part[v]);
+      continue;
+    }
+    const int b = mesh.bone_index(v, 0);
+    const bool forearm = b == 0 && mesh.vertices(v, 1) > kForearmBelow * hand_length;
+    mesh.vertex_part[v] = static_cast<uint8_t>(forearm ? kPartForearm : bone_part(b));
+  }
+  assign_triangle_parts(mesh);
+}
+
+HandMesh hand_mesh_of(const MergedMesh& merged, const ToModelFrame& to_model, double hand_length) {
+  HandMesh mesh;
+  const int nv = static_cast<int>(merged.verts.size());
+  mesh.vertices.resize(nv, 3);
+  for (int v = 0; v < nv; ++v) mesh.vertices.row(v) = to_model(merged.verts[v]).cast<float>().transpose();
+  mesh.triangles.resize(static_cast<Eigen::Index>(merged.tris.size()), 3);
+  for (size_t t = 0; t < merged.tris.size(); ++t)
+    for (int c = 0; c < 3; ++c) mesh.triangles(t, c) = merged.tris[t][c];
+  keep_largest_influences(merged, mesh);
+  assign_vertex_parts(merged, hand_length, mesh);
+  return mesh;
+}
+
+// ---- summary -------------------------------------------------------------------------------------
+
+// What load_hand_model decided along the way, for RigLoadSummary.
+struct RigDecisions {
+  const RigScene& scene;
+  const BoneMapping& mapping;
+  const NodeBones& node_bones;
+  const RigJoints& joints;
+  const FileUnits& units;
+  const SideChoice& side;
+  bool colours;
+  double hand_length;  // m
+};
+
+RigLoadSummary summary_of(const std::string& path, const RigDecisions& d, const HandModel& model) {
+  RigLoadSummary s;
+  s.path = path;
+  s.meshes = static_cast<int>(d.scene.meshes.size());
+  s.vertices = model.mesh.vertex_count();
+  s.triangles = model.mesh.triangle_count();
+  const std::vector<SceneNode>& nodes = d.scene.nodes;
+  for (const auto& n : nodes)
+    if (n.skin_bone) s.rig_bones.push_back(n.name);
+  s.convention = d.mapping.convention;
+  for (int j = 0; j < kJointCount; ++j) {
+    s.joint_node[j] = d.mapping.node[j] >= 0 ? nodes[d.mapping.node[j]].name : "";
+    s.joint_source[j] = d.joints.extrapolated[j] ? std::string("extrapolated")
+                                                 : std::string(mapping_source_name(d.mapping.source[j]));
+  }
+  for (size_t i = 0; i < nodes.size(); ++i)
+    if (nodes[i].skin_bone && d.node_bones.joint[i] < 0) {
+      s.unmapped_bones.push_back(nodes[i].name);
+      s.unmapped_bone_target.push_back(d.node_bones.bone[i]);
+    }
+  s.side = d.side.side;
+  s.side_reason = d.side.reason;
+  s.units_scale = d.units.scale;
+  s.units_reason = d.units.reason;
+  s.parts_from_colours = d.colours;
+  s.mirrored_skin = d.scene.mirror;
+  s.hand_length = d.hand_length;
+  for (int v = 0; v < s.vertices; ++v) s.bounds.extend(model.mesh.vertices.row(v).transpose().cast<double>());
   return s;
 }
 
@@ -188,315 +621,29 @@ HandModel load_hand_model(const std::string& path, const RigLoadOptions& options
   options.validate();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": model file not found");
+  Assimp::Importer importer;  // owns the scene the steps below read
+  const RigScene scene = rig_scene_of(read_scene(importer, path), path);
+  const std::vector<RigNode> rig = rig_nodes_of(scene);
+  const BoneMapping mapping = map_rig_bones(rig, options, path);
+  const NodeBones node_bones = node_bones_of(scene.nodes, mapping);
+  const MergedMesh merged = merge_meshes(scene, node_bones.bone);
+  const RigJoints joints = rig_joints_of(rig, mapping, merged);
+  const FileUnits units = file_units(joints.position, options.units_scale, path);
+  const PalmAxes palm = palm_axes_of(joints.position, path);
+  const SideChoice side = rig_side(options, mapping, scene, joints, palm, path);
+  const ToModelFrame to_model = to_model_frame(palm, side.side, units.scale, joints.position[kWrist]);
 
-  // ---- read ----
-  Assimp::Importer importer;
-  // Welding: drop the attributes that split vertices at seams (normals, UVs, tangents) so that
-  // the merged mesh is as closed as the source surface; keep colours (parts) and weights.
-  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TEXCOORDS |
-                                                          aiComponent_TANGENTS_AND_BITANGENTS);
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_SortByPType |
-                aiProcess_JoinIdenticalVertices | aiProcess_ValidateDataStructure);
-  if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
-    std::string why = importer.GetErrorString();
-    std::replace(why.begin(), why.end(), '\n', ' ');
-    throw Error(path + ": cannot read as a 3D model (assimp: " +
-                (why.empty() ? std::string("incomplete scene") : why) + ")");
-  }
-
-  std::vector<SceneNode> nodes = flatten(scene);
-  std::unordered_map<std::string, int> by_name;  // assimp name -> first node of that name
-  for (int i = 0; i < (int)nodes.size(); ++i) by_name.emplace(nodes[i].node->mName.C_Str(), i);
-  const std::vector<MeshInstance> meshes = mesh_instances(scene, nodes);
-  int bone_count = 0;
-  size_t triangle_total = 0;
-  for (const auto& mi : meshes) {
-    bone_count += static_cast<int>(mi.mesh->mNumBones);
-    for (unsigned f = 0; f < mi.mesh->mNumFaces; ++f)
-      triangle_total += mi.mesh->mFaces[f].mNumIndices == 3;
-  }
-  if (meshes.empty() || triangle_total == 0)
-    throw Error(path + ": the model has no triangle mesh");
-  if (bone_count == 0)
-    throw Error(path + ": the model has no bones (expected a skinned hand mesh with an armature)");
-  compute_bind(nodes, meshes, by_name, path);
-  // A file may display its mesh mirrored: skinning matrices G_bone * offset with a negative
-  // determinant (relative to the mesh node), e.g. a mirroring armature or Collada bind-shape
-  // matrix (the NYU ModelFit LibHand files differ only by such a mirror). The model is the hand
-  // as displayed, so then the mesh-space geometry is mirrored (x -> -x) and the winding flipped.
-  bool mirror = false;
-  {
-    int negative = 0, total = 0;
-    for (const auto& mi : meshes)
-      for (unsigned b = 0; b < mi.mesh->mNumBones; ++b) {
-        const aiBone* bone = mi.mesh->mBones[b];
-        const Matrix4d skin = nodes[by_name.at(bone->mName.C_Str())].global *
-                              to_eigen(bone->mOffsetMatrix);
-        negative += skin.topLeftCorner<3, 3>().determinant() *
-                        nodes[mi.node].global.topLeftCorner<3, 3>().determinant() < 0.0;
-        ++total;
-      }
-    mirror = 2 * negative > total;
-  }
-  const Vector3d reflect = mirror ? Vector3d(-1, 1, 1) : Vector3d(1, 1, 1);
-
-  // ---- map bones ----
-  std::vector<RigNode> rig(nodes.size());
-  for (size_t i = 0; i < nodes.size(); ++i) {
-    rig[i].name = nodes[i].name;
-    rig[i].parent = nodes[i].parent < 0 ? "" : nodes[nodes[i].parent].name;
-    rig[i].position = reflect.cwiseProduct(nodes[i].bind->block<3, 1>(0, 3));
-    rig[i].skin_bone = nodes[i].skin_bone;
-  }
-  std::map<std::string, std::string> bone_map;
-  if (!options.bone_map.empty()) bone_map = read_bone_map(options.bone_map);
-  BoneMapping mapping;
-  try {
-    mapping = map_bones(rig, bone_map, options.side);
-  } catch (const Error& e) {
-    std::string msg = e.what();
-    const std::string prefix = "bone map: ";
-    if (msg.rfind(prefix, 0) == 0)
-      throw Error(options.bone_map + ": " + msg.substr(prefix.size()) + " (" + path + ")");
-    throw Error(path + ": " + msg);
-  }
-  {
-    std::vector<std::string> missing;
-    for (int j : mapping.unmapped_joints())
-      if (joint_index_in_finger(j) != 3) missing.emplace_back(joint_name(j));
-    if (!missing.empty())
-      throw Error(path + ": joints left unmapped: " + joined(missing) +
-                  " (name them in a bone map: canonical joint name -> rig bone name)");
-  }
-
-  // Canonical bone of each node: that of its own or its nearest mapped ancestor's joint (a node at
-  // a tip drives the finger's last bone); nodes above the wrist drive the palm.
-  std::vector<int> node_joint(nodes.size(), -1);
-  for (int j = 0; j < kJointCount; ++j)
-    if (mapping.node[j] >= 0) node_joint[mapping.node[j]] = j;
-  std::vector<int> node_bone(nodes.size(), 0);
-  for (size_t i = 0; i < nodes.size(); ++i) {  // parents come first
-    const int j = node_joint[i];
-    if (j >= 0) node_bone[i] = joint_index_in_finger(j) == 3 ? joint_bone(j - 1) : joint_bone(j);
-    else node_bone[i] = nodes[i].parent >= 0 ? node_bone[nodes[i].parent] : 0;
-  }
-
-  // ---- merge meshes (file units, bind pose, scene frame) ----
-  std::vector<Vector3d> verts;
-  std::vector<std::array<int, 3>> tris;
-  std::vector<std::array<float, kBoneCount>> weights;
-  std::vector<int> colour_part;
-  bool colours = true;
-  for (const auto& mi : meshes) {
-    const aiMesh* mesh = mi.mesh;
-    const int base = static_cast<int>(verts.size());
-    for (unsigned v = 0; v < mesh->mNumVertices; ++v)
-      verts.push_back(reflect.cwiseProduct(apply(nodes[mi.node].global, mesh->mVertices[v])));
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      const int b = mirror ? 2 : 1, c = mirror ? 1 : 2;
-      tris.push_back({base + (int)face.mIndices[0], base + (int)face.mIndices[b],
-                      base + (int)face.mIndices[c]});
-    }
-    weights.resize(verts.size(), std::array<float, kBoneCount>{});
-    for (unsigned b = 0; b < mesh->mNumBones; ++b) {
-      const aiBone* bone = mesh->mBones[b];
-      const int cb = node_bone[by_name.at(bone->mName.C_Str())];
-      for (unsigned k = 0; k < bone->mNumWeights; ++k)
-        weights[base + bone->mWeights[k].mVertexId][cb] += bone->mWeights[k].mWeight;
-    }
-    // Unweighted vertices (or an unskinned mesh) follow the node the mesh hangs from.
-    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-      auto& w = weights[base + v];
-      float sum = 0.f;
-      for (float x : w) sum += x;
-      if (!(sum > 0.f)) w[node_bone[mi.node]] = 1.f;
-    }
-    colours = colours && mesh->HasVertexColors(0);
-    for (unsigned v = 0; v < mesh->mNumVertices && colours; ++v) {
-      const aiColor4D& c = mesh->mColors[0][v];
-      auto q = [](float x) { return static_cast<uint8_t>(std::clamp(std::lround(x * 255.f), 0L, 255L)); };
-      const int part = part_from_colour(Rgb8{q(c.r), q(c.g), q(c.b)});
-      if (part < 1) colours = false;
-      colour_part.push_back(part);
-    }
-  }
-  const int nv = static_cast<int>(verts.size());
-  auto dominant = [&](int v) {
-    return static_cast<int>(std::max_element(weights[v].begin(), weights[v].end()) -
-                            weights[v].begin());
-  };
-
-  // ---- joints (file units) and extrapolated tips ----
-  std::array<Vector3d, kJointCount> joints;
-  for (int j = 0; j < kJointCount; ++j)
-    if (mapping.node[j] >= 0) joints[j] = rig[mapping.node[j]].position;
-  std::array<bool, kJointCount> extrapolated{};
-  for (int f = 0; f < kFingerCount; ++f) {
-    const int tip = finger_root_joint(f) + 3;
-    if (mapping.node[tip] >= 0) continue;
-    extrapolated[tip] = true;
-    const Vector3d last = joints[tip - 1], before = joints[tip - 2];
-    const int bone = joint_bone(tip - 1);
-    Vector3d centroid = Vector3d::Zero();
-    int count = 0;
-    for (int v = 0; v < nv; ++v)
-      if (dominant(v) == bone) centroid += verts[v], ++count;
-    Vector3d dir = count ? Vector3d((centroid / count - last).normalized()) : Vector3d::Zero();
-    double reach = 0.0;
-    if (count && dir.allFinite()) {
-      for (int v = 0; v < nv; ++v)
-        if (dominant(v) == bone) reach = std::max(reach, (verts[v] - last).dot(dir));
-    }
-    if (!(reach > 0.0)) {
-      dir = (last - before).normalized();
-      reach = (last - before).norm() * kDistalRatio[f];
-    }
-    joints[tip] = last + reach * dir;
-  }
-
-  // ---- units ----
-  const double length_file = (joints[kMiddleTip] - joints[kWrist]).norm();
-  if (!(length_file > 0.0))
-    throw Error(path + ": the wrist and the middle fingertip coincide; cannot size the hand");
-  double scale = options.units_scale;
-  std::string units_reason = "option";
-  if (scale == 0.0) {
-    const std::pair<double, const char*> units[] = {
-        {1.0, "metres"}, {0.01, "centimetres"}, {0.001, "millimetres"}};
-    for (const auto& [s, name] : units)
-      if (scale == 0.0 && length_file * s >= kPlausibleLength[0] &&
-          length_file * s <= kPlausibleLength[1]) {
-        scale = s;
-        units_reason = name;
-      }
-    if (scale == 0.0) {
-      scale = kReferenceHandLength / length_file;
-      units_reason = "normalised";
-    }
-  }
-
-  // ---- frame and side ----
-  const Vector3d y = (joints[kWrist] - joints[kMiddleMcp]).normalized();
-  Vector3d x_right = joints[kIndexMcp] - joints[kLittleMcp];
-  x_right = (x_right - x_right.dot(y) * y).normalized();
-  if (!y.allFinite() || !x_right.allFinite())
-    throw Error(path + ": degenerate palm (wrist, index, middle and little MCP are collinear)");
-  const Vector3d z_right = x_right.cross(y);  // back of a right hand
-  Side side = Side::kRight;
-  std::string side_reason = "default";
-  if (options.side) {
-    side = *options.side;
-    side_reason = "option";
-  } else if (mapping.side_from_names) {
-    side = *mapping.side_from_names;
-    side_reason = "bone names";
-  } else if (auto s = side_of_mesh_nodes(nodes, meshes)) {
-    // handforge's own files name their mesh node "right_hand" / "left_hand" (gltf_writer.cpp).
-    side = *s;
-    side_reason = "mesh node name";
-  } else {
-    // Fingers and thumb of a bind pose curl towards the palm: -z of a right hand's frame.
-    double curl = 0.0;
-    for (int f = 0; f < kFingerCount; ++f) {
-      const int root = finger_root_joint(f);
-      curl += (joints[root + 3] - joints[root]).normalized().dot(z_right) / kFingerCount;
-    }
-    if (std::abs(curl) > kSideCurlThreshold) {
-      side = curl < 0 ? Side::kRight : Side::kLeft;
-      side_reason = "bind pose";
-    } else if (auto s = side_from_name(std::filesystem::path(path).stem().string())) {
-      side = *s;
-      side_reason = "file name";
-    }
-  }
-  Matrix3d frame;  // columns: the rig's palm axes in the scene frame
-  const Vector3d x = side == Side::kRight ? x_right : Vector3d(-x_right);
-  frame << x, y, x.cross(y);
-  // The rig's palm frame goes where the reference hand's palm frame is in the model frame, so
-  // that a rig shaped like the reference hand lands exactly on it (its palm y axis is tilted
-  // from the model's -y by the middle MCP's offset).
-  const Matrix3d reference = side == Side::kRight ? reference_palm_frame()
-                                                  : Matrix3d(mirror_x() * reference_palm_frame() * mirror_x());
-  const Matrix3d to_palm = reference * frame.transpose();
-  const Vector3d origin = joints[kWrist];
-  auto to_model = [&](const Vector3d& p) -> Vector3d { return scale * (to_palm * (p - origin)); };
-
-  // ---- mesh ----
-  HandModel model;
-  HandMesh& mesh = model.mesh;
-  mesh.vertices.resize(nv, 3);
-  for (int v = 0; v < nv; ++v) mesh.vertices.row(v) = to_model(verts[v]).cast<float>().transpose();
-  mesh.triangles.resize(static_cast<Eigen::Index>(tris.size()), 3);
-  for (size_t t = 0; t < tris.size(); ++t)
-    for (int c = 0; c < 3; ++c) mesh.triangles(t, c) = tris[t][c];
-  mesh.bone_index.setZero(nv, kMaxInfluences);
-  mesh.bone_weight.setZero(nv, kMaxInfluences);
-  for (int v = 0; v < nv; ++v) {
-    std::array<int, kBoneCount> order;
-    for (int b = 0; b < kBoneCount; ++b) order[b] = b;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return weights[v][a] > weights[v][b]; });
-    float sum = 0.f;
-    for (int k = 0; k < kMaxInfluences; ++k) sum += weights[v][order[k]];
-    for (int k = 0; k < kMaxInfluences; ++k) {
-      const float w = weights[v][order[k]] / sum;
-      mesh.bone_index(v, k) = static_cast<uint8_t>(w > 0.f ? order[k] : 0);
-      mesh.bone_weight(v, k) = w;
-    }
-  }
   std::array<Vector3d, kJointCount> model_joints;
-  for (int j = 0; j < kJointCount; ++j) model_joints[j] = to_model(joints[j]);
+  for (int j = 0; j < kJointCount; ++j) model_joints[j] = to_model(joints.position[j]);
   const double hand_length = (model_joints[kMiddleTip] - model_joints[kWrist]).norm();
-  mesh.vertex_part.resize(nv);
-  for (int v = 0; v < nv; ++v) {
-    if (colours) {
-      mesh.vertex_part[v] = static_cast<uint8_t>(colour_part[v]);
-      continue;
-    }
-    const int b = mesh.bone_index(v, 0);
-    const bool forearm = b == 0 && mesh.vertices(v, 1) > kForearmBelow * hand_length;
-    mesh.vertex_part[v] = static_cast<uint8_t>(forearm ? kPartForearm : bone_part(b));
-  }
-  assign_triangle_parts(mesh);
-
-  model.skeleton = rest_skeleton_from_joints(model_joints, side);
+  HandModel model;
+  model.mesh = hand_mesh_of(merged, to_model, hand_length);
+  model.skeleton = rest_skeleton_from_joints(model_joints, side.side);
   model.source = path;
   model.bind();
-
-  if (summary_out) {
-    RigLoadSummary& s = *summary_out;
-    s = RigLoadSummary{};
-    s.path = path;
-    s.meshes = static_cast<int>(meshes.size());
-    s.vertices = nv;
-    s.triangles = mesh.triangle_count();
-    for (const auto& n : nodes)
-      if (n.skin_bone) s.rig_bones.push_back(n.name);
-    s.convention = mapping.convention;
-    for (int j = 0; j < kJointCount; ++j) {
-      s.joint_node[j] = mapping.node[j] >= 0 ? rig[mapping.node[j]].name : "";
-      s.joint_source[j] = extrapolated[j] ? std::string("extrapolated")
-                                          : std::string(mapping_source_name(mapping.source[j]));
-    }
-    for (size_t i = 0; i < nodes.size(); ++i)
-      if (nodes[i].skin_bone && node_joint[i] < 0) {
-        s.unmapped_bones.push_back(nodes[i].name);
-        s.unmapped_bone_target.push_back(node_bone[i]);
-      }
-    s.side = side;
-    s.side_reason = side_reason;
-    s.units_scale = scale;
-    s.units_reason = units_reason;
-    s.parts_from_colours = colours;
-    s.mirrored_skin = mirror;
-    s.hand_length = hand_length;
-    for (int v = 0; v < nv; ++v) s.bounds.extend(mesh.vertices.row(v).transpose().cast<double>());
-  }
+  if (summary_out)
+    *summary_out = summary_of(
+        path, {scene, mapping, node_bones, joints, units, side, merged.colours, hand_length}, model);
   return model;
 }
 
