@@ -233,6 +233,310 @@ int common_ancestor(const Tree& t, const std::vector<int>& ns) {
   return a;
 }
 
+// The state map_bones() builds up, one step per method in the order of bone_mapping.h: the bone
+// map, names, the wrist, LibHand numbering, gaps from the hierarchy, whole fingers from chains.
+class BoneMapper {
+ public:
+  BoneMapper(const std::vector<RigNode>& nodes, std::optional<Side> side)
+      : nodes_(nodes), tree_(tree_of(nodes)), n_nodes_(static_cast<int>(nodes.size())),
+        used_(n_nodes_, false), requested_side_(side) {}
+
+  // 1. The explicit bone map.
+  void take_bone_map(const std::map<std::string, std::string>& bone_map) {
+    for (const auto& [joint_key, node_name] : bone_map) {
+      const int j = joint_from_name(joint_key);
+      if (j < 0) {
+        std::string names;
+        for (int k = 0; k < kJointCount; ++k) names += (k ? ", " : "") + std::string(joint_name(k));
+        throw Error("bone map: unknown canonical joint '" + joint_key + "' (expected one of " +
+                    names + ")");
+      }
+      const auto it = std::find_if(nodes_.begin(), nodes_.end(),
+                                   [&](const RigNode& n) { return n.name == node_name; });
+      if (it == nodes_.end())
+        throw Error("bone map: '" + joint_key + "' names bone '" + node_name +
+                    "', which is not in the rig");
+      assign(j, static_cast<int>(it - nodes_.begin()), MappingSource::kBoneMap);
+    }
+  }
+
+  // 2. Names. The side of a two-handed rig: the requested one, else the right hand.
+  void parse_names() {
+    parsed_.resize(n_nodes_);
+    for (int i = 0; i < n_nodes_; ++i) {
+      parsed_[i] = parse_name(nodes_[i].name);
+      const Parsed& p = parsed_[i];
+      const bool hand_node = p.finger >= 0 || p.wrist_rank > 0 || p.libhand_finger > 0;
+      if (hand_node && p.side) (*p.side == Side::kLeft ? any_left_ : any_right_) = true;
+    }
+    want_ = requested_side_ ? *requested_side_ : (any_right_ || !any_left_ ? Side::kRight : Side::kLeft);
+  }
+
+  void take_finger_names() {
+    for (int j = 1; j < kJointCount; ++j)
+      pick(j, [&](int i) {
+        return parsed_[i].finger == joint_finger(j) && parsed_[i].k == joint_index_in_finger(j);
+      });
+  }
+
+  // 3. The wrist: a "wrist" name, else a bare "hand" node above the fingers, else the common
+  // ancestor of everything named as a finger.
+  void find_wrist() {
+    std::vector<int> finger_nodes;
+    for (int i = 0; i < n_nodes_; ++i)
+      if (side_ok(i) && (parsed_[i].finger >= 0 || parsed_[i].libhand_finger > 0 ||
+                         parsed_[i].metacarpal))
+        finger_nodes.push_back(i);
+    for (int j = 1; j < kJointCount; ++j)
+      if (m_.node[j] >= 0) finger_nodes.push_back(m_.node[j]);
+    const int finger_ancestor = common_ancestor(tree_, finger_nodes);
+    for (int rank = 2; rank >= 1; --rank)
+      pick(kWrist, [&](int i) {
+        return parsed_[i].wrist_rank == rank &&
+               (finger_ancestor < 0 || tree_.is_ancestor(i, finger_ancestor));
+      });
+    if (m_.node[kWrist] < 0 && finger_ancestor >= 0 && !used_[finger_ancestor] &&
+        finger_nodes.size() >= 2)
+      assign(kWrist, finger_ancestor, MappingSource::kHierarchy);
+    if (m_.node[kWrist] < 0) take_wrist_above_five_chains();
+  }
+
+  // 4. LibHand numbering: the end (finger1 or finger5) whose joint1 lies nearer the wrist is the
+  // thumb; without positions, finger5 (the LibHand model's own numbering).
+  void take_libhand_numbering() {
+    std::array<int, 6> joint1{-1, -1, -1, -1, -1, -1};
+    bool any = false;
+    for (int i = 0; i < n_nodes_; ++i)
+      if (side_ok(i) && parsed_[i].libhand_finger > 0) {
+        any = true;
+        if (parsed_[i].libhand_joint == 1) joint1[parsed_[i].libhand_finger] = i;
+      }
+    if (!any) return;
+    bool five_is_thumb = true;
+    if (m_.node[kWrist] >= 0 && joint1[1] >= 0 && joint1[5] >= 0) {
+      const Eigen::Vector3d w = nodes_[m_.node[kWrist]].position;
+      five_is_thumb = (nodes_[joint1[5]].position - w).norm() <=
+                      (nodes_[joint1[1]].position - w).norm();
+    }
+    for (int j = 1; j < kJointCount; ++j)
+      pick(j, [&](int i) {
+        const Parsed& p = parsed_[i];
+        if (p.libhand_finger == 0) return false;
+        const int f = five_is_thumb ? 5 - p.libhand_finger : p.libhand_finger - 1;
+        return f == joint_finger(j) && p.libhand_joint - 1 == joint_index_in_finger(j);
+      });
+  }
+
+  // 5. Gaps inside a finger from the hierarchy.
+  void fill_finger_gaps() {
+    for (int f = 0; f < kFingerCount; ++f) {
+      const int root = finger_root_joint(f);
+      fill_between_mapped(root);
+      fill_missing_root(root);
+      fill_missing_tip(root);
+    }
+  }
+
+  // 6. Whole fingers from the chains below the wrist.
+  void take_whole_chains() {
+    const std::vector<int> missing = missing_fingers();
+    if (missing.empty() || m_.node[kWrist] < 0) return;
+    const int wrist = m_.node[kWrist];
+    const std::vector<std::vector<int>> chains = free_chains_below(wrist);
+    if (chains.size() != missing.size()) return;
+    std::vector<std::vector<int>> j(chains.size());
+    for (size_t c = 0; c < chains.size(); ++c) j[c] = joints_of_chain(chains[c]);
+    std::vector<int> order(chains.size());
+    for (size_t c = 0; c < order.size(); ++c) order[c] = static_cast<int>(c);
+    if (missing.size() == kFingerCount) order = hand_order(j, wrist);
+    if (missing.size() == 1 || missing.size() == kFingerCount)
+      for (size_t c = 0; c < missing.size(); ++c) {
+        const auto& js = j[order[c]];
+        for (size_t k = 0; k < js.size(); ++k)
+          assign(finger_root_joint(missing[c]) + static_cast<int>(k), js[k],
+                 MappingSource::kHierarchy);
+      }
+  }
+
+  // Report: the most common naming convention, and the side the mapped names state.
+  BoneMapping result() {
+    m_.convention = "none";
+    int votes = 0;
+    for (const auto& [c, v] : convention_votes_)
+      if (v > votes) m_.convention = c, votes = v;
+    for (int jn = 0; jn < kJointCount; ++jn)
+      if (m_.node[jn] >= 0 && parsed_[m_.node[jn]].side) m_.side_from_names = parsed_[m_.node[jn]].side;
+    if (!m_.side_from_names && (any_left_ || any_right_)) m_.side_from_names = want_;
+    return m_;
+  }
+
+ private:
+  void assign(int joint, int node, MappingSource source) {
+    m_.node[joint] = node;
+    m_.source[joint] = source;
+    used_[node] = true;
+  }
+
+  bool side_ok(int i) const { return !parsed_[i].side || *parsed_[i].side == want_; }
+
+  // Preference among nodes claiming the same joint: skin bones, then shallower, then shorter names.
+  bool better(int a, int b) const {
+    if (nodes_[a].skin_bone != nodes_[b].skin_bone) return nodes_[a].skin_bone;
+    if (tree_.depth[a] != tree_.depth[b]) return tree_.depth[a] < tree_.depth[b];
+    if (nodes_[a].name.size() != nodes_[b].name.size())
+      return nodes_[a].name.size() < nodes_[b].name.size();
+    return nodes_[a].name < nodes_[b].name;
+  }
+
+  // Maps an unmapped `joint` by name to the best free node of the wanted side that `claims` it.
+  void pick(int joint, const std::function<bool(int)>& claims) {
+    if (m_.node[joint] >= 0) return;
+    int best = -1;
+    for (int i = 0; i < n_nodes_; ++i)
+      if (!used_[i] && side_ok(i) && claims(i) && (best < 0 || better(i, best))) best = i;
+    if (best >= 0) {
+      assign(joint, best, MappingSource::kName);
+      ++convention_votes_[parsed_[best].convention];
+    }
+  }
+
+  // No finger names either: the deepest node with exactly five chains of >= 3 nodes below it.
+  void take_wrist_above_five_chains() {
+    std::vector<int> chains_below(n_nodes_, 0);
+    for (int leaf = 0; leaf < n_nodes_; ++leaf) {
+      if (!tree_.children[leaf].empty() || !side_ok(leaf)) continue;
+      for (int a = tree_.parent[leaf]; a >= 0; a = tree_.parent[a])
+        if (tree_.depth[leaf] - tree_.depth[a] >= 3) ++chains_below[a];
+    }
+    int best = -1;
+    for (int i = 0; i < n_nodes_; ++i)
+      if (chains_below[i] == kFingerCount && !used_[i] &&
+          (best < 0 || tree_.depth[i] > tree_.depth[best]))
+        best = i;
+    if (best >= 0) assign(kWrist, best, MappingSource::kHierarchy);
+  }
+
+  bool named_elsewhere(int i) const {
+    return used_[i] || parsed_[i].finger >= 0 || parsed_[i].metacarpal ||
+           parsed_[i].wrist_rank > 0 || parsed_[i].libhand_finger > 0;
+  }
+
+  // Between two mapped joints: the nodes on the path between them, when their count fits.
+  void fill_between_mapped(int root) {
+    for (int a = 0; a < 4; ++a) {
+      if (m_.node[root + a] < 0) continue;
+      for (int b = a + 2; b < 4; ++b) {
+        if (m_.node[root + b] < 0) continue;
+        bool gap = true;
+        for (int k = a + 1; k < b; ++k) gap = gap && m_.node[root + k] < 0;
+        if (!gap) break;
+        std::vector<int> between;
+        int n = tree_.parent[m_.node[root + b]];
+        for (; n >= 0 && n != m_.node[root + a]; n = tree_.parent[n]) between.push_back(n);
+        if (n == m_.node[root + a] && (int)between.size() == b - a - 1)
+          for (int k = 0; k < b - a - 1; ++k)
+            if (!named_elsewhere(between[b - a - 2 - k]))
+              assign(root + a + 1 + k, between[b - a - 2 - k], MappingSource::kHierarchy);
+        break;
+      }
+    }
+  }
+
+  // Root missing: the nodes between the wrist and the first mapped joint, when their count fits.
+  void fill_missing_root(int root) {
+    int first = 0;
+    while (first < 4 && m_.node[root + first] < 0) ++first;
+    if (first == 0 || first == 4 || m_.node[kWrist] < 0) return;
+    std::vector<int> above;
+    int n = tree_.parent[m_.node[root + first]];
+    for (; n >= 0 && n != m_.node[kWrist]; n = tree_.parent[n]) above.push_back(n);
+    if (n == m_.node[kWrist] && (int)above.size() == first &&
+        std::none_of(above.begin(), above.end(), [&](int i) { return named_elsewhere(i); }))
+      for (int k = 0; k < first; ++k)
+        assign(root + first - 1 - k, above[k], MappingSource::kHierarchy);
+  }
+
+  // Tip missing: the single unnamed child of the last joint.
+  void fill_missing_tip(int root) {
+    const int last = m_.node[root + 2];
+    if (m_.node[root + 3] < 0 && last >= 0 && tree_.children[last].size() == 1 &&
+        !named_elsewhere(tree_.children[last][0]))
+      assign(root + 3, tree_.children[last][0], MappingSource::kHierarchy);
+  }
+
+  // Fingers none of whose joints are mapped.
+  std::vector<int> missing_fingers() const {
+    std::vector<int> missing;
+    for (int f = 0; f < kFingerCount; ++f) {
+      bool none = true;
+      for (int k = 0; k < 4; ++k) none = none && m_.node[finger_root_joint(f) + k] < 0;
+      if (none) missing.push_back(f);
+    }
+    return missing;
+  }
+
+  // Chains of >= 3 free nodes from just below the wrist down to a leaf.
+  std::vector<std::vector<int>> free_chains_below(int wrist) const {
+    std::vector<std::vector<int>> chains;
+    for (int i = 0; i < n_nodes_; ++i) {
+      if (!tree_.children[i].empty() || i == wrist || !tree_.is_ancestor(wrist, i)) continue;
+      std::vector<int> chain;
+      bool free = true;
+      for (int n = i; n != wrist; n = tree_.parent[n]) {
+        chain.insert(chain.begin(), n);
+        free = free && !used_[n];
+      }
+      if (free && chain.size() >= 3) chains.push_back(chain);
+    }
+    return chains;
+  }
+
+  // Joints of a chain: its last three nodes, or four when the leaf is a bare end node.
+  std::vector<int> joints_of_chain(const std::vector<int>& c) const {
+    const int count = !nodes_[c.back()].skin_bone && c.size() >= 4 ? 4 : 3;
+    return std::vector<int>(c.end() - count, c.end());
+  }
+
+  // Five chains (their joints `j`) in finger order: the thumb is the chain whose root lies nearest
+  // the wrist, the others follow across the knuckles (the principal axis of their roots) from it.
+  std::vector<int> hand_order(const std::vector<std::vector<int>>& j, int wrist) const {
+    std::vector<int> order(j.size());
+    for (size_t c = 0; c < order.size(); ++c) order[c] = static_cast<int>(c);
+    const Eigen::Vector3d w = nodes_[wrist].position;
+    auto root_distance = [&](int c) { return (nodes_[j[c][0]].position - w).norm(); };
+    const int thumb = *std::min_element(order.begin(), order.end(), [&](int a, int b) {
+      return root_distance(a) < root_distance(b);
+    });
+    std::vector<int> rest;
+    for (int c : order)
+      if (c != thumb) rest.push_back(c);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int c : rest) mean += nodes_[j[c][0]].position / 4.0;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (int c : rest) {
+      const Eigen::Vector3d d = nodes_[j[c][0]].position - mean;
+      cov += d * d.transpose();
+    }
+    Eigen::Vector3d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
+    if ((nodes_[j[thumb].back()].position - mean).dot(axis) < 0) axis = -axis;
+    std::stable_sort(rest.begin(), rest.end(), [&](int a, int b) {
+      return nodes_[j[a][0]].position.dot(axis) > nodes_[j[b][0]].position.dot(axis);
+    });
+    return {thumb, rest[0], rest[1], rest[2], rest[3]};
+  }
+
+  const std::vector<RigNode>& nodes_;
+  const Tree tree_;
+  const int n_nodes_;
+  std::vector<bool> used_;
+  std::optional<Side> requested_side_;
+  BoneMapping m_;
+  std::vector<Parsed> parsed_;
+  bool any_left_ = false, any_right_ = false;
+  Side want_ = Side::kRight;
+  std::map<std::string, int> convention_votes_;
+};
+
 }  // namespace
 
 std::string_view mapping_source_name(MappingSource source) {
@@ -256,245 +560,15 @@ std::optional<Side> side_from_name(const std::string& name) { return parse_name(
 BoneMapping map_bones(const std::vector<RigNode>& nodes,
                       const std::map<std::string, std::string>& bone_map,
                       std::optional<Side> side) {
-  const Tree tree = tree_of(nodes);
-  const int n_nodes = static_cast<int>(nodes.size());
-  BoneMapping m;
-  std::vector<bool> used(n_nodes, false);
-  auto assign = [&](int joint, int node, MappingSource source) {
-    m.node[joint] = node;
-    m.source[joint] = source;
-    used[node] = true;
-  };
-
-  // 1. The explicit bone map.
-  for (const auto& [joint_key, node_name] : bone_map) {
-    const int j = joint_from_name(joint_key);
-    if (j < 0) {
-      std::string names;
-      for (int k = 0; k < kJointCount; ++k) names += (k ? ", " : "") + std::string(joint_name(k));
-      throw Error("bone map: unknown canonical joint '" + joint_key + "' (expected one of " +
-                  names + ")");
-    }
-    const auto it = std::find_if(nodes.begin(), nodes.end(),
-                                 [&](const RigNode& n) { return n.name == node_name; });
-    if (it == nodes.end())
-      throw Error("bone map: '" + joint_key + "' names bone '" + node_name +
-                  "', which is not in the rig");
-    assign(j, static_cast<int>(it - nodes.begin()), MappingSource::kBoneMap);
-  }
-
-  // 2. Names. The side of a two-handed rig: the requested one, else the right hand.
-  std::vector<Parsed> parsed(n_nodes);
-  bool any_left = false, any_right = false;
-  for (int i = 0; i < n_nodes; ++i) {
-    parsed[i] = parse_name(nodes[i].name);
-    const Parsed& p = parsed[i];
-    const bool hand_node = p.finger >= 0 || p.wrist_rank > 0 || p.libhand_finger > 0;
-    if (hand_node && p.side) (*p.side == Side::kLeft ? any_left : any_right) = true;
-  }
-  const Side want = side ? *side : (any_right || !any_left ? Side::kRight : Side::kLeft);
-  auto side_ok = [&](int i) { return !parsed[i].side || *parsed[i].side == want; };
-  // Preference among nodes claiming the same joint: skin bones, then shallower, then shorter names.
-  auto better = [&](int a, int b) {
-    if (nodes[a].skin_bone != nodes[b].skin_bone) return nodes[a].skin_bone;
-    if (tree.depth[a] != tree.depth[b]) return tree.depth[a] < tree.depth[b];
-    if (nodes[a].name.size() != nodes[b].name.size())
-      return nodes[a].name.size() < nodes[b].name.size();
-    return nodes[a].name < nodes[b].name;
-  };
-  std::map<std::string, int> convention_votes;
-  auto pick = [&](int joint, const std::function<bool(int)>& claims) {
-    if (m.node[joint] >= 0) return;
-    int best = -1;
-    for (int i = 0; i < n_nodes; ++i)
-      if (!used[i] && side_ok(i) && claims(i) && (best < 0 || better(i, best))) best = i;
-    if (best >= 0) {
-      assign(joint, best, MappingSource::kName);
-      ++convention_votes[parsed[best].convention];
-    }
-  };
-  for (int j = 1; j < kJointCount; ++j)
-    pick(j, [&](int i) {
-      return parsed[i].finger == joint_finger(j) && parsed[i].k == joint_index_in_finger(j);
-    });
-
-  // 3. The wrist: a "wrist" name, else a bare "hand" node above the fingers, else the common
-  // ancestor of everything named as a finger.
-  std::vector<int> finger_nodes;
-  for (int i = 0; i < n_nodes; ++i)
-    if (side_ok(i) && (parsed[i].finger >= 0 || parsed[i].libhand_finger > 0 ||
-                       parsed[i].metacarpal))
-      finger_nodes.push_back(i);
-  for (int j = 1; j < kJointCount; ++j)
-    if (m.node[j] >= 0) finger_nodes.push_back(m.node[j]);
-  const int finger_ancestor = common_ancestor(tree, finger_nodes);
-  for (int rank = 2; rank >= 1; --rank)
-    pick(kWrist, [&](int i) {
-      return parsed[i].wrist_rank == rank &&
-             (finger_ancestor < 0 || tree.is_ancestor(i, finger_ancestor));
-    });
-  if (m.node[kWrist] < 0 && finger_ancestor >= 0 && !used[finger_ancestor] &&
-      finger_nodes.size() >= 2)
-    assign(kWrist, finger_ancestor, MappingSource::kHierarchy);
-  if (m.node[kWrist] < 0) {
-    // No finger names either: the deepest node with exactly five chains of >= 3 nodes below it.
-    std::vector<int> chains_below(n_nodes, 0);
-    for (int leaf = 0; leaf < n_nodes; ++leaf) {
-      if (!tree.children[leaf].empty() || !side_ok(leaf)) continue;
-      for (int a = tree.parent[leaf]; a >= 0; a = tree.parent[a])
-        if (tree.depth[leaf] - tree.depth[a] >= 3) ++chains_below[a];
-    }
-    int best = -1;
-    for (int i = 0; i < n_nodes; ++i)
-      if (chains_below[i] == kFingerCount && !used[i] &&
-          (best < 0 || tree.depth[i] > tree.depth[best]))
-        best = i;
-    if (best >= 0) assign(kWrist, best, MappingSource::kHierarchy);
-  }
-
-  // 4. LibHand numbering: the end (finger1 or finger5) whose joint1 lies nearer the wrist is the
-  // thumb; without positions, finger5 (the LibHand model's own numbering).
-  {
-    std::array<int, 6> joint1{-1, -1, -1, -1, -1, -1};
-    bool any = false;
-    for (int i = 0; i < n_nodes; ++i)
-      if (side_ok(i) && parsed[i].libhand_finger > 0) {
-        any = true;
-        if (parsed[i].libhand_joint == 1) joint1[parsed[i].libhand_finger] = i;
-      }
-    if (any) {
-      bool five_is_thumb = true;
-      if (m.node[kWrist] >= 0 && joint1[1] >= 0 && joint1[5] >= 0) {
-        const Eigen::Vector3d w = nodes[m.node[kWrist]].position;
-        five_is_thumb = (nodes[joint1[5]].position - w).norm() <=
-                        (nodes[joint1[1]].position - w).norm();
-      }
-      for (int j = 1; j < kJointCount; ++j)
-        pick(j, [&](int i) {
-          const Parsed& p = parsed[i];
-          if (p.libhand_finger == 0) return false;
-          const int f = five_is_thumb ? 5 - p.libhand_finger : p.libhand_finger - 1;
-          return f == joint_finger(j) && p.libhand_joint - 1 == joint_index_in_finger(j);
-        });
-    }
-  }
-
-  // 5. Gaps inside a finger from the hierarchy.
-  auto named_elsewhere = [&](int i) {
-    return used[i] || parsed[i].finger >= 0 || parsed[i].metacarpal || parsed[i].wrist_rank > 0 ||
-           parsed[i].libhand_finger > 0;
-  };
-  for (int f = 0; f < kFingerCount; ++f) {
-    const int root = finger_root_joint(f);
-    // Between two mapped joints: the nodes on the path between them, when their count fits.
-    for (int a = 0; a < 4; ++a) {
-      if (m.node[root + a] < 0) continue;
-      for (int b = a + 2; b < 4; ++b) {
-        if (m.node[root + b] < 0) continue;
-        bool gap = true;
-        for (int k = a + 1; k < b; ++k) gap = gap && m.node[root + k] < 0;
-        if (!gap) break;
-        std::vector<int> between;
-        int n = tree.parent[m.node[root + b]];
-        for (; n >= 0 && n != m.node[root + a]; n = tree.parent[n]) between.push_back(n);
-        if (n == m.node[root + a] && (int)between.size() == b - a - 1)
-          for (int k = 0; k < b - a - 1; ++k)
-            if (!named_elsewhere(between[b - a - 2 - k]))
-              assign(root + a + 1 + k, between[b - a - 2 - k], MappingSource::kHierarchy);
-        break;
-      }
-    }
-    // Root missing: the nodes between the wrist and the first mapped joint, when their count fits.
-    int first = 0;
-    while (first < 4 && m.node[root + first] < 0) ++first;
-    if (first > 0 && first < 4 && m.node[kWrist] >= 0) {
-      std::vector<int> above;
-      int n = tree.parent[m.node[root + first]];
-      for (; n >= 0 && n != m.node[kWrist]; n = tree.parent[n]) above.push_back(n);
-      if (n == m.node[kWrist] && (int)above.size() == first &&
-          std::none_of(above.begin(), above.end(), named_elsewhere))
-        for (int k = 0; k < first; ++k)
-          assign(root + first - 1 - k, above[k], MappingSource::kHierarchy);
-    }
-    // Tip missing: the single unnamed child of the last joint.
-    const int last = m.node[root + 2];
-    if (m.node[root + 3] < 0 && last >= 0 && tree.children[last].size() == 1 &&
-        !named_elsewhere(tree.children[last][0]))
-      assign(root + 3, tree.children[last][0], MappingSource::kHierarchy);
-  }
-
-  // 6. Whole fingers from the chains below the wrist.
-  std::vector<int> missing;
-  for (int f = 0; f < kFingerCount; ++f) {
-    bool none = true;
-    for (int k = 0; k < 4; ++k) none = none && m.node[finger_root_joint(f) + k] < 0;
-    if (none) missing.push_back(f);
-  }
-  if (!missing.empty() && m.node[kWrist] >= 0) {
-    const int wrist = m.node[kWrist];
-    std::vector<std::vector<int>> chains;  // nodes from just below the wrist down to a leaf
-    for (int i = 0; i < n_nodes; ++i) {
-      if (!tree.children[i].empty() || i == wrist || !tree.is_ancestor(wrist, i)) continue;
-      std::vector<int> chain;
-      bool free = true;
-      for (int n = i; n != wrist; n = tree.parent[n]) {
-        chain.insert(chain.begin(), n);
-        free = free && !used[n];
-      }
-      if (free && chain.size() >= 3) chains.push_back(chain);
-    }
-    if (chains.size() == missing.size()) {
-      // Joints of a chain: its last three nodes, or four when the leaf is a bare end node.
-      auto joints_of = [&](const std::vector<int>& c) {
-        const int count = !nodes[c.back()].skin_bone && c.size() >= 4 ? 4 : 3;
-        return std::vector<int>(c.end() - count, c.end());
-      };
-      std::vector<std::vector<int>> j(chains.size());
-      for (size_t c = 0; c < chains.size(); ++c) j[c] = joints_of(chains[c]);
-      std::vector<int> order(chains.size());
-      for (size_t c = 0; c < order.size(); ++c) order[c] = static_cast<int>(c);
-      if (missing.size() == kFingerCount) {
-        const Eigen::Vector3d w = nodes[wrist].position;
-        auto root_distance = [&](int c) { return (nodes[j[c][0]].position - w).norm(); };
-        const int thumb = *std::min_element(order.begin(), order.end(), [&](int a, int b) {
-          return root_distance(a) < root_distance(b);
-        });
-        std::vector<int> rest;
-        for (int c : order)
-          if (c != thumb) rest.push_back(c);
-        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-        for (int c : rest) mean += nodes[j[c][0]].position / 4.0;
-        Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-        for (int c : rest) {
-          const Eigen::Vector3d d = nodes[j[c][0]].position - mean;
-          cov += d * d.transpose();
-        }
-        Eigen::Vector3d axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(2);
-        if ((nodes[j[thumb].back()].position - mean).dot(axis) < 0) axis = -axis;
-        std::stable_sort(rest.begin(), rest.end(), [&](int a, int b) {
-          return nodes[j[a][0]].position.dot(axis) > nodes[j[b][0]].position.dot(axis);
-        });
-        order = {thumb, rest[0], rest[1], rest[2], rest[3]};
-      }
-      if (missing.size() == 1 || missing.size() == kFingerCount)
-        for (size_t c = 0; c < missing.size(); ++c) {
-          const auto& js = j[order[c]];
-          for (size_t k = 0; k < js.size(); ++k)
-            assign(finger_root_joint(missing[c]) + static_cast<int>(k), js[k],
-                   MappingSource::kHierarchy);
-        }
-    }
-  }
-
-  // Report: the most common naming convention, and the side the mapped names state.
-  m.convention = "none";
-  int votes = 0;
-  for (const auto& [c, v] : convention_votes)
-    if (v > votes) m.convention = c, votes = v;
-  for (int jn = 0; jn < kJointCount; ++jn)
-    if (m.node[jn] >= 0 && parsed[m.node[jn]].side) m.side_from_names = parsed[m.node[jn]].side;
-  if (!m.side_from_names && (any_left || any_right)) m.side_from_names = want;
-  return m;
+  BoneMapper mapper(nodes, side);
+  mapper.take_bone_map(bone_map);
+  mapper.parse_names();
+  mapper.take_finger_names();
+  mapper.find_wrist();
+  mapper.take_libhand_numbering();
+  mapper.fill_finger_gaps();
+  mapper.take_whole_chains();
+  return mapper.result();
 }
 
 }  // namespace handforge::render
