@@ -1,13 +1,11 @@
 #include "render/hand/gltf_writer.h"
-#include "core/atomic_file.h"
 
-#include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
+#include <string_view>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "render/hand/part_palette.h"
 
@@ -95,68 +93,70 @@ json trs(const Eigen::Isometry3d& local) {
   return {{"translation", {t.x(), t.y(), t.z()}}, {"rotation", {q.x(), q.y(), q.z(), q.w()}}};
 }
 
-}  // namespace
+// Accessor indices of the mesh primitive's attributes and indices.
+struct PrimitiveAccessors {
+  int position, normal, joints, weights, colour, index;
+};
 
-void write_glb(const HandModel& model, const std::string& path) {
-  validate_model(model, path);
-  const HandMesh& m = model.mesh;
-  const size_t nv = static_cast<size_t>(m.vertices.rows());
-  const size_t nf = static_cast<size_t>(m.triangles.rows());
-
-  json gltf;
-  gltf["asset"] = {{"version", "2.0"}, {"generator", "handforge"}};
-  gltf["buffers"] = json::array();
-  gltf["bufferViews"] = json::array();
-  gltf["accessors"] = json::array();
-  BinaryBuilder bin;
-
-  // POSITION with its bounds (required by the spec).
-  Eigen::Vector3f lo = m.vertices.colwise().minCoeff(), hi = m.vertices.colwise().maxCoeff();
-  const int position = add_accessor(
-      gltf, bin.add_view(m.vertices.data(), nv * 3 * sizeof(float), kArrayBuffer, gltf), kFloat,
-      nv, "VEC3");
-  gltf["accessors"][position]["min"] = {lo.x(), lo.y(), lo.z()};
-  gltf["accessors"][position]["max"] = {hi.x(), hi.y(), hi.z()};
-  const std::vector<float> normals = vertex_normals(m);
-  const int normal = add_accessor(
-      gltf, bin.add_view(normals.data(), normals.size() * sizeof(float), kArrayBuffer, gltf),
-      kFloat, nv, "VEC3");
-  const int joints = add_accessor(
-      gltf, bin.add_view(m.bone_index.data(), nv * 4, kArrayBuffer, gltf), kUnsignedByte, nv,
-      "VEC4");
-  const int weights = add_accessor(
-      gltf, bin.add_view(m.bone_weight.data(), nv * 4 * sizeof(float), kArrayBuffer, gltf), kFloat,
-      nv, "VEC4");
-  std::vector<uint8_t> colours(nv * 4);
-  for (size_t v = 0; v < nv; ++v) {
+std::vector<uint8_t> part_colours(const HandMesh& m) {
+  std::vector<uint8_t> colours(m.vertex_part.size() * 4);
+  for (size_t v = 0; v < m.vertex_part.size(); ++v) {
     const Rgb8 c = kPartPalette[m.vertex_part[v]];
     colours[4 * v] = c.r;
     colours[4 * v + 1] = c.g;
     colours[4 * v + 2] = c.b;
     colours[4 * v + 3] = 255;
   }
-  const int colour = add_accessor(
+  return colours;
+}
+
+PrimitiveAccessors add_primitive_data(const HandMesh& m, BinaryBuilder& bin, json& gltf) {
+  const size_t nv = static_cast<size_t>(m.vertices.rows());
+  const size_t nf = static_cast<size_t>(m.triangles.rows());
+  PrimitiveAccessors a;
+  // POSITION with its bounds (required by the spec).
+  Eigen::Vector3f lo = m.vertices.colwise().minCoeff(), hi = m.vertices.colwise().maxCoeff();
+  a.position = add_accessor(
+      gltf, bin.add_view(m.vertices.data(), nv * 3 * sizeof(float), kArrayBuffer, gltf), kFloat,
+      nv, "VEC3");
+  gltf["accessors"][a.position]["min"] = {lo.x(), lo.y(), lo.z()};
+  gltf["accessors"][a.position]["max"] = {hi.x(), hi.y(), hi.z()};
+  const std::vector<float> normals = vertex_normals(m);
+  a.normal = add_accessor(
+      gltf, bin.add_view(normals.data(), normals.size() * sizeof(float), kArrayBuffer, gltf),
+      kFloat, nv, "VEC3");
+  a.joints = add_accessor(
+      gltf, bin.add_view(m.bone_index.data(), nv * 4, kArrayBuffer, gltf), kUnsignedByte, nv,
+      "VEC4");
+  a.weights = add_accessor(
+      gltf, bin.add_view(m.bone_weight.data(), nv * 4 * sizeof(float), kArrayBuffer, gltf), kFloat,
+      nv, "VEC4");
+  const std::vector<uint8_t> colours = part_colours(m);
+  a.colour = add_accessor(
       gltf, bin.add_view(colours.data(), colours.size(), kArrayBuffer, gltf), kUnsignedByte, nv,
       "VEC4", true);
   std::vector<uint32_t> indices(nf * 3);
   for (size_t i = 0; i < nf * 3; ++i) indices[i] = static_cast<uint32_t>(m.triangles.data()[i]);
-  const int index = add_accessor(
+  a.index = add_accessor(
       gltf, bin.add_view(indices.data(), indices.size() * 4, kElementArrayBuffer, gltf),
       kUnsignedInt, nf * 3, "SCALAR");
+  return a;
+}
 
-  // Skeleton: rigid joint frames of the bind skeleton at the zero pose.
-  const PosedSkeleton rest = forward_kinematics(model.skeleton, HandPose{});
+// The inverse joint world transforms at bind (`rest`), one per bone.
+int add_inverse_bind_matrices(const PosedSkeleton& rest, BinaryBuilder& bin, json& gltf) {
   std::vector<float> ibm;
   ibm.reserve(kBoneCount * 16);
   for (int b = 0; b < kBoneCount; ++b) {
     const Eigen::Matrix4f inv = rest.frames[bone_joint(b)].inverse().matrix().cast<float>();
     for (int k = 0; k < 16; ++k) ibm.push_back(inv.data()[k]);  // column-major, as glTF
   }
-  const int inverse_bind = add_accessor(
-      gltf, bin.add_view(ibm.data(), ibm.size() * sizeof(float), 0, gltf), kFloat, kBoneCount,
-      "MAT4");
+  return add_accessor(gltf, bin.add_view(ibm.data(), ibm.size() * sizeof(float), 0, gltf), kFloat,
+                      kBoneCount, "MAT4");
+}
 
-  // Nodes: bones 0..15, fingertips 16..20, mesh node 21.
+// Nodes of the skeleton: bones 0..15, fingertips 16..20, at the rigid joint frames of `rest`.
+json skeleton_nodes(const PosedSkeleton& rest) {
   json nodes = json::array();
   std::array<int, kJointCount> node_of_joint;
   node_of_joint.fill(-1);
@@ -177,10 +177,16 @@ void write_glb(const HandModel& model, const std::string& path) {
     if (!children.empty()) n["children"] = children;
     nodes.push_back(n);
   }
+  return nodes;
+}
+
+// Nodes, skin, material, mesh and scene (gltf_writer.h "Layout").
+void add_scene(const PosedSkeleton& rest, Side side, const PrimitiveAccessors& a, int inverse_bind,
+               json& gltf) {
+  json nodes = skeleton_nodes(rest);
   const int mesh_node = static_cast<int>(nodes.size());
   // The mesh node names the side, which the rig loader reads back (rig_loader.cpp).
-  nodes.push_back({{"name", model.skeleton.side == Side::kLeft ? "left_hand" : "right_hand"},
-                   {"mesh", 0}, {"skin", 0}});
+  nodes.push_back({{"name", side == Side::kLeft ? "left_hand" : "right_hand"}, {"mesh", 0}, {"skin", 0}});
   gltf["nodes"] = nodes;
   json skin_joints = json::array();
   for (int b = 0; b < kBoneCount; ++b) skin_joints.push_back(b);
@@ -194,47 +200,52 @@ void write_glb(const HandModel& model, const std::string& path) {
   gltf["meshes"] = json::array(
       {{{"name", "hand"},
         {"primitives", json::array({{{"attributes",
-                                      {{"POSITION", position}, {"NORMAL", normal},
-                                       {"JOINTS_0", joints}, {"WEIGHTS_0", weights},
-                                       {"COLOR_0", colour}}},
-                                     {"indices", index}, {"material", 0}, {"mode", 4}}})},
-        {"extras", {{"side", model.skeleton.side == Side::kRight ? "right" : "left"},
+                                      {{"POSITION", a.position}, {"NORMAL", a.normal},
+                                       {"JOINTS_0", a.joints}, {"WEIGHTS_0", a.weights},
+                                       {"COLOR_0", a.colour}}},
+                                     {"indices", a.index}, {"material", 0}, {"mode", 4}}})},
+        {"extras", {{"side", side == Side::kRight ? "right" : "left"},
                     {"part_encoding", "COLOR_0 rgb = handforge part palette colour of part 1..17"}}}}});
   gltf["scenes"] = json::array({{{"nodes", {mesh_node, 0}}}});
   gltf["scene"] = 0;
+}
 
-  std::vector<uint8_t>& data = bin.bytes();
+std::string u32_bytes(uint32_t v) {  // glb is little-endian, as is every platform we build on
+  return std::string(reinterpret_cast<const char*>(&v), 4);
+}
+
+// The glb container (glTF 2.0 spec §4.4): header, JSON chunk padded with spaces, BIN chunk padded
+// with zeros.
+void write_container(json& gltf, std::vector<uint8_t>& data, const std::string& path) {
   while (data.size() % 4) data.push_back(0);
   gltf["buffers"].push_back({{"byteLength", data.size()}});
   std::string text = gltf.dump();
-  while (text.size() % 4) text.push_back(' ');  // JSON chunk padded with spaces (spec §4.4.3)
-
+  while (text.size() % 4) text.push_back(' ');
   const uint32_t total = 12 + 8 + static_cast<uint32_t>(text.size()) + 8 +
                          static_cast<uint32_t>(data.size());
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot open " + tmp + " for writing");
-    auto put32 = [&](uint32_t v) {  // glb is little-endian, as is every platform we build on
-      out.write(reinterpret_cast<const char*>(&v), 4);
-    };
-    put32(kGlbMagic);
-    put32(2);
-    put32(total);
-    put32(static_cast<uint32_t>(text.size()));
-    put32(kChunkJson);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    put32(static_cast<uint32_t>(data.size()));
-    put32(kChunkBin);
-    out.write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw Error(path + ": write failed (disk full?)");
-    }
-  }
-  commit_temporary(tmp, path);
+  const std::string header = u32_bytes(kGlbMagic) + u32_bytes(2) + u32_bytes(total) +
+                             u32_bytes(static_cast<uint32_t>(text.size())) + u32_bytes(kChunkJson);
+  const std::string bin_header = u32_bytes(static_cast<uint32_t>(data.size())) + u32_bytes(kChunkBin);
+  write_file_atomic(path, {header, text, bin_header,
+                           std::string_view(reinterpret_cast<const char*>(data.data()), data.size())});
+}
+
+}  // namespace
+
+void write_glb(const HandModel& model, const std::string& path) {
+  validate_model(model, path);
+  json gltf;
+  gltf["asset"] = {{"version", "2.0"}, {"generator", "handforge"}};
+  gltf["buffers"] = json::array();
+  gltf["bufferViews"] = json::array();
+  gltf["accessors"] = json::array();
+  BinaryBuilder bin;
+  const PrimitiveAccessors primitive = add_primitive_data(model.mesh, bin, gltf);
+  // Skeleton: rigid joint frames of the bind skeleton at the zero pose.
+  const PosedSkeleton rest = forward_kinematics(model.skeleton, HandPose{});
+  const int inverse_bind = add_inverse_bind_matrices(rest, bin, gltf);
+  add_scene(rest, model.skeleton.side, primitive, inverse_bind, gltf);
+  write_container(gltf, bin.bytes(), path);
 }
 
 }  // namespace handforge::render
