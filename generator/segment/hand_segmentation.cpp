@@ -47,15 +47,188 @@ int label_blobs(const cv::Mat1f& depth, const cv::Mat1b& candidate, double max_s
   return n;
 }
 
+Eigen::Vector3d centroid(const std::vector<Eigen::Vector3d>& p) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& x : p) c += x;
+  return c / static_cast<double>(p.size());
+}
+
 // Largest principal axis of the points (unit; sign arbitrary).
 Eigen::Vector3d principal_axis(const std::vector<Eigen::Vector3d>& p) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& x : p) mean += x;
-  mean /= static_cast<double>(p.size());
+  const Eigen::Vector3d mean = centroid(p);
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const auto& x : p) cov += (x - mean) * (x - mean).transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
   return es.eigenvectors().col(2).normalized();
+}
+
+bool in_depth_range(float z, const SegmentationOptions& o) { return z >= o.min_depth_m && z <= o.max_depth_m; }
+
+// Step 1: the near edge d0 and the pixels of the hints inside the image.
+struct NearEdge {
+  double depth;
+  std::vector<cv::Point> hint_pixels;  // none: unhinted
+};
+
+// nullopt when an unhinted frame has too few valid pixels to hold a hand.
+std::optional<NearEdge> near_edge(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera,
+                                  const SegmentationOptions& o, const SegmentationHints& hints) {
+  NearEdge e{std::numeric_limits<double>::infinity(), {}};
+  for (const auto& j : hints.joints) {
+    if (!j || !(j->z() > 0.0)) continue;
+    e.depth = std::min(e.depth, j->z() - o.hint_margin_m);
+    const Eigen::Vector2d uv = camera.project(*j);
+    const int u = static_cast<int>(std::lround(uv.x())), v = static_cast<int>(std::lround(uv.y()));
+    if (u >= 0 && v >= 0 && u < camera.width && v < camera.height) e.hint_pixels.emplace_back(u, v);
+  }
+  if (e.hint_pixels.empty()) {
+    std::vector<float> valid;
+    for (int y = 0; y < depth_m.rows; ++y)
+      for (int x = 0; x < depth_m.cols; ++x)
+        if (in_depth_range(depth_m(y, x), o)) valid.push_back(depth_m(y, x));
+    if (valid.size() < static_cast<size_t>(std::max(o.seed_pixels, o.min_blob_pixels))) return std::nullopt;
+    std::nth_element(valid.begin(), valid.begin() + (o.seed_pixels - 1), valid.end());
+    e.depth = valid[o.seed_pixels - 1];
+  }
+  e.depth = std::max(e.depth, o.min_depth_m);
+  return e;
+}
+
+// Step 2: the band's blobs and the one kept (label 0: none, or too small).
+struct Blob {
+  cv::Mat1i labels;
+  int label = 0;
+  int pixels = 0;
+};
+
+// The blob label at a hint pixel: a hint may fall just beside its finger (a click on the
+// silhouette edge), so the nearest blob pixel within 3 px counts (0: none).
+int blob_at_hint(const cv::Mat1i& labels, const cv::Point& p) {
+  int best = 0;
+  double best_d = 1e9;
+  for (int dy = -3; dy <= 3; ++dy)
+    for (int dx = -3; dx <= 3; ++dx) {
+      const int x = p.x + dx, y = p.y + dy;
+      if (x < 0 || y < 0 || x >= labels.cols || y >= labels.rows || !labels(y, x)) continue;
+      const double d = dx * dx + dy * dy;
+      if (d < best_d) best_d = d, best = labels(y, x);
+    }
+  return best;
+}
+
+Blob kept_blob(const cv::Mat1f& depth_m, const SegmentationOptions& o, const NearEdge& edge) {
+  const double near = edge.depth, far = near + o.band_m;
+  const bool hinted = !edge.hint_pixels.empty();
+  cv::Mat1b candidate(depth_m.size(), uint8_t{0});
+  for (int y = 0; y < depth_m.rows; ++y)
+    for (int x = 0; x < depth_m.cols; ++x) {
+      const float z = depth_m(y, x);
+      candidate(y, x) = in_depth_range(z, o) && z >= near && z <= far ? 255 : 0;
+    }
+  Blob blob;
+  const int n = label_blobs(depth_m, candidate, o.max_step_m, blob.labels);
+  std::vector<int> seeds(n + 1, 0), sizes(n + 1, 0);
+  for (int y = 0; y < depth_m.rows; ++y)
+    for (int x = 0; x < depth_m.cols; ++x)
+      if (const int l = blob.labels(y, x)) {
+        ++sizes[l];
+        if (!hinted && depth_m(y, x) <= near) ++seeds[l];
+      }
+  for (const auto& p : edge.hint_pixels)
+    if (const int l = blob_at_hint(blob.labels, p)) ++seeds[l];
+  int best = 0;
+  for (int k = 1; k <= n; ++k)
+    if (seeds[k] > 0 && (best == 0 || seeds[k] > seeds[best] || (seeds[k] == seeds[best] && sizes[k] > sizes[best])))
+      best = k;
+  if (best == 0 || sizes[best] < o.min_blob_pixels) return blob;
+  blob.label = best;
+  blob.pixels = sizes[best];
+  return blob;
+}
+
+// Step 3: the wrist cut on the blob's 3D points.
+struct BlobPoints {
+  std::vector<cv::Point> pixels;
+  std::vector<Eigen::Vector3d> points;  // camera frame, m
+};
+
+BlobPoints blob_points(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera, const Blob& blob) {
+  BlobPoints b;
+  for (int y = 0; y < depth_m.rows; ++y)
+    for (int x = 0; x < depth_m.cols; ++x)
+      if (blob.labels(y, x) == blob.label) {
+        b.pixels.emplace_back(x, y);
+        b.points.push_back(camera.unproject(x, y, depth_m(y, x)));
+      }
+  return b;
+}
+
+struct CutPlane {
+  Eigen::Vector3d wrist, direction;
+  const char* cut;  // SegmentationResult::cut
+};
+
+// The plane from the hints' wrist and MCPs, else the blob's principal axis (hand_segmentation.h
+// step 3).
+CutPlane cut_plane(const std::vector<Eigen::Vector3d>& points, const SegmentationHints& hints,
+                   const SegmentationOptions& o) {
+  const auto& wrist = hints.joints[render::kWrist];
+  Eigen::Vector3d mcp = Eigen::Vector3d::Zero();
+  int mcps = 0;
+  for (int f = 0; f < render::kFingerCount; ++f) {
+    const int j = f == render::kThumb ? render::kThumbCmc : render::finger_root_joint(f);
+    if (f != render::kThumb && hints.joints[j]) mcp += *hints.joints[j], ++mcps;
+  }
+  if (wrist && mcps > 0 && (mcp / mcps - *wrist).norm() > 1e-3)
+    return {*wrist, (mcp / mcps - *wrist).normalized(), "wrist+mcp"};
+  Eigen::Vector3d a = principal_axis(points);
+  // Sign: the blob's nearest point on the hand side.
+  size_t nearest = 0;
+  for (size_t i = 1; i < points.size(); ++i)
+    if (points[i].z() < points[nearest].z()) nearest = i;
+  const Eigen::Vector3d centre = centroid(points);
+  if ((points[nearest] - centre).dot(a) < 0.0) a = -a;
+  if (wrist) return {*wrist, a, "wrist+axis"};
+  double top = -std::numeric_limits<double>::infinity();
+  for (const auto& p : points) top = std::max(top, p.dot(a));
+  // The plane point on the axis line through the centre, hand_extent_m below the hand end.
+  return {centre + a * (top - o.hand_extent_m - centre.dot(a) + o.forearm_keep_m), a, "axis"};
+}
+
+// Which points the cut keeps; records the cut in `r`.
+std::vector<char> kept_by_wrist_cut(const std::vector<Eigen::Vector3d>& points, const SegmentationHints& hints,
+                                    const SegmentationOptions& o, SegmentationResult& r) {
+  std::vector<char> keep(points.size(), 1);
+  if (o.wrist_cut == WristCut::kOff) {
+    r.cut = "off";
+    return keep;
+  }
+  const CutPlane plane = cut_plane(points, hints, o);
+  r.cut = plane.cut;
+  r.wrist = plane.wrist;
+  r.direction = plane.direction;
+  for (size_t i = 0; i < points.size(); ++i)
+    keep[i] = (points[i] - plane.wrist).dot(plane.direction) >= -o.forearm_keep_m;
+  return keep;
+}
+
+// Step 4: missing pixels inside the mask's closing get the mean depth of the mask's pixels in
+// their window; returns how many were filled.
+int fill_holes(const cv::Mat1f& depth_m, int k, SegmentationResult& r) {
+  cv::Mat1b closed;
+  cv::morphologyEx(r.mask, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * k + 1, 2 * k + 1}));
+  int filled = 0;
+  for (int y = 0; y < depth_m.rows; ++y)
+    for (int x = 0; x < depth_m.cols; ++x) {
+      if (!closed(y, x) || r.mask(y, x) || depth_m(y, x) > 0.0f) continue;
+      double sum = 0.0;
+      int n = 0;
+      for (int yy = std::max(0, y - k); yy <= std::min(depth_m.rows - 1, y + k); ++yy)
+        for (int xx = std::max(0, x - k); xx <= std::min(depth_m.cols - 1, x + k); ++xx)
+          if (r.mask(yy, xx)) sum += r.depth(yy, xx), ++n;
+      if (n) r.filled_depth(y, x) = static_cast<float>(sum / n), ++filled;
+    }
+  return filled;
 }
 
 }  // namespace
@@ -87,128 +260,19 @@ SegmentationResult segment_hand(const cv::Mat1f& depth_m, const render::CameraIn
   r.mask = cv::Mat1b(depth_m.size(), uint8_t{0});
   r.depth = cv::Mat1f(depth_m.size(), 0.0f);
   r.filled_depth = r.depth;
-  auto in_range = [&](float z) { return z >= o.min_depth_m && z <= o.max_depth_m; };
-
-  // 1. The near edge d0.
-  std::vector<cv::Point> hint_pixels;
-  double near = std::numeric_limits<double>::infinity();
-  for (const auto& j : hints.joints) {
-    if (!j || !(j->z() > 0.0)) continue;
-    near = std::min(near, j->z() - o.hint_margin_m);
-    const Eigen::Vector2d uv = camera.project(*j);
-    const int u = static_cast<int>(std::lround(uv.x())), v = static_cast<int>(std::lround(uv.y()));
-    if (u >= 0 && v >= 0 && u < camera.width && v < camera.height) hint_pixels.emplace_back(u, v);
-  }
-  const bool hinted = !hint_pixels.empty();
-  if (!hinted) {
-    std::vector<float> valid;
-    for (int y = 0; y < depth_m.rows; ++y)
-      for (int x = 0; x < depth_m.cols; ++x)
-        if (in_range(depth_m(y, x))) valid.push_back(depth_m(y, x));
-    if (valid.size() < static_cast<size_t>(std::max(o.seed_pixels, o.min_blob_pixels))) return r;
-    std::nth_element(valid.begin(), valid.begin() + (o.seed_pixels - 1), valid.end());
-    near = valid[o.seed_pixels - 1];
-  }
-  near = std::max(near, o.min_depth_m);
-  r.near_depth_m = near;
-  const double far = near + o.band_m;
-
-  // 2. Blobs in the band; the one with most seeds.
-  cv::Mat1b candidate(depth_m.size(), uint8_t{0});
-  for (int y = 0; y < depth_m.rows; ++y)
-    for (int x = 0; x < depth_m.cols; ++x) {
-      const float z = depth_m(y, x);
-      candidate(y, x) = in_range(z) && z >= near && z <= far ? 255 : 0;
-    }
-  cv::Mat1i labels;
-  const int n = label_blobs(depth_m, candidate, o.max_step_m, labels);
-  std::vector<int> seeds(n + 1, 0), sizes(n + 1, 0);
-  for (int y = 0; y < depth_m.rows; ++y)
-    for (int x = 0; x < depth_m.cols; ++x)
-      if (const int l = labels(y, x)) {
-        ++sizes[l];
-        if (!hinted && depth_m(y, x) <= near) ++seeds[l];
-      }
-  if (hinted) {
-    // A hint may fall just beside its finger (a click on the silhouette edge): the nearest blob
-    // pixel within 3 px counts.
-    for (const auto& p : hint_pixels) {
-      int best = 0;
-      double best_d = 1e9;
-      for (int dy = -3; dy <= 3; ++dy)
-        for (int dx = -3; dx <= 3; ++dx) {
-          const int x = p.x + dx, y = p.y + dy;
-          if (x < 0 || y < 0 || x >= depth_m.cols || y >= depth_m.rows || !labels(y, x)) continue;
-          const double d = dx * dx + dy * dy;
-          if (d < best_d) best_d = d, best = labels(y, x);
-        }
-      if (best) ++seeds[best];
-    }
-  }
-  int best = 0;
-  for (int k = 1; k <= n; ++k)
-    if (seeds[k] > 0 && (best == 0 || seeds[k] > seeds[best] || (seeds[k] == seeds[best] && sizes[k] > sizes[best])))
-      best = k;
-  if (best == 0 || sizes[best] < o.min_blob_pixels) return r;
-  r.blob_pixels = sizes[best];
-
-  // 3. Wrist cut on the blob's 3D points.
-  std::vector<cv::Point> pixels;
-  std::vector<Eigen::Vector3d> points;
-  for (int y = 0; y < depth_m.rows; ++y)
-    for (int x = 0; x < depth_m.cols; ++x)
-      if (labels(y, x) == best) {
-        pixels.emplace_back(x, y);
-        points.push_back(camera.unproject(x, y, depth_m(y, x)));
-      }
-  std::vector<char> keep(points.size(), 1);
-  if (o.wrist_cut == WristCut::kOff) {
-    r.cut = "off";
-  } else {
-    const auto& wrist = hints.joints[render::kWrist];
-    Eigen::Vector3d mcp = Eigen::Vector3d::Zero();
-    int mcps = 0;
-    for (int f = 0; f < render::kFingerCount; ++f) {
-      const int j = f == render::kThumb ? render::kThumbCmc : render::finger_root_joint(f);
-      if (f != render::kThumb && hints.joints[j]) mcp += *hints.joints[j], ++mcps;
-    }
-    Eigen::Vector3d a, w;
-    if (wrist && mcps > 0 && (mcp / mcps - *wrist).norm() > 1e-3) {
-      w = *wrist;
-      a = (mcp / mcps - w).normalized();
-      r.cut = "wrist+mcp";
-    } else {
-      a = principal_axis(points);
-      // Sign: the blob's nearest point on the hand side.
-      size_t nearest = 0;
-      for (size_t i = 1; i < points.size(); ++i)
-        if (points[i].z() < points[nearest].z()) nearest = i;
-      const Eigen::Vector3d centre = [&] {
-        Eigen::Vector3d c = Eigen::Vector3d::Zero();
-        for (const auto& p : points) c += p;
-        return Eigen::Vector3d(c / static_cast<double>(points.size()));
-      }();
-      if ((points[nearest] - centre).dot(a) < 0.0) a = -a;
-      if (wrist) {
-        w = *wrist;
-        r.cut = "wrist+axis";
-      } else {
-        double top = -std::numeric_limits<double>::infinity();
-        for (const auto& p : points) top = std::max(top, p.dot(a));
-        // The plane point on the axis line through the centre, hand_extent_m below the hand end.
-        w = centre + a * (top - o.hand_extent_m - centre.dot(a) + o.forearm_keep_m);
-        r.cut = "axis";
-      }
-    }
-    r.wrist = w;
-    r.direction = a;
-    for (size_t i = 0; i < points.size(); ++i) keep[i] = (points[i] - w).dot(a) >= -o.forearm_keep_m;
-  }
+  const std::optional<NearEdge> edge = near_edge(depth_m, camera, o, hints);
+  if (!edge) return r;
+  r.near_depth_m = edge->depth;
+  const Blob blob = kept_blob(depth_m, o, *edge);
+  if (blob.label == 0) return r;
+  r.blob_pixels = blob.pixels;
+  const BlobPoints b = blob_points(depth_m, camera, blob);
+  const std::vector<char> keep = kept_by_wrist_cut(b.points, hints, o, r);
   int kept = 0;
-  for (size_t i = 0; i < points.size(); ++i)
+  for (size_t i = 0; i < b.points.size(); ++i)
     if (keep[i]) {
-      r.mask(pixels[i]) = 255;
-      r.depth(pixels[i]) = depth_m(pixels[i]);
+      r.mask(b.pixels[i]) = 255;
+      r.depth(b.pixels[i]) = depth_m(b.pixels[i]);
       ++kept;
     }
   if (kept < o.min_blob_pixels) {
@@ -219,21 +283,7 @@ SegmentationResult segment_hand(const cv::Mat1f& depth_m, const render::CameraIn
   }
   r.pixels = kept;
   r.filled_depth = r.depth.clone();
-  if (o.fill_holes_px > 0) {
-    const int k = o.fill_holes_px;
-    cv::Mat1b closed;
-    cv::morphologyEx(r.mask, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * k + 1, 2 * k + 1}));
-    for (int y = 0; y < depth_m.rows; ++y)
-      for (int x = 0; x < depth_m.cols; ++x) {
-        if (!closed(y, x) || r.mask(y, x) || depth_m(y, x) > 0.0f) continue;
-        double sum = 0.0;
-        int n = 0;
-        for (int yy = std::max(0, y - k); yy <= std::min(depth_m.rows - 1, y + k); ++yy)
-          for (int xx = std::max(0, x - k); xx <= std::min(depth_m.cols - 1, x + k); ++xx)
-            if (r.mask(yy, xx)) sum += r.depth(yy, xx), ++n;
-        if (n) r.filled_depth(y, x) = static_cast<float>(sum / n), ++r.filled;
-      }
-  }
+  if (o.fill_holes_px > 0) r.filled = fill_holes(depth_m, o.fill_holes_px, r);
   return r;
 }
 
