@@ -9,7 +9,7 @@ namespace {
 std::atomic<bool> g_cancel_requested{false};
 static_assert(std::atomic<bool>::is_always_lock_free);  // safe to set from a signal handler
 
-extern "C" void on_batch_interrupt(int) {
+extern "C" void on_cancel_signal(int) {
   if (g_cancel_requested.exchange(true)) std::_Exit(130);
 }
 
@@ -17,8 +17,8 @@ extern "C" void on_batch_interrupt(int) {
 
 CancelOnInterrupt::CancelOnInterrupt() {
   g_cancel_requested = false;
-  std::signal(SIGINT, on_batch_interrupt);
-  std::signal(SIGTERM, on_batch_interrupt);
+  std::signal(SIGINT, on_cancel_signal);
+  std::signal(SIGTERM, on_cancel_signal);
 }
 
 CancelOnInterrupt::~CancelOnInterrupt() {

@@ -3,8 +3,8 @@
 #include <iostream>
 
 #include "apps/blob_options.h"
+#include "apps/cancel_on_interrupt.h"
 #include "apps/verb.h"
-#include "estimator/live/interrupt.h"
 #include "estimator/live/live_runner.h"
 #include "estimator/live/openni2_source.h"
 #include "estimator/live/source_spec.h"
@@ -37,9 +37,11 @@ void run(const RunArgs& a) {
   o.overlay_scale = a.overlay_scale;
   o.max_frames = a.frames;
   o.progress = !a.quiet && !a.json;
-  install_interrupt_handler();
-  o.stop = &interrupt_flag();
-  const LiveSummary s = run_live(*source, *estimator, o);
+  const LiveSummary s = [&] {
+    const CancelOnInterrupt interrupt;
+    o.cancel = interrupt.flag();
+    return run_live(*source, *estimator, o);
+  }();
   if (a.json) std::cout << s.to_json().dump(2) << "\n";
   else if (!a.quiet) std::cout << s.brief_report();
 }

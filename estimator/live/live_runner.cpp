@@ -132,7 +132,7 @@ LiveSummary run_live(FrameSource& source, const Estimator& estimator, const Live
   LiveClock::time_point first{}, last{}, last_progress = LiveClock::now();
   try {
     for (;;) {
-      if (o.stop && o.stop->load() && !interrupted) {
+      if (o.cancel && o.cancel->load() && !interrupted) {
         interrupted = true;
         halt = true;
       }

@@ -29,7 +29,7 @@ struct LiveOptions {
                                 // and <out_dir>/estimates.jsonl (one line per estimated frame)
   int overlay_scale = 2;        // magnification of the overlay pictures (1..8)
   uint64_t max_frames = 0;      // stop after this many source frames (0 = until the source ends)
-  const std::atomic<bool>* stop = nullptr;  // set (e.g. by Ctrl-C) to end the run early
+  const std::atomic<bool>* cancel = nullptr;  // set (e.g. by Ctrl-C) to end the run early
   bool progress = false;        // a line per second on stderr: frames, fps, dropped
   void validate() const;        // throws Error naming the field
 };
@@ -57,7 +57,7 @@ struct LiveSummary {
   std::string brief_report() const;  // a few lines for people
 };
 
-// Runs until the source ends, max_frames were read, or *options.stop is set. Errors of either
+// Runs until the source ends, max_frames were read, or *options.cancel is set. Errors of either
 // thread (a bad frame, an unwritable --out) stop both and are rethrown here as Error.
 LiveSummary run_live(FrameSource& source, const Estimator& estimator, const LiveOptions& options);
 

@@ -1,13 +1,16 @@
 // The live runner: a slow estimator drops frames (never queues them) and the summary says so;
-// every source frame is either estimated or dropped; Ctrl-C (the stop flag) ends a run cleanly;
-// raw frames through a FIFO reach the estimator; bad sources are refused with one line.
+// every source frame is either estimated or dropped; Ctrl-C (the cancel flag) ends a run cleanly,
+// and SIGINT does so for `handforge run` with its outputs written; raw frames through a FIFO reach
+// the estimator; bad sources are refused with one line.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include <fcntl.h>
 #include <fstream>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
 
@@ -18,6 +21,7 @@
 #include "estimator/live/pipe_source.h"
 #include "estimator/live/source_spec.h"
 #include "render/image/image_io.h"
+#include "tests/estimator/corpus_fixture.h"
 #include "tests/support/cli.h"
 #include "tests/support/error_of.h"
 
@@ -165,17 +169,17 @@ TEST(LiveRunner, DirectorySourceReplaysEveryFrameInOrder) {
   EXPECT_FALSE(source.next(f, stop));
 }
 
-TEST(LiveRunner, StopFlagEndsTheRunCleanly) {
+TEST(LiveRunner, CancelFlagEndsTheRunCleanly) {
   TempDir dir;
   write_frames(dir / "frames", 50);
   DirectorySource source(dir / "frames", 20.0, tiny_camera());  // would take 2.5 s
   SleepyEstimator est(std::chrono::milliseconds(1));
-  std::atomic<bool> stop{false};
+  std::atomic<bool> cancel{false};
   LiveOptions o;
-  o.stop = &stop;
+  o.cancel = &cancel;
   std::thread ctrl_c([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    stop = true;
+    cancel = true;
   });
   const auto t0 = std::chrono::steady_clock::now();
   const LiveSummary s = run_live(source, est, o);
@@ -184,6 +188,43 @@ TEST(LiveRunner, StopFlagEndsTheRunCleanly) {
   EXPECT_EQ(s.stop_reason, "interrupted");
   EXPECT_GT(s.frames_read, 0u);
   EXPECT_LT(s.frames_read, 50u);
+}
+
+// The verb itself (apps/cancel_on_interrupt.h): SIGINT ends the stream, and `handforge run` still
+// commits estimates.jsonl, prints its summary and exits 0.
+TEST(LiveRunner, SigintStopsTheRunVerbWithItsOutputsWritten) {
+  TempDir dir;
+  const std::string data = testing::tiny_corpus();
+  const auto trained = handforge::testing::run_cli("train --kind mean-pose --data " + data + " --out " + dir / "m.model");
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  const std::string model = dir / "m.model", source = "dir:" + data + ":10";  // 200 frames: 20 s
+  const std::string out = dir / "live", summary = dir / "summary.json";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    if (!freopen(summary.c_str(), "w", stdout)) _exit(126);
+    execl(HANDFORGE_CLI, HANDFORGE_CLI, "run", "--model", model.c_str(), "--source", source.c_str(), "--json",
+          "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Interrupt once the first estimate is on disk (the handler is installed by then).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!std::filesystem::exists(out + "/00000000.png") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(kill(child, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const auto s = nlohmann::json::parse(handforge::testing::slurp(summary));
+  EXPECT_EQ(s.at("stop_reason"), "interrupted") << s.dump();
+  EXPECT_GT(s.at("frames_estimated").get<int>(), 0);
+  EXPECT_LT(s.at("frames_read").get<int>(), 200);
+  std::ifstream log(out + "/estimates.jsonl");
+  std::string line;
+  int lines = 0;
+  while (std::getline(log, line)) ++lines;
+  EXPECT_EQ(lines, s.at("frames_estimated").get<int>());
 }
 
 TEST(LiveRunner, PipeFramesReachTheEstimator) {
