@@ -77,6 +77,109 @@ class EstimateLog {
   bool committed_ = false;
 };
 
+// What the source thread shares with the estimator thread.
+struct SourceThread {
+  FrameMailbox mailbox;
+  std::atomic<bool> halt{false};  // set by either thread to stop both
+  std::atomic<uint64_t> read{0};
+  std::atomic<bool> hit_max{false};
+  std::exception_ptr error;
+};
+
+// The source thread: frames into the mailbox until halted, the source ends or max_frames were read.
+void read_frames(FrameSource& source, uint64_t max_frames, SourceThread& t) {
+  try {
+    while (!t.halt.load()) {
+      if (max_frames && t.read.load() >= max_frames) {
+        t.hit_max = true;
+        break;
+      }
+      SourceFrame frame;
+      if (!source.next(frame, t.halt)) break;
+      t.read.fetch_add(1);
+      t.mailbox.put(std::move(frame));
+    }
+  } catch (...) {
+    t.error = std::current_exception();
+    t.halt = true;
+  }
+  t.mailbox.close();
+}
+
+struct EstimateTimes {
+  LatencyHistogram latency, processing;  // s
+  LiveClock::time_point first{}, last{};  // first frame delivered, last estimate done
+};
+
+// Segments and estimates one frame, writes its overlay and log line, and counts it in `s`.
+void estimate_frame(const SourceFrame& frame, const Estimator& estimator, const LiveOptions& o,
+                    const render::CameraIntrinsics& camera, EstimateLog& log, EstimateTimes& times,
+                    LiveSummary& s) {
+  if (s.frames_estimated == 0) times.first = frame.captured;
+  const auto start = LiveClock::now();
+  const JointEstimate e = o.segmentation.segment_and_estimate(estimator, frame.depth_m, cv::Mat1b(), camera).estimate;
+  times.last = LiveClock::now();
+  const double lat = ms_between(frame.captured, times.last), proc = ms_between(start, times.last);
+  times.latency.add(lat / 1e3);
+  times.processing.add(proc / 1e3);
+  ++s.frames_estimated;
+  if (e.found) ++s.frames_with_hand;
+  if (!o.out_dir.empty()) {
+    write_pose_overlay(o.out_dir + "/" + generator::frame_id(frame.index) + ".png", frame.depth_m, camera, e,
+                       std::nullopt, o.overlay_scale);
+    log.write(frame, e, lat, proc);
+  }
+}
+
+void print_progress(const SourceThread& t, const EstimateTimes& times, const LiveSummary& s) {
+  const double sec = std::max(1e-9, std::chrono::duration<double>(times.last - times.first).count());
+  std::fprintf(stderr, "live: %llu read, %llu estimated (%.1f fps), %llu dropped\n",
+               static_cast<unsigned long long>(t.read.load()), static_cast<unsigned long long>(s.frames_estimated),
+               s.frames_estimated / sec, static_cast<unsigned long long>(t.mailbox.dropped()));
+}
+
+// The estimator thread's loop: every frame it takes until the mailbox is finished; a set
+// *o.cancel halts the source. Returns whether it did.
+bool estimate_frames(const Estimator& estimator, const LiveOptions& o, const render::CameraIntrinsics& camera,
+                     SourceThread& t, EstimateLog& log, EstimateTimes& times, LiveSummary& s) {
+  bool interrupted = false;
+  LiveClock::time_point last_progress = LiveClock::now();
+  for (;;) {
+    if (o.cancel && o.cancel->load() && !interrupted) {
+      interrupted = true;
+      t.halt = true;
+    }
+    std::optional<SourceFrame> frame = t.mailbox.take_for(std::chrono::milliseconds(50));
+    if (!frame) {
+      if (t.mailbox.finished()) break;
+      continue;
+    }
+    estimate_frame(*frame, estimator, o, camera, log, times, s);
+    if (o.progress && LiveClock::now() - last_progress >= std::chrono::seconds(1)) {
+      last_progress = LiveClock::now();
+      print_progress(t, times, s);
+    }
+  }
+  return interrupted;
+}
+
+// Counts, rates, percentiles and the stop reason of a finished run.
+void finish_summary(FrameSource& source, const SourceThread& t, const EstimateTimes& times, bool interrupted,
+                    LiveSummary& s) {
+  s.frames_read = t.read.load();
+  s.frames_dropped = t.mailbox.dropped();
+  s.seconds = s.frames_estimated ? std::chrono::duration<double>(times.last - times.first).count() : 0.0;
+  if (s.seconds > 0.0) {
+    s.source_fps = s.frames_read / s.seconds;
+    s.estimated_fps = s.frames_estimated / s.seconds;
+  }
+  s.latency_ms = percentiles_ms(times.latency);
+  s.processing_ms = percentiles_ms(times.processing);
+  if (interrupted) s.stop_reason = "interrupted";
+  else if (t.hit_max) s.stop_reason = "max frames";
+  s.warning = source.warning();
+}
+
 }  // namespace
 
 void LiveOptions::validate() const {
@@ -101,89 +204,23 @@ LiveSummary run_live(FrameSource& source, const Estimator& estimator, const Live
   s.segmentation = o.segmentation.describe();
   s.stop_reason = "end of source";
 
-  FrameMailbox mailbox;
-  std::atomic<bool> halt{false};
-  std::atomic<uint64_t> read{0};
-  std::exception_ptr source_error;
-  std::atomic<bool> hit_max{false};
-  std::thread reader([&] {
-    try {
-      while (!halt.load()) {
-        if (o.max_frames && read.load() >= o.max_frames) {
-          hit_max = true;
-          break;
-        }
-        SourceFrame frame;
-        if (!source.next(frame, halt)) break;
-        read.fetch_add(1);
-        mailbox.put(std::move(frame));
-      }
-    } catch (...) {
-      source_error = std::current_exception();
-      halt = true;
-    }
-    mailbox.close();
-  });
-
-  LatencyHistogram latency, processing;
-  EstimateLog log(o.out_dir);
+  EstimateLog log(o.out_dir);  // before the source thread: an error here leaves no thread to join
+  SourceThread t;
+  std::thread reader([&] { read_frames(source, o.max_frames, t); });
+  EstimateTimes times;
   std::exception_ptr estimate_error;
   bool interrupted = false;
-  LiveClock::time_point first{}, last{}, last_progress = LiveClock::now();
   try {
-    for (;;) {
-      if (o.cancel && o.cancel->load() && !interrupted) {
-        interrupted = true;
-        halt = true;
-      }
-      std::optional<SourceFrame> frame = mailbox.take_for(std::chrono::milliseconds(50));
-      if (!frame) {
-        if (mailbox.finished()) break;
-        continue;
-      }
-      if (s.frames_estimated == 0) first = frame->captured;
-      const auto start = LiveClock::now();
-      const JointEstimate e = o.segmentation.segment_and_estimate(estimator, frame->depth_m, cv::Mat1b(), camera).estimate;
-      last = LiveClock::now();
-      const double lat = ms_between(frame->captured, last), proc = ms_between(start, last);
-      latency.add(lat / 1e3);
-      processing.add(proc / 1e3);
-      ++s.frames_estimated;
-      if (e.found) ++s.frames_with_hand;
-      if (!o.out_dir.empty()) {
-        write_pose_overlay(o.out_dir + "/" + generator::frame_id(frame->index) + ".png", frame->depth_m, camera, e,
-                           std::nullopt, o.overlay_scale);
-        log.write(*frame, e, lat, proc);
-      }
-      if (o.progress && LiveClock::now() - last_progress >= std::chrono::seconds(1)) {
-        last_progress = LiveClock::now();
-        const double t = std::max(1e-9, std::chrono::duration<double>(last - first).count());
-        std::fprintf(stderr, "live: %llu read, %llu estimated (%.1f fps), %llu dropped\n",
-                     static_cast<unsigned long long>(read.load()), static_cast<unsigned long long>(s.frames_estimated),
-                     s.frames_estimated / t, static_cast<unsigned long long>(mailbox.dropped()));
-      }
-    }
+    interrupted = estimate_frames(estimator, o, camera, t, log, times, s);
   } catch (...) {
     estimate_error = std::current_exception();
-    halt = true;
+    t.halt = true;
   }
   reader.join();
-  if (source_error) std::rethrow_exception(source_error);
+  if (t.error) std::rethrow_exception(t.error);
   if (estimate_error) std::rethrow_exception(estimate_error);
   log.commit();
-
-  s.frames_read = read.load();
-  s.frames_dropped = mailbox.dropped();
-  s.seconds = s.frames_estimated ? std::chrono::duration<double>(last - first).count() : 0.0;
-  if (s.seconds > 0.0) {
-    s.source_fps = s.frames_read / s.seconds;
-    s.estimated_fps = s.frames_estimated / s.seconds;
-  }
-  s.latency_ms = percentiles_ms(latency);
-  s.processing_ms = percentiles_ms(processing);
-  if (interrupted) s.stop_reason = "interrupted";
-  else if (hit_max) s.stop_reason = "max frames";
-  s.warning = source.warning();
+  finish_summary(source, t, times, interrupted, s);
   return s;
 }
 
