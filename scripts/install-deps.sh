@@ -14,6 +14,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # the annotator's browser test (tests/web): Playwright (playwright-core from npm) drives Debian's Chromium
   chromium
+  # the Python package (python/, docs/python.md): its runtime, the torch adapter, its tests and an
+  # offline venv install
+  python3-numpy python3-pil python3-pytest python3-torch python3-venv python3-setuptools python3-pip
 )
 missing=()
 for p in "${packages[@]}"; do

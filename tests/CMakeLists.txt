@@ -38,3 +38,12 @@ target_compile_definitions(test_annotator PRIVATE HANDFORGE_WEB_LOAD="$<TARGET_F
 add_test(NAME AnnotateBrowserUi
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/web/run.sh $<TARGET_FILE:handforge> ${CMAKE_CURRENT_BINARY_DIR}/web_ui)
 set_tests_properties(AnnotateBrowserUi PROPERTIES TIMEOUT 900)
+
+# The Python package (docs/python.md): its tests read corpora and files this build's handforge
+# writes, and install the package into a fresh venv offline. /usr/bin/python3 by name: a python3
+# first on PATH may be a build (pyenv, conda) without Debian's numpy, Pillow and torch.
+add_test(NAME PythonPackage
+         COMMAND /usr/bin/python3 -m pytest python/tests -q
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(PythonPackage PROPERTIES TIMEOUT 600
+                     ENVIRONMENT "HANDFORGE_CLI=$<TARGET_FILE:handforge>;PYTHONDONTWRITEBYTECODE=1")
