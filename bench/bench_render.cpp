@@ -8,6 +8,7 @@
 #include <tbb/global_control.h>
 
 #include <iostream>
+#include <optional>
 
 #include "core/error.h"
 #include "render/bench/render_benchmark.h"
@@ -51,6 +52,14 @@ const std::vector<HandPose>& poses() {
   return p;
 }
 
+// Benchmark argument "mode": kTiles for 4x4 tile packets, else 1 + the RowMode (the benchmark names
+// of docs/PERFORMANCE.md: mode:0 tiles, 1 packet8, 2 packet16, 3 stream, 4 single).
+constexpr int kTiles = 0;
+constexpr int mode_arg(RowMode mode) { return 1 + static_cast<int>(mode); }
+std::optional<RowMode> row_mode_of(int64_t arg) {
+  return arg == kTiles ? std::nullopt : std::optional<RowMode>(static_cast<RowMode>(arg - 1));
+}
+
 void set_counters(benchmark::State& state, long cast_pixels) {
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["rays/frame"] = static_cast<double>(cast_pixels) / std::max<int64_t>(1, state.iterations());
@@ -63,7 +72,7 @@ void BM_RenderFrame(benchmark::State& state) {
   const CameraIntrinsics camera = camera_of(static_cast<int>(state.range(0)));
   HandRenderer renderer(model());
   HandRenderOptions options;
-  options.render.mode = static_cast<TraceMode>(state.range(1));
+  options.render.row_mode = row_mode_of(state.range(1));
   renderer.render(poses()[0], std::nullopt, camera, options);  // builds the BVH once
   long cast = 0;
   size_t i = 0;
@@ -76,14 +85,14 @@ void BM_RenderFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderFrame)
     ->ArgNames({"width", "mode"})
-    ->Args({320, static_cast<int>(TraceMode::kTile4x4)})
-    ->Args({320, static_cast<int>(TraceMode::kPacket8)})
-    ->Args({320, static_cast<int>(TraceMode::kPacket16)})
-    ->Args({320, static_cast<int>(TraceMode::kStream)})
-    ->Args({320, static_cast<int>(TraceMode::kSingle)})
-    ->Args({640, static_cast<int>(TraceMode::kTile4x4)})
-    ->Args({640, static_cast<int>(TraceMode::kPacket8)})
-    ->Args({640, static_cast<int>(TraceMode::kStream)})
+    ->Args({320, kTiles})
+    ->Args({320, mode_arg(RowMode::kPacket8)})
+    ->Args({320, mode_arg(RowMode::kPacket16)})
+    ->Args({320, mode_arg(RowMode::kStream)})
+    ->Args({320, mode_arg(RowMode::kSingle)})
+    ->Args({640, kTiles})
+    ->Args({640, mode_arg(RowMode::kPacket8)})
+    ->Args({640, mode_arg(RowMode::kStream)})
     ->Unit(benchmark::kMicrosecond);
 
 // Naive baseline: full BVH rebuild every frame, every pixel cast, single rays (rtcIntersect1).
@@ -94,7 +103,7 @@ void BM_RenderNaive(benchmark::State& state) {
   renderer.ray_caster().set_refit(false);
   HandRenderOptions options;
   options.render.cull_to_bounds = false;
-  options.render.mode = TraceMode::kSingle;
+  options.render.row_mode = RowMode::kSingle;
   long cast = 0;
   size_t i = 0;
   for (auto _ : state) {
@@ -156,7 +165,7 @@ void BM_RaysOnly(benchmark::State& state) {
   caster.set_mesh(GeometryRole::kHand, pose_mesh(model(), poses()[3]), model().mesh.triangles,
                   model().mesh.triangle_part);
   RenderOptions options;
-  options.mode = static_cast<TraceMode>(state.range(0));
+  options.row_mode = row_mode_of(state.range(0));
   const CameraIntrinsics camera = camera_of(320);
   long cast = 0;
   for (auto _ : state) {
@@ -168,13 +177,13 @@ void BM_RaysOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_RaysOnly)
     ->ArgNames({"mode", "refit"})
-    ->Args({static_cast<int>(TraceMode::kTile4x4), 1})
-    ->Args({static_cast<int>(TraceMode::kPacket8), 1})
-    ->Args({static_cast<int>(TraceMode::kPacket16), 1})
-    ->Args({static_cast<int>(TraceMode::kStream), 1})
-    ->Args({static_cast<int>(TraceMode::kSingle), 1})
-    ->Args({static_cast<int>(TraceMode::kTile4x4), 0})
-    ->Args({static_cast<int>(TraceMode::kSingle), 0})
+    ->Args({kTiles, 1})
+    ->Args({mode_arg(RowMode::kPacket8), 1})
+    ->Args({mode_arg(RowMode::kPacket16), 1})
+    ->Args({mode_arg(RowMode::kStream), 1})
+    ->Args({mode_arg(RowMode::kSingle), 1})
+    ->Args({kTiles, 0})
+    ->Args({mode_arg(RowMode::kSingle), 0})
     ->Unit(benchmark::kMicrosecond);
 
 // The sensor noise of one generated frame (issue 4: generation >= 400 frames/s with noise), one

@@ -208,11 +208,12 @@ void read_lane(const Packet& p, int lane, const std::array<GeometrySlot, kGeomet
 // A packet of N camera rays along one image row (RTCRayHit8 / RTCRayHit16).
 template <int N, typename Packet, void (*Intersect)(const int*, RTCScene, RTCIntersectContext*, Packet*)>
 void trace_packets(RTCScene scene, const std::array<GeometrySlot, kGeometryRoleCount>& slots,
-                   const PixelRays& rays, int v, int u0, int n, RayHit* out) {
+                   const PixelRays& rays, int v, int u0, std::span<RayHit> out) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   const auto dir_y = static_cast<float>(rays.y(v));
+  const int n = static_cast<int>(out.size());
   for (int k = 0; k < n; k += N) {
     alignas(64) Packet p;
     alignas(64) int valid[N];
@@ -242,6 +243,30 @@ void init_ray(RTCRayHit& rh, const Eigen::Vector3f& org, const Eigen::Vector3f& 
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
+
+// Single camera rays along one image row, in chunks of 64: one rtcIntersect1M stream per chunk
+// (stream), or one rtcIntersect1 per ray.
+void trace_single_rays(RTCScene scene, const std::array<GeometrySlot, kGeometryRoleCount>& slots,
+                       const PixelRays& rays, int v, int u0, bool stream, std::span<RayHit> out) {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  const auto dir_y = static_cast<float>(rays.y(v));
+  const int n = static_cast<int>(out.size());
+  constexpr int kChunk = 64;
+  RTCRayHit chunk[kChunk];
+  for (int k = 0; k < n; k += kChunk) {
+    const int m = std::min(kChunk, n - k);
+    for (int i = 0; i < m; ++i)
+      init_ray(chunk[i], Eigen::Vector3f::Zero(), {static_cast<float>(rays.x(u0 + k + i)), dir_y, 1.0f},
+               0.0f, kInfinity);
+    if (stream)
+      rtcIntersect1M(scene, &context, chunk, static_cast<unsigned>(m), sizeof(RTCRayHit));
+    else
+      for (int i = 0; i < m; ++i) rtcIntersect1(scene, &context, &chunk[i]);
+    for (int i = 0; i < m; ++i) fill_hit(chunk[i], slots, out[k + i]);
+  }
 }
 
 }  // namespace
@@ -349,43 +374,25 @@ Eigen::AlignedBox3f RayCaster::bounds() const {
   return box;
 }
 
-void RayCaster::trace_row(const PixelRays& rays, int v, int u0, int n, TraceMode mode, RayHit* out) const {
+void RayCaster::trace_row(const PixelRays& rays, int v, int u0, RowMode mode, std::span<RayHit> out) const {
   const RTCScene scene = impl_->scene;
   const auto& slots = impl_->slots;
   switch (mode) {
-    case TraceMode::kTile4x4:
-      throw Error("ray caster: trace_row cannot trace 4x4 tiles, expected trace_tile");
-    case TraceMode::kPacket8:
-      trace_packets<8, RTCRayHit8, rtcIntersect8>(scene, slots, rays, v, u0, n, out);
+    case RowMode::kPacket8:
+      trace_packets<8, RTCRayHit8, rtcIntersect8>(scene, slots, rays, v, u0, out);
       return;
-    case TraceMode::kPacket16:
-      trace_packets<16, RTCRayHit16, rtcIntersect16>(scene, slots, rays, v, u0, n, out);
+    case RowMode::kPacket16:
+      trace_packets<16, RTCRayHit16, rtcIntersect16>(scene, slots, rays, v, u0, out);
       return;
-    case TraceMode::kStream:
-    case TraceMode::kSingle: {
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-      const auto dir_y = static_cast<float>(rays.y(v));
-      constexpr int kChunk = 64;
-      RTCRayHit chunk[kChunk];
-      for (int k = 0; k < n; k += kChunk) {
-        const int m = std::min(kChunk, n - k);
-        for (int i = 0; i < m; ++i)
-          init_ray(chunk[i], Eigen::Vector3f::Zero(), {static_cast<float>(rays.x(u0 + k + i)), dir_y, 1.0f},
-                   0.0f, kInfinity);
-        if (mode == TraceMode::kStream)
-          rtcIntersect1M(scene, &context, chunk, static_cast<unsigned>(m), sizeof(RTCRayHit));
-        else
-          for (int i = 0; i < m; ++i) rtcIntersect1(scene, &context, &chunk[i]);
-        for (int i = 0; i < m; ++i) fill_hit(chunk[i], slots, out[k + i]);
-      }
+    case RowMode::kStream:
+    case RowMode::kSingle:
+      trace_single_rays(scene, slots, rays, v, u0, mode == RowMode::kStream, out);
       return;
-    }
   }
 }
 
-void RayCaster::trace_tile(const PixelRays& rays, int u0, int v0, uint16_t lanes, RayHit* out) const {
+void RayCaster::trace_tile(const PixelRays& rays, int u0, int v0, uint16_t lanes,
+                           std::span<RayHit, kTileLanes> out) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;

@@ -4,7 +4,7 @@
 //
 // Embree is hidden behind a pimpl: no Embree type appears here. One Embree device and scene per
 // RayCaster; make one per worker thread. Changing geometry is not thread-safe; casting rays against a
-// committed scene (trace_row, intersect) is, from any number of threads.
+// committed scene (trace_tile, trace_row, intersect) is, from any number of threads.
 //
 // Geometry roles and their labels (DESIGN.md §4 "Parts"):
 //   kHand     the skinned hand mesh, labels = the mesh's triangle_part (1..16, 17 for forearm
@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "render/camera/camera.h"
@@ -31,17 +32,18 @@ inline constexpr uint8_t kLabelSceneObject = kPartCount + 1;  // 18
 enum class GeometryRole : int { kHand = 0, kForearm = 1, kScene = 2 };
 inline constexpr int kGeometryRoleCount = 3;
 
-// How camera rays are handed to Embree: rtcIntersect16 packets over 4x4 pixel tiles (the default),
-// rtcIntersect8 / rtcIntersect16 packets along a row, an rtcIntersect1M stream, or one
-// rtcIntersect1 per ray (the naive baseline). Square tiles keep a packet's rays close together on
-// the surface, so they share more of the BVH traversal than a row of 16: on the 2-core development
-// machine (AVX-512) the rays of a 128x128 hand took 878 us as tiles against 1203-1428 us in the
-// row modes (bench/bench_render.cpp BM_RegionRays). Labels are identical in every mode; depth agrees
-// to 1e-6 m.
-enum class TraceMode { kTile4x4, kPacket8, kPacket16, kStream, kSingle };
-
-inline constexpr int kTileSize = 4;                       // kTile4x4: pixels per tile side
+// How camera rays are handed to Embree: rtcIntersect16 packets over 4x4 pixel tiles (trace_tile, the
+// renderer's default), or along an image row (trace_row) in one of the RowModes. Square tiles keep a
+// packet's rays close together on the surface, so they share more of the BVH traversal than a row
+// of 16: BM_RaysOnly (bench/bench_render.cpp) traces a 320x240 hand in about half the time of the
+// row modes (docs/PERFORMANCE.md, "Rendering: 4x4 tile packets"). Labels are identical in every
+// mode; depth agrees to 1e-6 m.
+inline constexpr int kTileSize = 4;                       // pixels per tile side
 inline constexpr int kTileLanes = kTileSize * kTileSize;  // rays per tile packet
+
+// The row modes: rtcIntersect8 / rtcIntersect16 packets, an rtcIntersect1M stream, or one
+// rtcIntersect1 per ray (the naive baseline).
+enum class RowMode { kPacket8, kPacket16, kStream, kSingle };
 
 // First hit of one ray.
 struct RayHit {
@@ -84,16 +86,15 @@ class RayCaster : public SceneQuery {
   // Axis-aligned bounds of all geometry (m, camera frame); empty when there is none.
   Eigen::AlignedBox3f bounds() const;
 
-  // Traces the camera rays through the pixel centres (u, v) = (u0 + k, v), k = 0..n-1 (camera.h
-  // convention), direction (rays.x(u), rays.y(v), 1) so that t = depth; out has n entries. Any mode
-  // but kTile4x4 (see trace_tile).
-  void trace_row(const PixelRays& rays, int v, int u0, int n, TraceMode mode,
-                 RayHit* out) const;
+  // Traces the camera rays through the pixel centres (u, v) = (u0 + k, v), k = 0..out.size()-1
+  // (camera.h convention), direction (rays.x(u), rays.y(v), 1) so that t = depth: hit k into out[k].
+  void trace_row(const PixelRays& rays, int v, int u0, RowMode mode, std::span<RayHit> out) const;
 
   // Traces the 4x4 tile of pixel centres with top-left pixel (u0, v0): lane k is the pixel
-  // (u0 + k % 4, v0 + k / 4), cast when bit k of `lanes` is set; out has 16 entries (no hit for the
+  // (u0 + k % 4, v0 + k / 4), cast when bit k of `lanes` is set, its hit into out[k] (no hit for the
   // lanes not cast). `rays` are the camera's, padded by at least kTileSize - 1.
-  void trace_tile(const PixelRays& rays, int u0, int v0, uint16_t lanes, RayHit* out) const;
+  void trace_tile(const PixelRays& rays, int u0, int v0, uint16_t lanes,
+                  std::span<RayHit, kTileLanes> out) const;
 
   // SceneQuery: arbitrary rays (camera frame, m), t in (t_near, t_far), +infinity when no hit.
   void intersect(const std::vector<Eigen::Vector3f>& origins,

@@ -6,8 +6,10 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include "core/error.h"
@@ -80,95 +82,139 @@ uint16_t tile_lanes(int u0, int v0, const cv::Rect& region, const cv::Mat1b* mas
   return lanes;
 }
 
-}  // namespace
-
-RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
-                    const RenderOptions& options) {
-  camera.validate();
-  options.validate();
+// The images of the camera's size with no hit anywhere (normals and triangle ids when asked for).
+RenderOutput empty_output(const CameraIntrinsics& camera, const RenderOptions& options) {
   RenderOutput out;
   out.depth = cv::Mat1f::zeros(camera.height, camera.width);
   out.labels = cv::Mat1b::zeros(camera.height, camera.width);
   out.mask = cv::Mat1b::zeros(camera.height, camera.width);
   if (options.normals) out.normals = cv::Mat3f(camera.height, camera.width, cv::Vec3f(0, 0, 0));
   if (options.triangle_ids) out.triangle_ids = cv::Mat1i(camera.height, camera.width, -1);
-  // What to cast: every pixel, the projected box of all geometry, or the caller's exact coverage.
-  const cv::Mat1b* mask = nullptr;
-  if (!options.cull_to_bounds) {
-    out.region = cv::Rect(0, 0, camera.width, camera.height);
-  } else if (options.coverage == nullptr) {
-    out.region = projected_box(camera, caster.bounds(), options.margin_px);
-  } else {
-    if (options.coverage->mask().cols != camera.width || options.coverage->mask().rows != camera.height)
-      throw Error("render.coverage: made for another image size, expected " + std::to_string(camera.width) +
-                  "x" + std::to_string(camera.height));
-    mask = &options.coverage->mask();
-    out.region = options.coverage->bounds();
-  }
-  const cv::Rect region = out.region;
-  if (region.empty()) return out;
+  return out;
+}
 
-  const bool normals = options.normals, triangle_ids = options.triangle_ids;
-  const PixelRays rays(camera, kTileSize);
-  // Work comes in bands: bands of 4 rows traced as 4x4 tiles, or single rows traced in runs.
-  const bool tiles = options.mode == TraceMode::kTile4x4;
-  const int band_height = tiles ? kTileSize : 1;
-  const int bands = (region.height + band_height - 1) / band_height;
-  std::atomic<int> cast{0};
-  auto trace_bands = [&](int band_begin, int band_end) {
-    std::vector<RayHit> hits(std::max(region.width, kTileLanes));
-    int n = 0;
-    const int x_end = region.x + region.width;
-    for (int b = band_begin; b < band_end; ++b) {
-      const int v = region.y + b * band_height;
-      if (tiles) {
-        for (int u0 = region.x; u0 < x_end; u0 += kTileSize) {
-          const uint16_t lanes = tile_lanes(u0, v, region, mask);
-          if (lanes == 0) continue;
-          caster.trace_tile(rays, u0, v, lanes, hits.data());
-          for (int k = 0; k < kTileLanes; ++k)
-            if ((lanes >> k) & 1u) {
-              store_hit(hits[k], u0 + k % kTileSize, v + k / kTileSize, out, rays, normals, triangle_ids);
-              ++n;
-            }
-        }
-        continue;
-      }
-      for (int x0 = region.x; x0 < x_end;) {
-        // The next run of pixels to cast on this row: the whole region row, or a run of the mask.
-        int x1 = x_end;
-        if (mask != nullptr) {
-          const uint8_t* m = mask->ptr<uint8_t>(v);
-          while (x0 < x_end && m[x0] == 0) ++x0;
-          if (x0 == x_end) break;
-          x1 = x0;
-          while (x1 < x_end && m[x1] != 0) ++x1;
-        }
-        caster.trace_row(rays, v, x0, x1 - x0, options.mode, hits.data());
-        for (int k = 0; k < x1 - x0; ++k) store_hit(hits[k], x0 + k, v, out, rays, normals, triangle_ids);
-        n += x1 - x0;
-        x0 = x1;
-      }
-    }
-    cast += n;
-  };
-  if (options.threads == 1) {
-    trace_bands(0, bands);
-    out.cast_pixels = cast;
-    return out;
+// What to cast: every pixel, the projected box of all geometry, or the caller's exact coverage.
+// Sets `region` to its bounds and returns the coverage's mask (null: every pixel of the region).
+const cv::Mat1b* pixels_to_cast(const RayCaster& caster, const CameraIntrinsics& camera,
+                               const RenderOptions& options, cv::Rect& region) {
+  if (!options.cull_to_bounds) {
+    region = cv::Rect(0, 0, camera.width, camera.height);
+    return nullptr;
   }
-  // Bands are independent and each pixel is written by exactly one task, so the partition (and the
-  // thread count) cannot change the image.
+  if (options.coverage == nullptr) {
+    region = projected_box(camera, caster.bounds(), options.margin_px);
+    return nullptr;
+  }
+  if (options.coverage->mask().cols != camera.width || options.coverage->mask().rows != camera.height)
+    throw Error("render.coverage: made for another image size, expected " + std::to_string(camera.width) +
+                "x" + std::to_string(camera.height));
+  region = options.coverage->bounds();
+  return &options.coverage->mask();
+}
+
+// Traces the cast pixels of a render in bands of rows: bands of kTileSize rows as 4x4 tiles, or
+// (with a row mode) single rows in runs. Each pixel belongs to one band, so bands can be traced by
+// any number of threads at once.
+struct BandTracer {
+  const RayCaster& caster;
+  const PixelRays& rays;
+  std::optional<RowMode> row_mode;
+  cv::Rect region;
+  const cv::Mat1b* mask;  // the pixels of the region to cast, null = all
+  bool normals, triangle_ids;
+  RenderOutput& out;
+
+  int band_height() const { return row_mode ? 1 : kTileSize; }
+  int band_count() const { return (region.height + band_height() - 1) / band_height(); }
+
+  // Traces bands [band_begin, band_end); returns the number of rays cast.
+  int trace(int band_begin, int band_end) const {
+    int cast = 0;
+    if (row_mode) {
+      std::vector<RayHit> hits(region.width);
+      for (int b = band_begin; b < band_end; ++b) cast += trace_row(region.y + b, hits);
+    } else {
+      std::array<RayHit, kTileLanes> hits;
+      for (int b = band_begin; b < band_end; ++b) cast += trace_tiles(region.y + b * kTileSize, hits);
+    }
+    return cast;
+  }
+
+  // The 4x4 tiles of the band whose top row is v.
+  int trace_tiles(int v, std::array<RayHit, kTileLanes>& hits) const {
+    int cast = 0;
+    for (int u0 = region.x; u0 < region.x + region.width; u0 += kTileSize) {
+      const uint16_t lanes = tile_lanes(u0, v, region, mask);
+      if (lanes == 0) continue;
+      caster.trace_tile(rays, u0, v, lanes, hits);
+      for (int k = 0; k < kTileLanes; ++k)
+        if ((lanes >> k) & 1u) {
+          store_hit(hits[k], u0 + k % kTileSize, v + k / kTileSize, out, rays, normals, triangle_ids);
+          ++cast;
+        }
+    }
+    return cast;
+  }
+
+  // Row v: the whole region row, or each run of the mask on it. hits: region.width entries.
+  int trace_row(int v, std::vector<RayHit>& hits) const {
+    int cast = 0;
+    const int x_end = region.x + region.width;
+    for (int x0 = region.x; x0 < x_end;) {
+      int x1 = x_end;
+      if (mask != nullptr) {
+        const uint8_t* m = mask->ptr<uint8_t>(v);
+        while (x0 < x_end && m[x0] == 0) ++x0;
+        if (x0 == x_end) break;
+        x1 = x0;
+        while (x1 < x_end && m[x1] != 0) ++x1;
+      }
+      const std::span<RayHit> run = std::span(hits).first(static_cast<size_t>(x1 - x0));
+      caster.trace_row(rays, v, x0, *row_mode, run);
+      for (int k = 0; k < x1 - x0; ++k) store_hit(run[k], x0 + k, v, out, rays, normals, triangle_ids);
+      cast += x1 - x0;
+      x0 = x1;
+    }
+    return cast;
+  }
+};
+
+// Calls trace(begin, end) over bands [0, bands) on `threads` threads (RenderOptions::threads),
+// in chunks of at least `grain` bands. The partition cannot change the image: each pixel is written
+// by exactly one band.
+template <typename Trace>
+void for_bands(int threads, int bands, int grain, Trace&& trace) {
+  if (threads == 1) {
+    trace(0, bands);
+    return;
+  }
   auto parallel = [&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, bands, tiles ? 1 : 4),
-                      [&](const tbb::blocked_range<int>& r) { trace_bands(r.begin(), r.end()); });
+    tbb::parallel_for(tbb::blocked_range<int>(0, bands, grain),
+                      [&](const tbb::blocked_range<int>& r) { trace(r.begin(), r.end()); });
   };
-  if (options.threads == 0) {
+  if (threads == 0) {
     parallel();
   } else {
-    tbb::task_arena arena(options.threads);
+    tbb::task_arena arena(threads);
     arena.execute(parallel);
   }
+}
+
+}  // namespace
+
+RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
+                    const RenderOptions& options) {
+  camera.validate();
+  options.validate();
+  RenderOutput out = empty_output(camera, options);
+  const cv::Mat1b* mask = pixels_to_cast(caster, camera, options, out.region);
+  if (out.region.empty()) return out;
+  const PixelRays rays(camera, kTileSize);
+  const BandTracer tracer{caster, rays, options.row_mode, out.region, mask, options.normals,
+                          options.triangle_ids, out};
+  std::atomic<int> cast{0};
+  for_bands(options.threads, tracer.band_count(), options.row_mode ? 4 : 1,
+            [&](int band_begin, int band_end) { cast += tracer.trace(band_begin, band_end); });
   out.cast_pixels = cast;
   return out;
 }

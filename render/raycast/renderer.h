@@ -3,6 +3,7 @@
 // the z-value per pixel, labels "rendered without illumination" = the part id of the hit triangle).
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "render/camera/camera.h"
@@ -25,8 +26,9 @@ struct RenderOptions {
   const Coverage* coverage = nullptr;
   bool normals = false;       // fill RenderOutput::normals
   bool triangle_ids = false;  // fill RenderOutput::triangle_ids
-  // 4x4 tile packets: fastest of the modes on the default mesh (see TraceMode, docs/PERFORMANCE.md).
-  TraceMode mode = TraceMode::kTile4x4;
+  // Unset: 4x4 tile packets, the fastest on the default mesh (RayCaster::trace_tile,
+  // docs/PERFORMANCE.md); else rows traced in this mode (RayCaster::trace_row).
+  std::optional<RowMode> row_mode;
 
   void validate() const;  // throws Error naming the field
 };

@@ -271,9 +271,9 @@ TEST(RayCaster, BoxCullingAndEveryTraceModeGiveTheSameImage) {
     EXPECT_LT(a.image.region.area(), b.image.region.area());
     EXPECT_TRUE(same_bits(a.image.depth, b.image.depth));
     EXPECT_TRUE(same(a.image.labels, b.image.labels));
-    for (TraceMode mode : {TraceMode::kPacket8, TraceMode::kPacket16, TraceMode::kStream, TraceMode::kSingle}) {
+    for (RowMode mode : {RowMode::kPacket8, RowMode::kPacket16, RowMode::kStream, RowMode::kSingle}) {
       HandRenderOptions m;
-      m.render.mode = mode;
+      m.render.row_mode = mode;
       const HandRenderResult c = renderer.render(pose, std::nullopt, CameraIntrinsics{}, m);
       EXPECT_TRUE(same(a.image.labels, c.image.labels));
       EXPECT_LE(cv::norm(a.image.depth, c.image.depth, cv::NORM_INF), 1e-6);
