@@ -73,10 +73,13 @@ void run(const RenderArgs& a) {
   if (!a.view.empty() || distance)
     pose = place_hand(pose, model.skeleton_for(used_shape), rpy, distance);
 
-  const NoiseKind kind = noise_kind_from_name(a.noise);
+  NoiseModel noise = preset.noise;
+  noise.kind = noise_kind_from_name(a.noise);
+  const NoiseKind kind = noise.kind;
+  const NoiseInputs needs = noise.needs();
   HandRenderOptions options;
   options.render.threads = a.threads;
-  options.render.normals = kind == NoiseKind::kTimeOfFlight;
+  options.render.normals = needs.normals;
   options.background_depth_m = a.background;
   if (!a.forearm.empty()) {
     ForearmParams f;
@@ -85,15 +88,13 @@ void run(const RenderArgs& a) {
     if (a.forearm.size() > 2) f.deviation_deg = a.forearm[2];
     options.forearm = f;
   }
-  options.noise_queries = kind == NoiseKind::kStructuredLight;
+  options.noise_queries = needs.occluder_extents;
   HandRenderer renderer(model);
   const HandRenderResult result = renderer.render(pose, used_shape, camera, options);
 
   cv::Mat1f depth = result.image.depth;
   nlohmann::json noise_json = {{"kind", noise_kind_name(kind)}};
   if (kind != NoiseKind::kNone) {
-    NoiseModel noise = preset.noise;
-    noise.kind = kind;
     depth = apply_noise(noise, camera, result.image.depth, result.image.labels, result.image.normals,
                         &renderer.scene(), a.seed, 0);
     noise_json["seed"] = a.seed;

@@ -200,8 +200,9 @@ void BM_NoiseFrame(benchmark::State& state) {
   HandRenderer renderer(model());
   HandRenderOptions options;
   options.render.threads = 1;
-  options.render.normals = noise.kind == NoiseKind::kTimeOfFlight;
-  options.noise_queries = noise.kind == NoiseKind::kStructuredLight;
+  const NoiseInputs needs = noise.needs();
+  options.render.normals = needs.normals;
+  options.noise_queries = needs.occluder_extents;
   if (state.range(1) != 0) {
     options.background_depth_m = 0.8;
     options.forearm = ForearmParams{0.25, 10.0, 0.0};

@@ -11,9 +11,9 @@ FrameRenderer::FrameRenderer(const HandModel& right, const HandModel& left,
                              const CameraIntrinsics& camera, const NoiseModel& noise)
     : right_(right), left_(left), camera_(camera), noise_(noise) {
   options_.render.threads = 1;  // parallelism is over frames
-  // The time-of-flight grazing-angle dropout needs surface normals (apply_noise.h).
-  options_.render.normals = noise_.kind == NoiseKind::kTimeOfFlight;
-  options_.noise_queries = noise_.kind == NoiseKind::kStructuredLight;
+  const NoiseInputs needs = noise_.needs();
+  options_.render.normals = needs.normals;
+  options_.noise_queries = needs.occluder_extents;
 }
 
 void FrameRenderer::render(const FrameSpec& spec, uint64_t index, FrameImages& images, DatasetFrame& frame) {

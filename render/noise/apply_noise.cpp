@@ -21,8 +21,8 @@ std::string size_text(const cv::Mat& m) {
 }
 }  // namespace
 
-void check_noise_inputs(const CameraIntrinsics& camera, const cv::Mat1f& depth,
-                        const cv::Mat1b& labels, const cv::Mat3f& normals) {
+void check_noise_inputs(const NoiseModel& model, const CameraIntrinsics& camera, const cv::Mat1f& depth,
+                        const cv::Mat1b& labels, const cv::Mat3f& normals, const SceneQuery* scene) {
   const std::string expected = std::to_string(camera.width) + "x" + std::to_string(camera.height);
   if (depth.cols != camera.width || depth.rows != camera.height)
     throw Error("noise: clean depth is " + size_text(depth) + ", expected the camera's " + expected);
@@ -30,6 +30,14 @@ void check_noise_inputs(const CameraIntrinsics& camera, const cv::Mat1f& depth,
     throw Error("noise: labels are " + size_text(labels) + ", expected empty or " + expected);
   if (!normals.empty() && normals.size() != depth.size())
     throw Error("noise: normals are " + size_text(normals) + ", expected empty or " + expected);
+  const NoiseInputs needs = model.needs();
+  const std::string kind(noise_kind_name(model.kind));
+  if (needs.normals && normals.empty())
+    throw Error("noise " + kind + ": normals are empty, expected the render's surface normals "
+                "(RenderOptions::normals, as NoiseModel::needs asks)");
+  if (needs.scene && scene == nullptr)
+    throw Error("noise " + kind + ": scene is null, expected the scene the depth was rendered from "
+                "(as NoiseModel::needs asks)");
 }
 
 cv::Mat1f sanitize_depth(const cv::Mat1f& depth) {
@@ -123,13 +131,13 @@ cv::Mat1f apply_noise(const NoiseModel& model, const CameraIntrinsics& camera,
                       const SceneQuery* scene, uint64_t seed, uint64_t frame_index) {
   camera.validate();
   model.validate();
-  check_noise_inputs(camera, clean_depth, labels, normals);
+  check_noise_inputs(model, camera, clean_depth, labels, normals, scene);
   const cv::Mat1f depth = sanitize_depth(clean_depth);
   const FrameRng rng(seed, frame_index);
   switch (model.kind) {
     case NoiseKind::kNone: return depth;
     case NoiseKind::kStructuredLight:
-      return apply_structured_light(model.structured_light, camera, depth, scene, rng);
+      return apply_structured_light(model.structured_light, camera, depth, *scene, rng);
     case NoiseKind::kTimeOfFlight:
       return apply_time_of_flight(model.tof, camera, depth, normals, scene, rng);
   }

@@ -19,19 +19,22 @@ namespace handforge::render {
 //   labels       empty or the same size: part labels of the clean render. The current models derive
 //                everything from depth and geometry; labels are checked for shape only, so callers
 //                keep them as the clean ground truth.
-//   normals      empty or the same size: unit camera-frame surface normals (zero = none). Needed for
-//                the time-of-flight grazing-angle dropout; skipped when empty.
+//   normals      empty or the same size: unit camera-frame surface normals (zero = none); required
+//                when model.needs().normals (the time-of-flight grazing-angle dropout).
 //   scene        the scene the clean image was rendered from, for ray-based effects (structured-light
-//                emitter shadows, time-of-flight supersampled flying pixels); null skips those.
+//                emitter shadows, time-of-flight supersampled flying pixels); required when
+//                model.needs().scene, else may be null.
 // Every random draw is a function of (seed, frame_index, pixel) only (frame_rng.h), so the result is
-// the same bytes at any thread count. Throws Error for mismatched shapes or invalid parameters.
+// the same bytes at any thread count. Throws Error for mismatched shapes, invalid parameters or a
+// missing needed input (check_noise_inputs).
 cv::Mat1f apply_noise(const NoiseModel& model, const CameraIntrinsics& camera,
                       const cv::Mat1f& clean_depth, const cv::Mat1b& labels, const cv::Mat3f& normals,
                       const SceneQuery* scene, uint64_t seed, uint64_t frame_index);
 
-// Throws Error unless depth is camera-sized and labels / normals are empty or the same size.
-void check_noise_inputs(const CameraIntrinsics& camera, const cv::Mat1f& depth,
-                        const cv::Mat1b& labels, const cv::Mat3f& normals);
+// Throws Error unless depth is camera-sized, labels / normals are empty or the same size, and the
+// inputs the model needs (NoiseModel::needs) are there.
+void check_noise_inputs(const NoiseModel& model, const CameraIntrinsics& camera, const cv::Mat1f& depth,
+                        const cv::Mat1b& labels, const cv::Mat3f& normals, const SceneQuery* scene);
 
 // Copy of `depth` with non-finite and negative values set to 0 (missing).
 cv::Mat1f sanitize_depth(const cv::Mat1f& depth);

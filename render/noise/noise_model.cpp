@@ -81,4 +81,16 @@ void NoiseModel::validate() const {
   noise_kind_name(kind);  // throws for a value outside the enum
 }
 
+NoiseInputs NoiseModel::needs() const {
+  switch (kind) {
+    case NoiseKind::kNone: return {};
+    case NoiseKind::kStructuredLight: return {.normals = false, .scene = true, .occluder_extents = true};
+    // supersample 1 has no sub-rays: a pixel's only one is its own ray, already in the depth.
+    case NoiseKind::kTimeOfFlight:
+      return {.normals = true, .scene = tof.supersample > 1, .occluder_extents = false};
+  }
+  noise_kind_name(kind);  // throws for a value outside the enum
+  return {};
+}
+
 }  // namespace handforge::render

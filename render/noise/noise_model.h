@@ -62,12 +62,25 @@ struct TofParams {
   void validate() const;  // throws Error naming the field (prefix "tof.")
 };
 
+// What a noise model reads from the render besides the clean depth (NoiseModel::needs). Callers
+// render what it asks for; apply_noise refuses a frame that lacks a needed input.
+struct NoiseInputs {
+  bool normals = false;  // surface normals (RenderOptions::normals): time-of-flight grazing dropout
+  // The scene the frame was rendered from, for rays beyond the image (SceneQuery::intersect):
+  // structured-light emitter shadows, time-of-flight sub-rays at edges (supersample > 1).
+  bool scene = false;
+  // The scene's occluder_row_extent, which lets the emitter shadow test skip most of its rays
+  // (HandRenderOptions::noise_queries makes the renderer know it). Speed only: the noise is the same.
+  bool occluder_extents = false;
+};
+
 struct NoiseModel {
   NoiseKind kind = NoiseKind::kNone;
   StructuredLightParams structured_light;
   TofParams tof;
 
-  void validate() const;  // validates the parameters of the selected kind
+  void validate() const;       // validates the parameters of the selected kind
+  NoiseInputs needs() const;   // what the selected kind reads from the render
 };
 
 }  // namespace handforge::render

@@ -158,68 +158,66 @@ cv::Mat1b thin_structure_mask(const StructuredLightParams& params, const cv::Mat
   return thin;
 }
 
-cv::Mat1f apply_structured_light(const StructuredLightParams& params, const CameraIntrinsics& camera,
-                                 const cv::Mat1f& depth, const SceneQuery* scene,
-                                 const FrameRng& rng) {
+namespace {
+
+// Stage 2, thin structures (thesis §5.2 noise type 2, Fig. 5.1): one draw per connected structure
+// of the clean depth, keyed by its first pixel in raster order, so the decision does not depend on
+// label numbering. Dropped structures become missing in `seen`.
+void drop_thin_structures(const StructuredLightParams& params, const cv::Mat1f& depth, const FrameRng& rng,
+                          cv::Mat1f& seen) {
+  if (!(params.dot_spacing_px > 0.0 && params.thin_dropout_probability > 0.0)) return;
   const int w = depth.cols, h = depth.rows;
-  // What the correlation stage "sees" before noise: clean depth minus shadows and lost structures.
-  cv::Mat1f seen = depth.clone();
+  const cv::Mat1b thin = thin_structure_mask(params, depth);
+  cv::Mat1i component;
+  const int count = cv::connectedComponents(thin, component, 8, CV_32S);
+  std::vector<int64_t> first(count, std::numeric_limits<int64_t>::max());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int c = component(y, x);
+      if (c > 0) first[c] = std::min<int64_t>(first[c], int64_t{y} * w + x);
+    }
+  std::vector<uchar> drop(count, 0);
+  for (int c = 1; c < count; ++c)
+    drop[c] = rng.uniform(kThinDrop, static_cast<uint64_t>(first[c])) < params.thin_dropout_probability;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (drop[component(y, x)]) seen(y, x) = 0.0f;
+}
 
-  // 1. Emitter shadows (thesis §5.2 noise type 1: "shadow around boundaries").
-  if (scene != nullptr) {
-    const cv::Mat1b shadow = emitter_shadow_mask(params, camera, depth, *scene);
-    seen.setTo(0.0f, shadow);
-  }
-
-  // 2. Thin structures (thesis §5.2 noise type 2, Fig. 5.1): one draw per connected structure,
-  // keyed by its first pixel in raster order, so the decision does not depend on label numbering.
-  if (params.dot_spacing_px > 0.0 && params.thin_dropout_probability > 0.0) {
-    const cv::Mat1b thin = thin_structure_mask(params, depth);
-    cv::Mat1i component;
-    const int count = cv::connectedComponents(thin, component, 8, CV_32S);
-    std::vector<int64_t> first(count, std::numeric_limits<int64_t>::max());
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        const int c = component(y, x);
-        if (c > 0) first[c] = std::min<int64_t>(first[c], int64_t{y} * w + x);
-      }
-    std::vector<uchar> drop(count, 0);
-    for (int c = 1; c < count; ++c)
-      drop[c] = rng.uniform(kThinDrop, static_cast<uint64_t>(first[c])) < params.thin_dropout_probability;
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        if (drop[component(y, x)]) seen(y, x) = 0.0f;
-  }
-
-  // 3. Lateral jitter: the correlation window straddling an edge locks onto either side, so edge
-  // pixels take the value of a randomly displaced neighbour (Khoshelham & Elberink 2012).
+// Stage 3, lateral jitter: the correlation window straddling an edge locks onto either side, so
+// edge pixels take the value of a randomly displaced neighbour (Khoshelham & Elberink 2012).
+cv::Mat1f jitter_edges(const StructuredLightParams& params, const cv::Mat1f& seen, const FrameRng& rng) {
   cv::Mat1f measured = seen.clone();
-  if (params.lateral_jitter_px > 0.0) {
-    const cv::Mat1b edge = depth_edge_mask(seen, params.edge_jump_m);
-    const RngStream jitter_x = rng.stream(kJitterX), jitter_y = rng.stream(kJitterY);
-    for_rows(h, [&](int y) {
-      for (int x = 0; x < w; ++x) {
-        if (!edge(y, x)) continue;
-        const uint64_t index = static_cast<uint64_t>(y) * w + x;
-        const double dx = params.lateral_jitter_px * jitter_x.normal(index);
-        const double dy = params.lateral_jitter_px * jitter_y.normal(index);
-        const int sx = std::clamp(static_cast<int>(std::lround(x + dx)), 0, w - 1);
-        const int sy = std::clamp(static_cast<int>(std::lround(y + dy)), 0, h - 1);
-        measured(y, x) = seen(sy, sx);
-      }
-    });
-  }
+  if (!(params.lateral_jitter_px > 0.0)) return measured;
+  const int w = seen.cols, h = seen.rows;
+  const cv::Mat1b edge = depth_edge_mask(seen, params.edge_jump_m);
+  const RngStream jitter_x = rng.stream(kJitterX), jitter_y = rng.stream(kJitterY);
+  for_rows(h, [&](int y) {
+    for (int x = 0; x < w; ++x) {
+      if (!edge(y, x)) continue;
+      const uint64_t index = static_cast<uint64_t>(y) * w + x;
+      const double dx = params.lateral_jitter_px * jitter_x.normal(index);
+      const double dy = params.lateral_jitter_px * jitter_y.normal(index);
+      const int sx = std::clamp(static_cast<int>(std::lround(x + dx)), 0, w - 1);
+      const int sy = std::clamp(static_cast<int>(std::lround(y + dy)), 0, h - 1);
+      measured(y, x) = seen(sy, sx);
+    }
+  });
+  return measured;
+}
 
-  // 4. Axial noise in disparity, then quantisation. sigma(z) of Nguyen et al. is the total spread
-  // of real Kinect depth, quantisation included, so the Gaussian gets the rest of the variance:
-  // sigma_g^2 = sigma^2 - q^2 / 12 (a rounding error uniform over one step q has variance q^2 / 12).
-  // Per pixel one division for 1 / z and one for the depth of the quantised disparity: with a
-  // background plane this loop runs on all 76,800 pixels of a 320x240 frame.
+// Stage 4, axial noise in disparity, then quantisation. sigma(z) of Nguyen et al. is the total
+// spread of real Kinect depth, quantisation included, so the Gaussian gets the rest of the variance:
+// sigma_g^2 = sigma^2 - q^2 / 12 (a rounding error uniform over one step q has variance q^2 / 12).
+// Per pixel one division for 1 / z and one for the depth of the quantised disparity: with a
+// background plane this loop runs on all 76,800 pixels of a 320x240 frame.
+cv::Mat1f disparity_noise(const StructuredLightParams& params, const cv::Mat1f& measured, const FrameRng& rng) {
+  const int w = measured.cols, h = measured.rows;
   const double fb = params.disparity_focal_px * params.baseline_m;
   const double step = params.disparity_step_px;
   const double per_step = step > 0.0 ? 1.0 / step : 0.0;
   const double step_per_fb = step / fb;  // structured_light_depth_step(z) = z^2 step / (f b)
-  cv::Mat1f out(depth.size(), 0.0f);
+  cv::Mat1f out(measured.size(), 0.0f);
   const RngStream axial = rng.stream(kAxial);
   for_rows(h, [&](int y) {
     for (int x = 0; x < w; ++x) {
@@ -239,7 +237,20 @@ cv::Mat1f apply_structured_light(const StructuredLightParams& params, const Came
       out(y, x) = std::isfinite(zq) ? static_cast<float>(zq) : 0.0f;
     }
   });
+  return out;
+}
 
+}  // namespace
+
+cv::Mat1f apply_structured_light(const StructuredLightParams& params, const CameraIntrinsics& camera,
+                                 const cv::Mat1f& depth, const SceneQuery& scene, const FrameRng& rng) {
+  // What the correlation stage "sees" before noise: clean depth minus shadows and lost structures.
+  cv::Mat1f seen = depth.clone();
+  // 1. Emitter shadows (thesis §5.2 noise type 1: "shadow around boundaries").
+  seen.setTo(0.0f, emitter_shadow_mask(params, camera, depth, scene));
+  // 2. Thin-structure dropout, 3. lateral edge jitter, 4. axial noise and quantisation.
+  drop_thin_structures(params, depth, rng, seen);
+  cv::Mat1f out = disparity_noise(params, jitter_edges(params, seen, rng), rng);
   // 5. Working range of the sensor, on the measured value.
   apply_working_range(out, params.min_range_m, params.max_range_m);
   return out;

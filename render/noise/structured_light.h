@@ -40,7 +40,6 @@ cv::Mat1b thin_structure_mask(const StructuredLightParams& params, const cv::Mat
 
 // The whole model on a sanitized clean depth (see apply_noise.h for the arguments).
 cv::Mat1f apply_structured_light(const StructuredLightParams& params, const CameraIntrinsics& camera,
-                                 const cv::Mat1f& depth, const SceneQuery* scene,
-                                 const FrameRng& rng);
+                                 const cv::Mat1f& depth, const SceneQuery& scene, const FrameRng& rng);
 
 }  // namespace handforge::render

@@ -5,7 +5,7 @@
 //   1. flying pixels: on depth edges, the returns of supersample x supersample sub-pixel rays are
 //      mixed (1 / t^2 weighted mean of the hits); too few returns -> missing; none with
 //      supersample 1;
-//   2. grazing-angle dropout from the normals (skipped when they are empty);
+//   2. grazing-angle dropout from the normals;
 //   3. axial Gaussian noise sigma(z) = base + lin * z + quad * z^2;
 //   4. working range.
 // All images are camera.height x camera.width; depth in m, 0 = missing.
@@ -38,7 +38,8 @@ cv::Mat1f tof_flying_pixels(const TofParams& params, const CameraIntrinsics& cam
 cv::Mat1b grazing_mask(const TofParams& params, const CameraIntrinsics& camera,
                        const cv::Mat3f& normals);
 
-// The whole model on a sanitized clean depth (see apply_noise.h for the arguments).
+// The whole model on a sanitized clean depth (see apply_noise.h for the arguments): normals the same
+// size as depth, scene non-null when supersample > 1 (NoiseModel::needs; apply_noise checks both).
 cv::Mat1f apply_time_of_flight(const TofParams& params, const CameraIntrinsics& camera,
                                const cv::Mat1f& depth, const cv::Mat3f& normals,
                                const SceneQuery* scene, const FrameRng& rng);

@@ -28,10 +28,11 @@ struct HandRenderOptions {
   // Optional forearm capsule beyond the mesh's stub (render/raycast/forearm.h), label 17.
   std::optional<ForearmParams> forearm;
   // The caller will apply a noise model that asks scene() where the occluders lie on an image row
-  // (structured light's shadow rays; set it for that noise). Rays are then cast by the exact per-triangle coverage, which
-  // also yields those extents, as they are with a background plane (filled analytically around the
-  // coverage). Otherwise rays are cast in the projected box of the geometry: for a hand alone that
-  // is faster, because building the coverage (~540 us at 320x240) costs more than the rays it saves.
+  // (NoiseInputs::occluder_extents: structured light's shadow rays). Rays are then cast by the
+  // exact per-triangle coverage, which also yields those extents, as they are with a background
+  // plane (filled analytically around the coverage). Otherwise rays are cast in the projected box of
+  // the geometry: for a hand alone that is faster, because building the coverage (~540 us at
+  // 320x240) costs more than the rays it saves.
   bool noise_queries = false;
 };
 

@@ -90,6 +90,10 @@ class AnalyticScene : public SceneQuery {
   }
 };
 
+// A scene without geometry: the rays beyond the image hit nothing, so the ray-based stages leave a
+// synthetic depth image to the other stages (no emitter shadows; no sub-rays on a uniform plane).
+const AnalyticScene kNoGeometry{};
+
 struct Clean {
   cv::Mat1f depth;
   cv::Mat1b labels;
@@ -137,10 +141,13 @@ NoiseModel quiet_tof() {
   return m;
 }
 
+// Noise on a depth image with the inputs every model may need: the scene (default: no geometry) and
+// normals (default: zero everywhere, which never drop out at grazing angles).
 cv::Mat1f noisy(const NoiseModel& m, const CameraIntrinsics& cam, const cv::Mat1f& depth,
-                const SceneQuery* scene = nullptr, uint64_t seed = 1, uint64_t frame = 0,
+                const SceneQuery& scene = kNoGeometry, uint64_t seed = 1, uint64_t frame = 0,
                 const cv::Mat3f& normals = cv::Mat3f()) {
-  return apply_noise(m, cam, depth, cv::Mat1b(), normals, scene, seed, frame);
+  const cv::Mat3f n = normals.empty() ? cv::Mat3f(depth.size(), cv::Vec3f(0, 0, 0)) : normals;
+  return apply_noise(m, cam, depth, cv::Mat1b(), n, &scene, seed, frame);
 }
 
 void mean_std(const cv::Mat1f& img, double& mean, double& stddev, int& count) {
@@ -207,8 +214,49 @@ TEST(NoiseInputs, MismatchedShapesThrow) {
   m.kind = NoiseKind::kStructuredLight;
   EXPECT_THROW(noisy(m, cam, cv::Mat1f(10, 10, 0.5f)), Error);
   const cv::Mat1f d = plane_depth(cam, 0.5);
-  EXPECT_THROW(apply_noise(m, cam, d, cv::Mat1b(3, 3), cv::Mat3f(), nullptr, 1, 0), Error);
-  EXPECT_THROW(apply_noise(m, cam, d, cv::Mat1b(), cv::Mat3f(3, 3), nullptr, 1, 0), Error);
+  EXPECT_THROW(apply_noise(m, cam, d, cv::Mat1b(3, 3), cv::Mat3f(), &kNoGeometry, 1, 0), Error);
+  EXPECT_THROW(apply_noise(m, cam, d, cv::Mat1b(), cv::Mat3f(3, 3), &kNoGeometry, 1, 0), Error);
+}
+
+TEST(NoiseModel, NeedsFollowTheKindAndTheSubRays) {
+  NoiseModel m;
+  EXPECT_FALSE(m.needs().normals || m.needs().scene || m.needs().occluder_extents);
+  m.kind = NoiseKind::kStructuredLight;
+  EXPECT_FALSE(m.needs().normals);
+  EXPECT_TRUE(m.needs().scene && m.needs().occluder_extents);
+  m.kind = NoiseKind::kTimeOfFlight;
+  EXPECT_TRUE(m.needs().normals && m.needs().scene);
+  EXPECT_FALSE(m.needs().occluder_extents);
+  m.tof.supersample = 1;  // no sub-rays beyond the pixel's own
+  EXPECT_TRUE(m.needs().normals);
+  EXPECT_FALSE(m.needs().scene);
+}
+
+// apply_noise refuses a frame without an input the model needs, naming it, instead of leaving out
+// the stage that would read it.
+TEST(NoiseInputs, MissingNeededInputThrowsNamingIt) {
+  const CameraIntrinsics cam;
+  const cv::Mat1f d = plane_depth(cam, 0.5);
+  const cv::Mat3f normals(d.size(), cv::Vec3f(0, 0, -1));
+  auto message = [&](const NoiseModel& m, const cv::Mat3f& n, const SceneQuery* scene) -> std::string {
+    try {
+      apply_noise(m, cam, d, cv::Mat1b(), n, scene, 1, 0);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  NoiseModel m;
+  EXPECT_EQ(message(m, cv::Mat3f(), nullptr), "");  // none needs nothing
+  m.kind = NoiseKind::kStructuredLight;
+  EXPECT_NE(message(m, cv::Mat3f(), nullptr).find("structured-light: scene"), std::string::npos);
+  EXPECT_EQ(message(m, cv::Mat3f(), &kNoGeometry), "");
+  m.kind = NoiseKind::kTimeOfFlight;
+  EXPECT_NE(message(m, cv::Mat3f(), &kNoGeometry).find("tof: normals"), std::string::npos);
+  EXPECT_NE(message(m, normals, nullptr).find("tof: scene"), std::string::npos);
+  EXPECT_EQ(message(m, normals, &kNoGeometry), "");
+  m.tof.supersample = 1;
+  EXPECT_EQ(message(m, normals, nullptr), "");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -275,7 +323,7 @@ TEST(StructuredLight, EmitterShadowLiesOnTheSideAwayFromTheEmitter) {
     scene.plane_z = zb;
     scene.boxes.push_back({{x0, -1.0f, zf}, {x1, 1.0f, zf + depth_extent}});
     const Clean clean = render(scene, cam);
-    const cv::Mat1f out = noisy(m, cam, clean.depth, &scene);
+    const cv::Mat1f out = noisy(m, cam, clean.depth, scene);
     // Central projection from the emitter onto the background of the bar's x-z rectangle: an
     // interval between the images of its corners (x0, zf) and (x1, zf + depth_extent).
     auto from_emitter = [&](double x, double z) { return b + (x - b) * zb / z; };
@@ -303,8 +351,6 @@ TEST(StructuredLight, EmitterShadowLiesOnTheSideAwayFromTheEmitter) {
         }
       }
     EXPECT_GT(shadowed, 8 * cam.height);
-    // Without a scene there are no shadow rays.
-    EXPECT_TRUE(same_bytes(noisy(m, cam, clean.depth, nullptr), clean.depth));
   }
 }
 
@@ -368,7 +414,7 @@ TEST(StructuredLight, AxialSigmaOnAPlaneMatchesNguyen) {
   NoiseModel m;
   m.kind = NoiseKind::kStructuredLight;
   for (double z : {0.6, 1.0, 2.0}) {
-    const cv::Mat1f out = noisy(m, cam, plane_depth(cam, z), nullptr, 11, 3);
+    const cv::Mat1f out = noisy(m, cam, plane_depth(cam, z), kNoGeometry, 11, 3);
     double mean, sd;
     int n;
     mean_std(out, mean, sd, n);
@@ -416,7 +462,7 @@ TEST(StructuredLight, ThinStructuresDropWholeAndWideOnesStay) {
   for (int bar = 0; bar < 60; ++bar)
     for (int y = 20; y < 220; ++y)
       for (int x = 5 + 5 * bar; x < 7 + 5 * bar; ++x) many(y, x) = 0.6f;
-  const cv::Mat1f out2 = noisy(m, cam, many, nullptr, 5);
+  const cv::Mat1f out2 = noisy(m, cam, many, kNoGeometry, 5);
   int lost = 0;
   for (int bar = 0; bar < 60; ++bar) {
     int missing = 0;
@@ -437,7 +483,7 @@ TEST(StructuredLight, LateralJitterOnlyMovesEdgePixelsBetweenTheTwoSides) {
   const int edge = 160;
   for (int y = 0; y < cam.height; ++y)
     for (int x = 0; x < edge; ++x) depth(y, x) = 0.5f;
-  const cv::Mat1f out = noisy(m, cam, depth, nullptr, 9);
+  const cv::Mat1f out = noisy(m, cam, depth, kNoGeometry, 9);
   int changed = 0;
   for (int y = 0; y < cam.height; ++y)
     for (int x = 0; x < cam.width; ++x) {
@@ -475,7 +521,7 @@ TEST(TimeOfFlight, FlyingPixelsLieStrictlyBetweenForegroundAndBackground) {
   scene.boxes.push_back({{x0, -1.0f, zf}, {0.05f, 1.0f, zf + 0.05f}});
   const Clean clean = render(scene, cam);
   const NoiseModel m = quiet_tof();
-  const cv::Mat1f out = noisy(m, cam, clean.depth, &scene);
+  const cv::Mat1f out = noisy(m, cam, clean.depth, scene);
   int flying = 0;
   for (int y = 0; y < cam.height; ++y)
     for (int x = 0; x < cam.width; ++x) {
@@ -489,8 +535,6 @@ TEST(TimeOfFlight, FlyingPixelsLieStrictlyBetweenForegroundAndBackground) {
   // Pixel 150: 6 background and 3 foreground sub-returns, weighted by 1 / t^2.
   const double wb = 6.0 / (zb * zb), wf = 3.0 / (zf * zf);
   EXPECT_NEAR(out(120, 150), (wb * zb + wf * zf) / (wb + wf), 1e-5);
-  // Without a scene: no supersampling, the clean image is kept (noise is off here).
-  EXPECT_TRUE(same_bytes(noisy(m, cam, clean.depth, nullptr), clean.depth));
 }
 
 // Flying pixels against casting all S x S sub-rays of every edge pixel, for odd and even S: both with
@@ -621,7 +665,7 @@ TEST(TimeOfFlight, NoReturnDoesNotPullTowardsTheRangeLimit) {
   scene.boxes.push_back({{x0, -0.05f, z}, {-x0, 0.05f, z + 0.05f}});
   const Clean clean = render(scene, cam);
   NoiseModel m = quiet_tof();
-  const cv::Mat1f out = noisy(m, cam, clean.depth, &scene);
+  const cv::Mat1f out = noisy(m, cam, clean.depth, scene);
   // Pixels 150 and 170 have a third of their footprint on the bar but a missing centre: they gain
   // the bar's depth when every return counts.
   EXPECT_EQ(clean.depth(120, 150), 0.0f);
@@ -634,7 +678,7 @@ TEST(TimeOfFlight, NoReturnDoesNotPullTowardsTheRangeLimit) {
       }
   // With an amplitude threshold, pixels with too little of their footprint on the bar vanish.
   m.tof.min_return_fraction = 0.5;
-  const cv::Mat1f thresholded = noisy(m, cam, clean.depth, &scene);
+  const cv::Mat1f thresholded = noisy(m, cam, clean.depth, scene);
   EXPECT_LT(cv::countNonZero(thresholded), cv::countNonZero(out));
   EXPECT_EQ(thresholded(120, 150), 0.0f);
   EXPECT_NEAR(thresholded(120, 151), z, 1e-5f);
@@ -648,7 +692,7 @@ TEST(TimeOfFlight, GrazingAnglesDropOut) {
     const double a = tilt * std::numbers::pi / 180.0;
     const cv::Vec3f n(static_cast<float>(std::sin(a)), 0.0f, static_cast<float>(-std::cos(a)));
     const cv::Mat3f normals(cam.height, cam.width, n);
-    const cv::Mat1f out = noisy(m, cam, plane_depth(cam, 1.0), nullptr, 1, 0, normals);
+    const cv::Mat1f out = noisy(m, cam, plane_depth(cam, 1.0), kNoGeometry, 1, 0, normals);
     for (int y = 0; y < cam.height; y += 3)
       for (int x = 0; x < cam.width; x += 3) {
         const Eigen::Vector3d r = cam.ray(x, y).normalized();
@@ -664,7 +708,7 @@ TEST(TimeOfFlight, AxialSigmaGrowsWithDepthAsParametrised) {
   NoiseModel m;
   m.kind = NoiseKind::kTimeOfFlight;
   for (double z : {0.5, 1.0, 3.0}) {
-    const cv::Mat1f out = noisy(m, cam, plane_depth(cam, z), nullptr, 2, 1);
+    const cv::Mat1f out = noisy(m, cam, plane_depth(cam, z), kNoGeometry, 2, 1);
     double mean, sd;
     int n;
     mean_std(out, mean, sd, n);
@@ -988,8 +1032,9 @@ TEST(NoiseOnHandRender, TimeOfFlightMixesOnlyDepthsOfThePixelFootprint) {
   const HandFixture f;
   const cv::Mat1f& clean = f.result.image.depth;
   NoiseModel m = quiet_tof();
-  m.tof.grazing_dropout_deg = 90.0;  // keep every pixel: this test is about the mixing
-  const cv::Mat1f out = apply_noise(m, f.cam, clean, f.result.image.labels, cv::Mat3f(), &f.renderer.scene(), 1, 0);
+  // Zero normals keep every pixel (no grazing dropout): this test is about the mixing.
+  const cv::Mat3f no_normals(clean.size(), cv::Vec3f(0, 0, 0));
+  const cv::Mat1f out = apply_noise(m, f.cam, clean, f.result.image.labels, no_normals, &f.renderer.scene(), 1, 0);
   int flying = 0;
   for (int y = 1; y + 1 < clean.rows; ++y)
     for (int x = 1; x + 1 < clean.cols; ++x) {
@@ -1014,8 +1059,8 @@ TEST(NoiseOnHandRender, TimeOfFlightMixesOnlyDepthsOfThePixelFootprint) {
   EXPECT_LT(cv::countNonZero(grazed), cv::countNonZero(out));
 }
 
-// supersample 1 has no flying pixels: the frame equals the one without a scene (which skips them),
-// and differs from supersample 3's at the edges.
+// supersample 1 has no flying pixels: it needs no scene, the frame is the same without one, and it
+// differs from supersample 3's at the edges.
 TEST(TimeOfFlight, SupersampleOneHasNoFlyingPixels) {
   const FullScene f;
   NoiseModel m;
