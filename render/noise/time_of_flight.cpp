@@ -37,10 +37,6 @@ CameraIntrinsics image_camera(CameraIntrinsics camera, const cv::Size& size) {
   return camera;
 }
 
-}  // namespace
-
-namespace {
-
 // The edge pixels (y * w + x) block by block, so that a packet of sub-rays covers a small patch of
 // the image: in row order, one packet holds both sides of a finger and traces slower
 // (docs/PERFORMANCE.md). Blocks on the image's 4x4 grid, only those meeting `region`.
