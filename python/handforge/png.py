@@ -13,13 +13,16 @@ from handforge.errors import FormatError
 _SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _GREYSCALE = 0  # IHDR colour type
 LABEL_COUNT = 19  # values 0..18: background, palm, 15 finger segments, forearm, scene object
-MM_PER_M = np.float32(1000.0)
+# Metres per millimetre as handforge's C++ reader applies it (render/image/image_io.cpp: a float32
+# multiply by 0.001f), so that Python and C++ read the same depth bits; mm / 1000 differs in the
+# last bit on some values.
+M_PER_MM = np.float32(0.001)
 
 
 def decode_depth_png(data, source):
-    """Depth in metres, float32 (H, W): the PNG's millimetres / 1000, 0 = no depth."""
+    """Depth in metres, float32 (H, W): the PNG's millimetres x 0.001 in float32, 0 = no depth."""
     mm = _decode(data, source, 16, "16-bit greyscale (depth, millimetres)")
-    return mm.astype(np.float32) / MM_PER_M
+    return mm.astype(np.float32) * M_PER_MM
 
 
 def decode_label_png(data, source):

@@ -15,8 +15,8 @@ def test_depth_is_the_png_millimetres_over_1000(native):
         for key, file in (("depth", record["files"]["depth"]), ("depth_noisy", record["files"]["depth_noisy"])):
             mm = png_pixels(native / file)
             assert frame[key].dtype == np.float32
-            # The nearest float32 to mm / 1000, computed here in float64: exact, not approximately.
-            assert np.array_equal(frame[key], (mm / 1000.0).astype(np.float32))
+            # Bit for bit what handforge's C++ reader computes: float32(mm) * 0.001f.
+            assert np.array_equal(frame[key], mm.astype(np.float32) * np.float32(0.001))
             assert np.array_equal(np.rint(frame[key].astype(np.float64) * 1000.0), mm)
         assert np.unique(frame["depth"]).size > 10  # a hand in front of the background, not a constant image
 

@@ -45,7 +45,7 @@ def test_the_training_loop_reads_the_pixels_and_joints_handforge_wrote(doc_folde
         assert batch["id"][k] == record["id"]
         for key in ("depth", "depth_noisy"):
             mm = png_pixels(native / record["files"][key])
-            assert np.array_equal(batch[key][k].numpy(), (mm / 1000.0).astype(np.float32))
+            assert np.array_equal(batch[key][k].numpy(), mm.astype(np.float32) * np.float32(0.001))
         assert np.array_equal(batch["labels"][k].numpy(), png_pixels(native / record["files"]["label"]))
         assert np.array_equal(batch["xyz_m"][k].numpy(), np.array(record["joints"]["xyz_m"]))
 
