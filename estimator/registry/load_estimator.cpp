@@ -4,6 +4,7 @@
 #include "estimator/baselines/holistic_forest.h"
 #include "estimator/baselines/mean_pose.h"
 #include "estimator/baselines/patch_forest.h"
+#include "estimator/hsf/hierarchical_sampling_forest.h"
 #include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/model_file/binary_reader.h"
 #include "estimator/model_file/model_file.h"
@@ -25,6 +26,7 @@ const KindEntry kKinds[] = {
     {"patch", [](BinaryReader& r) -> std::unique_ptr<Estimator> { return PatchForest::decode(r); }},
     {"lrf", [](BinaryReader& r) -> std::unique_ptr<Estimator> { return LatentRegressionForest::decode(r); }},
     {"mean-pose", [](BinaryReader& r) -> std::unique_ptr<Estimator> { return MeanPoseEstimator::decode(r); }},
+    {"hsf", [](BinaryReader& r) -> std::unique_ptr<Estimator> { return HierarchicalSamplingForest::decode(r); }},
 };
 
 }  // namespace

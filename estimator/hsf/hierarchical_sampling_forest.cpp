@@ -1,0 +1,272 @@
+#include "estimator/hsf/hierarchical_sampling_forest.h"
+
+#include <limits>
+#include <mutex>
+
+#include "core/error.h"
+#include "core/number_text.h"
+#include "estimator/hand_centroid.h"
+#include "estimator/model_file/model_file.h"
+#include "render/energy/golden_energy.h"
+#include "render/hand/default_model.h"
+#include "render/hand/joint_limits.h"
+#include "render/hand/kinematics.h"
+#include "render/raycast/hand_renderer.h"
+
+namespace handforge::estimator {
+
+namespace {
+
+void require_in(const char* field, int value, int lo, int hi) {
+  if (value < lo || value > hi)
+    throw Error(std::string(field) + " " + std::to_string(value) + ", expected " + std::to_string(lo) + ".." +
+                std::to_string(hi));
+}
+
+std::string camera_text(const render::CameraIntrinsics& c) {
+  return std::to_string(c.width) + "x" + std::to_string(c.height) + " (fx " + number_text(c.fx) + ", fy " +
+         number_text(c.fy) + ", cx " + number_text(c.cx) + ", cy " + number_text(c.cy) + ")";
+}
+
+// Where node features are read (eq. 6.3 normalised by x's depth): a point behind the camera is
+// pulled in front of it, so a wild sample cannot make the probes divide by zero.
+FeaturePoint evaluation_point(const Eigen::Vector3d& x, const render::CameraIntrinsics& camera) {
+  const Eigen::Vector3d p(x.x(), x.y(), std::max(x.z(), 0.05));
+  const Eigen::Vector2d uv = camera.project(p);
+  return feature_point(uv.x(), uv.y(), p.z(), camera);
+}
+
+// The observed hand cut to its silhouette box grown by the margin, and the camera of that window:
+// a hypothesis is rendered there pixel for pixel (no per-triangle coverage to build), as the
+// annotator's PSO does (annotator/fit/pose_fitter.cpp).
+struct GoldenWindow {
+  cv::Mat1f depth;
+  render::CameraIntrinsics camera;
+  std::unique_ptr<render::ObservedDepth> observed;
+};
+
+GoldenWindow golden_window(const cv::Mat1f& depth, const render::CameraIntrinsics& camera, int margin) {
+  const render::ObservedDepth whole(depth);
+  const cv::Rect box = whole.silhouette_box();
+  const cv::Rect roi =
+      cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) & cv::Rect(0, 0, depth.cols, depth.rows);
+  GoldenWindow w;
+  w.depth = depth(roi).clone();
+  w.camera = camera;
+  w.camera.width = roi.width, w.camera.height = roi.height;
+  w.camera.cx -= roi.x, w.camera.cy -= roi.y;
+  w.observed = std::make_unique<render::ObservedDepth>(w.depth);
+  return w;
+}
+
+double golden_energy_of(render::HandRenderer& renderer, const GoldenWindow& w, const render::HandPose& pose,
+                        const render::HandShape& shape) {
+  render::HandRenderOptions ro;
+  ro.render.cull_to_bounds = false;  // the window is small: every pixel is cast
+  const render::HandRenderResult r = renderer.render(pose, shape, w.camera, ro);
+  return render::golden_energy(*w.observed, r.image.depth, r.image.region);
+}
+
+}  // namespace
+
+void HsoOptions::validate() const {
+  require_in("--samples (HSO samples per node, M)", samples, 1, kMaxSamples);
+  require_in("--hypotheses (HSO full hypotheses, N)", hypotheses, 1, kMaxHypotheses);
+  require_in("HSO window margin (px)", window_margin_px, 0, 1000);
+  silver.validate();
+}
+
+void HsfOptions::validate() const {
+  forest.validate();
+  leaf.validate();
+  search.validate();
+  require_in("hsf jitters per image", jitters, 1, 100);
+  if (!(jitter_px >= 0 && jitter_px <= 100)) throw Error("hsf jitter " + std::to_string(jitter_px) + " px, expected 0..100");
+}
+
+// Hand renderers for the golden energy, one per concurrent estimate (HandRenderer is not
+// thread-safe); created on demand, returned after each frame. A renderer refits the BVH it built
+// for an earlier frame, which gives the same images as a rebuild (render/raycast/ray_caster.h)
+// at half the cost of a render, so estimates do not depend on which renderer served a frame.
+class HierarchicalSamplingForest::Renderers {
+ public:
+  explicit Renderers(const render::HandShape& shape)
+      : model_(render::load_fitting_model("", shape.side, false)), skeleton_(model_.skeleton_for(shape)) {}
+  const render::RestSkeleton& skeleton() const { return skeleton_; }
+
+  std::unique_ptr<render::HandRenderer> acquire() {
+    std::lock_guard lock(mutex_);
+    if (free_.empty()) return std::make_unique<render::HandRenderer>(model_);
+    auto r = std::move(free_.back());
+    free_.pop_back();
+    return r;
+  }
+  void release(std::unique_ptr<render::HandRenderer> r) {
+    std::lock_guard lock(mutex_);
+    free_.push_back(std::move(r));
+  }
+
+ private:
+  render::HandModel model_;
+  render::RestSkeleton skeleton_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<render::HandRenderer>> free_;
+};
+
+// One frame's Algorithm 9: DescendKinematicForest from the root, once per hypothesis.
+class HierarchicalSamplingForest::Search {
+ public:
+  Search(const HierarchicalSamplingForest& model, const cv::Mat1f& depth, const HandCentroid& centroid)
+      : model_(model), image_(depth), silver_(depth, model.camera_, model.search_.silver), centroid_(centroid.xyz_m) {}
+
+  render::HandPose hypothesis(int n) {
+    generator::Rng rng(generator::stream_seed(model_.search_.seed, static_cast<uint64_t>(n), 1));
+    render::HandPose pose;
+    pose.translation = centroid_;
+    descend(0, centroid_, pose, rng);
+    return pose;
+  }
+
+  const render::SilverEnergy& silver() const { return silver_; }
+
+ private:
+  double tolerance(const KinematicNode& k) const {
+    return k.tau1_joint_class == 0 ? silver_.options().front_wrist_m : silver_.options().front_joint_m;
+  }
+
+  // The mixture the node's trees reach from x: every tree's leaf components, weights summed.
+  double leaf_mixture(int node, const Eigen::Vector3d& x) {
+    components_.clear();
+    double total = 0;
+    const FeaturePoint p = evaluation_point(x, model_.camera_);
+    const std::vector<Tree>& trees = model_.forests_[node].trees;
+    for (size_t t = 0; t < trees.size(); ++t)
+      for (const GaussianComponent& c : model_.leaves_[node][t][trees[t].leaf(image_, p).payload]) {
+        components_.push_back(&c);
+        total += c.weight;
+      }
+    return total;
+  }
+
+  void descend(int node, const Eigen::Vector3d& x, render::HandPose& pose, generator::Rng& rng) {
+    const KinematicNode& k = hsf_nodes()[node];
+    const double total = leaf_mixture(node, x);
+    const render::RestSkeleton& skeleton = model_.renderers_->skeleton();
+    double best = std::numeric_limits<double>::infinity();
+    render::HandPose best_pose = pose;
+    std::array<Eigen::Vector3d, render::kJointCount> best_joints{};
+    std::vector<Eigen::Vector3d> children(k.outputs.size());
+    for (int m = 0; m < model_.search_.samples; ++m) {
+      render::HandPose candidate = pose;
+      set_partial_pose(node, sample_mixture(components_, total, rng), x, candidate);
+      candidate = render::clamp_to_limits(candidate);
+      const render::PosedSkeleton posed = render::forward_kinematics(skeleton, candidate);
+      for (size_t i = 0; i < k.outputs.size(); ++i) children[i] = posed.joints[k.outputs[i]];
+      const double e = silver_.energy(children, tolerance(k));  // eq. 7.4
+      if (e < best) best = e, best_pose = candidate, best_joints = posed.joints;
+    }
+    pose = best_pose;
+    for (int child : k.children) descend(child, best_joints[hsf_nodes()[child].input_joint], pose, rng);
+  }
+
+  const HierarchicalSamplingForest& model_;
+  DepthMatView image_;
+  render::SilverEnergy silver_;
+  Eigen::Vector3d centroid_;
+  std::vector<const GaussianComponent*> components_;
+};
+
+HierarchicalSamplingForest::HierarchicalSamplingForest(std::array<Forest, kHsfNodeCount> forests, render::HandShape shape,
+                                                       render::CameraIntrinsics camera, HsoOptions search,
+                                                       std::string training_json)
+    : forests_(std::move(forests)), shape_(shape), camera_(camera), search_(search),
+      training_json_(std::move(training_json)) {
+  shape_.validate();
+  camera_.validate();
+  search_.validate();
+  decode_leaves();
+  renderers_ = std::make_unique<Renderers>(shape_);
+}
+
+HierarchicalSamplingForest::~HierarchicalSamplingForest() = default;
+
+void HierarchicalSamplingForest::decode_leaves() {
+  for (int node = 0; node < kHsfNodeCount; ++node) {
+    const int dims = hsf_nodes()[node].dims;
+    leaves_[node].clear();
+    if (forests_[node].trees.empty()) throw Error("hsf node " + std::to_string(node) + " has no trees");
+    for (const Tree& tree : forests_[node].trees) {
+      std::vector<std::vector<GaussianComponent>>& out = leaves_[node].emplace_back(tree.payload_count());
+      for (uint32_t p = 0; p < tree.payload_count(); ++p) {
+        const std::string where = "hsf node " + std::to_string(node) + " leaf " + std::to_string(p);
+        try {
+          out[p] = decode_gaussian_mixture(tree.payload(p));
+        } catch (const Error& e) {
+          throw Error(where + ": " + e.what());
+        }
+        if (out[p].empty()) throw Error(where + ": no mixture components, expected >= 1");
+        double total = 0;
+        for (const GaussianComponent& c : out[p]) {
+          if (c.mean.size() != dims)
+            throw Error(where + ": components of dimension " + std::to_string(c.mean.size()) + ", expected " + std::to_string(dims));
+          if (!(c.weight >= 0) || !c.mean.allFinite() || !c.chol.allFinite())
+            throw Error(where + ": a component with a weight, mean or covariance that is not finite");
+          total += c.weight;
+        }
+        if (!(total > 0)) throw Error(where + ": mixture weights sum to " + std::to_string(total) + ", expected > 0");
+      }
+    }
+  }
+}
+
+void HierarchicalSamplingForest::set_search(const HsoOptions& search) {
+  search.validate();
+  search_ = search;
+}
+
+JointEstimate HierarchicalSamplingForest::estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const {
+  if (!(camera == camera_))
+    throw Error("hsf model trained for the camera " + camera_text(camera_) + ", not for this frame's " + camera_text(camera) +
+                "; train one on frames of this camera");
+  const auto centroid = hand_centroid(depth_m, camera);
+  if (!centroid) return {};
+  Search search(*this, depth_m, *centroid);
+  render::HandPose best = search.hypothesis(0);
+  if (search_.hypotheses > 1) {  // eq. 7.2 ranks the hypotheses; one needs no ranking
+    const GoldenWindow window = golden_window(depth_m, camera, search_.window_margin_px);
+    std::unique_ptr<render::HandRenderer> renderer = renderers_->acquire();
+    double best_energy = golden_energy_of(*renderer, window, best, shape_);
+    for (int n = 1; n < search_.hypotheses; ++n) {
+      const render::HandPose pose = search.hypothesis(n);
+      const double e = golden_energy_of(*renderer, window, pose, shape_);
+      if (e < best_energy) best_energy = e, best = pose;
+    }
+    renderers_->release(std::move(renderer));
+  }
+  const render::PosedSkeleton posed = render::forward_kinematics(renderers_->skeleton(), best);
+  JointEstimate out;
+  out.found = true;
+  for (int j = 0; j < render::kJointCount; ++j) {
+    out.xyz_m[j] = posed.joints[j];
+    // How well the joint sits in the silhouette and the depth safe zone (eq. 7.5, 7.6), 1 = fully.
+    const double front = j == render::kWrist ? search_.silver.front_wrist_m : search_.silver.front_joint_m;
+    out.confidence[j] = 1.0 - 0.5 * (search.silver().silhouette_term(posed.joints[j]) +
+                                     search.silver().depth_term(posed.joints[j], front));
+  }
+  return out;
+}
+
+void HierarchicalSamplingForest::save(const std::string& path) const { write_model_file(path, kind(), encode()); }
+
+void apply_hso_overrides(Estimator& estimator, int samples, int hypotheses, const std::string& model_path) {
+  if (samples == 0 && hypotheses == 0) return;
+  auto* hsf = dynamic_cast<HierarchicalSamplingForest*>(&estimator);
+  if (!hsf)
+    throw Error("--samples and --hypotheses apply to hsf models; " + model_path + " is a " + estimator.kind() + " model");
+  HsoOptions o = hsf->search();
+  if (samples != 0) o.samples = samples;
+  if (hypotheses != 0) o.hypotheses = hypotheses;
+  hsf->set_search(o);
+}
+
+}  // namespace handforge::estimator

@@ -1,0 +1,118 @@
+#pragma once
+// Hierarchical sampling forests and hierarchical sampling optimisation (thesis Ch. 7, §7.6,
+// Algorithms 8-10; DESIGN.md §8). One regression forest per node of the kinematic tree
+// (kinematic_nodes.h), evaluated at a single pixel: the projection of the node's evaluation
+// position x_l, with features normalised by that position's depth (eq. 6.3). Its leaves store a
+// Gaussian mixture over the node's partial pose q_l (partial_pose_leaf.h).
+//
+// HSO (Algorithm 9): a hypothesis starts at the hand centroid; each node draws M samples of q_l
+// from the mixtures of its trees' leaves, keeps the one whose child positions score the lowest
+// silver energy (eq. 7.4-7.6, render/energy/silver_energy.h) and passes those positions to its
+// children. N hypotheses are built so and the one with the lowest golden energy (eq. 7.2, the
+// renderer's render-and-compare on the hand's window, render/energy/) is the estimate.
+//
+// The model keeps the camera it was trained for (a frame from another camera is refused: the
+// forest learnt that sensor's image sizes and noise) and the hand shape the silver energy's
+// forward kinematics and the golden energy's renders use: the mean of the training shapes.
+#include <array>
+#include <memory>
+#include <string>
+
+#include "estimator/estimator.h"
+#include "estimator/forest/forest.h"
+#include "estimator/forest/forest_trainer.h"
+#include "estimator/hsf/kinematic_nodes.h"
+#include "estimator/hsf/partial_pose_leaf.h"
+#include "estimator/model_file/binary_reader.h"
+#include "estimator/training/training_frames.h"
+#include "render/energy/silver_energy.h"
+#include "render/hand/shape.h"
+
+namespace handforge::estimator {
+
+// Test-time search; stored in the model, overridable per run (handforge eval / run / bench
+// estimate --samples, --hypotheses).
+struct HsoOptions {
+  int samples = 8;          // M per node (§7.6.1)
+  int hypotheses = 4;       // N full hypotheses ranked by the golden energy
+  uint64_t seed = 1;        // hypothesis n draws from its own stream of this seed: estimates are repeatable
+  int window_margin_px = 12;  // the golden energy is summed over the silhouette's box grown by this
+  render::SilverEnergyOptions silver;
+  void validate() const;    // throws Error naming the field
+
+  static constexpr int kMaxSamples = 1000, kMaxHypotheses = 100;
+};
+
+struct HsfOptions {
+  ForestOptions forest = default_forest();  // per node; the seed is mixed with the node index
+  PartialPoseLeafOptions leaf;
+  int jitters = 5;          // training examples per image and node (§7.6.4)
+  double jitter_px = 5.0;   // each jittered by up to this many pixels in u and v (§7.6.4)
+  HsoOptions search;
+  void validate() const;
+
+  static ForestOptions default_forest() {
+    ForestOptions f;
+    f.trees = 4;
+    f.tree.max_depth = 16;
+    f.tree.min_samples_leaf = 10;  // a leaf's mixture needs a few samples per component
+    f.tree.search.candidate_features = 100;
+    f.tree.search.candidate_thresholds = 10;
+    f.samples_per_tree = 0;
+    return f;
+  }
+};
+
+struct HsfSummary {
+  int trees = 0, threads = 0;
+  uint64_t samples = 0, nodes = 0, leaves = 0;  // over the 12 forests
+  uint32_t max_depth = 0;
+  size_t frames = 0, skipped = 0;               // skipped: frames without hand pixels
+  double read_seconds = 0, train_seconds = 0;
+};
+
+class HierarchicalSamplingForest final : public Estimator {
+ public:
+  HierarchicalSamplingForest(std::array<Forest, kHsfNodeCount> forests, render::HandShape shape,
+                             render::CameraIntrinsics camera, HsoOptions search, std::string training_json);
+  ~HierarchicalSamplingForest() override;
+  std::string kind() const override { return "hsf"; }
+  // depth_m: the segmented hand; camera: must equal camera() (throws Error otherwise).
+  JointEstimate estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const override;
+
+  const HsoOptions& search() const { return search_; }
+  void set_search(const HsoOptions& search);  // validated
+  const render::HandShape& shape() const { return shape_; }
+  const render::CameraIntrinsics& camera() const { return camera_; }
+  const std::array<Forest, kHsfNodeCount>& forests() const { return forests_; }
+
+  std::vector<uint8_t> encode() const;
+  // Throws Error naming the file on any inconsistency (leaf mixtures included).
+  static std::unique_ptr<HierarchicalSamplingForest> decode(BinaryReader& r);
+  void save(const std::string& path) const;
+
+ private:
+  class Search;  // per-frame state of Algorithm 9
+  class Renderers;
+  void decode_leaves();
+
+  std::array<Forest, kHsfNodeCount> forests_;
+  // Per node, per tree, per payload: the decoded leaf mixture (what sampling reads).
+  std::array<std::vector<std::vector<std::vector<GaussianComponent>>>, kHsfNodeCount> leaves_;
+  render::HandShape shape_;
+  render::CameraIntrinsics camera_;
+  HsoOptions search_;
+  std::string training_json_;
+  std::unique_ptr<Renderers> renderers_;
+};
+
+// Frames need their exact pose and shape parameters (generated corpora; frames.jsonl), one hand
+// side and no optional thumb DoF; the hands are segmented with their label maps (parts 1..16).
+std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& frames, const HsfOptions& options,
+                                                      HsfSummary* summary = nullptr);
+
+// Applies --samples / --hypotheses (0 = keep the model's) to a loaded estimator; throws Error
+// naming `model_path` when they are given for a model that is not an hsf.
+void apply_hso_overrides(Estimator& estimator, int samples, int hypotheses, const std::string& model_path);
+
+}  // namespace handforge::estimator
