@@ -6,6 +6,7 @@
 #include "apps/blob_options.h"
 #include "apps/verb.h"
 #include "estimator/eval/estimate_benchmark.h"
+#include "estimator/hsf/hierarchical_sampling_forest.h"
 #include "estimator/registry/load_estimator.h"
 
 namespace handforge::apps {
@@ -17,6 +18,7 @@ struct BenchEstimateArgs {
   std::string model, data, depth, segment = "labels";
   EstimateBenchmarkOptions options;
   BlobOptions blob;
+  int samples = 0, hypotheses = 0;
   bool json = false;
 };
 
@@ -26,6 +28,7 @@ void run_estimate(const BenchEstimateArgs& a) {
   o.segmentation = HandSegmentation::from_name(a.segment, "--segment");
   a.blob.apply_to(o.segmentation);
   const auto estimator = load_estimator(a.model);
+  apply_hso_overrides(*estimator, a.samples, a.hypotheses, a.model);
   const EstimateBenchmarkResult r = run_estimate_benchmark(*estimator, a.data, o);
   if (a.json) {
     const nlohmann::ordered_json j = {{"benchmark", "estimate"}, {"estimator", r.estimator}, {"model", a.model},
@@ -55,6 +58,8 @@ const Verb bench_estimate_verb("bench estimate", [](CLI::App& bench) {
   cmd->add_option("--segment", a->segment, "Segmentation before timing (not timed): labels (ground truth), blob, none or a segmentation model file")
       ->capture_default_str();
   a->blob.add_to(*cmd);
+  cmd->add_option("--samples", a->samples, "hsf models: samples M drawn per kinematic node and ranked by the silver energy (1..1000; 0 = the model's)")->capture_default_str();
+  cmd->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..100; 0 = the model's)")->capture_default_str();
   cmd->add_option("--frames", a->options.max_frames, "Frames loaded (first N of the dataset; 0 = all)")
       ->capture_default_str();
   cmd->add_option("--threads", a->options.threads, "Threads, each estimating whole frames (the thesis' figures: 1)")

@@ -11,6 +11,7 @@
 #include "estimator/eval/evaluation_json.h"
 #include "estimator/eval/evaluation_report.h"
 #include "estimator/eval/public_scorer.h"
+#include "estimator/hsf/hierarchical_sampling_forest.h"
 #include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/registry/load_estimator.h"
 
@@ -24,6 +25,7 @@ struct EvalArgs {
   std::string gt, pred, format, export_pred, export_gt;
   uint64_t frames = 0;
   int trees = 0;
+  int samples = 0, hypotheses = 0;
   int threads = 0, max_threshold = 80;
   BlobOptions blob;
   bool json = false, quiet = false;
@@ -74,6 +76,7 @@ void run_dataset(const EvalArgs& a) {
       throw Error("--trees " + std::to_string(a.trees) + ": " + a.model + " has " + std::to_string(lrf->forest().trees.size()) + " trees");
     estimator = lrf->first_trees(a.trees);
   }
+  apply_hso_overrides(*estimator, a.samples, a.hypotheses, a.model);
   DatasetEvalOptions o;
   if (!a.depth.empty()) o.depth = parse_depth_source(a.depth);
   o.joint_set = a.joints;
@@ -167,6 +170,8 @@ const Verb eval_verb("eval", [](CLI::App& app) {
   a->blob.add_to(*eval);
   eval->add_option("--trees", a->trees, "lrf models: use only the first N trees (the error-vs-trees study, thesis Fig. 6.12); 0 = all")
       ->capture_default_str();
+  eval->add_option("--samples", a->samples, "hsf models: samples M drawn per kinematic node and ranked by the silver energy (1..1000; 0 = the model's)")->capture_default_str();
+  eval->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..100; 0 = the model's)")->capture_default_str();
   eval->add_option("--frames", a->frames, "Evaluate only the first N frames (0 = all)")->capture_default_str();
   eval->add_option("--threads", a->threads, "Worker threads (0 = all cores); results do not depend on it")
       ->capture_default_str();

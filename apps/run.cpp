@@ -4,6 +4,7 @@
 
 #include "apps/blob_options.h"
 #include "apps/verb.h"
+#include "estimator/hsf/hierarchical_sampling_forest.h"
 #include "estimator/live/interrupt.h"
 #include "estimator/live/live_runner.h"
 #include "estimator/live/openni2_source.h"
@@ -21,6 +22,7 @@ struct RunArgs {
   BlobOptions blob;
   uint64_t frames = 0;
   int overlay_scale = 2;
+  int samples = 0, hypotheses = 0;
   bool json = false, quiet = false;
 };
 
@@ -29,6 +31,7 @@ void run(const RunArgs& a) {
   if (!a.camera.empty()) so.camera = render::camera_preset(a.camera).intrinsics;
   if (!a.depth.empty()) so.depth = parse_depth_source(a.depth);
   const auto estimator = load_estimator(a.model);
+  apply_hso_overrides(*estimator, a.samples, a.hypotheses, a.model);
   const auto source = open_frame_source(a.source, so);
   LiveOptions o;
   o.segmentation = HandSegmentation::from_name(a.segment, "--segment");
@@ -76,6 +79,8 @@ const Verb run_verb("run", [](CLI::App& app) {
   run_cmd->add_option("--out", a->out,
                       "Write an overlay PNG per estimated frame (<index>.png) and estimates.jsonl (joints, latency)");
   run_cmd->add_option("--overlay-scale", a->overlay_scale, "Magnification of the overlays (1..8)")->capture_default_str();
+  run_cmd->add_option("--samples", a->samples, "hsf models: samples M drawn per kinematic node and ranked by the silver energy (1..1000; 0 = the model's)")->capture_default_str();
+  run_cmd->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..100; 0 = the model's)")->capture_default_str();
   run_cmd->add_option("--frames", a->frames, "Stop after this many source frames (0 = until the source ends)")
       ->capture_default_str();
   run_cmd->add_flag("--json", a->json,

@@ -9,6 +9,7 @@
 #include "estimator/baselines/holistic_forest.h"
 #include "estimator/baselines/mean_pose.h"
 #include "estimator/baselines/patch_forest.h"
+#include "estimator/hsf/hierarchical_sampling_forest.h"
 #include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/lrf/ltm_picture.h"
 #include "estimator/segmentation/segmentation_forest.h"
@@ -34,6 +35,7 @@ struct TrainArgs {
   std::optional<uint64_t> topology_seed;
   std::optional<double> min_gain_mm2;
   std::optional<int> error_depth;
+  std::optional<int> hso_samples, hso_hypotheses, jitters;
   bool no_error_regressor = false, all_frames_every_stage = false, refine_parts = false;
   int threads = 0;
   uint64_t seed = 0;
@@ -168,6 +170,28 @@ void run(const TrainArgs& a) {
                   format_duration(s.read_seconds).c_str(), format_duration(s.train_seconds).c_str(),
                   s.threads, picture.c_str());
     model = std::move(m);
+  } else if (a.kind == "hsf") {
+    HsfOptions o;
+    apply(a, o.forest);
+    if (a.pixels || a.modes || a.stride || a.vote_radius || a.vote_bandwidth)
+      throw Error("--pixels, --modes, --stride, --vote-radius and --vote-bandwidth apply to patch / holistic forests, not hsf");
+    if (a.leaf_bandwidth) o.leaf.mean_shift.bandwidth_m = static_cast<float>(*a.leaf_bandwidth);
+    if (a.jitters) o.jitters = *a.jitters;
+    if (a.hso_samples) o.search.samples = *a.hso_samples;
+    if (a.hso_hypotheses) o.search.hypotheses = *a.hso_hypotheses;
+    o.validate();
+    HsfSummary s;
+    auto m = train_hsf(TrainingFrames(a.data, fo), o, &s);
+    m->save(a.out);
+    if (!a.quiet)
+      std::printf("trained hierarchical sampling forests: 12 nodes x %d trees, %llu nodes, %llu leaves, max depth %u, from "
+                  "%zu frames%s (%llu samples); read %s, grown %s on %d threads\n",
+                  s.trees, static_cast<unsigned long long>(s.nodes), static_cast<unsigned long long>(s.leaves),
+                  s.max_depth, s.frames,
+                  s.skipped ? (" (" + std::to_string(s.skipped) + " without hand pixels skipped)").c_str() : "",
+                  static_cast<unsigned long long>(s.samples), format_duration(s.read_seconds).c_str(),
+                  format_duration(s.train_seconds).c_str(), s.threads);
+    model = std::move(m);
   } else if (a.kind == "mean-pose") {
     MeanPoseSummary s;
     auto m = train_mean_pose(TrainingFrames(a.data, fo), &s);
@@ -175,7 +199,7 @@ void run(const TrainArgs& a) {
     if (!a.quiet) std::printf("mean pose of %zu frames (%s)\n", s.frames, format_duration(s.seconds).c_str());
     model = std::move(m);
   } else {
-    throw Error("--kind " + a.kind + ": expected holistic, patch, lrf, segmentation or mean-pose");
+    throw Error("--kind " + a.kind + ": expected holistic, patch, lrf, hsf, segmentation or mean-pose");
   }
   if (!a.quiet) std::printf("wrote %s\n", a.out.c_str());
   if (!a.validate.empty()) {
@@ -200,10 +224,13 @@ const Verb train_verb("train", [](CLI::App& app) {
       "the reference a forest must beat), lrf (Ch. 6: latent regression forest, a coarse-to-fine search "
       "guided by a latent tree model learnt by CLNJ; writes OUT.ltm.png, the tree and its distance matrix). "
       "Pose estimators train on hand pixels (labels 1..16), as the "
-      "thesis' segmented inputs. The same --seed gives the same model bytes at any --threads.");
-  cmd->add_option("--kind,--method", a->kind, "holistic, patch, lrf, segmentation or mean-pose")
+      "thesis' segmented inputs. hsf (Ch. 7: hierarchical sampling forests, one forest per node of the 4-layer "
+      "kinematic tree with Gaussian-mixture leaves over the partial poses, searched at test time by HSO: M samples "
+      "per node ranked by the silver energy, N hypotheses by the golden energy) needs generated frames (exact pose "
+      "and shape parameters). The same --seed gives the same model bytes at any --threads.");
+  cmd->add_option("--kind,--method", a->kind, "holistic, patch, lrf, hsf, segmentation or mean-pose")
       ->required()
-      ->check(CLI::IsMember({"holistic", "patch", "lrf", "segmentation", "mean-pose"}));
+      ->check(CLI::IsMember({"holistic", "patch", "lrf", "hsf", "segmentation", "mean-pose"}));
   cmd->add_option("--data", a->data, "Training dataset folder (native format)")->required();
   cmd->add_option("--depth", a->depth, "Train on clean depth (files.depth) or noisy depth (files.depth_noisy)")
       ->check(CLI::IsMember({"clean", "noisy"}))
@@ -260,6 +287,11 @@ const Verb train_verb("train", [](CLI::App& app) {
   cmd->add_flag("--refine-parts", a->refine_parts,
                 "lrf (not in the thesis): a last stage of split layers below each part regresses its remaining offset "
                 "from features around its predicted position");
+  cmd->add_option("--jitters", a->jitters, "hsf: training samples per frame and node, each moved up to 5 px (§7.6.4; default 5)");
+  cmd->add_option("--hso-samples", a->hso_samples,
+                  "hsf: samples M per node stored as the model's default (1..1000; default 8; eval / run / bench --samples override it)");
+  cmd->add_option("--hso-hypotheses", a->hso_hypotheses,
+                  "hsf: full hypotheses N stored as the model's default (1..100; default 4; eval / run / bench --hypotheses override it)");
   cmd->add_option("--stride", a->stride, "patch: test-time pixel stride in u and v (default 2)");
   cmd->add_option("--threads", a->threads, "Worker threads, 0 = all cores (the model does not depend on it)")
       ->capture_default_str();

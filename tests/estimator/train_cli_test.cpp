@@ -57,7 +57,7 @@ TEST(TrainCli, RefusesFramesWithoutLabels) {
 TEST(TrainCli, BadOptionsAreOneLine) {
   const std::string data = testing::tiny_corpus();
   TempDir tmp;
-  for (const std::string args : {"--kind holistic --trees 0", "--kind patch --stride 0", "--kind lrf --min-gain -1", "--kind hsf"}) {
+  for (const std::string args : {"--kind holistic --trees 0", "--kind patch --stride 0", "--kind lrf --min-gain -1", "--kind str"}) {
     const auto r = run_cli("train " + args + " --data " + data + " --frames 10 --out " + (tmp / "x.model"));
     EXPECT_NE(r.exit_code, 0) << args;
     EXPECT_TRUE(r.error_is_one_line()) << args << ": " << r.err;

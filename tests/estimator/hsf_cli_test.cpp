@@ -1,0 +1,77 @@
+// handforge train --kind hsf, then eval / bench estimate on it with --samples / --hypotheses; bad
+// search options and frames of another camera are refused with one line and nothing written.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/estimator/corpus_fixture.h"
+#include "tests/support/cli.h"
+
+namespace handforge::estimator {
+namespace {
+
+using handforge::testing::expect_error;
+using handforge::testing::run_cli;
+using handforge::testing::TempDir;
+
+// A small hsf model of the tiny corpus, trained once per test process.
+std::string hsf_model() {
+  static TempDir tmp;
+  static const std::string path = [] {
+    const std::string p = tmp / "hsf.model";
+    const auto r = run_cli("train --kind hsf --data " + testing::tiny_corpus() +
+                           " --frames 120 --trees 2 --depth-max 8 --features 40 --threads 2 --out " + p);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("trained hierarchical sampling forests: 12 nodes x 2 trees"), std::string::npos) << r.out;
+    return p;
+  }();
+  return path;
+}
+
+TEST(HsfCli, TrainsAndEvaluatesWithSearchOptions) {
+  const std::string data = testing::tiny_corpus();
+  const auto r = run_cli("eval --model " + hsf_model() + " --data " + data + " --frames 10 --samples 4 --hypotheses 2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["estimator"], "hsf");
+  EXPECT_GT(j["mean_error_mm"].get<double>(), 0.0);
+  const auto b = run_cli("bench estimate --model " + hsf_model() + " --data " + data +
+                         " --frames 5 --seconds 0.2 --samples 2 --hypotheses 1 --json");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_GT(nlohmann::json::parse(b.out)["frames_per_second"].get<double>(), 0.0);
+}
+
+TEST(HsfCli, RefusesOutOfRangeSearchAndOtherModelsWithOneLine) {
+  const std::string data = testing::tiny_corpus();
+  TempDir tmp;
+  for (const std::string args : {"--samples 1001", "--samples -1", "--hypotheses 101", "--hypotheses -3"}) {
+    const auto r = run_cli("eval --model " + hsf_model() + " --data " + data + " --frames 5 --report " + (tmp / "rep") + " " + args);
+    expect_error(r, args.substr(0, args.find(' ')));
+    EXPECT_FALSE(std::filesystem::exists(tmp / "rep")) << args;
+  }
+  const auto m = run_cli("train --kind mean-pose --data " + data + " --frames 20 --quiet --out " + (tmp / "m.model"));
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  expect_error(run_cli("eval --model " + (tmp / "m.model") + " --data " + data + " --samples 3"), "is a mean-pose model");
+  expect_error(run_cli("train --kind hsf --data " + data + " --frames 10 --hso-samples 0 --out " + (tmp / "x.model")),
+               "--samples (HSO samples per node, M) 0, expected 1..1000");
+  EXPECT_FALSE(std::filesystem::exists(tmp / "x.model"));
+}
+
+TEST(HsfCli, RefusesFramesOfAnotherCameraAndWritesNothing) {
+  TempDir tmp;
+  const std::string config = tmp / "config.json";
+  std::ofstream(config) << R"({"count": 2, "seed": 5, "camera": {"preset": "sr300"}, "noise": "none",
+      "output": {"format": "native"}, "sampling": {"pose": {"sampler": "bending"}}})";
+  const auto g = run_cli("generate --config " + config + " --threads 1 --quiet --out " + (tmp / "other"));
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  // --quiet: without it the progress bar would precede the error line on stderr.
+  const auto r = run_cli("eval --model " + hsf_model() + " --data " + (tmp / "other") + " --quiet --report " + (tmp / "rep"));
+  expect_error(r, "hsf model trained for the camera 320x240");
+  EXPECT_FALSE(std::filesystem::exists(tmp / "rep"));
+}
+
+}  // namespace
+}  // namespace handforge::estimator
