@@ -3,7 +3,7 @@
 // 6.1: holistic 75, patch-based 8.6, LRF 62.5 FPS).
 //   build/release/bench/bench_estimator
 // Models and frames: HANDFORGE_BENCH_MODELS (a folder with holistic.model, patch.model, lrf.model,
-// segmentation.model, e.g. the ones docs/estimators.md trains) and HANDFORGE_BENCH_DATA (a native
+// hsf.model, segmentation.model, e.g. the ones docs/estimators.md trains) and HANDFORGE_BENCH_DATA (a native
 // dataset; its first 100 frames, noisy depth, are estimated in turn). Without them the program
 // generates a 300-frame ICVL-like corpus and trains default-shaped forests on it once, cached in
 // $TMPDIR/handforge_bench_estimator (takes a few minutes the first time). Tree depth, and so the
@@ -19,6 +19,7 @@
 #include "estimator/baselines/holistic_forest.h"
 #include "estimator/baselines/patch_forest.h"
 #include "estimator/hand_centroid.h"
+#include "estimator/hsf/hierarchical_sampling_forest.h"
 #include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/registry/load_estimator.h"
 #include "estimator/segmentation/segmentation_forest.h"
@@ -76,6 +77,10 @@ const Fixture& fixture() {
       std::cerr << "training " << x.models << "/lrf.model\n";
       train_lrf(all, LrfOptions())->save(x.models + "/lrf.model");
     }
+    if (!std::filesystem::exists(x.models + "/hsf.model")) {
+      std::cerr << "training " << x.models << "/hsf.model\n";
+      train_hsf(all, HsfOptions())->save(x.models + "/hsf.model");
+    }
     if (!std::filesystem::exists(x.models + "/segmentation.model")) {
       std::cerr << "training " << x.models << "/segmentation.model\n";
       train_segmentation(all, SegmentationTrainingOptions())->save(x.models + "/segmentation.model");
@@ -108,6 +113,21 @@ void BM_Holistic(benchmark::State& state) { estimate_loop(state, "holistic.model
 void BM_Patch(benchmark::State& state) { estimate_loop(state, "patch.model"); }
 void BM_Lrf(benchmark::State& state) { estimate_loop(state, "lrf.model"); }
 
+// HSO (thesis Algorithm 9) with M samples per node and N hypotheses: 12 forest descents, 12 M
+// silver energies and, for N > 1, N golden-energy renders per hypothesis set.
+void BM_Hso(benchmark::State& state) {
+  const Fixture& f = fixture();
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  auto model = load_estimator(f.models + "/hsf.model");
+  apply_hso_overrides(*model, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), "hsf.model");
+  size_t i = 0;
+  for (auto _ : state) {
+    const JointEstimate e = model->estimate(f.frames[i++ % f.frames.size()].hand, f.camera);
+    benchmark::DoNotOptimize(e.xyz_m[0]);
+  }
+  state.counters["frames_per_second"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 void BM_Centroid(benchmark::State& state) {  // the part every baseline shares
   const Fixture& f = fixture();
   size_t i = 0;
@@ -128,6 +148,7 @@ void BM_Segmentation(benchmark::State& state) {
 BENCHMARK(BM_Holistic)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Patch)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Lrf)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Hso)->Args({8, 1})->Args({8, 4})->Args({16, 8})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Centroid)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Segmentation)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
