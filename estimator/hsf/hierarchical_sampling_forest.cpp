@@ -130,10 +130,6 @@ class HierarchicalSamplingForest::Search {
   const render::SilverEnergy& silver() const { return silver_; }
 
  private:
-  double tolerance(const KinematicNode& k) const {
-    return k.tau1_joint_class == 0 ? silver_.options().front_wrist_m : silver_.options().front_joint_m;
-  }
-
   // The mixture the node's trees reach from x: every tree's leaf components, weights summed.
   double leaf_mixture(int node, const Eigen::Vector3d& x) {
     components_.clear();
@@ -162,7 +158,7 @@ class HierarchicalSamplingForest::Search {
       candidate = render::clamp_to_limits(candidate);
       const render::PosedSkeleton posed = render::forward_kinematics(skeleton, candidate);
       for (size_t i = 0; i < k.outputs.size(); ++i) children[i] = posed.joints[k.outputs[i]];
-      const double e = silver_.energy(children, tolerance(k));  // eq. 7.4
+      const double e = silver_.energy(children, silver_.options().front_m(k.outputs.front()));  // eq. 7.4
       if (e < best) best = e, best_pose = candidate, best_joints = posed.joints;
     }
     pose = best_pose;
@@ -249,9 +245,8 @@ JointEstimate HierarchicalSamplingForest::estimate(const cv::Mat1f& depth_m, con
   for (int j = 0; j < render::kJointCount; ++j) {
     out.xyz_m[j] = posed.joints[j];
     // How well the joint sits in the silhouette and the depth safe zone (eq. 7.5, 7.6), 1 = fully.
-    const double front = j == render::kWrist ? search_.silver.front_wrist_m : search_.silver.front_joint_m;
     out.confidence[j] = 1.0 - 0.5 * (search.silver().silhouette_term(posed.joints[j]) +
-                                     search.silver().depth_term(posed.joints[j], front));
+                                     search.silver().depth_term(posed.joints[j], search_.silver.front_m(j)));
   }
   return out;
 }

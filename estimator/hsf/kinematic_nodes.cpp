@@ -8,14 +8,14 @@ namespace {
 
 std::array<KinematicNode, kHsfNodeCount> make_nodes() {
   std::array<KinematicNode, kHsfNodeCount> n;
-  n[0] = {1, -1, {render::kWrist}, {1}, 3, false, 0, 0.001};
-  n[1] = {2, render::kWrist, {}, {}, 4, true, 1, 0.004};
+  n[0] = {1, -1, {render::kWrist}, {1}, 3, false, 0.001};
+  n[1] = {2, render::kWrist, {}, {}, 4, true, 0.004};
   for (int f = 0; f < render::kFingerCount; ++f) {
     const int root = render::finger_root_joint(f);
     n[1].outputs.push_back(root);
     n[1].children.push_back(2 + f);
-    n[2 + f] = {3, root, {root + 1}, {7 + f}, 2, false, 1, 0.01};
-    n[7 + f] = {4, root + 1, {root + 2, root + 3}, {}, 2, false, 1, 0.01};
+    n[2 + f] = {3, root, {root + 1}, {7 + f}, 2, false, 0.01};
+    n[7 + f] = {4, root + 1, {root + 2, root + 3}, {}, 2, false, 0.01};
   }
   return n;
 }

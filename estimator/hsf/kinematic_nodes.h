@@ -27,7 +27,6 @@ struct KinematicNode {
   std::vector<int> children;  // node indices evaluated from this node's outputs
   int dims = 0;               // size of q_l
   bool quaternion = false;    // q_l is a unit quaternion (sign-aligned when fitted, §7.6.5)
-  int tau1_joint_class = 0;   // 0: the wrist's silver-energy tolerance, 1: any other joint (§7.5.2)
   // Smallest standard deviation a leaf component gets, in q_l's units (m, quaternion units, rad):
   // a cluster of one frame's jittered samples still samples around its mean, by about a pixel's
   // worth of translation or half a degree, not collapsing onto it.

@@ -19,6 +19,7 @@
 #include <opencv2/core.hpp>
 
 #include "render/camera/camera.h"
+#include "render/hand/skeleton.h"
 
 namespace handforge::render {
 
@@ -29,6 +30,7 @@ struct SilverEnergyOptions {
   double behind_m = 0.25;        // t2
   double softness_m = 0.01;      // a
   void validate() const;         // throws Error naming the field
+  double front_m(int joint) const { return joint == kWrist ? front_wrist_m : front_joint_m; }  // t1 of a joint
 };
 
 class SilverEnergy {
