@@ -1,5 +1,5 @@
 // handforge: the command line. Verbs register themselves (apps/verb.h); main() only parses,
-// dispatches and maps errors to one line on stderr and a non-zero exit (DESIGN.md §3).
+// dispatches and maps errors to one line on stderr and a non-zero exit (docs/design.md §3).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <exception>

@@ -1,7 +1,7 @@
 #pragma once
 // --segment-model FILE of `annotate fit` and `annotate serve`: a segmentation forest (`handforge
 // train --kind segmentation`, thesis §7.6.2) as the annotator's learned foreground. The apps make
-// the connection, so the annotator does not depend on the estimators (DESIGN.md §1).
+// the connection, so the annotator does not depend on the estimators (docs/design.md §1).
 #include <filesystem>
 #include <string>
 

@@ -1,5 +1,5 @@
-// Prediction cost per frame of the estimators at 320 x 240 (ICVL camera) on one core (issue 7
-// targets: holistic >= 1000 FPS, patch-based >= 100 FPS; issue 8: LRF >= 2000 FPS; thesis Table
+// Prediction cost per frame of the estimators at 320 x 240 (ICVL camera) on one core (goals:
+// holistic >= 1000 FPS, patch-based >= 100 FPS, LRF >= 2000 FPS; thesis Table
 // 6.1: holistic 75, patch-based 8.6, LRF 62.5 FPS).
 //   build/release/bench/bench_estimator
 // Models and frames: HANDFORGE_BENCH_MODELS (a folder with holistic.model, patch.model, lrf.model,

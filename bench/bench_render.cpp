@@ -1,5 +1,5 @@
 // The render loop per frame: pose -> FK -> skin -> BVH refit -> camera rays -> labels, one core,
-// varying poses (issue "Embree renderer": >= 500 frames/s at 320x240 with the ~20K-triangle default
+// varying poses (goal: >= 500 frames/s at 320x240 with the ~20K-triangle default
 // mesh), against the naive baseline (full BVH rebuild, every pixel, one rtcIntersect1 per ray).
 //   build/<dir>/bench/bench_render [--benchmark_filter=...]
 // Uses the default model when assets/models/default_hand.glb (or $HANDFORGE_MODEL) loads, else a
@@ -186,7 +186,7 @@ BENCHMARK(BM_RaysOnly)
     ->Args({mode_arg(RowMode::kSingle), 0})
     ->Unit(benchmark::kMicrosecond);
 
-// The sensor noise of one generated frame (issue 4: generation >= 400 frames/s with noise), one
+// The sensor noise of one generated frame (goal: generation >= 400 frames/s with noise), one
 // core, on the renders of BM_RenderFrame. Args: noise kind (1 = structured light, 2 = time of
 // flight, noise_model.h), scene (0 = hand alone, 1 = forearm + background plane at 0.8 m), sub-rays
 // (time of flight: 0 = only those facing an edge, the default; 1 = all, TofParams::cast_all_subrays).

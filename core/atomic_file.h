@@ -1,5 +1,5 @@
 #pragma once
-// Atomic writes (DESIGN.md §3): every file is written to `<path>.tmp` and renamed into place, so a
+// Atomic writes (docs/design.md §3): every file is written to `<path>.tmp` and renamed into place, so a
 // crash leaves either the old file or the new one, never half of one. These helpers do the last
 // step the same way everywhere.
 #include <initializer_list>

@@ -1,5 +1,5 @@
 #pragma once
-// The one exception type of handforge (DESIGN.md §3): its message names the file or field, the
+// The one exception type of handforge (docs/design.md §3): its message names the file or field, the
 // offending value and what was expected, so the CLI can print it as a single line.
 #include <stdexcept>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 // JSON-lines files (frames.jsonl, docs/formats.md): one JSON value per line. Every reader of such a file goes
-// through JsonLinesReader, so every one names a bad line the same way (DESIGN.md §3):
+// through JsonLinesReader, so every one names a bad line the same way (docs/design.md §3):
 // "clicks.jsonl:7: not a JSON line (<the parser's reason>)".
 #include <cstdint>
 #include <fstream>

@@ -1,5 +1,5 @@
 #pragma once
-// Progress of a long run (DESIGN.md §3 "Progress"): a bar with rate and ETA redrawn in place when
+// Progress of a long run (docs/design.md §3 "Progress"): a bar with rate and ETA redrawn in place when
 // stderr is a terminal, plain lines every 10 s otherwise (logs, CI). Workers call add() from any
 // thread; a reporter thread prints, so workers never block on the terminal.
 #include <atomic>

@@ -1,5 +1,5 @@
 #pragma once
-// The journal of a resumable run (DESIGN.md §3: output bytes do not depend on interruption and
+// The journal of a resumable run (docs/design.md §3: output bytes do not depend on interruption and
 // resume): a JSON-lines file whose first line is the run's identity, {"identity": ...}, and each
 // further line the record of one finished unit of work, appended and flushed as the unit
 // completes, so the record is the unit's completion marker. A run with the same identity

@@ -1,6 +1,6 @@
 #pragma once
 // Unit conversions shared by every module: poses, limits and configs are written in degrees
-// (DESIGN.md §3), kinematics works in radians.
+// (docs/design.md §3), kinematics works in radians.
 #include <numbers>
 
 namespace handforge {

@@ -25,7 +25,7 @@ class Estimator {
   virtual ~Estimator() = default;
   // Short kind name as stored in model files and printed in reports ("holistic", "patch", ...).
   virtual std::string kind() const = 0;
-  // depth: H x W, m, 0 = missing (DESIGN.md §3); camera: intrinsics of that frame. The forest
+  // depth: H x W, m, 0 = missing (docs/design.md §3); camera: intrinsics of that frame. The forest
   // baselines expect a SEGMENTED hand, as the thesis' inputs (§6.3): every pixel > 0 is hand; use
   // segment_by_labels() (ground truth) or the segmentation forest first. Thread-safe:
   // const and free of shared mutable state, so several frames may be estimated concurrently.

@@ -1,5 +1,5 @@
 #pragma once
-// Every random draw for frame i comes from a generator seeded by (run seed, i) only (DESIGN.md §3),
+// Every random draw for frame i comes from a generator seeded by (run seed, i) only (docs/design.md §3),
 // so output bytes do not depend on thread count, shard split, or interruption and resume.
 #include <cstdint>
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs every build, test and tool dependency of handforge from Debian's packages (DESIGN.md §2).
+# Installs every build, test and tool dependency of handforge from Debian's packages (docs/design.md §2).
 # Safe to run repeatedly; skips apt-get when everything is already present.
 set -euo pipefail
 packages=(

@@ -1,5 +1,5 @@
 #pragma once
-// Depth under a click (DESIGN.md §7 step 2: "visible joints are (u, v) plus depth read at that pixel
+// Depth under a click (docs/design.md §7 step 2: "visible joints are (u, v) plus depth read at that pixel
 // -> 3D"). A click lands within a pixel or two of the joint, often on a silhouette edge or a hole of
 // the sensor, so the depth is read robustly from the neighbourhood: the median of the valid depths
 // within `radius_px` that belong to one surface (within `surface_band_m` of its nearest depth).

@@ -1,5 +1,5 @@
 #pragma once
-// The clicks file of the annotator (issue 5 "Clicks file"): JSONL, one line per frame, each the
+// The clicks file of the annotator (docs/annotator.md "Clicks file"): JSONL, one line per frame, each the
 // joints a person clicked on that frame (thesis §4.1.1: left button = visible, right button =
 // occluded). One line:
 //   {"frame": "00000042",

@@ -1,5 +1,5 @@
 #pragma once
-// What a frame's clicks say about the hand (DESIGN.md §7 step 2, thesis §4.1.1): a visible click
+// What a frame's clicks say about the hand (docs/design.md §7 step 2, thesis §4.1.1): a visible click
 // becomes a 3D joint -- the robust depth under the click (click_depth.h) plus the joint's flesh
 // radius, since the sensor sees the skin in front of the joint's centre, unprojected with the
 // dataset camera; an occluded click stays a 2D pixel position. A visible click with no depth under

@@ -1,5 +1,5 @@
 #pragma once
-// What one frame offers a fit (DESIGN.md §7 steps 2 and 5): the observed depth of the hand, the
+// What one frame offers a fit (docs/design.md §7 steps 2 and 5): the observed depth of the hand, the
 // camera, and per joint an optional 3D position (a visible click: depth read under it) or an
 // optional 2D pixel (an occluded click), plus an optional previous pose for the temporal term.
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 #pragma once
-// PSO refinement of a full hand pose on one depth frame (DESIGN.md §7 step 5, docs/annotator.md;
+// PSO refinement of a full hand pose on one depth frame (docs/design.md §7 step 5, docs/annotator.md;
 // thesis §4.1.1, §7.5.1; FORTH: Oikonomidis et al. 2011). Minimises over the 26 DoF (global
 // translation, global rotation, 20 articulation angles; 27 with the extra thumb DoF)
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Real-synthetic pairs (thesis §4.1.1 "Pairing data", Fig. 4.2; DESIGN.md §6): for each annotated
+// Real-synthetic pairs (thesis §4.1.1 "Pairing data", Fig. 4.2; docs/design.md §6): for each annotated
 // real frame, its fitted pose and shape re-rendered with the same camera, stored beside the real
 // frame. `handforge pair --data DIR --annotations FILE --out PAIRS` writes
 //   PAIRS/real/       native dataset: pair i = the real depth (the depth the fit used), the labels

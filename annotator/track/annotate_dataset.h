@@ -1,7 +1,7 @@
 #pragma once
 // `handforge annotate fit`: annotates the frames of a native dataset (a real capture imported with
 // `handforge dataset import`, or any generated one) from a person's clicks (or from given 3D joints,
-// IK mode), optionally tracking through sequences (DESIGN.md §7 step 6).
+// IK mode), optionally tracking through sequences (docs/design.md §7 step 6).
 //
 // Order of work:
 //   1. Inputs are checked before anything is fitted: clicks naming unknown frames, clicks outside

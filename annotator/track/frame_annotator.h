@@ -1,5 +1,5 @@
 #pragma once
-// The fit of one frame (DESIGN.md §7, thesis §4.1.1): clicks -> pose database match (steps 3-5,
+// The fit of one frame (docs/design.md §7, thesis §4.1.1): clicks -> pose database match (steps 3-5,
 // annotator/nn/nn_fit.h) -> segmentation with the match's wrist (generator/segment/) -> PSO
 // refinement seeded with the matches and the previous frame's fit (annotator/fit/pose_fitter.h) ->
 // joints, energy, review flags -> the fitted model's labels transferred to the real foreground
@@ -35,7 +35,7 @@ struct AnnotateOptions {
   // Optional learned hand / non-hand segmentation run before the blob and its wrist cut: the depth
   // it returns (non-hand pixels 0) is what the blob is found in. The caller supplies it, e.g. the
   // segmentation forest (estimator/segmentation, thesis §7.6.2) through `annotate fit
-  // --segment-model`; the annotator itself does not depend on the estimators (DESIGN.md §1).
+  // --segment-model`; the annotator itself does not depend on the estimators (docs/design.md §1).
   // Clicks still read the raw depth. foreground_name identifies it (resume, reports).
   ForegroundFunction foreground;
   std::string foreground_name;

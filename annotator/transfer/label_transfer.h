@@ -1,5 +1,5 @@
 #pragma once
-// Part-label maps for real frames (DESIGN.md §7 step 7): the fitted model's rendered part labels
+// Part-label maps for real frames (docs/design.md §7 step 7): the fitted model's rendered part labels
 // transferred to the real foreground pixels. A foreground pixel inside the rendered silhouette takes
 // the rendered label there; one outside it (the fit is never pixel-exact: sensor edge noise, a finger
 // a few pixels off) takes the label of the nearest rendered hand pixel (OpenCV's 5x5 chamfer distance

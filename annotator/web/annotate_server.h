@@ -1,5 +1,5 @@
 #pragma once
-// `handforge annotate serve`: the annotator's local web app (docs/annotator.md, DESIGN.md §7). Serves the
+// `handforge annotate serve`: the annotator's local web app (docs/annotator.md, docs/design.md §7). Serves the
 // embedded page (static_assets.h) and a JSON API over one native dataset:
 //   GET  /api/dataset                    camera, joint names, frame count, where saves go
 //   GET  /api/frames                     every frame's id, status, version; counts per status

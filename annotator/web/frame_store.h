@@ -1,5 +1,5 @@
 #pragma once
-// The versioned store behind the annotator's browser UI (issue 6): per frame of a native dataset,
+// The versioned store behind the annotator's browser UI (docs/annotator.md): per frame of a native dataset,
 // the person's clicks, the engine's fit (an annotation_record.h record), whether it was accepted,
 // and a version number. Every change is on disk before the call returns, atomically, inside the
 // dataset folder:

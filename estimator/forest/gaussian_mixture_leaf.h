@@ -7,7 +7,7 @@
 //
 // This file fixes the payload layout and its reader/writer so that the HSF leaf model (a
 // LeafModel whose fit() runs Algorithm 10 on the samples' pose parameters) and the HSO sampler
-// plug into the forest core without a new node or file type. The HSF fit itself is issue 9's.
+// plug into the forest core without a new node or file type (the fit: estimator/hsf/).
 //
 // Payload (floats): K (component count), D (parameter dimension), then per component: weight,
 // mean (D), the lower-triangular Cholesky factor L of its covariance, row-major (D (D + 1) / 2),

@@ -1,5 +1,5 @@
 #pragma once
-// A decision tree stored as one flat node array (DESIGN.md §8): node 0 is the root, children are
+// A decision tree stored as one flat node array (docs/design.md §8): node 0 is the root, children are
 // indices into the same array, so a tree is two contiguous vectors that are written to and read
 // from a model file as they are, and traversal touches no pointers.
 //

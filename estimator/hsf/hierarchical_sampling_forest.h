@@ -1,6 +1,6 @@
 #pragma once
 // Hierarchical sampling forests and hierarchical sampling optimisation (thesis Ch. 7, §7.6,
-// Algorithms 8-10; DESIGN.md §8). One regression forest per node of the kinematic tree
+// Algorithms 8-10; docs/design.md §8). One regression forest per node of the kinematic tree
 // (kinematic_nodes.h), evaluated at a single pixel: the projection of the node's evaluation
 // position x_l, with features normalised by that position's depth (eq. 6.3). Its leaves store a
 // Gaussian mixture over the node's partial pose q_l (partial_pose_leaf.h).

@@ -1,5 +1,5 @@
 #pragma once
-// A stream of depth frames for the live runner (DESIGN.md §8 "Live"): a frame folder replayed at a
+// A stream of depth frames for the live runner (docs/design.md §8 "Live"): a frame folder replayed at a
 // frame rate, raw frames on a pipe, an OpenNI2 device or recording. The runner calls next() from
 // its source thread only; next() blocks until the next frame is due or has arrived.
 #include <atomic>

@@ -1,5 +1,5 @@
 #pragma once
-// The live loop (DESIGN.md §8 "Live"): a source thread reads frames at the source's pace and hands
+// The live loop (docs/design.md §8 "Live"): a source thread reads frames at the source's pace and hands
 // them to the estimator thread through a single-slot mailbox (estimator/live/frame_mailbox.h); the
 // estimator thread segments, estimates and optionally writes an overlay per frame. When the
 // estimator is slower than the source, frames are dropped (counted), never queued. Latency is

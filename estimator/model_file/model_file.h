@@ -1,5 +1,5 @@
 #pragma once
-// Model file container (DESIGN.md §8: versioned, checksummed, bounds-checked):
+// Model file container (docs/design.md §8: versioned, checksummed, bounds-checked):
 //
 //   offset  size  field
 //   0       8     magic "HFMODEL\n"

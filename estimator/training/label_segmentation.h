@@ -1,6 +1,6 @@
 #pragma once
 // Ground-truth hand segmentation from a part-label map: the depth of hand pixels (labels 1..16,
-// palm and fingers; DESIGN.md §4 "Parts") and 0 elsewhere (background 0, forearm 17, scene 18).
+// palm and fingers; docs/design.md §4 "Parts") and 0 elsewhere (background 0, forearm 17, scene 18).
 // This is the "segmented hand" input of the thesis' baselines (§6.3: "a depth image I of a
 // segmented hand"); the segmentation forest (segmentation_forest.h) produces the same from depth
 // alone.

@@ -1,5 +1,5 @@
 #pragma once
-// One worker's frame pipeline (DESIGN.md §6: sample -> skin -> render -> noise): a FrameSpec to
+// One worker's frame pipeline (docs/design.md §6: sample -> skin -> render -> noise): a FrameSpec to
 // its clean depth, labels, mask, noisy depth and the frames.jsonl record. Each worker thread owns
 // one FrameRenderer (two HandRenderers: the right-hand model and its mirror for left hands), so no
 // state is shared; every pixel is a function of the FrameSpec and the frame index only. The forearm

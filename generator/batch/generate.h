@@ -1,5 +1,5 @@
 #pragma once
-// The batch engine (DESIGN.md §6): renders frames [first, end) of a run
+// The batch engine (docs/design.md §6): renders frames [first, end) of a run
 // in parallel into a dataset folder (dataset/dataset_writer.h).
 //   - Frame i is a function of (config, i) only (FrameSampler, per-frame noise seeds, one renderer
 //     per worker thread): the same options give the same bytes at any thread count.

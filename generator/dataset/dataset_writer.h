@@ -1,6 +1,6 @@
 #pragma once
 // Writes a dataset folder (format v1, docs/formats.md) frame by frame from any number of threads,
-// resumably (DESIGN.md §6 "Batch engine"):
+// resumably (docs/design.md §6 "Batch engine"):
 //   1. the constructor claims the folder: it writes .parts/run.json (the run's identity: dataset.json
 //      without counts) or finds the identical identity from an interrupted run; a folder holding a
 //      different dataset, or anything else, is refused and left untouched;

@@ -12,7 +12,7 @@
 namespace handforge::generator {
 
 // Streams members into `path`.tmp; close() finishes the archive and renames it to `path`
-// (atomic, DESIGN.md §3). Destroying an unclosed writer removes the .tmp file.
+// (atomic, docs/design.md §3). Destroying an unclosed writer removes the .tmp file.
 class TarWriter {
  public:
   explicit TarWriter(std::string path);

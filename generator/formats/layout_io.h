@@ -1,6 +1,6 @@
 #pragma once
 // File helpers shared by the public layouts: depth PNGs in millimetres, whole files, and text files
-// written atomically (DESIGN.md §3: name.tmp, then rename).
+// written atomically (docs/design.md §3: name.tmp, then rename).
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <string>

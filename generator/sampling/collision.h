@@ -1,5 +1,5 @@
 #pragma once
-// Self-intersection test of a posed hand (DESIGN.md §6: fingers passing through each other or
+// Self-intersection test of a posed hand (docs/design.md §6: fingers passing through each other or
 // the palm), on a capsule model of the skeleton.
 //
 // Model (right-hand wrist frame; a left hand is tested as its mirror image, which has the same

@@ -1,5 +1,5 @@
 #pragma once
-// Everything random about one frame (DESIGN.md §6), as a pure function of (config, camera,
+// Everything random about one frame (docs/design.md §6), as a pure function of (config, camera,
 // run seed, frame index): the batch engine calls FrameSampler::frame(seed, i) per frame from any
 // thread, in any order, on any shard, and always gets the same FrameSpec.
 //

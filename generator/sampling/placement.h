@@ -1,5 +1,5 @@
 #pragma once
-// Scene placement (DESIGN.md §6: distance and image-position ranges, the hand always inside the image):
+// Scene placement (docs/design.md §6: distance and image-position ranges, the hand always inside the image):
 // where the rotated hand goes in front of the camera.
 //
 // The palm centre (the NYU "C" point: 0.5 wrist + 0.125 x each long-finger MCP) is put at a pixel

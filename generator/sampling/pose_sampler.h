@@ -1,5 +1,5 @@
 #pragma once
-// Articulation samplers (DESIGN.md §6). Every sampler returns articulation only
+// Articulation samplers (docs/design.md §6). Every sampler returns articulation only
 // (identity global transform; the view sampler and the placement set it) and always a pose within
 // render::within_limits (with the options' extra thumb DoF setting).
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Platform-stable random draws for the samplers (DESIGN.md §3: frame i depends on (seed, i) only).
+// Platform-stable random draws for the samplers (docs/design.md §3: frame i depends on (seed, i) only).
 //
 // std::mt19937_64's output sequence is fixed by the C++ standard, but the std:: distributions are
 // implementation-defined, so every distribution used by the generator is written here on top of the

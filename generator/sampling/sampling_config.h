@@ -1,5 +1,5 @@
 #pragma once
-// The sampling section of a generator config (DESIGN.md §6): every per-frame random choice.
+// The sampling section of a generator config (docs/design.md §6): every per-frame random choice.
 // JSON form (every section and key optional, defaults as in the option structs; ranges are
 // [min, max] arrays; unknown keys are errors):
 //   {"pose":      {"sampler": "bending", "extra_thumb_dof": false, "dip_coupling": false,

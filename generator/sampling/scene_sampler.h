@@ -1,5 +1,5 @@
 #pragma once
-// Optional scene parts of a frame (DESIGN.md §6: optional forearm, background plane): only their
+// Optional scene parts of a frame (docs/design.md §6: optional forearm, background plane): only their
 // sampled parameters; the renderer builds the geometry.
 #include <Eigen/Core>
 #include <optional>

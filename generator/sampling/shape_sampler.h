@@ -1,5 +1,5 @@
 #pragma once
-// Hand shape per frame (DESIGN.md §4 "Shape"; thesis §5.6.1: finger lengths +-5 mm, palm width / height
+// Hand shape per frame (docs/design.md §4 "Shape"; thesis §5.6.1: finger lengths +-5 mm, palm width / height
 // +-1 cm per image; §1.2 / Lee et al. 2009: hand length 173.5-208 mm, width 72.1-97.3 mm). Every
 // quantity is uniform in its range, independently; the ranges default to the foundation's
 // (render/hand/shape.h) and may only be narrowed. Side: left with probability left_fraction.

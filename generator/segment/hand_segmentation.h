@@ -1,5 +1,5 @@
 #pragma once
-// Hand segmentation of a real depth frame (DESIGN.md §7 step 1): the nearest connected blob in a
+// Hand segmentation of a real depth frame (docs/design.md §7 step 1): the nearest connected blob in a
 // depth band, then a wrist cut that removes the forearm. Here, below both of its users, because
 // both need it: the annotator (with hints: clicks or a first fit) and the estimators' `--segment
 // blob` for unlabelled and live frames (estimator/eval/hand_segmenter.h, without hints).

@@ -1,5 +1,5 @@
 """The public datasets' joint orders as tables over the canonical 21 joints, exactly as
-render/hand/joint_sets.cpp defines them (DESIGN.md §4): each dataset joint is a weighted sum of
+render/hand/joint_sets.cpp defines them (docs/design.md §4): each dataset joint is a weighted sum of
 canonical joints (weights summing to 1), applied in the listed order so that the results match
 the C++ ones bit for bit."""
 from handforge.skeleton import JOINT_NAMES

@@ -1,5 +1,5 @@
 #pragma once
-// Pinhole camera (DESIGN.md §5): OpenCV frame, x right, y down, z forward. Depth is z, not range.
+// Pinhole camera (docs/design.md §5): OpenCV frame, x right, y down, z forward. Depth is z, not range.
 // Pixel convention of OpenCV and of the ICVL / NYU / MSRA label files: the centre of pixel
 // (column i, row j) is at (u, v) = (i, j).
 #include <Eigen/Core>

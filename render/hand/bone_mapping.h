@@ -1,5 +1,5 @@
 #pragma once
-// Automatic mapping of a third-party rig's bones onto the 21 canonical joints (DESIGN.md §4:
+// Automatic mapping of a third-party rig's bones onto the 21 canonical joints (docs/design.md §4:
 // "any rig that assimp reads can replace the default model through a JSON bone-name map; pose
 // parameters are retargeted onto its bones"). Works on names, the hierarchy and bind positions
 // only, so it is testable without files.

@@ -1,6 +1,6 @@
 #pragma once
 // Where the project's own hand model lives and how consumers (renderer, generator, annotator) get a
-// model of the side they need (DESIGN.md §4 "Mesh": the default model is committed under assets/;
+// model of the side they need (docs/design.md §4 "Mesh": the default model is committed under assets/;
 // any assimp-readable rig can replace it).
 #include <string>
 
@@ -29,7 +29,7 @@ HandModel load_model_or_default(const std::string& path_or_empty, Side side);
 // The bundled fitting mesh: the default hand meshed coarser (`handforge model build --resolution
 // 0.003 --distance-bound 0.0004`: 8.4K triangles instead of 23K, the same skeleton and parts), for
 // render-and-compare, whose cost is skinning + BVH refit + rays, all cheaper on fewer triangles
-// (issue "Embree renderer": "a decimated fitting mesh may be offered"). Its surface lies within
+// (docs/hand_model.md "Mesh and rigs"). Its surface lies within
 // 0.4 mm of the default's at 95% of the pixels, median 0.06 mm (tests/render/default_model_test.cpp).
 std::string fitting_model_path();
 

@@ -1,6 +1,6 @@
 #pragma once
 // glTF 2.0 binary (.glb) writer for a skinned hand model (the project's default model format,
-// DESIGN.md §4; read back by any glTF loader, e.g. assimp).
+// docs/design.md §4; read back by any glTF loader, e.g. assimp).
 //
 // Layout: one mesh (one primitive, triangles) on a node with one skin of the 16 canonical bones.
 //  - Joint nodes 0..15 are the bones in canonical order, named joint_name(bone_joint(b)), parented

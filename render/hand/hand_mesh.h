@@ -1,5 +1,5 @@
 #pragma once
-// A skinned hand mesh bound to a rest skeleton (DESIGN.md §4).
+// A skinned hand mesh bound to a rest skeleton (docs/design.md §4).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>

@@ -8,7 +8,7 @@ namespace {
 DatasetJoint one(std::string_view name, int joint) { return {name, {{joint, 1.0}}}; }
 
 JointSet canonical21() {
-  JointSet s{"canonical21", "handforge's own order (DESIGN.md §4)", {}};
+  JointSet s{"canonical21", "handforge's own order (docs/design.md §4)", {}};
   for (int j = 0; j < kJointCount; ++j) s.joints.push_back(one(joint_name(j), j));
   return s;
 }

@@ -1,5 +1,5 @@
 #pragma once
-// Joint orders of other datasets as tables over the canonical 21 joints (DESIGN.md §4). Each
+// Joint orders of other datasets as tables over the canonical 21 joints (docs/design.md §4). Each
 // dataset joint is an affine combination of canonical joints (weights summing to 1), so a mapping
 // commutes with rigid motion and scaling; most are a single canonical joint.
 #include <Eigen/Core>

@@ -1,5 +1,5 @@
 #pragma once
-// The project's own default hand model (DESIGN.md §4 "Mesh"): a smooth union of tapered-capsule,
+// The project's own default hand model (docs/design.md §4 "Mesh"): a smooth union of tapered-capsule,
 // rounded-slab and elliptic-cylinder signed distance fields around the parametric rest skeleton of
 // the reference hand (HandShape{}), meshed with CGAL's surface mesher, skinned to the 16 canonical
 // bones by distance to each bone's flesh primitive, and labelled with the 17 part ids (thesis

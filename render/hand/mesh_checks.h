@@ -1,6 +1,6 @@
 #pragma once
 // Topology and geometry checks of a triangle mesh: the properties the default hand model must have
-// (DESIGN.md §4: a closed, consistently oriented 2-manifold without degenerate triangles), used by
+// (docs/design.md §4: a closed, consistently oriented 2-manifold without degenerate triangles), used by
 // the mesh builder, by the tests and by `handforge model info`.
 #include "render/hand/hand_mesh.h"
 

@@ -4,7 +4,7 @@
 // far apart in memory; in Z-order, skinning, the BVH refit and the leaf tests of the rays that hit
 // one patch read memory that lies together. In a generated frame, where the PNG encoder has evicted
 // the mesh from the caches, this took 25 % off skinning and 10-25 % off the refit
-// (docs/PERFORMANCE.md, tenth session). The surface is unchanged.
+// (docs/PERFORMANCE.md, generation). The surface is unchanged.
 #include "render/hand/hand_mesh.h"
 
 namespace handforge::render {

@@ -1,6 +1,6 @@
 #pragma once
 // Loading a skinned hand mesh that assimp reads (glTF 2 / .glb, FBX, Collada .dae, ...) as a
-// HandModel (DESIGN.md §4 "Mesh": any rig can replace the default model through a JSON bone-name
+// HandModel (docs/design.md §4 "Mesh": any rig can replace the default model through a JSON bone-name
 // map; pose parameters are retargeted onto its bones).
 //
 // Retargeting: the rig's bones are mapped onto the 21 canonical joints (bone_mapping.h, or a

@@ -1,5 +1,5 @@
 #pragma once
-// Hand shape: the bone lengths of a reference adult hand, scaled per sample (DESIGN.md §4).
+// Hand shape: the bone lengths of a reference adult hand, scaled per sample (docs/design.md §4).
 // Ranges: overall length 173.5-208 mm and width 72.1-97.3 mm (Lee et al. 2009, thesis §1.2);
 // per-finger length +-5 mm and palm width / height +-10 mm (thesis §5.6.1).
 #include <array>

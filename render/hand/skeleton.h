@@ -1,5 +1,5 @@
 #pragma once
-// The canonical 21-joint hand skeleton (DESIGN.md §4) and its 16 bones / parts.
+// The canonical 21-joint hand skeleton (docs/design.md §4) and its 16 bones / parts.
 //
 // Joints: 0 wrist; thumb 1 CMC, 2 MCP, 3 IP, 4 tip; index 5 MCP, 6 PIP, 7 DIP, 8 tip;
 // middle 9-12; ring 13-16; little 17-20.

@@ -1,5 +1,5 @@
 #pragma once
-// Linear blend skinning (DESIGN.md §4), parallel over vertices with TBB.
+// Linear blend skinning (docs/design.md §4), parallel over vertices with TBB.
 #include "render/hand/hand_mesh.h"
 
 namespace handforge::render {

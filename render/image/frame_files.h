@@ -1,5 +1,5 @@
 #pragma once
-// The files of one rendered frame (the `render` verb's output; DESIGN.md §3 conventions):
+// The files of one rendered frame (the `render` verb's output; docs/design.md §3 conventions):
 //   PREFIX.depth.png    16-bit depth in mm (the noisy depth when noise was applied)
 //   PREFIX.label.png    8-bit part labels (clean ground truth)
 //   PREFIX.exr          Z (m), label, mask + intrinsics and the frame JSON as attributes

@@ -18,7 +18,7 @@ namespace OIIO = OIIO_NAMESPACE;
 
 namespace {
 
-// OpenImageIO messages may span lines; errors here are one line (DESIGN.md §3).
+// OpenImageIO messages may span lines; errors here are one line (docs/design.md §3).
 std::string one_line(std::string s) {
   for (char& c : s)
     if (c == '\n' || c == '\r') c = ' ';
@@ -27,7 +27,7 @@ std::string one_line(std::string s) {
 }
 
 // Writes an image with `format_name` to path.tmp and renames it over `path`, so that a crash or an
-// error leaves either the old file or the new one (DESIGN.md §3).
+// error leaves either the old file or the new one (docs/design.md §3).
 void write_atomic(const std::string& path, const char* format_name, const OIIO::ImageSpec& spec,
                   OIIO::TypeDesc data_type, const void* data, OIIO::stride_t ystride) {
   const std::string tmp = path + ".tmp";

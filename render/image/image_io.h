@@ -1,9 +1,9 @@
 #pragma once
-// Image files, all through OpenImageIO (DESIGN.md §3): 16-bit depth PNG in millimetres, 8-bit label
+// Image files, all through OpenImageIO (docs/design.md §3): 16-bit depth PNG in millimetres, 8-bit label
 // PNG, RGB preview PNG, and a multi-channel EXR with intrinsics and frame metadata as attributes.
 // Every write is atomic (name.tmp, then rename). PNGs are written with zlib level 1 and no row
 // filter: at hand-image sizes the PNG encoder, not the ray caster, bounds generation speed
-// (DESIGN.md §9). Readers reject a wrong bit depth, channel count, truncated or corrupt file with a
+// (docs/design.md §9). Readers reject a wrong bit depth, channel count, truncated or corrupt file with a
 // one-line Error naming the file, e.g. "depth.png: 8-bit image, expected 16-bit millimetres".
 #include <opencv2/core.hpp>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Sensor noise on a clean render (DESIGN.md §5; thesis §5.2 "Sensor noise", §4.2.2): the entry point
+// Sensor noise on a clean render (docs/design.md §5; thesis §5.2 "Sensor noise", §4.2.2): the entry point
 // that dispatches on NoiseModel::kind, plus the pieces both models share. Formulas and sources:
 // docs/noise.md.
 #include <opencv2/core.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// Deterministic random numbers for one frame (DESIGN.md §3 "Determinism"): every draw is a pure
+// Deterministic random numbers for one frame (docs/design.md §3 "Determinism"): every draw is a pure
 // function of (run seed, frame index, stream, index), so a noise model can draw pixel (i, j)'s
 // values in any order, on any thread, and get the same bytes. Counter-based (SplitMix64 finaliser
 // of a keyed counter) rather than a sequential engine for exactly that reason; the normal draw is

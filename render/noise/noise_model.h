@@ -1,5 +1,5 @@
 #pragma once
-// Sensor noise models (DESIGN.md §5, thesis §1.2, §5.1-5.2, §4.2.2). Parameters only; the models
+// Sensor noise models (docs/design.md §5, thesis §1.2, §5.1-5.2, §4.2.2). Parameters only; the models
 // themselves live beside this header (structured_light.h, time_of_flight.h, apply_noise.h) and
 // docs/noise.md gives every formula with its source. Every model is deterministic for a seed.
 // Units: metres, pixels of the render camera unless a field says otherwise.

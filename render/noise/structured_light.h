@@ -1,5 +1,5 @@
 #pragma once
-// Structured-light sensor noise, Kinect v1 / Primesense class (DESIGN.md §5; thesis §5.2 "Sensor
+// Structured-light sensor noise, Kinect v1 / Primesense class (docs/design.md §5; thesis §5.2 "Sensor
 // noise": boundary shadows and the loss of structures thinner than the dot pattern, Fig. 5.1).
 // Stages, in order (docs/noise.md has the formulas and sources):
 //   1. emitter shadows: pixels the emitter (at +baseline along x) cannot see are missing;

@@ -1,5 +1,5 @@
 #pragma once
-// Time-of-flight sensor noise, Kinect v2 / Senz3D class (DESIGN.md §5; the explicitly modelled
+// Time-of-flight sensor noise, Kinect v2 / Senz3D class (docs/design.md §5; the explicitly modelled
 // flying pixels of MSHD, thesis §4.2.2 / §5.2, Sharp et al. 2015; Lefloch et al. 2013;
 // Sarbolandi et al. 2015). Stages, in order (docs/noise.md has the formulas and sources):
 //   1. flying pixels: on depth edges, the returns of supersample x supersample sub-pixel rays are

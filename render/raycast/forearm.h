@@ -1,6 +1,6 @@
 #pragma once
-// The optional forearm of a rendered hand (issue 3 "Optional forearm, attached to the wrist, random
-// length/angle"). The default mesh ends in a 5 cm forearm stub (label 17) that always follows the
+// The optional forearm of a rendered hand (docs/design.md §6: optional forearm, attached to the wrist, of
+// random length and angle). The default mesh ends in a 5 cm forearm stub (label 17) that always follows the
 // wrist; a forearm adds a capsule (label 17, RayCaster role kForearm) along forearm_direction() in
 // the hand's frame, from 3 cm below the wrist (inside the stub) to `length_m`, of radius
 // 0.25 x hand width (the stub's mean half-thickness). Lengths under 3 cm show the stub only.

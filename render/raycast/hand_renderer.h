@@ -1,5 +1,5 @@
 #pragma once
-// One call from a hand pose to its depth / label images and joint annotations (DESIGN.md §5):
+// One call from a hand pose to its depth / label images and joint annotations (docs/design.md §5):
 // forward kinematics -> linear blend skinning -> BVH refit -> camera rays -> labels.
 #include <array>
 #include <optional>

@@ -118,7 +118,7 @@ struct RayCaster::Impl {
 
   // Every role refits: the forearm and the background plane keep their triangles from frame to
   // frame too (refitting instead of rebuilding the forearm's ~1K triangles halved the generator's
-  // forearm stage, 0.48 -> 0.23 ms a frame: docs/PERFORMANCE.md, tenth session).
+  // forearm stage, 0.48 -> 0.23 ms a frame: docs/PERFORMANCE.md, generation).
   RTCBuildQuality quality() const { return refit ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_MEDIUM; }
 
   void release(GeometryRole role) {

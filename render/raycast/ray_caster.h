@@ -1,12 +1,12 @@
 #pragma once
-// Embree 3 ray caster over the hand and optional static geometry (DESIGN.md §5; thesis §4.1.1: "we
+// Embree 3 ray caster over the hand and optional static geometry (docs/design.md §5; thesis §4.1.1: "we
 // simply modify the ray casting algorithm [Roth, 1982] to render with z-value for every pixel").
 //
 // Embree is hidden behind a pimpl: no Embree type appears here. One Embree device and scene per
 // RayCaster; make one per worker thread. Changing geometry is not thread-safe; casting rays against a
 // committed scene (trace_tile, trace_row, intersect) is, from any number of threads.
 //
-// Geometry roles and their labels (DESIGN.md §4 "Parts"):
+// Geometry roles and their labels (docs/design.md §4 "Parts"):
 //   kHand     the skinned hand mesh, labels = the mesh's triangle_part (1..16, 17 for forearm
 //             triangles of the mesh).
 //   kForearm  an optional separate forearm mesh, label 17 (kPartForearm) on every triangle.
@@ -26,7 +26,7 @@
 
 namespace handforge::render {
 
-// Label of scene objects (the first id above the hand's parts, DESIGN.md §4).
+// Label of scene objects (the first id above the hand's parts, docs/design.md §4).
 inline constexpr uint8_t kLabelSceneObject = kPartCount + 1;  // 18
 
 enum class GeometryRole : int { kHand = 0, kForearm = 1, kScene = 2 };

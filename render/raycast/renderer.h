@@ -1,5 +1,5 @@
 #pragma once
-// Depth, part-label and mask images from a RayCaster (DESIGN.md §5, thesis §4.1.1: ray casting with
+// Depth, part-label and mask images from a RayCaster (docs/design.md §5, thesis §4.1.1: ray casting with
 // the z-value per pixel, labels "rendered without illumination" = the part id of the hit triangle).
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>

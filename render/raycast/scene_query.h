@@ -1,5 +1,5 @@
 #pragma once
-// Ray queries beyond the clean image, for the noise models (DESIGN.md §5): e.g. the structured-light
+// Ray queries beyond the clean image, for the noise models (docs/design.md §5): e.g. the structured-light
 // emitter's shadow test or time-of-flight supersampling at silhouette edges need rays that are not
 // the camera's pixel rays, cast against the same scene the clean image was rendered from.
 #include <Eigen/Core>

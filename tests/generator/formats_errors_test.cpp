@@ -1,4 +1,4 @@
-// Bad input to `handforge dataset import / export` (DESIGN.md §3 "Errors"): one line naming the file
+// Bad input to `handforge dataset import / export` (docs/design.md §3 "Errors"): one line naming the file
 // (and line), a non-zero exit, and no partial output.
 #include <gtest/gtest.h>
 

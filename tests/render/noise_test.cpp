@@ -100,7 +100,7 @@ struct Clean {
   cv::Mat3f normals;
 };
 
-// Rays through pixel centres with z = 1: the hit distance is depth (DESIGN.md §5).
+// Rays through pixel centres with z = 1: the hit distance is depth (docs/design.md §5).
 Clean render(const AnalyticScene& scene, const CameraIntrinsics& cam) {
   Clean c{cv::Mat1f(cam.height, cam.width, 0.0f), cv::Mat1b(cam.height, cam.width, uchar{0}),
           cv::Mat3f(cam.height, cam.width, cv::Vec3f(0, 0, 0))};
