@@ -4,16 +4,14 @@
 # same bytes), and verifies it. Refuses (before writing) when a shard is missing, unfinished,
 # duplicated or from another run. An interrupted merge resumes.
 #
-# Usage: merge.sh OUT COUNT        env HANDFORGE as in shard-task.sh
+# Usage: merge.sh OUT COUNT        env HANDFORGE: the binary (handforge-binary.sh)
 set -euo pipefail
 if [ $# -ne 2 ]; then
   echo "usage: $0 OUT COUNT" >&2
   exit 2
 fi
 out=$1 count=$2
-here=$(cd "$(dirname "$0")/../.." && pwd)
-hf=${HANDFORGE:-$here/build/release/handforge}
-[ -x "$hf" ] || hf=handforge
+. "$(dirname "$0")/handforge-binary.sh"
 shards=()
 for ((k = 0; k < count; k++)); do shards+=("$out/shard-$k"); done
 "$hf" dataset merge "$out/dataset" "${shards[@]}"

@@ -7,7 +7,7 @@
 # complete frames), so schedulers may simply retry it.
 #
 # Usage: shard-task.sh CONFIG OUT [extra 'handforge generate' flags...]
-#   env HANDFORGE: the handforge binary (task-index.sh)
+#   env HANDFORGE: the handforge binary (handforge-binary.sh)
 set -euo pipefail
 if [ $# -lt 2 ]; then
   echo "usage: $0 CONFIG OUT [generate flags...]" >&2

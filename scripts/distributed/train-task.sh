@@ -6,7 +6,7 @@
 # again; a task whose shard exists already (a requeue after it finished) does nothing.
 #
 # Usage: train-task.sh OUT [handforge train flags: --kind, --data, --trees, --seed, ...]
-#   env HANDFORGE: the handforge binary (task-index.sh)
+#   env HANDFORGE: the handforge binary (handforge-binary.sh)
 set -euo pipefail
 if [ $# -lt 1 ]; then
   echo "usage: $0 OUT [train flags...]" >&2

@@ -16,6 +16,7 @@ namespace {
 using handforge::testing::expect_error;
 using handforge::testing::run_cli;
 using handforge::testing::slurp;
+using handforge::testing::script_exit_status;
 using handforge::testing::TempDir;
 
 const std::string kScripts = std::string(HANDFORGE_SOURCE_DIR) + "/scripts/distributed/";
@@ -28,26 +29,20 @@ std::string train_flags(const std::string& kind, int trees, int seed = 7) {
   return "--kind " + kind + " --depth-max 6" + common;
 }
 
-int shell(const std::string& command) {
-  const std::string full = "HANDFORGE=" + std::string(HANDFORGE_CLI) + " " + command + " >/dev/null 2>&1";
-  const int status = std::system(full.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
-
 TEST(ModelShards, FourTasksOfFourTreesMergedEqualOneSixteenTreeRun) {
   TempDir tmp;
   const std::string flags = train_flags("holistic", 16);
   ASSERT_EQ(run_cli("train " + flags + " --out " + (tmp / "one.model")).exit_code, 0);
   const std::string task = kScripts + "train-task.sh " + (tmp / "dist") + " " + flags;
-  ASSERT_EQ(shell("SHARD_INDEX=0 SHARD_COUNT=4 " + task), 0);
-  ASSERT_EQ(shell("SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=4 " + task), 0);
-  ASSERT_EQ(shell("JOB_COMPLETION_INDEX=2 SHARD_COUNT=4 " + task), 0);
-  ASSERT_EQ(shell("SHARD_INDEX=3 SHARD_COUNT=4 " + task), 0);
+  ASSERT_EQ(script_exit_status("SHARD_INDEX=0 SHARD_COUNT=4 " + task), 0);
+  ASSERT_EQ(script_exit_status("SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=4 " + task), 0);
+  ASSERT_EQ(script_exit_status("JOB_COMPLETION_INDEX=2 SHARD_COUNT=4 " + task), 0);
+  ASSERT_EQ(script_exit_status("SHARD_INDEX=3 SHARD_COUNT=4 " + task), 0);
   // A requeued task whose shard is complete leaves it as it is.
   const auto written = std::filesystem::last_write_time(tmp.path / "dist" / "shard-3.model");
-  ASSERT_EQ(shell("SHARD_INDEX=3 SHARD_COUNT=4 " + task), 0);
+  ASSERT_EQ(script_exit_status("SHARD_INDEX=3 SHARD_COUNT=4 " + task), 0);
   EXPECT_EQ(std::filesystem::last_write_time(tmp.path / "dist" / "shard-3.model"), written);
-  ASSERT_EQ(shell(kScripts + "merge-model.sh " + (tmp / "dist") + " 4"), 0);
+  ASSERT_EQ(script_exit_status(kScripts + "merge-model.sh " + (tmp / "dist") + " 4"), 0);
   EXPECT_EQ(slurp(tmp.path / "dist" / "forest.model"), slurp(tmp.path / "one.model"));
 }
 

@@ -13,6 +13,7 @@
 namespace handforge::generator {
 namespace {
 
+using handforge::testing::script_exit_status;
 using handforge::testing::TempDir;
 using testing::same_folders;
 
@@ -25,17 +26,11 @@ std::string write_config(const TempDir& tmp) {
   return path;
 }
 
-int exit_status(const std::string& command) {
-  const std::string full = "HANDFORGE=" + std::string(HANDFORGE_CLI) + " " + command + " >/dev/null 2>&1";
-  const int status = std::system(full.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
-
 TEST(DistributedScripts, FourLocalShardTasksMergedEqualOneRun) {
   TempDir tmp;
   const std::string config = write_config(tmp);
-  ASSERT_EQ(exit_status(std::string(HANDFORGE_CLI) + " generate --quiet --config " + config + " --out " + (tmp / "one")), 0);
-  ASSERT_EQ(exit_status(kScripts + "run-local.sh " + config + " " + (tmp / "dist") + " 4 2"), 0);
+  ASSERT_EQ(script_exit_status(std::string(HANDFORGE_CLI) + " generate --quiet --config " + config + " --out " + (tmp / "one")), 0);
+  ASSERT_EQ(script_exit_status(kScripts + "run-local.sh " + config + " " + (tmp / "dist") + " 4 2"), 0);
   EXPECT_TRUE(same_folders(tmp.path / "one", tmp.path / "dist" / "dataset"));
 }
 
@@ -43,14 +38,14 @@ TEST(DistributedScripts, ShardIndexComesFromSlurmKubernetesOrPlainVariables) {
   TempDir tmp;
   const std::string config = write_config(tmp);
   const std::string task = kScripts + "shard-task.sh " + config + " ";
-  ASSERT_EQ(exit_status("SHARD_INDEX=2 SHARD_COUNT=3 " + task + (tmp / "plain") + " --quiet"), 0);
-  ASSERT_EQ(exit_status("SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_COUNT=3 " + task + (tmp / "slurm") + " --quiet"), 0);
-  ASSERT_EQ(exit_status("JOB_COMPLETION_INDEX=2 SHARD_COUNT=3 " + task + (tmp / "k8s") + " --quiet"), 0);
+  ASSERT_EQ(script_exit_status("SHARD_INDEX=2 SHARD_COUNT=3 " + task + (tmp / "plain") + " --quiet"), 0);
+  ASSERT_EQ(script_exit_status("SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_COUNT=3 " + task + (tmp / "slurm") + " --quiet"), 0);
+  ASSERT_EQ(script_exit_status("JOB_COMPLETION_INDEX=2 SHARD_COUNT=3 " + task + (tmp / "k8s") + " --quiet"), 0);
   EXPECT_TRUE(same_folders(tmp.path / "plain" / "shard-2", tmp.path / "slurm" / "shard-2"));
   EXPECT_TRUE(same_folders(tmp.path / "plain" / "shard-2", tmp.path / "k8s" / "shard-2"));
   // No index at all, or a merge with a shard missing: refused with a non-zero exit.
-  EXPECT_NE(exit_status(task + (tmp / "none")), 0);
-  EXPECT_NE(exit_status(kScripts + "merge.sh " + (tmp / "plain") + " 3"), 0);
+  EXPECT_NE(script_exit_status(task + (tmp / "none")), 0);
+  EXPECT_NE(script_exit_status(kScripts + "merge.sh " + (tmp / "plain") + " 3"), 0);
   EXPECT_FALSE(std::filesystem::exists(tmp.path / "plain" / "dataset" / "dataset.json"));
 }
 

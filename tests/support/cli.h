@@ -1,6 +1,7 @@
 #pragma once
 // Runs the handforge binary from a test and captures exit code, stdout and stderr.
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -42,6 +43,14 @@ inline CliResult run_cli(const std::string& args) {
               slurp(dir / "err")};
   std::filesystem::remove_all(dir);
   return r;
+}
+
+// Exit status of a shell command (a script of scripts/) run with HANDFORGE set to the binary under
+// test, its output discarded.
+inline int script_exit_status(const std::string& command) {
+  const std::string full = "HANDFORGE=" + std::string(HANDFORGE_CLI) + " " + command + " >/dev/null 2>&1";
+  const int status = std::system(full.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
 
 // The CLI refused: non-zero exit and a one-line error that contains `needle`.
