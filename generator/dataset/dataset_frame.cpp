@@ -1,5 +1,6 @@
 #include "generator/dataset/dataset_frame.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -39,10 +40,28 @@ std::string string_of(const json& j, const std::string& source, const std::strin
   return j.get<std::string>();
 }
 
-std::optional<std::string> optional_string(const json& j, const char* key, const std::string& source) {
+// A file named by a frame record: relative to the dataset folder and inside it, so that no reader
+// (verify, train, eval, export, merge) opens a file the dataset does not hold.
+std::string dataset_file(const json& j, const std::string& source, const std::string& name) {
+  const std::string path = string_of(j, source, name);
+  const auto refuse = [&](const std::string& why) {
+    fail(source, name, "'" + path + "': " + why + ", expected a path inside the dataset folder (e.g. depth/00000000.png)");
+  };
+  if (path.empty()) refuse("empty");
+  if (path.front() == '/') refuse("absolute path");
+  if (path.find('\\') != std::string::npos || path.find('\0') != std::string::npos) refuse("backslash or NUL character");
+  for (size_t begin = 0; begin <= path.size();) {
+    const size_t end = std::min(path.find('/', begin), path.size());
+    if (path.compare(begin, end - begin, "..") == 0) refuse("'..' component");
+    begin = end + 1;
+  }
+  return path;
+}
+
+std::optional<std::string> optional_file(const json& j, const char* key, const std::string& source) {
   auto it = j.find(key);
   if (it == j.end() || it->is_null()) return std::nullopt;
-  return string_of(*it, source, std::string("files.") + key);
+  return dataset_file(*it, source, std::string("files.") + key);
 }
 
 void read_points(const json& j, const std::string& source, const std::string& name,
@@ -161,10 +180,10 @@ DatasetFrame frame_from_json(const json& j, const std::string& source) {
   if (!index.is_number_unsigned()) fail(source, "index", "expected an integer >= 0, got " + index.dump());
   f.index = index.get<uint64_t>();
   const json& files = field(j, "files", source, "");
-  f.files.depth = string_of(field(files, "depth", source, "files"), source, "files.depth");
-  f.files.label = optional_string(files, "label", source);
-  f.files.depth_noisy = optional_string(files, "depth_noisy", source);
-  f.files.exr = optional_string(files, "exr", source);
+  f.files.depth = dataset_file(field(files, "depth", source, "files"), source, "files.depth");
+  f.files.label = optional_file(files, "label", source);
+  f.files.depth_noisy = optional_file(files, "depth_noisy", source);
+  f.files.exr = optional_file(files, "exr", source);
   if (const json& joints = field(j, "joints", source, ""); !joints.is_null()) {
     FrameJoints fj;
     read_points(field(joints, "xyz_m", source, "joints"), source, "joints.xyz_m", fj.xyz_m);
