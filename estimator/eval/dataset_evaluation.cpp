@@ -70,35 +70,128 @@ void DatasetEvalOptions::validate() const {
   if (!export_predictions.empty() || !export_truth.empty()) public_format(export_format);
 }
 
+namespace {
+
+// What every frame of one evaluation shares.
+struct EvalContext {
+  const Estimator& estimator;
+  const generator::DatasetReader& reader;
+  const DatasetEvalOptions& o;
+  DepthSource depth;
+  const render::JointSet& set;
+  render::CameraIntrinsics camera;
+  bool score_segmentation;
+  // The one estimator interface returns joints only; the patch forest's part labels are read
+  // through its own classify() (costs a second pass over the pixels).
+  const PatchForest* patch;
+};
+
+cv::Mat1b hand_mask(const cv::Mat1b& labels) {
+  cv::Mat1b mask(labels.size());
+  for (int v = 0; v < labels.rows; ++v)
+    for (int u = 0; u < labels.cols; ++u) mask(v, u) = is_hand_label(labels(v, u)) ? 1 : 0;
+  return mask;
+}
+
+// Estimates one labelled frame and scores it against its record; runs on any thread.
+FrameResult evaluate_frame(const EvalContext& c, const generator::DatasetFrame& rec, const std::string& where) {
+  FrameResult out;
+  out.labelled = rec.joints.has_value();
+  if (!out.labelled) return out;
+  const std::string file = c.reader.path(depth_file(rec, c.depth, where));
+  const cv::Mat1f depth_m = render::read_depth_png(file);
+  if (depth_m.cols != c.camera.width || depth_m.rows != c.camera.height)
+    throw Error(file + ": " + std::to_string(depth_m.cols) + "x" + std::to_string(depth_m.rows) +
+                " pixels, the dataset's camera is " + std::to_string(c.camera.width) + "x" +
+                std::to_string(c.camera.height));
+  cv::Mat1b labels;
+  if (rec.files.label && (c.o.segmentation.needs_labels() || c.score_segmentation || c.patch))
+    labels = render::read_label_png(c.reader.path(*rec.files.label));
+  if (c.o.segmentation.needs_labels() && labels.empty())
+    throw Error(where + ": frame " + rec.id + " has no label map, expected one for --segment labels");
+  SegmentedEstimate se = c.o.segmentation.segment_and_estimate(c.estimator, depth_m, labels, c.camera);
+  out.segmented = std::move(se.segmented);
+  out.estimate = se.estimate;
+  if (c.score_segmentation && !labels.empty()) {
+    out.has_depth = depth_m > 0.0f;
+    out.hand_predicted = cv::Mat1b(out.segmented > 0.0f) / 255;
+    out.hand_truth = hand_mask(labels);
+  }
+  if (c.patch && !labels.empty()) {
+    out.part_predicted = c.patch->classify(out.segmented, c.camera);
+    out.part_truth = labels;
+    out.part_mask = hand_mask(labels).mul(cv::Mat1b(out.segmented > 0.0f) / 255);
+  }
+  out.truth = rec.joints->xyz_m;
+  if (out.estimate.found) out.error = frame_error(mapped(c.set, out.estimate.xyz_m), mapped(c.set, out.truth), 1000.0);
+  return out;
+}
+
+// The public-format files written beside the evaluation (empty when not asked for).
+struct PublicExports {
+  std::unique_ptr<PublicPredictionWriter> predictions, truth;
+};
+
+// Adds one frame's result to the evaluation, in frame order (the same sums at any thread count).
+void accumulate(DatasetEvaluation& ev, const generator::DatasetFrame& rec, const FrameResult& r, PublicExports& exports,
+                double& worst) {
+  if (!r.labelled) {
+    ++ev.unlabelled;
+    return;
+  }
+  if (r.error) ev.errors.add(*r.error);
+  else ev.errors.add_failure();
+  if (ev.segmentation_accuracy && !r.hand_truth.empty())
+    ev.segmentation_accuracy->add(r.hand_truth, r.hand_predicted, r.has_depth);
+  if (ev.part_accuracy && !r.part_truth.empty()) ev.part_accuracy->add(r.part_truth, r.part_predicted, r.part_mask);
+  // Lines are named by the frame's depth file (a name must not read as a number).
+  if (exports.predictions)
+    exports.predictions->write(r.estimate.found ? std::optional<Joints21>(r.estimate.xyz_m) : std::nullopt,
+                               rec.files.depth);
+  if (exports.truth) exports.truth->write(r.truth, rec.files.depth);
+  const double d_max = r.error ? r.error->max_mm : std::numeric_limits<double>::infinity();
+  const auto example = [&](const std::string& what) {
+    return ExampleFrame{what, rec.id, r.error ? r.error->max_mm : std::numeric_limits<double>::quiet_NaN(),
+                        r.segmented.clone(), r.estimate, r.truth};
+  };
+  if (ev.errors.frames() == 1) ev.examples.push_back(example("first frame"));
+  if (d_max > worst) {  // the first frame with the largest error (a failure counts as infinite)
+    worst = d_max;
+    if (ev.examples.size() < 2) ev.examples.push_back(example("largest error"));
+    else ev.examples[1] = example("largest error");
+  }
+}
+
+}  // namespace
+
 DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string& dir, const DatasetEvalOptions& o) {
   o.validate();
   const auto start = std::chrono::steady_clock::now();
   generator::DatasetReader reader(dir);
   const generator::DatasetInfo& info = reader.info();
-  const DepthSource depth = resolve_depth_source(o.depth, info, dir);
-  const render::JointSet& set = render::joint_set(o.joint_set);
-  const render::CameraIntrinsics camera = info.camera;
-  const bool score_segmentation = o.segmentation.kind == SegmentationKind::kBlob ||
-                                  o.segmentation.kind == SegmentationKind::kCustom;
+  const EvalContext c{estimator,
+                      reader,
+                      o,
+                      resolve_depth_source(o.depth, info, dir),
+                      render::joint_set(o.joint_set),
+                      info.camera,
+                      o.segmentation.kind == SegmentationKind::kBlob || o.segmentation.kind == SegmentationKind::kCustom,
+                      dynamic_cast<const PatchForest*>(&estimator)};
 
-  DatasetEvaluation ev(PoseErrorAccumulator(joint_names(set), o.max_threshold_mm));
+  DatasetEvaluation ev(PoseErrorAccumulator(joint_names(c.set), o.max_threshold_mm));
   ev.dir = dir;
   ev.estimator = estimator.kind();
-  ev.depth = depth_source_name(depth);
+  ev.depth = depth_source_name(c.depth);
   ev.joint_set = o.joint_set;
   ev.segmentation = o.segmentation.describe();
-  ev.camera = camera;
-  if (score_segmentation) ev.segmentation_accuracy.emplace(2);
-  // The one estimator interface returns joints only; the patch forest's part labels are read
-  // through its own classify() (costs a second pass over the pixels).
-  const auto* patch = dynamic_cast<const PatchForest*>(&estimator);
-  if (patch) ev.part_accuracy.emplace(17);
-
-  std::unique_ptr<PublicPredictionWriter> pred_out, truth_out;
+  ev.camera = c.camera;
+  if (c.score_segmentation) ev.segmentation_accuracy.emplace(2);
+  if (c.patch) ev.part_accuracy.emplace(17);
+  PublicExports exports;
   if (!o.export_predictions.empty())
-    pred_out = std::make_unique<PublicPredictionWriter>(o.export_predictions, public_format(o.export_format));
+    exports.predictions = std::make_unique<PublicPredictionWriter>(o.export_predictions, public_format(o.export_format));
   if (!o.export_truth.empty())
-    truth_out = std::make_unique<PublicPredictionWriter>(o.export_truth, public_format(o.export_format));
+    exports.truth = std::make_unique<PublicPredictionWriter>(o.export_truth, public_format(o.export_format));
 
   const uint64_t available = info.end() - info.first();
   const uint64_t total = o.max_frames ? std::min<uint64_t>(o.max_frames, available) : available;
@@ -106,6 +199,7 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
   tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
   ev.threads = arena.max_concurrency();
 
+  // Frames in chunks: read in order, estimated in parallel, accumulated in order.
   std::vector<generator::DatasetFrame> records;
   std::vector<std::string> where;
   std::vector<FrameResult> results;
@@ -123,86 +217,20 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<size_t>(0, records.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i) {
-          const generator::DatasetFrame& rec = records[i];
-          FrameResult& out = results[i];
-          out.labelled = rec.joints.has_value();
-          if (!out.labelled) {
-            progress.add();
-            continue;
-          }
-          const std::string file = reader.path(depth_file(rec, depth, where[i]));
-          const cv::Mat1f depth_m = render::read_depth_png(file);
-          if (depth_m.cols != camera.width || depth_m.rows != camera.height)
-            throw Error(file + ": " + std::to_string(depth_m.cols) + "x" + std::to_string(depth_m.rows) +
-                        " pixels, the dataset's camera is " + std::to_string(camera.width) + "x" +
-                        std::to_string(camera.height));
-          cv::Mat1b labels;
-          if (rec.files.label && (o.segmentation.needs_labels() || score_segmentation || patch))
-            labels = render::read_label_png(reader.path(*rec.files.label));
-          if (o.segmentation.needs_labels() && labels.empty())
-            throw Error(where[i] + ": frame " + rec.id + " has no label map, expected one for --segment labels");
-          SegmentedEstimate se = o.segmentation.segment_and_estimate(estimator, depth_m, labels, camera);
-          out.segmented = std::move(se.segmented);
-          out.estimate = se.estimate;
-          if (score_segmentation && !labels.empty()) {
-            out.has_depth = depth_m > 0.0f;
-            out.hand_predicted = cv::Mat1b(out.segmented > 0.0f) / 255;
-            out.hand_truth.create(labels.size());
-            for (int v = 0; v < labels.rows; ++v)
-              for (int u = 0; u < labels.cols; ++u) out.hand_truth(v, u) = is_hand_label(labels(v, u)) ? 1 : 0;
-          }
-          if (patch && !labels.empty()) {
-            out.part_predicted = patch->classify(out.segmented, camera);
-            out.part_truth = labels;
-            out.part_mask.create(labels.size());
-            for (int v = 0; v < labels.rows; ++v)
-              for (int u = 0; u < labels.cols; ++u)
-                out.part_mask(v, u) = is_hand_label(labels(v, u)) && out.segmented(v, u) > 0.0f ? 1 : 0;
-          }
-          out.truth = rec.joints->xyz_m;
-          if (out.estimate.found)
-            out.error = frame_error(mapped(set, out.estimate.xyz_m), mapped(set, out.truth), 1000.0);
+          results[i] = evaluate_frame(c, records[i], where[i]);
           progress.add();
         }
       });
     });
-    // Accumulate in frame order: the same sums at any thread count.
-    for (size_t i = 0; i < records.size(); ++i) {
-      FrameResult& r = results[i];
-      const generator::DatasetFrame& rec = records[i];
-      if (!r.labelled) {
-        ++ev.unlabelled;
-        continue;
-      }
-      if (r.error) ev.errors.add(*r.error);
-      else ev.errors.add_failure();
-      if (ev.segmentation_accuracy && !r.hand_truth.empty())
-        ev.segmentation_accuracy->add(r.hand_truth, r.hand_predicted, r.has_depth);
-      if (ev.part_accuracy && !r.part_truth.empty()) ev.part_accuracy->add(r.part_truth, r.part_predicted, r.part_mask);
-      // Lines are named by the frame's depth file (a name must not read as a number).
-      if (pred_out)
-        pred_out->write(r.estimate.found ? std::optional<Joints21>(r.estimate.xyz_m) : std::nullopt, rec.files.depth);
-      if (truth_out) truth_out->write(r.truth, rec.files.depth);
-      const double d_max = r.error ? r.error->max_mm : std::numeric_limits<double>::infinity();
-      const auto example = [&](const std::string& what) {
-        return ExampleFrame{what, rec.id, r.error ? r.error->max_mm : std::numeric_limits<double>::quiet_NaN(),
-                            r.segmented.clone(), r.estimate, r.truth};
-      };
-      if (ev.errors.frames() == 1) ev.examples.push_back(example("first frame"));
-      if (d_max > worst) {  // the first frame with the largest error (a failure counts as infinite)
-        worst = d_max;
-        if (ev.examples.size() < 2) ev.examples.push_back(example("largest error"));
-        else ev.examples[1] = example("largest error");
-      }
-    }
+    for (size_t i = 0; i < records.size(); ++i) accumulate(ev, records[i], results[i], exports, worst);
     done += records.size();
   }
   progress.finish();
   if (ev.errors.frames() == 0)
     throw Error(reader.frames_path() + ": no frame with joint labels to evaluate (" + std::to_string(ev.unlabelled) +
                 " unlabelled)");
-  if (pred_out) pred_out->finish();
-  if (truth_out) truth_out->finish();
+  if (exports.predictions) exports.predictions->finish();
+  if (exports.truth) exports.truth->finish();
   ev.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ev.frames_per_second = ev.seconds > 0 ? static_cast<double>(done) / ev.seconds : 0.0;
   return ev;
