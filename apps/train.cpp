@@ -15,6 +15,7 @@
 #include "estimator/lrf/ltm_picture.h"
 #include "estimator/model_file/model_shard.h"
 #include "estimator/segmentation/segmentation_forest.h"
+#include "estimator/str/str_forest.h"
 #include "estimator/training/heldout_error.h"
 #include "estimator/training/training_frames.h"
 
@@ -42,6 +43,9 @@ struct TrainArgs {
   int threads = 0;
   uint64_t seed = 0;
   std::string shard;  // "K/N": grow only that shard of the trees (core/shard.h)
+  std::string real, pairs, posedb;  // str
+  std::optional<double> tss_probability, t_alpha, t_beta, omega;
+  bool no_unsupervised = false;
   bool quiet = false;
 };
 
@@ -86,7 +90,53 @@ void print_forest(const std::string& what, const ForestSummary& s, double read_s
               s.threads);
 }
 
+// STR (thesis Ch. 5): synthetic frames (--data / --synthetic), real frames and their pairs.
+std::unique_ptr<Estimator> train_str_kind(const TrainArgs& a, const TrainingFrameOptions& fo) {
+  if (!a.shard.empty()) throw Error("--shard applies to holistic, patch, lrf and segmentation forests; str trains in one run");
+  if (a.real.empty() || a.pairs.empty())
+    throw Error("--kind str needs --real DIR (the real frames) and --pairs PAIRS (the folder handforge pair wrote)");
+  StrOptions o;
+  apply(a, o.forest.forest);
+  if (a.pixels) o.data.pixels_per_frame = *a.pixels;
+  if (a.leaf_bandwidth) o.forest.leaf.mean_shift.bandwidth_m = static_cast<float>(*a.leaf_bandwidth);
+  if (a.modes) o.forest.leaf.mean_shift.max_modes = *a.modes;
+  if (a.vote_bandwidth) o.votes.mean_shift.bandwidth_m = static_cast<float>(*a.vote_bandwidth);
+  if (a.vote_radius) o.forest.leaf.vote_radius_m = static_cast<float>(*a.vote_radius);
+  if (a.stride) o.test_stride = *a.stride;
+  if (a.tss_probability) o.forest.quality.tss_probability = *a.tss_probability;
+  if (a.t_alpha) o.forest.quality.t_alpha = *a.t_alpha;
+  if (a.t_beta) o.forest.quality.t_beta = *a.t_beta;
+  if (a.omega) o.forest.quality.omega = *a.omega;
+  o.forest.quality.unsupervised = !a.no_unsupervised;
+  o.data.synthetic_depth = fo.depth;
+  o.data.synthetic_frames = fo.max_frames;
+  o.data.progress = fo.progress;
+  o.posedb = a.posedb;
+  o.validate();
+  StrSummary s;
+  auto m = train_str(a.data, a.real, a.pairs, o, &s);
+  m->save(a.out);
+  if (!a.quiet) {
+    const auto& d = s.data;
+    print_forest("str forest", s.forest, d.read_seconds, d.synthetic_frames + 2 * d.pairs + d.unlabelled_frames, d.skipped);
+    std::printf("  %zu synthetic frames, %zu real-synthetic pairs, %zu unlabelled real frames; %llu synthetic, %llu "
+                "labelled real, %llu unlabelled real patches; split nodes: %llu viewpoint, %llu part, %llu regression, "
+                "%llu transductive\n",
+                d.synthetic_frames, d.pairs, d.unlabelled_frames, static_cast<unsigned long long>(d.synthetic_patches),
+                static_cast<unsigned long long>(d.labelled_patches), static_cast<unsigned long long>(d.unlabelled_patches),
+                static_cast<unsigned long long>(s.tasks.nodes[0]), static_cast<unsigned long long>(s.tasks.nodes[1]),
+                static_cast<unsigned long long>(s.tasks.nodes[2]), static_cast<unsigned long long>(s.tasks.nodes[3]));
+    if (s.refinement)
+      std::printf("  kinematic refinement: %d-component GMMs of %d poses (%s)\n", o.refinement.components,
+                  s.pose_database, a.posedb.c_str());
+  }
+  return m;
+}
+
 void run(const TrainArgs& a) {
+  if (a.kind != "str" && !(a.real.empty() && a.pairs.empty() && a.posedb.empty() && !a.tss_probability && !a.t_alpha &&
+                           !a.t_beta && !a.omega && !a.no_unsupervised))
+    throw Error("--real, --pairs, --posedb, --tss-probability, --t-alpha, --t-beta, --omega and --no-unsupervised apply to --kind str only");
   if (!a.shard.empty() && !a.validate.empty())
     throw Error("--validate needs the whole model, not a --shard: validate the merged model with handforge eval");
   TrainingFrameOptions fo;
@@ -215,6 +265,8 @@ void run(const TrainArgs& a) {
                   static_cast<unsigned long long>(s.samples), format_duration(s.read_seconds).c_str(),
                   format_duration(s.train_seconds).c_str(), s.threads);
     model = std::move(m);
+  } else if (a.kind == "str") {
+    model = train_str_kind(a, fo);
   } else if (a.kind == "mean-pose") {
     if (!a.shard.empty()) throw Error("--shard applies to forests (holistic, patch, lrf, segmentation), not mean-pose");
     MeanPoseSummary s;
@@ -223,7 +275,7 @@ void run(const TrainArgs& a) {
     if (!a.quiet) std::printf("mean pose of %zu frames (%s)\n", s.frames, format_duration(s.seconds).c_str());
     model = std::move(m);
   } else {
-    throw Error("--kind " + a.kind + ": expected holistic, patch, lrf, hsf, segmentation or mean-pose");
+    throw Error("--kind " + a.kind + ": expected holistic, patch, lrf, hsf, str, segmentation or mean-pose");
   }
   if (!a.quiet) std::printf("wrote %s%s\n", a.out.c_str(), shard_note(a).c_str());
   if (!a.validate.empty()) {
@@ -251,11 +303,27 @@ const Verb train_verb("train", [](CLI::App& app) {
       "thesis' segmented inputs. hsf (Ch. 7: hierarchical sampling forests, one forest per node of the 4-layer "
       "kinematic tree with Gaussian-mixture leaves over the partial poses, searched at test time by HSO: M samples "
       "per node ranked by the silver energy, N hypotheses by the golden energy) needs generated frames (exact pose "
-      "and shape parameters). The same --seed gives the same model bytes at any --threads.");
-  cmd->add_option("--kind,--method", a->kind, "holistic, patch, lrf, hsf, segmentation or mean-pose")
+      "and shape parameters). str (Ch. 5: semi-supervised transductive regression forest) learns from the synthetic "
+      "frames of --data (alias --synthetic), the real frames of --real and the real-synthetic pairs of --pairs "
+      "(handforge pair); with --posedb its joints are refined by the pose database (eq. 5.10-5.15). The same --seed gives the same model bytes at any --threads.");
+  cmd->add_option("--kind,--method", a->kind, "holistic, patch, lrf, hsf, str, segmentation or mean-pose")
       ->required()
-      ->check(CLI::IsMember({"holistic", "patch", "lrf", "hsf", "segmentation", "mean-pose"}));
-  cmd->add_option("--data", a->data, "Training dataset folder (native format)")->required();
+      ->check(CLI::IsMember({"holistic", "patch", "lrf", "hsf", "str", "segmentation", "mean-pose"}));
+  cmd->add_option("--data,--synthetic", a->data, "Training dataset folder (native format); str: the synthetic frames S")->required();
+  cmd->add_option("--real", a->real,
+                  "str: native dataset of real frames, depth only (dataset import); those no pair names are the "
+                  "unlabelled R_u, segmented from depth (the blob of eval --segment blob)");
+  cmd->add_option("--pairs", a->pairs,
+                  "str: the folder handforge pair wrote from annotations of --real frames (PAIRS/real, PAIRS/synthetic, "
+                  "PAIRS/pairs.jsonl): the labelled real frames R_l and their synthetic twins, paired patch by patch (eq. 5.2)");
+  cmd->add_option("--posedb", a->posedb,
+                  "str: pose database (handforge posedb build) whose per-viewpoint GMMs refine the joints and reject "
+                  "impossible ones (eq. 5.10-5.15); without it the densest vote mode is the estimate");
+  cmd->add_option("--tss-probability", a->tss_probability, "str: chance that a node learns Q_tss instead of Q_apj (eq. 5.3; default 0.5)");
+  cmd->add_option("--t-alpha", a->t_alpha, "str: viewpoint margin below which a node classifies viewpoints (eq. 5.8; default 0.5)");
+  cmd->add_option("--t-beta", a->t_beta, "str: part margin below which a node classifies parts (eq. 5.9; default 0.5)");
+  cmd->add_option("--omega", a->omega, "str: exponent w of the transductive term in Q_tss = Q_t^w Q_u (eq. 5.3; default 1)");
+  cmd->add_flag("--no-unsupervised", a->no_unsupervised, "str: Q_u fixed to 1 (transductive term only; the ablation of Fig. 5.5)");
   cmd->add_option("--depth", a->depth, "Train on clean depth (files.depth) or noisy depth (files.depth_noisy)")
       ->check(CLI::IsMember({"clean", "noisy"}))
       ->capture_default_str();

@@ -1,0 +1,146 @@
+// STR forest (thesis Ch. 5) end to end on the tiny corpus: trains from synthetic frames, pairs and
+// unlabelled real frames, beats the mean pose, writes the same bytes at any thread count, loads
+// into eval / bench estimate unchanged, refuses corrupt files and bad inputs with one line.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <fstream>
+
+#include "estimator/baselines/mean_pose.h"
+#include "estimator/registry/load_estimator.h"
+#include "estimator/str/str_forest.h"
+#include "estimator/training/heldout_error.h"
+#include "tests/estimator/str_fixture.h"
+#include "tests/support/cli.h"
+
+namespace handforge::estimator {
+namespace {
+
+using handforge::testing::run_cli;
+using handforge::testing::slurp;
+using handforge::testing::TempDir;
+
+std::string str_model_file() {
+  static TempDir dir;
+  static const std::string path = [] {
+    const std::string out = dir / "str.model";
+    const auto r = run_cli(testing::str_train_args(testing::str_fixture(), out) + " --threads 2");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return out;
+  }();
+  return path;
+}
+
+TEST(StrForest, LearnsFromPairsAndBeatsTheMeanPose) {
+  const auto model = load_estimator(str_model_file());
+  ASSERT_EQ(model->kind(), "str");
+  const TrainingFrames test = testing::corpus_frames(false);
+  const auto mean = train_mean_pose(testing::corpus_frames(true));
+  const HeldoutError f = heldout_error(*model, test), m = heldout_error(*mean, test);
+  EXPECT_LT(f.mean_mm, 0.85 * m.mean_mm) << "str " << brief(f) << " vs mean pose " << brief(m);
+}
+
+TEST(StrForest, SameBytesAtAnyThreadCount) {
+  TempDir tmp;
+  const auto r = run_cli(testing::str_train_args(testing::str_fixture(), tmp / "one.model") + " --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(slurp(tmp / "one.model"), slurp(str_model_file()));
+}
+
+TEST(StrForest, SummaryNamesTheDomainsAndTasks) {
+  TempDir tmp;
+  auto args = testing::str_train_args(testing::str_fixture(), tmp / "s.model");
+  args.replace(args.find(" --quiet"), 8, "");
+  const auto r = run_cli(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("trained str forest: 2 trees"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("real-synthetic pairs"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("transductive"), std::string::npos) << r.out;
+}
+
+TEST(StrForest, EvalAndBenchWorkOnItUnchanged) {
+  const std::string data = testing::tiny_corpus();
+  const auto e = run_cli("eval --model " + str_model_file() + " --data " + data + " --json");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_NE(e.out.find("mean_error_mm"), std::string::npos) << e.out;
+  const auto b = run_cli("bench estimate --model " + str_model_file() + " --data " + data + " --frames 10 --seconds 0.1");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+}
+
+TEST(StrForest, CorruptAndTruncatedModelsAreRefusedWithOneLine) {
+  TempDir tmp;
+  const std::string bytes = slurp(str_model_file());
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x5a;
+  std::ofstream(tmp / "flipped.model", std::ios::binary) << flipped;
+  std::ofstream(tmp / "short.model", std::ios::binary) << bytes.substr(0, bytes.size() - 100);
+  for (const char* name : {"flipped.model", "short.model"}) {
+    const auto r = run_cli("eval --model " + (tmp / name) + " --data " + testing::tiny_corpus());
+    EXPECT_EQ(r.exit_code, 1) << name;
+    EXPECT_TRUE(r.error_is_one_line()) << r.err;
+    EXPECT_NE(r.err.find(name), std::string::npos) << r.err;
+  }
+}
+
+// A copy of a dataset's records (dataset.json + frames.jsonl, edited by `edit`) in `dir`.
+void copy_records(const std::string& from, const std::string& dir,
+                  const std::function<void(std::string& info, std::string& frames)>& edit) {
+  std::filesystem::create_directories(dir);
+  std::string info = slurp(from + "/dataset.json"), frames = slurp(from + "/frames.jsonl");
+  edit(info, frames);
+  std::ofstream(dir + "/dataset.json") << info;
+  std::ofstream(dir + "/frames.jsonl") << frames;
+}
+
+void expect_refused(const std::string& args, const std::string& out, const std::string& needle) {
+  const auto r = run_cli(args);
+  EXPECT_EQ(r.exit_code, 1) << args;
+  EXPECT_TRUE(r.error_is_one_line()) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out)) << out;
+}
+
+TEST(StrForest, BadInputIsOneLineAndWritesNothing) {
+  const auto f = testing::str_fixture();
+  TempDir tmp;
+  const std::string out = tmp / "bad.model";
+  // A pair naming a frame the real set does not have.
+  const std::string pairs = tmp / "pairs";
+  std::filesystem::copy(f.pairs, pairs, std::filesystem::copy_options::recursive);
+  std::string list = slurp(pairs + "/pairs.jsonl");
+  const auto at = list.find("\"frame\":\"") + 9;
+  list.replace(at, 8, "99999999");
+  std::ofstream(pairs + "/pairs.jsonl") << list;
+  auto with = [&](const std::string& real, const std::string& p) {
+    testing::StrFixture g = f;
+    g.pairs = p;
+    auto args = testing::str_train_args(g, out);
+    return args.replace(args.find("--real " + f.corpus), 7 + f.corpus.size(), "--real " + real);
+  };
+  expect_refused(with(f.corpus, pairs), out, "frame \"99999999\" is not in the real dataset");
+  // A pair missing from the pairs' halves.
+  std::ofstream(pairs + "/pairs.jsonl") << slurp(f.pairs + "/pairs.jsonl")
+                                        << "{\"pair\":" << std::count(list.begin(), list.end(), '\n')
+                                        << ",\"frame\":\"00000003\",\"index\":3,\"flags\":[]}\n";
+  expect_refused(with(f.corpus, pairs), out, "is missing from");
+  // A real set seen by another camera.
+  const std::string other = tmp / "other-camera";
+  copy_records(f.corpus, other, [](std::string& info, std::string&) {
+    const auto fx = info.find("\"fx\": ");
+    info.replace(fx, 6, "\"fx\": 1");  // fx 2xx.x -> 12xx.x
+  });
+  expect_refused(with(other, f.pairs), out, "expected the camera of");
+  // An empty real set.
+  const std::string empty = tmp / "empty";
+  copy_records(f.corpus, empty, [](std::string&, std::string& frames) { frames.clear(); });
+  expect_refused(with(empty, f.pairs), out, "no frames");
+  // --kind str without its inputs, and str's options on another kind.
+  expect_refused("train --kind str --data " + f.corpus + " --out " + out, out, "--kind str needs --real");
+  expect_refused("train --kind patch --data " + f.corpus + " --pairs " + f.pairs + " --out " + out, out,
+                 "apply to --kind str only");
+}
+
+}  // namespace
+}  // namespace handforge::estimator
