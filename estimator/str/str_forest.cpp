@@ -63,7 +63,8 @@ StrVotes StrForest::votes(const cv::Mat1f& depth_m, const render::CameraIntrinsi
       const Eigen::Vector3f x((u - cx) / fx * z, (v - cy) / fy * z, z);
       for (const Tree& tree : forest_.trees) {
         const auto payload = tree.payload(tree.leaf(image, p).payload);
-        for (int a = 0; a < kViewpoints; ++a) out.viewpoints[a] += payload[a];
+        if (refinement_)  // only the refinement reads the viewpoint (its GMMs are per viewpoint)
+          for (int a = 0; a < kViewpoints; ++a) out.viewpoints[a] += payload[a];
         const OffsetModesView leaf(payload.subspan(StrLeafLayout::votes_offset()), render::kJointCount, modes);
         for (int k = 0; k < render::kJointCount; ++k)
           for (int m = 0; m < modes; ++m) {

@@ -46,7 +46,7 @@ struct StrSummary {
 // The forest's votes for one frame (§5.5.1): per joint the weighted votes, and the viewpoint histogram.
 struct StrVotes {
   std::array<std::vector<WeightedPoint>, render::kJointCount> joints;
-  std::vector<double> viewpoints;  // kViewpoints weights
+  std::vector<double> viewpoints;  // kViewpoints weights (all 0 for a model without refinement)
   int viewpoint() const;           // the most voted viewpoint
 };
 
