@@ -67,17 +67,18 @@ configure_file(core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/handforge
 find_package(Threads REQUIRED)
 handforge_module(core PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(handforge_core PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The bundled data of a binary that was never installed: this checkout's assets/ (core/data_dir.h).
+set_source_files_properties(core/data_dir.cpp PROPERTIES COMPILE_DEFINITIONS
+  "HANDFORGE_SOURCE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}\";HANDFORGE_BUILD_DIR=\"${CMAKE_CURRENT_BINARY_DIR}\"")
 
 handforge_module(render
   PUBLIC handforge::core Eigen3::Eigen TBB::tbb ${OpenCV_LIBS}
   PRIVATE assimp::assimp CGAL::CGAL embree OpenImageIO::OpenImageIO)
 target_include_directories(handforge_render PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_compile_definitions(handforge_render PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # Dependencies point one way: core <- render <- generator <- {annotator, estimator} <- apps
 # (docs/design.md; tests/core/layering_test.cpp checks every include).
 handforge_module(generator PUBLIC handforge::render PRIVATE OpenImageIO::OpenImageIO PkgConfig::MATIO)
-target_compile_definitions(handforge_generator PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 handforge_module(estimator PUBLIC handforge::generator PRIVATE OpenImageIO::OpenImageIO)
 handforge_module(annotator PUBLIC handforge::generator PRIVATE OpenImageIO::OpenImageIO)
 # The annotator's browser UI (annotator/web): Debian's cpp-httplib (a shared library; its pkg-config
@@ -117,7 +118,8 @@ endif()
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(handforge ${app_sources})
 target_link_libraries(handforge PRIVATE handforge::annotator handforge::estimator handforge::generator handforge::render CLI11::CLI11 spdlog::spdlog)
-target_compile_definitions(handforge PRIVATE HANDFORGE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# `cmake --install` layout and the Debian package (docs/design.md §1 "Installed layout").
+include(cmake/install.cmake)
 
 if(HANDFORGE_BUILD_TESTS)
   enable_testing()

@@ -61,7 +61,8 @@ const Verb generate_verb("generate", [](CLI::App& app) {
       "holding a different dataset is refused.");
   cmd->add_option("--config", o.config_path,
                   "Generator config JSON (count, seed, camera, noise, model, output, sampling; see "
-                  "assets/configs/ and docs/formats.md). Default: built-in defaults")
+                  "docs/formats.md; examples in share/handforge/configs/ of an install, assets/configs/ of "
+                  "a checkout). Default: built-in defaults")
       ->check(CLI::ExistingFile);
   cmd->add_option("--count", a->count, "Frames in the run (overrides the config's count)");
   cmd->add_option("--camera", o.camera, "Camera preset (see 'handforge cameras'; overrides the config)");

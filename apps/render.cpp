@@ -146,8 +146,9 @@ const Verb render_verb("render", [](CLI::App& app) {
   cmd->add_option("--side", a->side, "left or right hand (overrides the shape's side)")
       ->check(CLI::IsMember({"left", "right"}));
   cmd->add_option("--model", a->model,
-                  "Hand model file (glTF/FBX/Collada rig; default: $HANDFORGE_MODEL or "
-                  "assets/models/default_hand.glb)");
+                  "Hand model file (glTF/FBX/Collada rig; default: $HANDFORGE_MODEL, else the bundled "
+                  "models/default_hand.glb in share/handforge/ beside the installed binary, or in "
+                  "assets/ of the checkout for a build-tree binary)");
   cmd->add_option("--view", a->view,
                   "ROLL,PITCH,YAW in degrees, applied to the hand about its palm centre: pitch about "
                   "the camera x axis, then yaw about y, then roll about the optical axis. 0,0,0 = "

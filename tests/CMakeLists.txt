@@ -47,3 +47,8 @@ add_test(NAME PythonPackage
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(PythonPackage PROPERTIES TIMEOUT 600
                      ENVIRONMENT "HANDFORGE_CLI=$<TARGET_FILE:handforge>;PYTHONDONTWRITEBYTECODE=1")
+
+# The installed layout (docs/design.md §1 "Installed layout"): `cmake --install` into a fresh prefix,
+# copied elsewhere, `handforge render` and `generate` run from a folder under /tmp.
+add_test(NAME InstallPrefix COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(InstallPrefix PROPERTIES TIMEOUT 300 LABELS install)

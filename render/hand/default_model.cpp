@@ -2,18 +2,15 @@
 
 #include <cstdlib>
 
+#include "core/data_dir.h"
 #include "core/error.h"
 #include "render/hand/mesh_order.h"
 #include "render/hand/rig_loader.h"
 
-#ifndef HANDFORGE_SOURCE_DIR
-#error "HANDFORGE_SOURCE_DIR must be defined for the render library (CMakeLists.txt)"
-#endif
-
 namespace handforge::render {
 
 namespace {
-std::string bundled_default_path() { return std::string(HANDFORGE_SOURCE_DIR) + "/assets/models/default_hand.glb"; }
+std::string bundled_default_path() { return data_dir() + "/models/default_hand.glb"; }
 }  // namespace
 
 std::string default_model_path() {
@@ -21,7 +18,7 @@ std::string default_model_path() {
   return bundled_default_path();
 }
 
-std::string fitting_model_path() { return std::string(HANDFORGE_SOURCE_DIR) + "/assets/models/fitting_hand.glb"; }
+std::string fitting_model_path() { return data_dir() + "/models/fitting_hand.glb"; }
 
 bool adopt_parametric_skeleton(HandModel& model, double tolerance_m) {
   if (model.shape) return true;

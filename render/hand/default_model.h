@@ -1,7 +1,7 @@
 #pragma once
 // Where the project's own hand model lives and how consumers (renderer, generator, annotator) get a
-// model of the side they need (docs/design.md §4 "Mesh": the default model is committed under assets/;
-// any assimp-readable rig can replace it).
+// model of the side they need (docs/design.md §4 "Mesh": the default model is committed under
+// assets/models/ and installed under share/handforge/models/; any assimp-readable rig can replace it).
 #include <string>
 
 #include "render/hand/hand_mesh.h"
@@ -9,7 +9,8 @@
 namespace handforge::render {
 
 // The model used when none is given: $HANDFORGE_MODEL when set and non-empty, else the bundled
-// <source dir>/assets/models/default_hand.glb.
+// models/default_hand.glb of data_dir() (core/data_dir.h: share/handforge/ beside an installed
+// binary, assets/ of the checkout for a build-tree binary).
 std::string default_model_path();
 
 // Loads `path_or_empty` (default_model_path() when empty) with load_hand_model() and mirrors it
