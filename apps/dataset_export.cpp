@@ -25,12 +25,13 @@ const Verb dataset_export_verb("dataset export", [](CLI::App& dataset) {
       "(docs/formats.md): icvl = Depth/<relpath> 16-bit PNG mm + labels.txt (16 joints u v d); nyu = "
       "depth_1_%07d.png (8-bit RGB, mm = G << 8 | B) + joint_data.mat (joint_names, joint_uvd, joint_xyz: "
       "cameras x frames x 36 x 3) + nyu14_uvd.txt; msra = P0/1/%06d_depth.bin (6 uint32 + float32 mm of the "
-      "hand box) + joint.txt (21 joints x y z mm). The dataset's camera must be the format's (--camera "
-      "icvl / nyu / msra when generating); nothing is resampled. Label files are written when every frame "
+      "hand box) + joint.txt (21 joints x y z mm); hands2017 = images/image_D%08d.png (16-bit PNG mm) + "
+      "Training_Annotation.txt (21 joints x y z mm, camera frame). The dataset's camera must be the "
+      "format's (--camera icvl / nyu / msra / hands2017 when generating); nothing is resampled. Label files are written when every frame "
       "has joints; frames imported from the same format give back their original values. OUT appears "
       "only when complete (written as OUT.partial, then renamed).");
   cmd->add_option("DIR", o.dataset, "Finished native dataset folder (handforge generate or dataset import)")->required();
-  cmd->add_option("--format", o.format, "Layout: icvl, nyu or msra")->required();
+  cmd->add_option("--format", o.format, "Layout: icvl, nyu, msra or hands2017")->required();
   cmd->add_option("--out", o.out, "Output folder (must not exist or be empty)")->required();
   cmd->add_option("--depth", o.depth,
                   "Which depth to write: noisy (the sensor-noise depth) or clean (exact); default noisy when "

@@ -24,18 +24,19 @@ const Verb dataset_import_verb("dataset import", [](CLI::App& dataset) {
   auto* cmd = dataset.add_subcommand(
       "import",
       "Read a public layout into a native dataset (source \"imported:<format>\"): depth always, joints when "
-      "the layout's label file exists (icvl labels.txt, nyu joint_data.mat, msra joint.txt), converted to "
+      "the layout's label file exists (icvl labels.txt, nyu joint_data.mat, msra joint.txt, hands2017 Training_Annotation.txt), converted to "
       "the 21 canonical joints (ICVL's DIPs and thumb CMC interpolated) and kept exactly as the file had "
       "them. No part labels, pose or shape: that is the annotator's job. Resumable (run the same command "
       "again after an interruption) and atomic; bad input is one error line naming the file and line, and "
       "leaves no partial dataset.");
   cmd->add_option("SRC", o.source,
                   "Folder of the layout: icvl: holds Depth/ (and labels.txt); nyu: holds depth_<k>_%07d.png "
-                  "(and joint_data.mat); msra: holds P<s>/<gesture>/ folders")->required();
-  cmd->add_option("--format", o.format, "Layout: icvl, nyu or msra")->required();
+                  "(and joint_data.mat); msra: holds P<s>/<gesture>/ folders; hands2017: holds images/ (and "
+                  "Training_Annotation.txt)")->required();
+  cmd->add_option("--format", o.format, "Layout: icvl, nyu, msra or hands2017")->required();
   cmd->add_option("--out", o.out, "Native dataset folder to write (new, empty, or an interrupted import of the same)")->required();
   cmd->add_option("--camera", o.camera,
-                  "Camera preset of the capture ('handforge cameras'); default the format's own: icvl, nyu, msra");
+                  "Camera preset of the capture ('handforge cameras'); default the format's own: icvl, nyu, msra, hands2017");
   cmd->add_option("--nyu-camera", o.nyu_camera, "NYU: which Kinect, 1..3 (depth_<k>_*.png and camera k of joint_data.mat)")
       ->default_val(1);
   cmd->add_option("--side", o.side,

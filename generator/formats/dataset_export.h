@@ -1,5 +1,5 @@
 #pragma once
-// `handforge dataset export DIR --format icvl|nyu|msra --out OUT`: a finished native dataset written
+// `handforge dataset export DIR --format icvl|nyu|msra|hands2017 --out OUT`: a finished native dataset written
 // in a public layout (generator/formats/layout.h, docs/formats.md "Public layouts"), exactly as that
 // dataset lays its files out, for training code that reads it.
 //   - The dataset's camera must be the format's (require_format_camera): no resampling.
@@ -16,7 +16,7 @@ namespace handforge::generator {
 
 struct ExportOptions {
   std::string dataset;  // finished native dataset folder
-  std::string format;   // icvl, nyu, msra
+  std::string format;   // icvl, nyu, msra, hands2017
   std::string out;      // new (or empty) folder
   std::string depth;    // "clean", "noisy"; empty = noisy when the dataset has noisy depth, else clean
   bool progress = true;

@@ -1,5 +1,5 @@
 #pragma once
-// `handforge dataset import SRC --format icvl|nyu|msra --out DIR`: a public layout (a real capture or
+// `handforge dataset import SRC --format icvl|nyu|msra|hands2017 --out DIR`: a public layout (a real capture or
 // an export) as a native dataset (format v1, source "imported:<format>"), for the annotator and the
 // estimators. Depth always; joints when the layout's label file exists (converted to the canonical
 // 21, see joint_conversion.h, and kept exactly as the file had them in each frame's `source`); no
@@ -19,9 +19,9 @@ namespace handforge::generator {
 
 struct ImportOptions {
   std::string source;  // folder of the public layout
-  std::string format;  // icvl, nyu, msra
+  std::string format;  // icvl, nyu, msra, hands2017
   std::string out;     // the native dataset folder (new, empty, or an interrupted import of the same)
-  std::string camera;  // camera preset of the capture; empty = the format's own (icvl, nyu, msra)
+  std::string camera;  // camera preset of the capture; empty = the format's own (icvl, nyu, msra, hands2017)
   int nyu_camera = 1;  // NYU: which Kinect's files (depth_<k>_*.png) and joints (camera k of joint_data.mat)
   std::string side = "right";  // ICVL: right or left hands (places the interpolated thumb CMC)
   bool progress = true;

@@ -3,7 +3,7 @@
 // public layouts, and between their axis conventions (docs/formats.md "Joint conversions").
 //   canonical -> format: the affine tables of render/hand/joint_sets.h (icvl16, nyu36, msra21).
 //   format -> canonical:
-//     msra21: all 21 are canonical joints (exact);
+//     msra21, hands21: all 21 are canonical joints (exact);
 //     nyu36:  all 21 are among the 36 points as nyu36 places them (exact for handforge's exports;
 //             for real NYU labels as close as the points' placement, see joint_sets.cpp);
 //     icvl16: 16 are canonical joints; the four DIPs and the thumb CMC are not labelled and are

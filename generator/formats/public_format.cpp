@@ -12,6 +12,7 @@ std::string_view format_name(PublicFormat format) {
     case PublicFormat::kIcvl: return "icvl";
     case PublicFormat::kNyu: return "nyu";
     case PublicFormat::kMsra: return "msra";
+    case PublicFormat::kHands2017: return "hands2017";
   }
   return "?";
 }
@@ -20,7 +21,8 @@ PublicFormat format_from_name(std::string_view name, const std::string& what) {
   if (name == "icvl") return PublicFormat::kIcvl;
   if (name == "nyu") return PublicFormat::kNyu;
   if (name == "msra") return PublicFormat::kMsra;
-  throw Error(what + " '" + std::string(name) + "': unknown, expected icvl, nyu or msra");
+  if (name == "hands2017") return PublicFormat::kHands2017;
+  throw Error(what + " '" + std::string(name) + "': unknown, expected icvl, nyu, msra or hands2017");
 }
 
 std::string_view format_camera_preset(PublicFormat format) { return format_name(format); }
@@ -30,6 +32,7 @@ std::string_view format_joint_set(PublicFormat format) {
     case PublicFormat::kIcvl: return "icvl16";
     case PublicFormat::kNyu: return "nyu36";
     case PublicFormat::kMsra: return "msra21";
+    case PublicFormat::kHands2017: return "hands21";
   }
   return "?";
 }

@@ -61,7 +61,16 @@ def _msra21():
     return table
 
 
-JOINT_SETS = {"icvl16": _icvl16(), "nyu14": _nyu14(), "msra21": _msra21()}
+# HANDS 2017 / BigHand2.2M Training_Annotation.txt: wrist, the five MCPs (thumb: its CMC), then PIP,
+# DIP, TIP of each finger (thumb: MCP, IP, tip), fingers thumb, index, middle, ring, pinky.
+HANDS21_TO_CANONICAL = (0, 1, 5, 9, 13, 17, 2, 3, 4, 6, 7, 8, 10, 11, 12, 14, 15, 16, 18, 19, 20)
+
+
+def _hands21():
+    return [[(j, 1.0)] for j in HANDS21_TO_CANONICAL]
+
+
+JOINT_SETS = {"icvl16": _icvl16(), "nyu14": _nyu14(), "msra21": _msra21(), "hands21": _hands21()}
 
 
 def map_joints(table, xyz):

@@ -115,6 +115,19 @@ JointSet msra21() {
   return s;
 }
 
+// HANDS 2017 / BigHand2.2M (Yuan et al. 2017) Training_Annotation.txt: wrist, the five MCPs (thumb,
+// index, middle, ring, pinky), then PIP, DIP, TIP of each finger in that order. The thumb's
+// "MCP, PIP, DIP" are its CMC, MCP and IP (as in msra21).
+JointSet hands21() {
+  static constexpr std::string_view kNames[21] = {
+      "Wrist", "TMCP", "IMCP", "MMCP", "RMCP", "PMCP", "TPIP", "TDIP", "TTIP", "IPIP", "IDIP",
+      "ITIP",  "MPIP", "MDIP", "MTIP", "RPIP", "RDIP", "RTIP", "PPIP", "PDIP", "PTIP"};
+  static constexpr int kCanonical[21] = {kWrist, 1, 5, 9, 13, 17, 2, 3, 4, 6, 7, 8, 10, 11, 12, 14, 15, 16, 18, 19, 20};
+  JointSet s{"hands21", "HANDS 2017 challenge / BigHand2.2M, Training_Annotation.txt order", {}};
+  for (int i = 0; i < 21; ++i) s.joints.push_back(one(kNames[i], kCanonical[i]));
+  return s;
+}
+
 }  // namespace
 
 const std::vector<JointSet>& joint_sets() {
@@ -124,7 +137,8 @@ const std::vector<JointSet>& joint_sets() {
       {"icvl16", "ICVL hand posture dataset, labels.txt order", icvl_joints(false)},
       nyu14(),
       nyu36(),
-      msra21()};
+      msra21(),
+      hands21()};
   return sets;
 }
 

@@ -23,7 +23,7 @@ struct DatasetJoint {
 };
 
 struct JointSet {
-  std::string_view name;         // "canonical21", "thesis16", "icvl16", "nyu14", "nyu36", "msra21"
+  std::string_view name;         // "canonical21", "thesis16", "icvl16", "nyu14", "nyu36", "msra21", "hands21"
   std::string_view description;  // where the order comes from
   std::vector<DatasetJoint> joints;  // in the dataset's file order
 };

@@ -76,6 +76,11 @@ std::vector<CameraPreset> make_presets() {
                      "time of flight at 320x240",
                      {320, 240, 241.42, 241.42, 160.0, 120.0},
                      time_of_flight(0.15, 1.0, 0.003, 0.006)));
+  p.push_back(preset("hands2017",
+                     "HANDS 2017 challenge / BigHand2.2M (Yuan et al. 2017), Intel RealSense SR300 at "
+                     "640x480 with the intrinsics published with the challenge data; the sr300 noise",
+                     {640, 480, 475.065948, 475.065857, 315.944855, 245.287079},
+                     structured_light(0.047, 0.2, 1.5, 475.0)));
   // --- sensors: typical factory values of the class ---
   p.push_back(preset("primesense",
                      "Primesense Carmine 1.09 short-range structured light, 640x480, f 570.3, "

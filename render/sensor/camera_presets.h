@@ -1,6 +1,6 @@
 #pragma once
 // Named depth-sensor presets (docs/design.md §5): intrinsics of the depth stream, the sensor's noise
-// model and its working range. Dataset presets (icvl, nyu, msra) carry the intrinsics published with
+// model and its working range. Dataset presets (icvl, nyu, msra, hands2017) carry the intrinsics published with
 // those datasets, so rendered frames line up with their label files; sensor presets carry typical
 // factory values of one device class (individual units differ by a few pixels: calibrate for
 // exactness and pass explicit intrinsics, which override any preset).

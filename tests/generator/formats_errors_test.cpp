@@ -96,7 +96,7 @@ TEST(FormatsErrors, NyuWrongPixelFormatAndUnknownFormat) {
   write_depth_png_mm(tmp / "n/depth_1_0000001.png", cv::Mat_<uint16_t>(480, 640, uint16_t(500)));
   expect_error(run_cli(import_cmd(tmp / "n", "nyu", tmp / "i")), "depth_1_0000001.png: 16-bit image of PNG colour type 0, expected 8-bit RGB");
   EXPECT_FALSE(fs::exists(tmp / "i"));
-  expect_error(run_cli(import_cmd(tmp / "n", "kinect", tmp / "i")), "--format 'kinect': unknown, expected icvl, nyu or msra");
+  expect_error(run_cli(import_cmd(tmp / "n", "kinect", tmp / "i")), "--format 'kinect': unknown, expected icvl, nyu, msra or hands2017");
   expect_error(run_cli(import_cmd(tmp / "missing", "icvl", tmp / "i")), "missing/Depth: no such folder");
 }
 
