@@ -17,6 +17,8 @@ packages=(
   # the Python package (python/, docs/python.md): its runtime, the torch adapter, its tests and an
   # offline venv install
   python3-numpy python3-pil python3-pytest python3-torch python3-venv python3-setuptools python3-pip
+  # the real Slurm test (tests/slurm/run.sh): a one-node cluster of Debian's Slurm and munge
+  slurm-wlm munge
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -52,3 +52,8 @@ set_tests_properties(PythonPackage PROPERTIES TIMEOUT 600
 # copied elsewhere, `handforge render` and `generate` run from a folder under /tmp.
 add_test(NAME InstallPrefix COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(InstallPrefix PROPERTIES TIMEOUT 300 LABELS install)
+
+# A real Slurm run of scripts/distributed/ (docs/distributed.md "Under a real Slurm"): a one-node
+# cluster set up and torn down by the script; skipped (exit 77) when it cannot start (not root).
+add_test(NAME SlurmCluster COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(SlurmCluster PROPERTIES TIMEOUT 600 LABELS slurm SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
