@@ -5,6 +5,8 @@
 
 #include "apps/verb.h"
 #include "core/error.h"
+#include "core/memory.h"
+#include "core/number_text.h"
 #include "core/progress.h"
 #include "core/shard.h"
 #include "estimator/baselines/holistic_forest.h"
@@ -13,9 +15,11 @@
 #include "estimator/hsf/hierarchical_sampling_forest.h"
 #include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/lrf/ltm_picture.h"
+#include "estimator/lrf/part_set.h"
 #include "estimator/model_file/model_shard.h"
 #include "estimator/segmentation/segmentation_forest.h"
 #include "estimator/training/heldout_error.h"
+#include "estimator/training/memory_estimate.h"
 #include "estimator/training/training_frames.h"
 
 namespace handforge::apps {
@@ -42,6 +46,9 @@ struct TrainArgs {
   int threads = 0;
   uint64_t seed = 0;
   std::string shard;  // "K/N": grow only that shard of the trees (core/shard.h)
+  double augment_deg = 0;
+  int augment_copies = 0;
+  std::string max_memory;  // empty: the machine's available memory
   bool quiet = false;
 };
 
@@ -74,16 +81,42 @@ void save(const Model& m, const std::string& kind, const ShardSpec& shard, int t
     write_model_shard(out, kind, m.encode(), m.forest(), shard, trees);
 }
 
+// Refuses, before any image is read, a run whose estimated memory exceeds --max-memory or the
+// machine's available memory, naming the option that bounds it (estimator/training/memory_estimate.h).
+TrainingFootprint admit(const TrainingFrames& frames, const FrameCost& cost, const TrainArgs& a,
+                        const std::string& samples_option = "") {
+  const TrainingFootprint f = training_footprint(frames, cost);
+  const auto available = available_memory_bytes();
+  const std::optional<uint64_t> limit =
+      a.max_memory.empty() ? available : std::optional<uint64_t>(parse_memory_size(a.max_memory, "--max-memory"));
+  if (!limit || f.bytes() <= *limit) return f;
+  const size_t copies = 1 + static_cast<size_t>(a.augment_copies);
+  const size_t fit = f.frames_within(*limit) / copies;
+  throw Error("training on " + std::to_string(f.frames) + " frames needs about " + memory_text(f.bytes()) + " (" +
+              fixed_text(f.bytes_per_frame() / 1e3, 1) + " KB a frame, hand crops " + fixed_text(f.crop_bytes / 1e3, 1) +
+              " KB), more than " + (a.max_memory.empty() ? "the available " : "--max-memory ") + memory_text(*limit) +
+              (fit ? "; bound it with --frames " + std::to_string(fit) : "; not even the fixed part fits") +
+              (samples_option.empty() || f.samples_within(*limit) == 0
+                   ? std::string()
+                   : " or " + samples_option + " " + std::to_string(f.samples_within(*limit))));
+}
+
+// "peak memory 0.70 GB (estimated 0.75 GB)" for a summary line.
+std::string memory_note(const std::optional<TrainingFootprint>& estimate) {
+  return "peak memory " + memory_text(peak_rss_bytes()) +
+         (estimate ? " (estimated " + memory_text(estimate->bytes()) + ")" : std::string());
+}
+
 void print_forest(const std::string& what, const ForestSummary& s, double read_seconds, size_t frames,
-                  size_t skipped) {
+                  size_t skipped, const std::string& memory) {
   std::printf("trained %s: %d trees, %llu nodes, %llu leaves, max depth %u, from %zu frames%s (%llu samples, %llu "
-              "per tree); read %s, grown %s on %d threads\n",
+              "per tree); read %s, grown %s on %d threads, %s\n",
               what.c_str(), s.trees, static_cast<unsigned long long>(s.nodes),
               static_cast<unsigned long long>(s.leaves), s.max_depth, frames,
               skipped ? (" (" + std::to_string(skipped) + " without hand pixels skipped)").c_str() : "",
               static_cast<unsigned long long>(s.samples), static_cast<unsigned long long>(s.samples_per_tree),
               format_duration(read_seconds).c_str(), format_duration(s.seconds).c_str(),
-              s.threads);
+              s.threads, memory.c_str());
 }
 
 void run(const TrainArgs& a) {
@@ -93,6 +126,10 @@ void run(const TrainArgs& a) {
   fo.depth = parse_depth_source(a.depth);
   fo.max_frames = a.frames;
   fo.progress = !a.quiet;
+  fo.augment = {a.augment_deg, a.augment_copies, a.seed};
+  if (fo.augment.on() && a.kind != "holistic" && a.kind != "patch" && a.kind != "lrf")
+    throw Error("--augment-copies applies to the pose forests (holistic, patch, lrf), not " + a.kind);
+  fo.validate();
   // Options are validated before any frame is read, so a typo fails at once.
   std::unique_ptr<Estimator> model;
   if (a.kind == "segmentation") {
@@ -104,7 +141,7 @@ void run(const TrainArgs& a) {
     const auto m = train_segmentation(TrainingFrames(a.data, fo), o, &s);
     save(*m, "segmentation", o.forest.shard, o.forest.trees, a.out);
     if (!a.quiet) {
-      print_forest("segmentation forest", s.forest, s.read_seconds, s.frames, s.skipped);
+      print_forest("segmentation forest", s.forest, s.read_seconds, s.frames, s.skipped, memory_note(std::nullopt));
       std::printf("wrote %s%s\n", a.out.c_str(), shard_note(a).c_str());
     }
     if (!a.validate.empty()) {
@@ -125,9 +162,11 @@ void run(const TrainArgs& a) {
     if (a.vote_bandwidth) o.votes.mean_shift.bandwidth_m = static_cast<float>(*a.vote_bandwidth);
     o.validate();
     HolisticSummary s;
-    auto m = train_holistic(TrainingFrames(a.data, fo), o, &s);
+    const TrainingFrames frames(a.data, fo);
+    const TrainingFootprint estimate = admit(frames, holistic_frame_cost(), a);
+    auto m = train_holistic(frames, o, &s);
     save(*m, m->kind(), o.forest.shard, o.forest.trees, a.out);
-    if (!a.quiet) print_forest("holistic forest", s.forest, s.read_seconds, s.frames, s.skipped);
+    if (!a.quiet) print_forest("holistic forest", s.forest, s.read_seconds, s.frames, s.skipped, memory_note(estimate));
     model = std::move(m);
   } else if (a.kind == "patch") {
     PatchOptions o;
@@ -141,9 +180,12 @@ void run(const TrainArgs& a) {
     if (a.objective == "offsets") o.objective = PatchObjective::kOffsets;
     o.validate();
     PatchSummary s;
-    auto m = train_patch(TrainingFrames(a.data, fo), o, &s);
+    const TrainingFrames frames(a.data, fo);
+    const int in_flight = static_cast<int>(o.forest.shard.end(o.forest.trees) - o.forest.shard.first(o.forest.trees));
+    const TrainingFootprint estimate = admit(frames, patch_frame_cost(o.pixels_per_frame, in_flight), a, "--pixels");
+    auto m = train_patch(frames, o, &s);
     save(*m, m->kind(), o.forest.shard, o.forest.trees, a.out);
-    if (!a.quiet) print_forest("patch forest", s.forest, s.read_seconds, s.frames, s.skipped);
+    if (!a.quiet) print_forest("patch forest", s.forest, s.read_seconds, s.frames, s.skipped, memory_note(estimate));
     model = std::move(m);
   } else if (a.kind == "lrf") {
     LrfOptions o;
@@ -177,19 +219,21 @@ void run(const TrainArgs& a) {
     if (!a.shard.empty()) o.shard = parse_shard(a.shard);
     o.validate();
     LrfSummary s;
-    auto m = train_lrf(TrainingFrames(a.data, fo), o, &s);
+    const TrainingFrames frames(a.data, fo);
+    const TrainingFootprint estimate = admit(frames, lrf_frame_cost(static_cast<int>(part_names(o.parts).size())), a);
+    auto m = train_lrf(frames, o, &s);
     save(*m, m->kind(), o.shard, o.trees, a.out);
     const std::string picture = a.out + ".ltm.png";
     write_latent_tree_png(picture, m->latent_tree(), m->geodesic_distances(), o.parts,
                           std::string("LTM (") + lrf_topology_name(o.topology) + "), geodesic distance matrix (eq. 6.2)");
     if (!a.quiet)
       std::printf("trained latent regression forest: %d trees, %llu nodes (%llu divisions, %llu leaves), %d stages, "
-                  "%s topology, from %zu frames%s; read %s, grown %s on %d threads\nwrote %s (latent tree)\n",
+                  "%s topology, from %zu frames%s; read %s, grown %s on %d threads, %s\nwrote %s (latent tree)\n",
                   o.trees, static_cast<unsigned long long>(s.shape.nodes), static_cast<unsigned long long>(s.shape.forks),
                   static_cast<unsigned long long>(s.shape.leaves), s.stages, lrf_topology_name(o.topology), s.frames,
                   s.skipped ? (" (" + std::to_string(s.skipped) + " without hand pixels skipped)").c_str() : "",
                   format_duration(s.read_seconds).c_str(), format_duration(s.train_seconds).c_str(),
-                  s.threads, picture.c_str());
+                  s.threads, memory_note(estimate).c_str(), picture.c_str());
     model = std::move(m);
   } else if (a.kind == "hsf") {
     if (!a.shard.empty())
@@ -208,19 +252,21 @@ void run(const TrainArgs& a) {
     m->save(a.out);
     if (!a.quiet)
       std::printf("trained hierarchical sampling forests: 12 nodes x %d trees, %llu nodes, %llu leaves, max depth %u, from "
-                  "%zu frames%s (%llu samples); read %s, grown %s on %d threads\n",
+                  "%zu frames%s (%llu samples); read %s, grown %s on %d threads, %s\n",
                   s.trees, static_cast<unsigned long long>(s.nodes), static_cast<unsigned long long>(s.leaves),
                   s.max_depth, s.frames,
                   s.skipped ? (" (" + std::to_string(s.skipped) + " without hand pixels skipped)").c_str() : "",
                   static_cast<unsigned long long>(s.samples), format_duration(s.read_seconds).c_str(),
-                  format_duration(s.train_seconds).c_str(), s.threads);
+                  format_duration(s.train_seconds).c_str(), s.threads, memory_note(std::nullopt).c_str());
     model = std::move(m);
   } else if (a.kind == "mean-pose") {
     if (!a.shard.empty()) throw Error("--shard applies to forests (holistic, patch, lrf, segmentation), not mean-pose");
     MeanPoseSummary s;
     auto m = train_mean_pose(TrainingFrames(a.data, fo), &s);
     m->save(a.out);
-    if (!a.quiet) std::printf("mean pose of %zu frames (%s)\n", s.frames, format_duration(s.seconds).c_str());
+    if (!a.quiet)
+      std::printf("mean pose of %zu frames (%s), %s\n", s.frames, format_duration(s.seconds).c_str(),
+                  memory_note(std::nullopt).c_str());
     model = std::move(m);
   } else {
     throw Error("--kind " + a.kind + ": expected holistic, patch, lrf, hsf, segmentation or mean-pose");
@@ -324,6 +370,15 @@ const Verb train_verb("train", [](CLI::App& app) {
                   "K/N (K 0-based): grow only trees [floor(T K / N), floor(T (K + 1) / N)) and write them as a model "
                   "shard; handforge model merge joins the N shards into the file one run writes, byte for byte "
                   "(docs/distributed.md)");
+  cmd->add_option("--augment-inplane", a->augment_deg,
+                  "holistic / patch / lrf: with --augment-copies K, follow every training frame with K copies rotated "
+                  "about the camera's optical axis by angles uniform in [-DEG, DEG] (the thesis' ICVL protocol; the "
+                  "joints rotate with the image), drawn from (--seed, frame, copy) (default 0: off)");
+  cmd->add_option("--augment-copies", a->augment_copies,
+                  "holistic / patch / lrf: rotated copies per training frame for --augment-inplane, 0..64 (default 0)");
+  cmd->add_option("--max-memory", a->max_memory,
+                  "Refuse, before reading any image, a run whose estimated memory exceeds this size (8G, 512M; default: "
+                  "the machine's available memory, MemAvailable); the message names the --frames (or --pixels) that fits");
   cmd->add_option("--out", a->out, "Model file to write (atomically)")->required();
   cmd->add_option("--validate", a->validate,
                   "Held-out dataset (same --depth): print the mean and mean-max joint error (pose kinds) or the pixel accuracy "

@@ -1,7 +1,6 @@
 #include "estimator/baselines/holistic_forest.h"
 
 #include <chrono>
-#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -86,35 +85,33 @@ std::unique_ptr<HolisticForest> train_holistic(const TrainingFrames& frames, con
   const auto start = std::chrono::steady_clock::now();
   const render::CameraIntrinsics& camera = frames.camera();
 
-  struct PerFrame {
+  // One sample per image at the centroid (§6.3.1); targets: the 21 joints, offsets from x0.
+  struct Kept {
     DepthCrop crop;
     HandCentroid centroid;
     std::array<Eigen::Vector3d, render::kJointCount> joints;
   };
-  std::vector<std::optional<PerFrame>> slots(frames.size());
-  for_each_segmented_hand(frames, options.forest.threads,
-                          [&](size_t i, const LoadedFrame& f, const cv::Mat1f& hand, const HandCentroid& c) {
-                            slots[i] = PerFrame{DepthCrop::from_depth(hand), c, f.joints_xyz()};
-                          });
-  const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  // One sample per image at the centroid (§6.3.1); targets: the 21 joints, offsets from x0.
   TrainingSet data;
   data.target_points = render::kJointCount;
+  data.reserve(frames.size(), frames.size());
   JointOffsets mean;
   mean.fill(Eigen::Vector3d::Zero());
-  for (auto& s : slots) {
-    if (!s) continue;
-    const uint32_t image = static_cast<uint32_t>(data.images.size());
-    data.images.push_back(std::move(s->crop));
-    data.samples.push_back({image, feature_point(s->centroid.u, s->centroid.v, s->centroid.xyz_m.z(), camera)});
-    for (int k = 0; k < render::kJointCount; ++k) {
-      for (int d = 0; d < 3; ++d) data.image_points.push_back(static_cast<float>(s->joints[k][d]));
-      mean[k] += s->joints[k] - s->centroid.xyz_m;
-    }
-    for (int d = 0; d < 3; ++d) data.sample_xyz.push_back(static_cast<float>(s->centroid.xyz_m[d]));
-    s.reset();
-  }
+  stream_segmented_hands<Kept>(
+      frames, options.forest.threads,
+      [](const LoadedFrame& f, const cv::Mat1f& hand, const HandCentroid& c) {
+        return Kept{DepthCrop::from_depth(hand), c, f.joints_xyz()};
+      },
+      [&](Kept&& s) {
+        const uint32_t image = static_cast<uint32_t>(data.images.size());
+        data.images.push_back(std::move(s.crop));
+        data.samples.push_back({image, feature_point(s.centroid.u, s.centroid.v, s.centroid.xyz_m.z(), camera)});
+        for (int k = 0; k < render::kJointCount; ++k) {
+          for (int d = 0; d < 3; ++d) data.image_points.push_back(static_cast<float>(s.joints[k][d]));
+          mean[k] += s.joints[k] - s.centroid.xyz_m;
+        }
+        for (int d = 0; d < 3; ++d) data.sample_xyz.push_back(static_cast<float>(s.centroid.xyz_m[d]));
+      });
+  const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (data.samples.empty()) throw Error(frames.dir() + ": no frame has hand pixels (labels 1..16) to train from");
   for (auto& m : mean) m /= static_cast<double>(data.samples.size());
 

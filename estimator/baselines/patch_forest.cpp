@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -17,7 +16,7 @@
 #include "estimator/model_file/forest_codec.h"
 #include "estimator/model_file/model_file.h"
 #include "estimator/training/segmented_hands.h"
-#include "generator/frame_seed.h"
+#include "generator/sampling/random.h"
 
 namespace handforge::estimator {
 
@@ -130,48 +129,46 @@ std::unique_ptr<PatchForest> train_patch(const TrainingFrames& frames, const Pat
     float z;
     uint8_t part;
   };
-  struct PerFrame {
+  struct Kept {
     DepthCrop crop;
     std::vector<Pixel> pixels;
     HandCentroid centroid;
     std::array<Eigen::Vector3d, render::kJointCount> joints;
   };
-  std::vector<std::optional<PerFrame>> slots(frames.size());
-  for_each_segmented_hand(frames, options.forest.threads,
-                          [&](size_t i, const LoadedFrame& f, const cv::Mat1f& hand, const HandCentroid& c) {
-      // Pixels: a uniform sample (Algorithm R) of the frame's hand pixels, seeded by (seed, frame).
-      generator::Rng rng(generator::frame_seed(options.forest.seed, f.record->index, 5));
-      Reservoir<Pixel> pick(options.pixels_per_frame, rng);
-      for (int v = 0; v < hand.rows; ++v)
-        for (int u = 0; u < hand.cols; ++u)
-          if (hand(v, u) > 0) pick.add({u, v, hand(v, u), f.labels(v, u)});
-      slots[i] = PerFrame{DepthCrop::from_depth(hand), std::move(pick.items()), c, f.joints_xyz()};
-  });
-  const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
   TrainingSet data;
   data.label_count = kHandParts;
   data.target_points = render::kJointCount;
+  data.reserve(frames.size(), frames.size() * static_cast<size_t>(options.pixels_per_frame));
   JointOffsets mean;
   mean.fill(Eigen::Vector3d::Zero());
   size_t used = 0;
-  for (auto& s : slots) {
-    if (!s) continue;
-    ++used;
-    const uint32_t image = static_cast<uint32_t>(data.images.size());
-    data.images.push_back(std::move(s->crop));
-    for (int k = 0; k < render::kJointCount; ++k) {
-      for (int d = 0; d < 3; ++d) data.image_points.push_back(static_cast<float>(s->joints[k][d]));
-      mean[k] += s->joints[k] - s->centroid.xyz_m;
-    }
-    for (const Pixel& p : s->pixels) {
-      data.samples.push_back({image, feature_point(p.u, p.v, p.z, camera)});
-      data.labels.push_back(static_cast<uint16_t>(p.part - 1));
-      const Eigen::Vector3d x = camera.unproject(p.u, p.v, p.z);
-      for (int d = 0; d < 3; ++d) data.sample_xyz.push_back(static_cast<float>(x[d]));
-    }
-    s.reset();
-  }
+  stream_segmented_hands<Kept>(
+      frames, options.forest.threads,
+      [&](const LoadedFrame& f, const cv::Mat1f& hand, const HandCentroid& c) {
+        // Pixels: a uniform sample (Algorithm R) of the frame's hand pixels, seeded by (seed, frame, copy).
+        generator::Rng rng(f.seed(options.forest.seed, 5));
+        Reservoir<Pixel> pick(options.pixels_per_frame, rng);
+        for (int v = 0; v < hand.rows; ++v)
+          for (int u = 0; u < hand.cols; ++u)
+            if (hand(v, u) > 0) pick.add({u, v, hand(v, u), f.labels(v, u)});
+        return Kept{DepthCrop::from_depth(hand), std::move(pick.items()), c, f.joints_xyz()};
+      },
+      [&](Kept&& s) {
+        ++used;
+        const uint32_t image = static_cast<uint32_t>(data.images.size());
+        data.images.push_back(std::move(s.crop));
+        for (int k = 0; k < render::kJointCount; ++k) {
+          for (int d = 0; d < 3; ++d) data.image_points.push_back(static_cast<float>(s.joints[k][d]));
+          mean[k] += s.joints[k] - s.centroid.xyz_m;
+        }
+        for (const Pixel& p : s.pixels) {
+          data.samples.push_back({image, feature_point(p.u, p.v, p.z, camera)});
+          data.labels.push_back(static_cast<uint16_t>(p.part - 1));
+          const Eigen::Vector3d x = camera.unproject(p.u, p.v, p.z);
+          for (int d = 0; d < 3; ++d) data.sample_xyz.push_back(static_cast<float>(x[d]));
+        }
+      });
+  const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (used == 0) throw Error(frames.dir() + ": no frame has hand pixels (labels 1..16) to train from");
   for (auto& m : mean) m /= static_cast<double>(used);
 

@@ -2,34 +2,49 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "core/error.h"
 
 namespace handforge::estimator {
 
 DepthCrop DepthCrop::from_depth(const cv::Mat1f& depth_m) {
-  int u_min = depth_m.cols, u_max = -1, v_min = depth_m.rows, v_max = -1;
+  if (depth_m.cols > 32767) throw Error("depth image " + std::to_string(depth_m.cols) + " px wide, a crop holds at most 32767");
+  DepthCrop c;
+  std::vector<Row> rows(static_cast<size_t>(depth_m.rows));
+  int v_min = depth_m.rows, v_max = -1;
   for (int v = 0; v < depth_m.rows; ++v) {
     const float* row = depth_m[v];
+    int first = depth_m.cols, last = -1;
     for (int u = 0; u < depth_m.cols; ++u)
       if (row[u] > 0.0f) {
-        u_min = std::min(u_min, u);
-        u_max = std::max(u_max, u);
-        v_min = std::min(v_min, v);
-        v_max = std::max(v_max, v);
+        first = std::min(first, u);
+        last = u;
       }
+    if (last < 0) continue;
+    v_min = std::min(v_min, v);
+    v_max = v;
+    rows[static_cast<size_t>(v)].u0 = static_cast<int16_t>(first);
+    rows[static_cast<size_t>(v)].width = static_cast<uint16_t>(last - first + 1);
   }
-  DepthCrop c;
-  if (u_max < 0) return c;
-  c.u0_ = u_min;
+  if (v_max < 0) return c;
   c.v0_ = v_min;
-  c.width_ = u_max - u_min + 1;
-  c.height_ = v_max - v_min + 1;
-  c.mm_.resize(static_cast<size_t>(c.width_) * c.height_);
-  for (int y = 0; y < c.height_; ++y)
-    for (int x = 0; x < c.width_; ++x) {
-      const float z = depth_m(v_min + y, u_min + x);
-      c.mm_[static_cast<size_t>(y) * c.width_ + x] =
+  c.rows_.assign(rows.begin() + v_min, rows.begin() + v_max + 1);
+  size_t total = 0;
+  for (Row& r : c.rows_) {
+    r.offset = static_cast<uint32_t>(total);
+    total += r.width;
+  }
+  c.mm_.resize(total);
+  for (size_t y = 0; y < c.rows_.size(); ++y) {
+    const Row& r = c.rows_[y];
+    const float* row = depth_m[v_min + static_cast<int>(y)];
+    for (int x = 0; x < r.width; ++x) {
+      const float z = row[r.u0 + x];
+      c.mm_[r.offset + static_cast<uint32_t>(x)] =
           z > 0.0f ? static_cast<uint16_t>(std::clamp(std::lround(z * 1000.0f), 1L, 65535L)) : 0;
     }
+  }
   return c;
 }
 

@@ -4,9 +4,11 @@
 // feature never sees "no value" and a probe beyond the hand looks like far background (Shotton et
 // al. 2011). Two views with the same probe semantics:
 //   DepthMatView  — a whole cv::Mat1f frame (test time),
-//   DepthCrop     — the bounding box of a frame's non-missing pixels in millimetres (training: a
-//                   segmented 320x240 hand is ~100x100 px, so 20K frames fit in memory; a probe
-//                   outside the box reads the same constant it would read in the full frame).
+//   DepthCrop     — a frame's non-missing pixels in millimetres, row by row from a row's first to
+//                   its last such pixel (training: a segmented 320x240 hand spans ~100 rows and
+//                   fills about half of its bounding box, so 320K frames fit in memory,
+//                   docs/reproduction/scaling.md; a probe outside the spans reads the same constant
+//                   it would read in the full frame).
 // Both return identical values for the same frame: crop depth is the PNG's millimetres, and
 // DepthMatView frames read from that PNG hold exactly mm / 1000 as float.
 #include <cstdint>
@@ -38,24 +40,30 @@ class DepthMatView {
 class DepthCrop {
  public:
   DepthCrop() = default;
-  // The bounding box of depth_m's non-missing pixels, stored as rounded millimetres (depth_m is
-  // expected to hold whole millimetres, as read from a 16-bit PNG). An empty frame gives an empty crop.
+  // The non-missing pixels of depth_m, stored as rounded millimetres (depth_m is expected to hold
+  // whole millimetres, as read from a 16-bit PNG). An empty frame gives an empty crop.
   static DepthCrop from_depth(const cv::Mat1f& depth_m);
 
   float at(int u, int v) const {
-    const int x = u - u0_, y = v - v0_;
-    if (x < 0 || y < 0 || x >= width_ || y >= height_) return kBackgroundDepthM;
-    const uint16_t mm = mm_[static_cast<size_t>(y) * width_ + x];
+    const int y = v - v0_;
+    if (y < 0 || y >= static_cast<int>(rows_.size())) return kBackgroundDepthM;
+    const Row& row = rows_[static_cast<size_t>(y)];
+    const int x = u - row.u0;
+    if (x < 0 || x >= row.width) return kBackgroundDepthM;
+    const uint16_t mm = mm_[row.offset + static_cast<uint32_t>(x)];
     return mm ? static_cast<float>(mm) * 0.001f : kBackgroundDepthM;
   }
-  int u0() const { return u0_; }
-  int v0() const { return v0_; }
-  int width() const { return width_; }
-  int height() const { return height_; }
-  size_t bytes() const { return mm_.size() * sizeof(uint16_t); }
+  // Heap bytes held: the spans' millimetres and the rows' table.
+  size_t bytes() const { return mm_.size() * sizeof(uint16_t) + rows_.size() * sizeof(Row); }
 
  private:
-  int u0_ = 0, v0_ = 0, width_ = 0, height_ = 0;
+  struct Row {
+    uint32_t offset = 0;  // first millimetre of the row's span in mm_
+    int16_t u0 = 0;       // column of its first pixel
+    uint16_t width = 0;   // 0: no pixel in the row
+  };
+  int v0_ = 0;
+  std::vector<Row> rows_;  // rows v0_ .. v0_ + rows_.size() - 1
   std::vector<uint16_t> mm_;
 };
 

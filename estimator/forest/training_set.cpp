@@ -6,6 +6,16 @@
 
 namespace handforge::estimator {
 
+void TrainingSet::reserve(size_t image_count, size_t sample_count) {
+  images.reserve(image_count);
+  samples.reserve(sample_count);
+  if (label_count > 0) labels.reserve(sample_count);
+  if (target_points > 0) {
+    image_points.reserve(image_count * static_cast<size_t>(target_dims()));
+    sample_xyz.reserve(3 * sample_count);
+  }
+}
+
 void TrainingSet::validate() const {
   const size_t n = samples.size();
   if (n == 0) throw Error("training set: no samples");

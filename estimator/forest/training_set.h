@@ -56,6 +56,10 @@ struct TrainingSet {
     return feature_response(images[t.image], f, t.point);
   }
 
+  // Capacity for `images` images and `samples` samples (labels when label_count > 0, targets when
+  // target_points > 0), so that a large set is filled without the copies of vector growth.
+  void reserve(size_t images, size_t samples);
+
   // Throws Error naming the field when sizes disagree or a label / image index is out of range.
   void validate() const;
 };

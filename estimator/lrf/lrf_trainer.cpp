@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <chrono>
 #include <numeric>
-#include <optional>
 
 #include <nlohmann/json.hpp>
 #include <tbb/blocked_range.h>
@@ -28,7 +27,7 @@ namespace handforge::estimator {
 
 namespace {
 
-// What training keeps of a frame.
+// What training keeps of a frame while it streams by: the distances only until they are summed.
 struct LrfFrame {
   DepthCrop crop;
   HandCentroid centroid;
@@ -274,31 +273,41 @@ std::unique_ptr<LatentRegressionForest> train_lrf(const TrainingFrames& frames, 
   for (auto& n : part_names(o.parts)) names.push_back(n);
   const int observable = static_cast<int>(names.size());
 
-  std::vector<std::optional<LrfFrame>> slots(frames.size());
+  // Eq. 6.2, summed in frame order as the frames stream by; the crops and the observable vertices
+  // are kept (flat, `observable` per frame) until the LTM says which vertices the trees regress.
   const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
-  for_each_segmented_hand(frames, threads, [&](size_t i, const LoadedFrame& f, const cv::Mat1f& hand, const HandCentroid& c) {
-    LrfFrame lf{DepthCrop::from_depth(hand), c, {c.xyz_m}, {}, {}};
-    CanonicalXyz joints;
-    std::copy(f.joints_xyz().begin(), f.joints_xyz().end(), joints.begin());
-    for (const auto& p : parts_from_joints(o.parts, joints)) lf.observable.push_back(p);
-    std::vector<Eigen::Vector3d> points = lf.observable;  // the centroid, then the topology points
-    if (o.topology_points_used() == LrfTopologyPoints::kPhalanges) {
-      const std::vector<Eigen::Vector3d> centres = phalanx_centres(joints);
-      std::copy(centres.begin(), centres.end(), points.begin() + 1);
-    }
-    lf.geodesic = frame_vertex_distances(hand, camera, points, VertexDistance::kGeodesic);
-    lf.euclidean = frame_vertex_distances(hand, camera, points, VertexDistance::kEuclidean);
-    slots[i] = std::move(lf);
-  });
+  VertexDistanceAverage geodesic(observable), euclidean(observable);
+  TrainingSet data;
+  std::vector<float> centroid_z;
+  std::vector<Eigen::Vector3d> observed;
+  data.images.reserve(frames.size());
+  centroid_z.reserve(frames.size());
+  observed.reserve(frames.size() * static_cast<size_t>(observable));
+  stream_segmented_hands<LrfFrame>(
+      frames, threads,
+      [&](const LoadedFrame& f, const cv::Mat1f& hand, const HandCentroid& c) {
+        LrfFrame lf{DepthCrop::from_depth(hand), c, {c.xyz_m}, {}, {}};
+        CanonicalXyz joints;
+        std::copy(f.joints_xyz().begin(), f.joints_xyz().end(), joints.begin());
+        for (const auto& p : parts_from_joints(o.parts, joints)) lf.observable.push_back(p);
+        std::vector<Eigen::Vector3d> points = lf.observable;  // the centroid, then the topology points
+        if (o.topology_points_used() == LrfTopologyPoints::kPhalanges) {
+          const std::vector<Eigen::Vector3d> centres = phalanx_centres(joints);
+          std::copy(centres.begin(), centres.end(), points.begin() + 1);
+        }
+        lf.geodesic = frame_vertex_distances(hand, camera, points, VertexDistance::kGeodesic);
+        lf.euclidean = frame_vertex_distances(hand, camera, points, VertexDistance::kEuclidean);
+        return lf;
+      },
+      [&](LrfFrame&& s) {
+        geodesic.add(s.geodesic, s.euclidean);
+        euclidean.add(s.euclidean, s.euclidean);
+        data.images.push_back(std::move(s.crop));
+        centroid_z.push_back(static_cast<float>(s.centroid.xyz_m.z()));
+        observed.insert(observed.end(), s.observable.begin(), s.observable.end());
+      });
   const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // Eq. 6.2, summed in frame order.
-  VertexDistanceAverage geodesic(observable), euclidean(observable);
-  for (const auto& s : slots)
-    if (s) {
-      geodesic.add(s->geodesic, s->euclidean);
-      euclidean.add(s->euclidean, s->euclidean);
-    }
   if (geodesic.frames() == 0) throw Error(frames.dir() + ": no frame has hand pixels (labels 1..16) to train from");
   const Eigen::MatrixXd geodesic_mean = geodesic.mean();
   LatentTree ltm;
@@ -311,17 +320,14 @@ std::unique_ptr<LatentRegressionForest> train_lrf(const TrainingFrames& frames, 
   }
 
   // One sample per frame and stage; every LTM vertex's true position per frame.
-  TrainingSet data;
   data.target_points = ltm.vertex_count();
-  std::vector<float> centroid_z;
-  for (auto& s : slots) {
-    if (!s) continue;
-    data.images.push_back(std::move(s->crop));
-    for (const auto& x : vertex_positions(ltm, s->observable))
+  data.image_points.reserve(data.images.size() * static_cast<size_t>(data.target_dims()));
+  for (size_t i = 0; i < data.images.size(); ++i) {
+    const auto first = observed.begin() + static_cast<std::ptrdiff_t>(i * observable);
+    for (const auto& x : vertex_positions(ltm, std::vector<Eigen::Vector3d>(first, first + observable)))
       for (int k = 0; k < 3; ++k) data.image_points.push_back(static_cast<float>(x[k]));
-    centroid_z.push_back(static_cast<float>(s->centroid.xyz_m.z()));
-    s.reset();
   }
+  observed = {};
   const size_t n = data.images.size();
   const size_t per_tree = o.frames_per_tree == 0 || o.frames_per_tree >= n ? n : o.frames_per_tree;
 

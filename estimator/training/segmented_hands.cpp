@@ -1,11 +1,14 @@
 #include "estimator/training/segmented_hands.h"
 
-#include <tbb/info.h>
-#include <tbb/task_arena.h>
-
 #include "estimator/training/label_segmentation.h"
 
 namespace handforge::estimator {
+
+std::optional<HandCentroid> segmented_hand(const LoadedFrame& frame, const render::CameraIntrinsics& camera,
+                                           cv::Mat1f& hand) {
+  hand = segment_by_labels(frame.depth_m, frame.labels);
+  return hand_centroid(hand, camera);
+}
 
 void for_each_segmented_hand(
     const TrainingFrames& frames, int threads,
@@ -13,9 +16,8 @@ void for_each_segmented_hand(
   tbb::task_arena arena(threads > 0 ? threads : tbb::info::default_concurrency());
   arena.execute([&] {
     frames.for_each([&](size_t i, const LoadedFrame& f) {
-      const cv::Mat1f hand = segment_by_labels(f.depth_m, f.labels);
-      const auto c = hand_centroid(hand, frames.camera());
-      if (c) fn(i, f, hand, *c);
+      cv::Mat1f hand;
+      if (const auto c = segmented_hand(f, frames.camera(), hand)) fn(i, f, hand, *c);
     });
   });
 }

@@ -1,11 +1,16 @@
 #include "estimator/training/training_frames.h"
 
+#include <algorithm>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "core/error.h"
+#include "core/number_text.h"
 #include "core/progress.h"
+#include "estimator/training/inplane_rotation.h"
 #include "generator/dataset/dataset_reader.h"
+#include "generator/sampling/random.h"
 #include "render/image/image_io.h"
 
 namespace handforge::estimator {
@@ -17,6 +22,19 @@ DepthSource parse_depth_source(const std::string& name) {
 }
 
 const char* depth_source_name(DepthSource s) { return s == DepthSource::kClean ? "clean" : "noisy"; }
+
+void TrainingFrameOptions::validate() const {
+  if (augment.copies < 0 || augment.copies > 64)
+    throw Error("--augment-copies " + std::to_string(augment.copies) + ", expected 0..64");
+  if (!(augment.max_deg >= 0 && augment.max_deg <= 180))
+    throw Error("--augment-inplane " + number_text(augment.max_deg) + " degrees, expected 0..180");
+  if (augment.copies > 0 && augment.max_deg == 0)
+    throw Error("--augment-copies " + std::to_string(augment.copies) + " without --augment-inplane DEG > 0: the copies would equal their frames");
+}
+
+uint64_t LoadedFrame::seed(uint64_t run_seed, uint64_t stream) const {
+  return generator::stream_seed(run_seed, record->index, stream, copy);
+}
 
 TrainingFrames::TrainingFrames(std::string dir, const TrainingFrameOptions& options)
     : dir_(std::move(dir)), options_(options) {
@@ -39,26 +57,43 @@ TrainingFrames::TrainingFrames(std::string dir, const TrainingFrameOptions& opti
   if (records_.empty()) throw Error(reader.frames_path() + ": no frames");
 }
 
+LoadedFrame TrainingFrames::load(size_t position) const {
+  const size_t per_record = 1 + static_cast<size_t>(options_.augment.copies);
+  const auto& r = records_[position / per_record];
+  LoadedFrame f;
+  f.record = &r;
+  f.copy = position % per_record;
+  const std::string depth_file = dir_ + "/" + (options_.depth == DepthSource::kNoisy ? *r.files.depth_noisy : r.files.depth);
+  f.depth_m = render::read_depth_png(depth_file);
+  f.labels = render::read_label_png(dir_ + "/" + *r.files.label);
+  if (f.depth_m.cols != camera_.width || f.depth_m.rows != camera_.height || f.labels.size() != f.depth_m.size())
+    throw Error(depth_file + ": " + std::to_string(f.depth_m.cols) + "x" + std::to_string(f.depth_m.rows) +
+                " depth / " + std::to_string(f.labels.cols) + "x" + std::to_string(f.labels.rows) +
+                " labels, the dataset's camera is " + std::to_string(camera_.width) + "x" +
+                std::to_string(camera_.height));
+  f.joints = r.joints->xyz_m;
+  if (f.copy > 0) rotate_inplane(f, inplane_angle_deg(options_.augment, r.index, f.copy), camera_);
+  return f;
+}
+
 void TrainingFrames::for_each(const std::function<void(size_t, const LoadedFrame&)>& fn) const {
-  Progress progress("read " + dir_, records_.size(), 0, options_.progress);
-  const auto path = [&](const std::string& relative) { return dir_ + "/" + relative; };
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, records_.size(), 8), [&](const tbb::blocked_range<size_t>& range) {
-    for (size_t i = range.begin(); i != range.end(); ++i) {
-      const auto& r = records_[i];
-      LoadedFrame f;
-      f.record = &r;
-      const std::string depth_file = path(options_.depth == DepthSource::kNoisy ? *r.files.depth_noisy : r.files.depth);
-      f.depth_m = render::read_depth_png(depth_file);
-      f.labels = render::read_label_png(path(*r.files.label));
-      if (f.depth_m.cols != camera_.width || f.depth_m.rows != camera_.height || f.labels.size() != f.depth_m.size())
-        throw Error(depth_file + ": " + std::to_string(f.depth_m.cols) + "x" + std::to_string(f.depth_m.rows) +
-                    " depth / " + std::to_string(f.labels.cols) + "x" + std::to_string(f.labels.rows) +
-                    " labels, the dataset's camera is " + std::to_string(camera_.width) + "x" +
-                    std::to_string(camera_.height));
-      fn(i, f);
-      progress.add();
-    }
-  });
+  for_each_block(size(), fn, [](size_t, size_t) {});
+}
+
+void TrainingFrames::for_each_block(size_t block, const std::function<void(size_t, const LoadedFrame&)>& fn,
+                                    const std::function<void(size_t, size_t)>& block_done) const {
+  Progress progress("read " + dir_, size(), 0, options_.progress);
+  block = std::max<size_t>(block, 1);
+  for (size_t begin = 0; begin < size(); begin += block) {
+    const size_t end = std::min(size(), begin + block);
+    tbb::parallel_for(tbb::blocked_range<size_t>(begin, end, 8), [&](const tbb::blocked_range<size_t>& range) {
+      for (size_t i = range.begin(); i != range.end(); ++i) {
+        fn(i, load(i));
+        progress.add();
+      }
+    });
+    block_done(begin, end);
+  }
   progress.finish();
 }
 

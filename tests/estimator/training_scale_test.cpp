@@ -1,0 +1,182 @@
+// Training at corpus scale (docs/reproduction/scaling.md): in-plane augmentation rotates image and
+// joints together and is deterministic in (seed, frame, copy) at any thread count; the memory
+// estimate grows with the frames and `train` refuses a run over --max-memory before reading it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "core/memory.h"
+#include "estimator/baselines/holistic_forest.h"
+#include "estimator/baselines/patch_forest.h"
+#include "estimator/forest/depth_image.h"
+#include "estimator/training/inplane_rotation.h"
+#include "estimator/training/memory_estimate.h"
+#include "estimator/training/segmented_hands.h"
+#include "tests/estimator/corpus_fixture.h"
+#include "tests/support/cli.h"
+
+namespace handforge::estimator {
+namespace {
+
+using handforge::testing::run_cli;
+using handforge::testing::TempDir;
+
+TrainingFrames augmented(size_t frames, int copies, double deg, uint64_t seed) {
+  TrainingFrameOptions o;
+  o.max_frames = frames;
+  o.augment = {deg, copies, seed};
+  return TrainingFrames(testing::tiny_corpus(), o);
+}
+
+TEST(InplaneAugmentation, AnglesDependOnSeedFrameAndCopyOnly) {
+  const InplaneAugmentation a{30, 2, 7};
+  EXPECT_EQ(inplane_angle_deg(a, 5, 1), inplane_angle_deg(a, 5, 1));
+  EXPECT_NE(inplane_angle_deg(a, 5, 1), inplane_angle_deg(a, 5, 2));
+  EXPECT_NE(inplane_angle_deg(a, 5, 1), inplane_angle_deg(a, 6, 1));
+  EXPECT_NE(inplane_angle_deg(a, 5, 1), inplane_angle_deg({30, 2, 8}, 5, 1));
+  for (uint64_t i = 0; i < 200; ++i) EXPECT_LE(std::abs(inplane_angle_deg(a, i, 1)), 30.0);
+}
+
+// A copy's joints are the recorded joints turned by its angle about the optical axis, and its
+// image turned the same way: the hand's centroid (from the rotated pixels) is the rotated centroid.
+TEST(InplaneAugmentation, CopyJointsAreTheRotatedJointsAndMatchTheRotatedImage) {
+  const TrainingFrames frames = augmented(6, 2, 40, 3);
+  ASSERT_EQ(frames.size(), 18u);
+  int checked = 0;
+  for (size_t r = 0; r < 6; ++r) {
+    const LoadedFrame original = frames.load(3 * r);
+    cv::Mat1f hand;
+    const auto c0 = segmented_hand(original, frames.camera(), hand);
+    ASSERT_EQ(original.copy, 0u);
+    EXPECT_EQ(original.joints, original.record->joints->xyz_m);
+    for (uint64_t copy = 1; copy <= 2; ++copy) {
+      const LoadedFrame f = frames.load(3 * r + copy);
+      ASSERT_EQ(f.copy, copy);
+      ASSERT_EQ(f.record, original.record);
+      const double a = inplane_angle_deg(frames.augmentation(), f.record->index, copy) * std::numbers::pi / 180;
+      const Eigen::Matrix3d rz = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      for (int k = 0; k < render::kJointCount; ++k)
+        EXPECT_LT((f.joints[k] - rz * original.joints[k]).norm(), 1e-12) << "joint " << k;
+      const auto c = segmented_hand(f, frames.camera(), hand);
+      if (!c0 || !c) continue;
+      // Nearest-neighbour resampling moves pixels by under a pixel (~1.5 mm at 0.4 m).
+      EXPECT_LT((c->xyz_m - rz * c0->xyz_m).norm(), 0.004) << "frame " << r << " copy " << copy << " angle " << a;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 8);
+}
+
+TEST(InplaneAugmentation, SameModelBytesAtOneAndTwoThreads) {
+  const TrainingFrames frames = augmented(40, 1, 45, 9);
+  std::vector<uint8_t> holistic[2], patch[2];
+  for (int t = 0; t < 2; ++t) {
+    HolisticOptions h;
+    h.forest.trees = 2;
+    h.forest.tree.max_depth = 6;
+    h.forest.tree.search.candidate_features = 30;
+    h.forest.seed = 9;
+    h.forest.threads = t + 1;
+    holistic[t] = train_holistic(frames, h)->encode();
+    PatchOptions p;
+    p.forest.trees = 2;
+    p.forest.tree.max_depth = 6;
+    p.forest.tree.search.candidate_features = 20;
+    p.pixels_per_frame = 20;
+    p.forest.seed = 9;
+    p.forest.threads = t + 1;
+    patch[t] = train_patch(frames, p)->encode();
+  }
+  EXPECT_EQ(holistic[0], holistic[1]);
+  EXPECT_EQ(patch[0], patch[1]);
+  // The copies are trained on: without them the model differs.
+  HolisticOptions h;
+  h.forest.trees = 2;
+  h.forest.tree.max_depth = 6;
+  h.forest.tree.search.candidate_features = 30;
+  h.forest.seed = 9;
+  EXPECT_NE(train_holistic(augmented(40, 0, 0, 9), h)->encode(), holistic[0]);
+}
+
+// The crop keeps a row's span of pixels only: every probe, inside the hand, in a gap between its
+// fingers or outside the frame, reads what the whole frame reads.
+TEST(TrainingMemory, CropReadsWhatTheFrameReads) {
+  const TrainingFrames frames = augmented(8, 0, 0, 0);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const LoadedFrame f = frames.load(i);
+    cv::Mat1f hand;
+    if (!segmented_hand(f, frames.camera(), hand)) continue;
+    const DepthCrop crop = DepthCrop::from_depth(hand);
+    const DepthMatView whole(hand);
+    EXPECT_LT(crop.bytes(), static_cast<size_t>(cv::countNonZero(hand)) * 4) << "frame " << i;
+    for (int v = -3; v < hand.rows + 3; ++v)
+      for (int u = -3; u < hand.cols + 3; ++u) ASSERT_EQ(crop.at(u, v), whole.at(u, v)) << u << ", " << v;
+  }
+}
+
+TEST(TrainingMemory, EstimateGrowsWithFramesCopiesAndPixels) {
+  const TrainingFootprint small = training_footprint(augmented(20, 0, 0, 0), holistic_frame_cost());
+  const TrainingFootprint large = training_footprint(augmented(160, 0, 0, 0), holistic_frame_cost());
+  EXPECT_GT(small.crop_bytes, 1000);  // a segmented 320x240 hand is tens of KB
+  EXPECT_GT(large.bytes(), small.bytes());
+  EXPECT_EQ(large.frames, 160u);
+  EXPECT_EQ(training_footprint(augmented(20, 3, 30, 0), holistic_frame_cost()).frames, 80u);
+  const TrainingFootprint patch = training_footprint(augmented(20, 0, 0, 0), patch_frame_cost(100, 3));
+  EXPECT_GT(training_footprint(augmented(20, 0, 0, 0), patch_frame_cost(200, 3)).bytes_per_frame(),
+            patch.bytes_per_frame());
+  EXPECT_EQ(patch.samples_within(patch.bytes() + 1000), 100u);
+  EXPECT_GE(large.frames_within(large.bytes()), 159u);
+  EXPECT_LE(large.frames_within(large.bytes()), 161u);
+  EXPECT_EQ(large.frames_within(static_cast<uint64_t>(large.fixed_bytes / 2)), 0u);
+}
+
+TEST(TrainingMemory, TrainRefusesARunOverMaxMemoryBeforeReadingIt) {
+  const std::string data = testing::tiny_corpus();
+  TempDir tmp;
+  // A limit with room for 100 of the 160 frames: refused, the message names that bound.
+  const TrainingFootprint f = training_footprint(augmented(160, 0, 0, 0), holistic_frame_cost());
+  const uint64_t limit = static_cast<uint64_t>(f.fixed_bytes + 100.5 * f.bytes_per_frame());
+  const auto r = run_cli("train --kind holistic --data " + data + " --frames 160 --trees 1 --max-memory " +
+                         std::to_string(limit) + " --out " + (tmp / "h.model"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(r.error_is_one_line()) << r.err;
+  EXPECT_NE(r.err.find("needs about " + memory_text(f.bytes())), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("more than --max-memory " + memory_text(limit)), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bound it with --frames 100"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "h.model"));
+  // Patch: room for all frames at half the pixels; the message names both bounds.
+  const TrainingFootprint p = training_footprint(augmented(200, 0, 0, 0), patch_frame_cost(100, 3));
+  const uint64_t patch_limit = static_cast<uint64_t>(p.fixed_bytes + 200 * (p.frame_bytes + 50.5 * p.sample_bytes));
+  const auto patch = run_cli("train --kind patch --data " + data + " --max-memory " + std::to_string(patch_limit) +
+                             " --out " + (tmp / "p.model"));
+  EXPECT_EQ(patch.exit_code, 1);
+  EXPECT_TRUE(patch.error_is_one_line()) << patch.err;
+  EXPECT_NE(patch.err.find("bound it with --frames "), std::string::npos) << patch.err;
+  EXPECT_NE(patch.err.find(" or --pixels 50"), std::string::npos) << patch.err;
+  const auto bad = run_cli("train --kind lrf --data " + data + " --max-memory 8X --out " + (tmp / "l.model"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("--max-memory '8X'"), std::string::npos) << bad.err;
+  const auto ok = run_cli("train --kind holistic --data " + data + " --frames 40 --trees 1 --depth-max 4 --features 20 "
+                          "--max-memory 1G --out " + (tmp / "h.model"));
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("peak memory "), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find("(estimated "), std::string::npos) << ok.out;
+}
+
+TEST(InplaneAugmentation, BadOptionsAreOneLine) {
+  const std::string data = testing::tiny_corpus();
+  TempDir tmp;
+  for (const std::string args : {"--kind holistic --augment-copies 2", "--kind lrf --augment-inplane 200 --augment-copies 1",
+                                 "--kind hsf --augment-inplane 30 --augment-copies 1", "--kind patch --augment-inplane 30 --augment-copies -1"}) {
+    const auto r = run_cli("train " + args + " --data " + data + " --frames 10 --out " + (tmp / "x.model"));
+    EXPECT_EQ(r.exit_code, 1) << args;
+    EXPECT_TRUE(r.error_is_one_line()) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("augment"), std::string::npos) << args << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(tmp / "x.model")) << args;
+  }
+}
+
+}  // namespace
+}  // namespace handforge::estimator
