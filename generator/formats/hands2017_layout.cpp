@@ -6,6 +6,7 @@
 //                              wrist, the five MCPs, then PIP, DIP, TIP of each finger
 // <name> is the file name below images/. Fields are separated by whitespace (handforge writes a tab).
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
