@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# First measurement of the STR forest (thesis Ch. 5) on a domain-shifted stand-in, written up in
+# docs/reproduction/str.md. Expects a release build (scripts/build.sh release). Everything goes to
+# $OUT (default out/str). What the stand-in is, and what it is not yet:
+#   S (synthetic)  generated ICVL-camera frames of the default mesh, clean depth, no forearm or
+#                  background: what a renderer gives;
+#   R (real)       generated with other seeds, every hand shape varied, the structured-light sensor
+#                  model (dropout, shadows, quantisation; its working range starts at 0.4 m, so both
+#                  sides place the hand at 0.45-0.75 m), a forearm in every frame and a background
+#                  plane in most, then exported to the ICVL layout and imported back as a real
+#                  capture is (depth and joints only: no labels, pose or shape); the joints are used
+#                  for the simulated clicks and for scoring, never for training;
+#   labels         simulated clicks (2 px noise) on every K-th R frame -> annotate fit -> pair.
+# Not yet: the LibHand mesh for R (the generator renders parametric models only), random shapes and
+# clutter, the NYU layout.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+H=${HANDFORGE:-build/release/handforge}
+OUT=${OUT:-out/str}
+S_FRAMES=${S_FRAMES:-2000}
+R_FRAMES=${R_FRAMES:-400}
+TEST_FRAMES=${TEST_FRAMES:-200}
+EVERY=${EVERY:-5}   # label every 5th real frame: 20 %
+THREADS=${THREADS:-2}
+mkdir -p "$OUT"
+
+config() {  # config FILE SEED REAL: the stand-in's generator config
+  local real=$3
+  if [ "$real" = 1 ]; then
+    extra='"noise": "structured-light", "sampling": {"pose": {"sampler": "bending"}, '
+    extra+='"view": {"mode": "grid", "roll_deg": [-30, 30], "pitch_deg": [-45, 45], "yaw_deg": [-60, 60], "inplane_deg": [-45, 45]}, '
+    extra+='"placement": {"distance_m": [0.45, 0.75]}, "shape": {"vary": true, "left_fraction": 0.0}, '
+    extra+='"forearm": {"probability": 1.0}, "background": {"probability": 0.7, "gap_m": [0.1, 0.6]}}'
+  else
+    extra='"noise": "none", "sampling": {"pose": {"sampler": "bending"}, '
+    extra+='"view": {"mode": "grid", "roll_deg": [-30, 30], "pitch_deg": [-45, 45], "yaw_deg": [-60, 60], "inplane_deg": [-45, 45]}, '
+    extra+='"placement": {"distance_m": [0.45, 0.75]}, "shape": {"left_fraction": 0.0}, '
+    extra+='"forearm": {"probability": 0.0}, "background": {"probability": 0.0}}'
+  fi
+  echo "{\"seed\": $2, \"camera\": {\"preset\": \"icvl\"}, \"output\": {\"format\": \"native\"}, $extra}" > "$1"
+}
+
+real_capture() {  # real_capture NAME SEED COUNT: rendered, exported to the ICVL layout, imported back
+  local name=$1
+  [ -f "$OUT/$name/dataset.json" ] && return
+  config "$OUT/$name.json" "$2" 1
+  $H generate --config "$OUT/$name.json" --count "$3" --threads "$THREADS" --out "$OUT/$name-rendered" --quiet
+  $H dataset export "$OUT/$name-rendered" --format icvl --out "$OUT/$name-icvl"
+  $H dataset import "$OUT/$name-icvl" --format icvl --out "$OUT/$name"
+}
+
+[ -f "$OUT/posedb.hfdb" ] || $H posedb build --count 65536 --quiet --out "$OUT/posedb.hfdb"
+if [ ! -f "$OUT/synthetic/dataset.json" ]; then
+  config "$OUT/synthetic.json" 2014 0
+  $H generate --config "$OUT/synthetic.json" --count "$S_FRAMES" --threads "$THREADS" --out "$OUT/synthetic" --quiet
+fi
+real_capture real 7 "$R_FRAMES"
+real_capture real-test 4242 "$TEST_FRAMES"
+
+# A person's labels on every EVERY-th real frame: simulated clicks -> annotate fit -> pair. And the
+# same frames fitted by IK to their true joints (annotate fit --from-joints): an annotator whose
+# clicks are exact and whose fits do not fail, to see what STR does with good pairs.
+if [ ! -f "$OUT/pairs-clicks/pairs.jsonl" ]; then
+  $H annotate simulate-clicks --data "$OUT/real" --every "$EVERY" --out "$OUT/clicks.jsonl"
+  $H annotate fit --data "$OUT/real" --clicks "$OUT/clicks.jsonl" --posedb "$OUT/posedb.hfdb" --out "$OUT/ann-clicks.jsonl" \
+    --threads "$THREADS" --quiet
+  $H pair --data "$OUT/real" --annotations "$OUT/ann-clicks.jsonl" --out "$OUT/pairs-clicks" --include-flagged --quiet
+fi
+if [ ! -f "$OUT/pairs-ik/pairs.jsonl" ]; then
+  python3 - "$OUT" "$EVERY" <<'PY'
+import json, sys
+out, every = sys.argv[1], int(sys.argv[2])
+with open(f"{out}/joints.jsonl", "w") as o:
+    for i, line in enumerate(open(f"{out}/real/frames.jsonl")):
+        if i % every == 0:
+            r = json.loads(line)
+            o.write(json.dumps({"frame": r["id"], "joints_m": r["joints"]["xyz_m"]}) + "\n")
+PY
+  $H annotate fit --data "$OUT/real" --from-joints "$OUT/joints.jsonl" --out "$OUT/ann-ik.jsonl" --threads "$THREADS" --quiet
+  $H pair --data "$OUT/real" --annotations "$OUT/ann-ik.jsonl" --out "$OUT/pairs-ik" --include-flagged --quiet
+fi
+
+model() {  # model NAME TRAIN-OPTIONS...: trained (output, wall time and peak memory in NAME.train.txt), evaluated, timed
+  local name=$1
+  shift
+  [ -f "$OUT/$name.model" ] || { /usr/bin/time -f "wall %e s, peak %M KB" $H train "$@" --out "$OUT/$name.model" \
+    --threads "$THREADS" 2>&1 | tr '\r' '\n' | grep -v '^read \|^train ' | tee "$OUT/$name.train.txt"; }
+  [ -f "$OUT/$name.eval.json" ] || $H eval --model "$OUT/$name.model" --data "$OUT/real-test" --segment blob --json --quiet \
+    > "$OUT/$name.eval.json"
+  [ -f "$OUT/$name.bench.txt" ] || $H bench estimate --model "$OUT/$name.model" --data "$OUT/real-test" --segment blob \
+    --frames 200 --seconds 5 --threads 1 > "$OUT/$name.bench.txt"
+}
+# The same forest (3 trees, depth 20, 100 x 10 candidates, 100 pixels per frame), most telling first.
+STR=(--kind str --synthetic "$OUT/synthetic" --real "$OUT/real")
+model patch-synthetic --kind patch --data "$OUT/synthetic"
+model str-ik-refined "${STR[@]}" --pairs "$OUT/pairs-ik" --posedb "$OUT/posedb.hfdb"
+model str-ik "${STR[@]}" --pairs "$OUT/pairs-ik"
+model str-clicks-refined "${STR[@]}" --pairs "$OUT/pairs-clicks" --posedb "$OUT/posedb.hfdb"
+model str-ik-transductive-only "${STR[@]}" --pairs "$OUT/pairs-ik" --no-unsupervised
+
+runs=()
+for m in patch-synthetic str-ik-refined str-ik str-clicks-refined str-ik-transductive-only; do
+  [ -f "$OUT/$m.eval.json" ] && runs+=(--run "$m=$OUT/$m.eval.json")
+done
+$H compare --title "STR stand-in: real test frames, blob segmentation" --out "$OUT/compare" "${runs[@]}"
