@@ -59,7 +59,7 @@ const Verb bench_estimate_verb("bench estimate", [](CLI::App& bench) {
       ->capture_default_str();
   a->blob.add_to(*cmd);
   cmd->add_option("--samples", a->samples, "hsf models: samples M drawn per kinematic node and ranked by the silver energy (1..1000; 0 = the model's)")->capture_default_str();
-  cmd->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..100; 0 = the model's)")->capture_default_str();
+  cmd->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..1000; 0 = the model's)")->capture_default_str();
   cmd->add_option("--frames", a->options.max_frames, "Frames loaded (first N of the dataset; 0 = all)")
       ->capture_default_str();
   cmd->add_option("--threads", a->options.threads, "Threads, each estimating whole frames (the thesis' figures: 1)")

@@ -171,7 +171,7 @@ const Verb eval_verb("eval", [](CLI::App& app) {
   eval->add_option("--trees", a->trees, "lrf models: use only the first N trees (the error-vs-trees study, thesis Fig. 6.12); 0 = all")
       ->capture_default_str();
   eval->add_option("--samples", a->samples, "hsf models: samples M drawn per kinematic node and ranked by the silver energy (1..1000; 0 = the model's)")->capture_default_str();
-  eval->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..100; 0 = the model's)")->capture_default_str();
+  eval->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..1000; 0 = the model's)")->capture_default_str();
   eval->add_option("--frames", a->frames, "Evaluate only the first N frames (0 = all)")->capture_default_str();
   eval->add_option("--threads", a->threads, "Worker threads (0 = all cores); results do not depend on it")
       ->capture_default_str();

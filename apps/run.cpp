@@ -82,7 +82,7 @@ const Verb run_verb("run", [](CLI::App& app) {
                       "Write an overlay PNG per estimated frame (<index>.png) and estimates.jsonl (joints, latency)");
   run_cmd->add_option("--overlay-scale", a->overlay_scale, "Magnification of the overlays (1..8)")->capture_default_str();
   run_cmd->add_option("--samples", a->samples, "hsf models: samples M drawn per kinematic node and ranked by the silver energy (1..1000; 0 = the model's)")->capture_default_str();
-  run_cmd->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..100; 0 = the model's)")->capture_default_str();
+  run_cmd->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..1000; 0 = the model's)")->capture_default_str();
   run_cmd->add_option("--frames", a->frames, "Stop after this many source frames (0 = until the source ends)")
       ->capture_default_str();
   run_cmd->add_flag("--json", a->json,

@@ -196,6 +196,7 @@ void run(const TrainArgs& a) {
       throw Error("--shard applies to holistic, patch, lrf and segmentation forests; hsf's 12 node forests train in one run");
     HsfOptions o;
     apply(a, o.forest);
+    apply(a, o.wrist_forest);
     if (a.pixels || a.modes || a.stride || a.vote_radius || a.vote_bandwidth)
       throw Error("--pixels, --modes, --stride, --vote-radius and --vote-bandwidth apply to patch / holistic forests, not hsf");
     if (a.leaf_bandwidth) o.leaf.mean_shift.bandwidth_m = static_cast<float>(*a.leaf_bandwidth);
@@ -315,7 +316,7 @@ const Verb train_verb("train", [](CLI::App& app) {
   cmd->add_option("--hso-samples", a->hso_samples,
                   "hsf: samples M per node stored as the model's default (1..1000; default 8; eval / run / bench --samples override it)");
   cmd->add_option("--hso-hypotheses", a->hso_hypotheses,
-                  "hsf: full hypotheses N stored as the model's default (1..100; default 4; eval / run / bench --hypotheses override it)");
+                  "hsf: full hypotheses N stored as the model's default (1..1000; default 4; eval / run / bench --hypotheses override it)");
   cmd->add_option("--stride", a->stride, "patch: test-time pixel stride in u and v (default 2)");
   cmd->add_option("--threads", a->threads, "Worker threads, 0 = all cores (the model does not depend on it)")
       ->capture_default_str();

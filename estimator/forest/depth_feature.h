@@ -24,11 +24,15 @@ enum class FeatureNormalisation : uint8_t {
   kCentroidDepth = 1,  // eq. 6.3: z_ref = depth of the hand centroid
 };
 
-// Where a feature is evaluated: the sample pixel and the pixels per metre at the reference depth.
+// Where a feature is evaluated: the sample pixel, the pixels per metre at the reference depth and
+// the in-plane rotation of the probes. HSF nodes read their probes in the frame of the parent bone
+// (thesis §7.6.3, docs/estimators.md "Hierarchical sampling forests"); every other forest keeps
+// the identity, for which the rotated offset is the offset bit for bit (1 * a - 0 * b = a).
 struct FeaturePoint {
   float u = 0, v = 0;        // pixel (centre convention of render/camera/camera.h)
   float px_per_m_u = 0;      // fx / z_ref
   float px_per_m_v = 0;      // fy / z_ref
+  float cos_a = 1, sin_a = 0;  // probe offset (a, b) is read at (cos a - sin b, sin a + cos b)
 };
 
 inline FeaturePoint feature_point(double u, double v, double z_ref_m, const render::CameraIntrinsics& camera) {
@@ -49,10 +53,14 @@ inline int probe_pixel(float base, float offset_m, float px_per_m) {
 
 // Feature response in metres. Image: DepthMatView or DepthCrop (same probe semantics).
 template <class Image>
+inline float probe_depth(const Image& image, float du_m, float dv_m, const FeaturePoint& p) {
+  return image.at(probe_pixel(p.u, p.cos_a * du_m - p.sin_a * dv_m, p.px_per_m_u),
+                  probe_pixel(p.v, p.sin_a * du_m + p.cos_a * dv_m, p.px_per_m_v));
+}
+
+template <class Image>
 inline float feature_response(const Image& image, const DepthFeature& f, const FeaturePoint& p) {
-  const float a = image.at(probe_pixel(p.u, f.u1_m, p.px_per_m_u), probe_pixel(p.v, f.v1_m, p.px_per_m_v));
-  const float b = image.at(probe_pixel(p.u, f.u2_m, p.px_per_m_u), probe_pixel(p.v, f.v2_m, p.px_per_m_v));
-  return a - b;
+  return probe_depth(image, f.u1_m, f.v1_m, p) - probe_depth(image, f.u2_m, f.v2_m, p);
 }
 
 // A candidate feature: both offsets uniform in the square [-radius_m, radius_m]^2.

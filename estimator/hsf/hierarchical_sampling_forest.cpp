@@ -30,41 +30,23 @@ std::string camera_text(const render::CameraIntrinsics& c) {
 
 // Where node features are read (eq. 6.3 normalised by x's depth): a point behind the camera is
 // pulled in front of it, so a wild sample cannot make the probes divide by zero.
-FeaturePoint evaluation_point(const Eigen::Vector3d& x, const render::CameraIntrinsics& camera) {
+// The probes turn with the node's parent frame (NodeFrame), as in training.
+FeaturePoint evaluation_point(const Eigen::Vector3d& x, const NodeFrame& frame, const render::CameraIntrinsics& camera) {
   const Eigen::Vector3d p(x.x(), x.y(), std::max(x.z(), 0.05));
   const Eigen::Vector2d uv = camera.project(p);
-  return feature_point(uv.x(), uv.y(), p.z(), camera);
+  FeaturePoint f = feature_point(uv.x(), uv.y(), p.z(), camera);
+  f.cos_a = frame.cos_a, f.sin_a = frame.sin_a;
+  return f;
 }
 
-// The observed hand cut to its silhouette box grown by the margin, and the camera of that window:
-// a hypothesis is rendered there pixel for pixel (no per-triangle coverage to build), as the
-// annotator's PSO does (annotator/fit/pose_fitter.cpp).
-struct GoldenWindow {
-  cv::Mat1f depth;
-  render::CameraIntrinsics camera;
-  std::unique_ptr<render::ObservedDepth> observed;
-};
-
-GoldenWindow golden_window(const cv::Mat1f& depth, const render::CameraIntrinsics& camera, int margin) {
-  const render::ObservedDepth whole(depth);
-  const cv::Rect box = whole.silhouette_box();
-  const cv::Rect roi =
-      cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) & cv::Rect(0, 0, depth.cols, depth.rows);
-  GoldenWindow w;
-  w.depth = depth(roi).clone();
-  w.camera = camera;
-  w.camera.width = roi.width, w.camera.height = roi.height;
-  w.camera.cx -= roi.x, w.camera.cy -= roi.y;
-  w.observed = std::make_unique<render::ObservedDepth>(w.depth);
-  return w;
-}
-
-double golden_energy_of(render::HandRenderer& renderer, const GoldenWindow& w, const render::HandPose& pose,
-                        const render::HandShape& shape) {
-  render::HandRenderOptions ro;
-  ro.render.cull_to_bounds = false;  // the window is small: every pixel is cast
-  const render::HandRenderResult r = renderer.render(pose, shape, w.camera, ro);
-  return render::golden_energy(*w.observed, r.image.depth, r.image.region);
+// Eq. 7.2 over the union of the observed and the rendered silhouettes' boxes: the renderer casts
+// the rays of the posed hand's projected box only (no per-triangle coverage to build, which costs
+// more than the rays it saves for a hand alone: render/raycast/hand_renderer.h), and every observed
+// pixel outside that box costs tau (golden_energy.h's fast path), wherever the hypothesis lies.
+double golden_energy_of(render::HandRenderer& renderer, const render::ObservedDepth& observed, const render::HandPose& pose,
+                        const render::HandShape& shape, const render::CameraIntrinsics& camera) {
+  const render::HandRenderResult r = renderer.render(pose, shape, camera, render::HandRenderOptions{});
+  return render::golden_energy(observed, r.image.depth, r.image.region);
 }
 
 }  // namespace
@@ -72,12 +54,12 @@ double golden_energy_of(render::HandRenderer& renderer, const GoldenWindow& w, c
 void HsoOptions::validate() const {
   require_in("--samples (HSO samples per node, M)", samples, 1, kMaxSamples);
   require_in("--hypotheses (HSO full hypotheses, N)", hypotheses, 1, kMaxHypotheses);
-  require_in("HSO window margin (px)", window_margin_px, 0, 1000);
   silver.validate();
 }
 
 void HsfOptions::validate() const {
   forest.validate();
+  wrist_forest.validate();
   leaf.validate();
   search.validate();
   require_in("hsf jitters per image", jitters, 1, 100);
@@ -123,53 +105,68 @@ class HierarchicalSamplingForest::Search {
     generator::Rng rng(generator::stream_seed(model_.search_.seed, static_cast<uint64_t>(n), 1));
     render::HandPose pose;
     pose.translation = centroid_;
-    descend(0, centroid_, pose, rng);
+    first_draw_ = static_cast<size_t>(n) * static_cast<size_t>(model_.search_.samples);
+    descend(0, centroid_, NodeFrame{}, pose, rng);
     return pose;
   }
 
   const render::SilverEnergy& silver() const { return silver_; }
 
  private:
-  // The mixture the node's trees reach from x: every tree's leaf components, weights summed.
-  double leaf_mixture(int node, const Eigen::Vector3d& x) {
-    components_.clear();
-    double total = 0;
-    const FeaturePoint p = evaluation_point(x, model_.camera_);
+  // The leaf each of the node's trees reaches from x.
+  void reach_leaves(int node, const Eigen::Vector3d& x, const NodeFrame& frame) {
+    const FeaturePoint p = evaluation_point(x, frame, model_.camera_);
     const std::vector<Tree>& trees = model_.forests_[node].trees;
-    for (size_t t = 0; t < trees.size(); ++t)
-      for (const GaussianComponent& c : model_.leaves_[node][t][trees[t].leaf(image_, p).payload]) {
-        components_.push_back(&c);
-        total += c.weight;
-      }
-    return total;
+    reached_.resize(trees.size());
+    for (size_t t = 0; t < trees.size(); ++t) {
+      const std::vector<GaussianComponent>& leaf = model_.leaves_[node][t][trees[t].leaf(image_, p).payload];
+      Leaf& l = reached_[t];
+      l.components.clear(), l.total = 0;
+      for (const GaussianComponent& c : leaf) l.components.push_back(&c), l.total += c.weight;
+    }
   }
 
-  void descend(int node, const Eigen::Vector3d& x, render::HandPose& pose, generator::Rng& rng) {
+  // Draw m of a hypothesis comes from tree (first draw + m) mod T: the draws cycle through the
+  // trees, so M a multiple of T samples every tree alike (thesis §7.7.1), and N hypotheses of
+  // M = 1 take turns.
+  Eigen::VectorXd draw(int m, generator::Rng& rng) const {
+    const Leaf& l = reached_[(first_draw_ + static_cast<size_t>(m)) % reached_.size()];
+    return sample_mixture(l.components, l.total, rng);
+  }
+
+  void descend(int node, const Eigen::Vector3d& x, const NodeFrame& frame, render::HandPose& pose, generator::Rng& rng) {
     const KinematicNode& k = hsf_nodes()[node];
-    const double total = leaf_mixture(node, x);
+    reach_leaves(node, x, frame);
     const render::RestSkeleton& skeleton = model_.renderers_->skeleton();
     double best = std::numeric_limits<double>::infinity();
     render::HandPose best_pose = pose;
-    std::array<Eigen::Vector3d, render::kJointCount> best_joints{};
+    render::PosedSkeleton best_posed;
     std::vector<Eigen::Vector3d> children(k.outputs.size());
     for (int m = 0; m < model_.search_.samples; ++m) {
       render::HandPose candidate = pose;
-      set_partial_pose(node, sample_mixture(components_, total, rng), x, candidate);
+      set_partial_pose(node, draw(m, rng), x, candidate);
       candidate = render::clamp_to_limits(candidate);
       const render::PosedSkeleton posed = render::forward_kinematics(skeleton, candidate);
       for (size_t i = 0; i < k.outputs.size(); ++i) children[i] = posed.joints[k.outputs[i]];
       const double e = silver_.energy(children, silver_.options().front_m(k.outputs.front()));  // eq. 7.4
-      if (e < best) best = e, best_pose = candidate, best_joints = posed.joints;
+      if (e < best) best = e, best_pose = candidate, best_posed = posed;
     }
     pose = best_pose;
-    for (int child : k.children) descend(child, best_joints[hsf_nodes()[child].input_joint], pose, rng);
+    for (int child : k.children)
+      descend(child, best_posed.joints[hsf_nodes()[child].input_joint], node_frame(child, best_posed, model_.camera_), pose, rng);
   }
+
+  struct Leaf {
+    std::vector<const GaussianComponent*> components;
+    double total = 0;
+  };
 
   const HierarchicalSamplingForest& model_;
   DepthMatView image_;
   render::SilverEnergy silver_;
   Eigen::Vector3d centroid_;
-  std::vector<const GaussianComponent*> components_;
+  std::vector<Leaf> reached_;  // per tree, the leaf of the node being sampled
+  size_t first_draw_ = 0;
 };
 
 HierarchicalSamplingForest::HierarchicalSamplingForest(std::array<Forest, kHsfNodeCount> forests, render::HandShape shape,
@@ -229,12 +226,12 @@ JointEstimate HierarchicalSamplingForest::estimate(const cv::Mat1f& depth_m, con
   Search search(*this, depth_m, *centroid);
   render::HandPose best = search.hypothesis(0);
   if (search_.hypotheses > 1) {  // eq. 7.2 ranks the hypotheses; one needs no ranking
-    const GoldenWindow window = golden_window(depth_m, camera, search_.window_margin_px);
+    const render::ObservedDepth observed(depth_m);
     std::unique_ptr<render::HandRenderer> renderer = renderers_->acquire();
-    double best_energy = golden_energy_of(*renderer, window, best, shape_);
+    double best_energy = golden_energy_of(*renderer, observed, best, shape_, camera);
     for (int n = 1; n < search_.hypotheses; ++n) {
       const render::HandPose pose = search.hypothesis(n);
-      const double e = golden_energy_of(*renderer, window, pose, shape_);
+      const double e = golden_energy_of(*renderer, observed, pose, shape_, camera);
       if (e < best_energy) best_energy = e, best = pose;
     }
     renderers_->release(std::move(renderer));

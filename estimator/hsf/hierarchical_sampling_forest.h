@@ -9,7 +9,7 @@
 // from the mixtures of its trees' leaves, keeps the one whose child positions score the lowest
 // silver energy (eq. 7.4-7.6, render/energy/silver_energy.h) and passes those positions to its
 // children. N hypotheses are built so and the one with the lowest golden energy (eq. 7.2, the
-// renderer's render-and-compare on the hand's window, render/energy/) is the estimate.
+// renderer's render-and-compare over both silhouettes' boxes, render/energy/) is the estimate.
 //
 // The model keeps the camera it was trained for (a frame from another camera is refused: the
 // forest learnt that sensor's image sizes and noise) and the hand shape the silver energy's
@@ -36,15 +36,19 @@ struct HsoOptions {
   int samples = 8;          // M per node (§7.6.1)
   int hypotheses = 4;       // N full hypotheses ranked by the golden energy
   uint64_t seed = 1;        // hypothesis n draws from its own stream of this seed: estimates are repeatable
-  int window_margin_px = 12;  // the golden energy is summed over the silhouette's box grown by this
   render::SilverEnergyOptions silver;
   void validate() const;    // throws Error naming the field
 
-  static constexpr int kMaxSamples = 1000, kMaxHypotheses = 100;
+  static constexpr int kMaxSamples = 1000, kMaxHypotheses = 1000;  // Fig. 7.8a runs M = 1 up to N = 1000
 };
 
 struct HsfOptions {
-  ForestOptions forest = default_forest();  // per node; the seed is mixed with the node index
+  // Layers 3 and 4 (the fingers); its seed, mixed with the node index, and threads serve every node.
+  ForestOptions forest = default_forest();
+  // Layers 1 and 2 (wrist position and rotation): every joint of a hypothesis inherits their error
+  // (docs/reproduction/hso.md, "Where the error comes from"), so they get the holistic forest's
+  // depth (baselines/holistic_forest.h) and twice the finger nodes' split candidates.
+  ForestOptions wrist_forest = default_wrist_forest();
   PartialPoseLeafOptions leaf;
   int jitters = 5;          // training examples per image and node (§7.6.4)
   double jitter_px = 5.0;   // each jittered by up to this many pixels in u and v (§7.6.4)
@@ -61,6 +65,13 @@ struct HsfOptions {
     f.samples_per_tree = 0;
     return f;
   }
+  static ForestOptions default_wrist_forest() {
+    ForestOptions f = default_forest();
+    f.tree.max_depth = 20;
+    f.tree.search.candidate_features = 200;
+    return f;
+  }
+  const ForestOptions& forest_of(int node) const { return hsf_nodes()[node].layer <= 2 ? wrist_forest : forest; }
 };
 
 struct HsfSummary {

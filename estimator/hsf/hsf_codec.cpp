@@ -1,7 +1,7 @@
 // The hsf model payload (estimator/model_file/model_file.h container, kind "hsf"):
 //   u32 version; str training record; camera (u32 width, height, f64 fx, fy, cx, cy);
 //   shape (u8 side, f64 hand length, width, 5 finger deltas, palm width, palm height);
-//   search (u32 M, u32 N, u64 seed, u32 window margin, f64 t0, t1 wrist, t1 joints, t2, a);
+//   search (u32 M, u32 N, u64 seed, f64 t0, t1 wrist, t1 joints, t2, a);
 //   u32 node count (12), then each node's forest (forest_codec.h).
 #include "core/error.h"
 #include "estimator/hsf/hierarchical_sampling_forest.h"
@@ -12,7 +12,9 @@ namespace handforge::estimator {
 
 namespace {
 
-constexpr uint32_t kHsfVersion = 1;
+// 2: finger nodes read probes and offsets in the parent frame (kinematic_nodes.h), so a version 1
+// model would be read with the wrong probes; the golden energy has no window margin.
+constexpr uint32_t kHsfVersion = 2;
 
 void write_camera(BinaryWriter& w, const render::CameraIntrinsics& c) {
   w.u32(static_cast<uint32_t>(c.width));
@@ -52,7 +54,6 @@ void write_search(BinaryWriter& w, const HsoOptions& o) {
   w.u32(static_cast<uint32_t>(o.samples));
   w.u32(static_cast<uint32_t>(o.hypotheses));
   w.u64(o.seed);
-  w.u32(static_cast<uint32_t>(o.window_margin_px));
   const render::SilverEnergyOptions& s = o.silver;
   for (double v : {s.truncation_px, s.front_wrist_m, s.front_joint_m, s.behind_m, s.softness_m}) w.f64(v);
 }
@@ -62,7 +63,6 @@ HsoOptions read_search(BinaryReader& r) {
   o.samples = static_cast<int>(r.in_range(r.u32("hso samples"), 1, HsoOptions::kMaxSamples, "hso samples"));
   o.hypotheses = static_cast<int>(r.in_range(r.u32("hso hypotheses"), 1, HsoOptions::kMaxHypotheses, "hso hypotheses"));
   o.seed = r.u64("hso seed");
-  o.window_margin_px = static_cast<int>(r.in_range(r.u32("hso window margin"), 0, 1000, "hso window margin"));
   render::SilverEnergyOptions& s = o.silver;
   for (double* v : {&s.truncation_px, &s.front_wrist_m, &s.front_joint_m, &s.behind_m, &s.softness_m})
     *v = r.f64("silver energy option");

@@ -3,7 +3,9 @@
 // evaluation position x_l (the hand centroid, or the node's input joint) moved by up to
 // `jitter_px` in u and v (so the forest tolerates the error of the parent's estimate), labelled
 // with (j_l, q_l): the offsets from that point to the node's child joints, which the splits
-// minimise (eq. 3.3), and the partial pose, which the leaves model (partial_pose_leaf.h).
+// minimise (eq. 3.3), and the partial pose, which the leaves model (partial_pose_leaf.h). Layers 3
+// and 4 read both the offsets and the probes in their parent bone's true frame (NodeFrame,
+// kinematic_nodes.h), as HSO reads them in the frame of the parent's chosen sample.
 #include <chrono>
 #include <optional>
 
@@ -22,6 +24,7 @@ struct HsfFrame {
   HandCentroid centroid;
   std::array<Eigen::Vector3d, render::kJointCount> joints;
   render::HandPose pose;
+  render::PosedSkeleton posed;  // the true pose on the frame's own shape: the nodes' parent frames
 };
 
 // The frames' records must carry what HSF learns from: exact pose and shape, one side, no
@@ -69,8 +72,13 @@ std::vector<float> node_samples(int node, const std::vector<HsfFrame>& frames, c
   std::vector<float> params;
   for (uint32_t i = 0; i < frames.size(); ++i) {
     const HsfFrame& f = frames[i];
-    for (int j : k.outputs)
-      for (int d = 0; d < 3; ++d) data.image_points.push_back(static_cast<float>(f.joints[j][d]));
+    // Offsets in the parent frame (kinematic_nodes.h): R^T y - R^T x = R^T (y - x).
+    const NodeFrame frame = node_frame(node, f.posed, camera);
+    const Eigen::Matrix3d to_parent = frame.rotation.transpose();
+    for (int j : k.outputs) {
+      const Eigen::Vector3d y = to_parent * f.joints[j];
+      for (int d = 0; d < 3; ++d) data.image_points.push_back(static_cast<float>(y[d]));
+    }
     const Eigen::Vector3d x = k.input_joint < 0 ? f.centroid.xyz_m : f.joints[k.input_joint];
     if (!(x.z() > 0.05)) continue;
     const Eigen::Vector2d uv = camera.project(x);
@@ -79,8 +87,11 @@ std::vector<float> node_samples(int node, const std::vector<HsfFrame>& frames, c
       const double u = uv.x() + rng.uniform(-o.jitter_px, o.jitter_px);
       const double v = uv.y() + rng.uniform(-o.jitter_px, o.jitter_px);
       const Eigen::Vector3d xs = camera.unproject(u, v, x.z());
-      data.samples.push_back({i, feature_point(u, v, x.z(), camera)});
-      for (int d = 0; d < 3; ++d) data.sample_xyz.push_back(static_cast<float>(xs[d]));
+      FeaturePoint p = feature_point(u, v, x.z(), camera);
+      p.cos_a = frame.cos_a, p.sin_a = frame.sin_a;
+      data.samples.push_back({i, p});
+      const Eigen::Vector3d xs_parent = to_parent * xs;
+      for (int d = 0; d < 3; ++d) data.sample_xyz.push_back(static_cast<float>(xs_parent[d]));
       const Eigen::VectorXd q = partial_pose(node, f.pose, xs);
       for (Eigen::Index d = 0; d < q.size(); ++d) params.push_back(static_cast<float>(q[d]));
     }
@@ -103,7 +114,10 @@ std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& fram
   for_each_segmented_hand(frames, options.forest.threads,
                           [&](size_t i, const LoadedFrame& f, const cv::Mat1f& hand, const HandCentroid& c) {
                             crops[i] = DepthCrop::from_depth(hand);
-                            slots[i] = HsfFrame{c, f.joints_xyz(), *f.record->pose};
+                            const render::HandPose& pose = *f.record->pose;
+                            const render::PosedSkeleton posed =
+                                render::forward_kinematics(render::make_rest_skeleton(*f.record->shape), pose);
+                            slots[i] = HsfFrame{c, f.joints_xyz(), pose, posed};
                           });
   TrainingSet data;
   std::vector<HsfFrame> hands;
@@ -122,7 +136,8 @@ std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& fram
     const KinematicNode& k = hsf_nodes()[node];
     const std::vector<float> params = node_samples(node, hands, options, camera, data);
     if (data.samples.empty()) throw Error(frames.dir() + ": no frame has hsf node " + std::to_string(node) + "'s joint in front of the camera");
-    ForestOptions fo = options.forest;
+    ForestOptions fo = options.forest_of(node);
+    fo.threads = options.forest.threads, fo.progress = options.forest.progress;
     fo.seed = mix64(options.forest.seed ^ mix64(static_cast<uint64_t>(node) + 1));
     fo.progress_label = "train hsf node " + std::to_string(node + 1) + "/" + std::to_string(kHsfNodeCount);
     const PartialPoseLeaf leaf(params, k.dims, k.quaternion, k.min_std, options.leaf);
@@ -144,6 +159,7 @@ std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& fram
                                  {"seed", options.forest.seed},
                                  {"trees", options.forest.trees},
                                  {"max_depth", options.forest.tree.max_depth},
+                                 {"wrist_max_depth", options.wrist_forest.tree.max_depth},
                                  {"jitters", options.jitters}};  // no times: bytes depend on the seed only
   return std::make_unique<HierarchicalSamplingForest>(std::move(forests), mean_shape(frames), camera, options.search,
                                                       record.dump());

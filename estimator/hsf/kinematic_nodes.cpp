@@ -30,6 +30,21 @@ const std::array<KinematicNode, kHsfNodeCount>& hsf_nodes() {
   return nodes;
 }
 
+NodeFrame node_frame(int node, const render::PosedSkeleton& posed, const render::CameraIntrinsics& camera) {
+  NodeFrame f;
+  const int input = hsf_nodes()[node].input_joint;
+  if (hsf_nodes()[node].layer < 3) return f;
+  const int parent = render::joint_parent(input);
+  f.rotation = posed.frames[parent].linear();
+  const Eigen::Vector2d bone = camera.project(posed.joints[input]) - camera.project(posed.joints[parent]);
+  const double length = bone.norm();
+  if (!(length > 1e-6)) return f;  // the bone points at the camera: no image direction, no turn
+  // The turn that takes "up" (0, -1) to the bone's direction: (sin, -cos) = bone / |bone|.
+  f.sin_a = static_cast<float>(bone.x() / length);
+  f.cos_a = static_cast<float>(-bone.y() / length);
+  return f;
+}
+
 Eigen::VectorXd partial_pose(int node, const render::HandPose& pose, const Eigen::Vector3d& centroid) {
   if (node == 0) return pose.translation - centroid;
   if (node == 1) {

@@ -14,6 +14,8 @@
 
 #include <Eigen/Core>
 
+#include "render/camera/camera.h"
+#include "render/hand/kinematics.h"
 #include "render/hand/pose.h"
 
 namespace handforge::estimator {
@@ -34,6 +36,18 @@ struct KinematicNode {
 };
 
 const std::array<KinematicNode, kHsfNodeCount>& hsf_nodes();
+
+// The frame a node reads its input in (thesis §7.6.3: "offsets and probes in the parent joint's
+// frame"). Layers 3 and 4 know their parent bone, from the input joint's parent P to the input
+// joint: their offsets j_l are expressed in P's rigid frame (R^T (y - x)), so a leaf clusters the
+// local articulation its partial pose describes instead of the global rotation (§7.6.4, Fig. 7.2),
+// and their probes are turned so that the bone's image direction is "up", so the same finger pose
+// reads the same pixels at any in-plane rotation. Layers 1 and 2 have no parent rotation: identity.
+struct NodeFrame {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // camera from parent frame
+  float cos_a = 1, sin_a = 0;                              // probe rotation (FeaturePoint)
+};
+NodeFrame node_frame(int node, const render::PosedSkeleton& posed, const render::CameraIntrinsics& camera);
 
 // q_l of `pose`; centroid: x_1 of eq. 7.3 (only node 0 reads it).
 Eigen::VectorXd partial_pose(int node, const render::HandPose& pose, const Eigen::Vector3d& centroid);

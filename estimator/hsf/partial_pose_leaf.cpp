@@ -1,5 +1,9 @@
 #include "estimator/hsf/partial_pose_leaf.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include <Eigen/Cholesky>
 
 #include "core/error.h"
@@ -8,21 +12,66 @@ namespace handforge::estimator {
 
 namespace {
 
-// The 3-D proxy of sample s: the mean of its children's offsets from the evaluation point.
-Eigen::Vector3f mean_offset(const TrainingSet& data, uint32_t s, std::vector<float>& scratch) {
-  data.target(s, scratch.data());
-  Eigen::Vector3f m = Eigen::Vector3f::Zero();
-  for (int k = 0; k < data.target_points; ++k) m += Eigen::Vector3f(scratch[3 * k], scratch[3 * k + 1], scratch[3 * k + 2]);
-  return m / static_cast<float>(data.target_points);
+// The proxy of sample s that Algorithm 10 clusters: j_l, its offsets to all of the node's children
+// (3 floats each). Their mean would do for one child, but it hardly moves when the palm turns about
+// its centre, which is what the wrist rotation's leaf is to tell apart.
+Eigen::VectorXf offsets_of(const TrainingSet& data, uint32_t s) {
+  Eigen::VectorXf j(data.target_dims());
+  data.target(s, j.data());
+  return j;
 }
 
-// Index of the nearest mode of each point.
-std::vector<int> nearest_modes(const std::vector<WeightedPoint>& points, const std::vector<Mode>& modes) {
-  std::vector<int> cluster(points.size(), 0);
-  for (size_t i = 0; i < points.size(); ++i) {
+// Weighted Gaussian mean shift from one seed over the offset vectors (mean_shift.h's climb in
+// 3 x children dimensions); the kernel sum at the end goes to *density.
+Eigen::VectorXf climb_offsets(const std::vector<Eigen::VectorXf>& j, std::span<const float> w, Eigen::VectorXf y,
+                              const MeanShiftOptions& o, float& density) {
+  const float inv_b2 = 1.0f / (o.bandwidth_m * o.bandwidth_m);
+  for (int it = 0; it < o.max_iterations; ++it) {
+    Eigen::VectorXf num = Eigen::VectorXf::Zero(y.size());
+    density = 0;
+    for (size_t i = 0; i < j.size(); ++i) {
+      const float k = w[i] * std::exp(-(y - j[i]).squaredNorm() * inv_b2);
+      num += k * j[i];
+      density += k;
+    }
+    if (!(density > 0)) break;
+    const Eigen::VectorXf next = num / density;
+    const float step2 = (next - y).squaredNorm();
+    y = next;
+    if (step2 < o.tolerance_m * o.tolerance_m) break;
+  }
+  return y;
+}
+
+// Modes of the offsets, densest first, at most max_modes: seeds spread over the samples in order,
+// climbs ending within half a bandwidth of a mode merged into it (as mean_shift_modes).
+std::vector<Eigen::VectorXf> offset_modes(const std::vector<Eigen::VectorXf>& j, std::span<const float> w,
+                                          const MeanShiftOptions& o) {
+  std::vector<std::pair<float, Eigen::VectorXf>> found;
+  const size_t seeds = std::min<size_t>(j.size(), static_cast<size_t>(std::max(1, o.max_seeds)));
+  for (size_t s = 0; s < seeds; ++s) {
+    float density = 0;
+    Eigen::VectorXf y = climb_offsets(j, w, j[s * j.size() / seeds], o, density);
+    const bool merged = std::any_of(found.begin(), found.end(), [&](const auto& m) {
+      return (m.second - y).squaredNorm() < 0.25f * o.bandwidth_m * o.bandwidth_m;
+    });
+    if (!merged && density > 0) found.emplace_back(density, std::move(y));
+  }
+  std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  if (static_cast<int>(found.size()) > o.max_modes) found.resize(o.max_modes);
+  std::vector<Eigen::VectorXf> modes;
+  for (auto& m : found) modes.push_back(std::move(m.second));
+  if (modes.empty()) modes.push_back(j.front());
+  return modes;
+}
+
+// Index of the nearest mode of each offset vector.
+std::vector<int> nearest_modes(const std::vector<Eigen::VectorXf>& j, const std::vector<Eigen::VectorXf>& modes) {
+  std::vector<int> cluster(j.size(), 0);
+  for (size_t i = 0; i < j.size(); ++i) {
     float best = std::numeric_limits<float>::infinity();
     for (size_t m = 0; m < modes.size(); ++m) {
-      const float d = (points[i].xyz - modes[m].xyz).squaredNorm();
+      const float d = (j[i] - modes[m]).squaredNorm();
       if (d < best) best = d, cluster[i] = static_cast<int>(m);
     }
   }
@@ -47,17 +96,16 @@ PartialPoseLeaf::PartialPoseLeaf(std::span<const float> params, int dims, bool q
 
 std::vector<GaussianComponent> PartialPoseLeaf::fit_mixture(const TrainingSet& data,
                                                             std::span<const uint32_t> samples) const {
-  std::vector<float> scratch(data.target_dims());
-  std::vector<WeightedPoint> points(samples.size());
-  for (size_t i = 0; i < samples.size(); ++i) points[i] = {mean_offset(data, samples[i], scratch), data.weight(samples[i])};
-  std::vector<Mode> modes = mean_shift_modes(points, options_.mean_shift);
-  if (modes.empty()) modes.push_back({points[0].xyz, 0, 1});
-  const std::vector<int> cluster = nearest_modes(points, modes);
+  std::vector<Eigen::VectorXf> offsets(samples.size());
+  std::vector<float> weights(samples.size());
+  for (size_t i = 0; i < samples.size(); ++i) offsets[i] = offsets_of(data, samples[i]), weights[i] = data.weight(samples[i]);
+  const std::vector<Eigen::VectorXf> modes = offset_modes(offsets, weights, options_.mean_shift);
+  const std::vector<int> cluster = nearest_modes(offsets, modes);
 
   const int d = dims_;
   std::vector<GaussianComponent> mixture;
   double total = 0;
-  for (const WeightedPoint& p : points) total += p.weight;
+  for (float w : weights) total += w;
   for (size_t m = 0; m < modes.size(); ++m) {
     double w = 0;
     Eigen::VectorXd sum = Eigen::VectorXd::Zero(d);
@@ -70,9 +118,9 @@ std::vector<GaussianComponent> PartialPoseLeaf::fit_mixture(const TrainingSet& d
         if (reference.size() == 0) reference = q;
         if (q.dot(reference) < 0) q = -q;
       }
-      w += points[i].weight;
-      sum += points[i].weight * q;
-      outer += points[i].weight * q * q.transpose();
+      w += weights[i];
+      sum += weights[i] * q;
+      outer += weights[i] * q * q.transpose();
     }
     if (!(w > 0)) continue;
     GaussianComponent c;

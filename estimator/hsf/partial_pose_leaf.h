@@ -5,7 +5,9 @@
 // cluster's share of the samples. The offsets are only a proxy that keeps each cluster compact in
 // angle space; a quaternion q_l is sign-aligned with its cluster's first sample before fitting.
 // For nodes with several children (the wrist rotation: five finger roots; layer 4: two joints) the
-// clustered 3-D offset is the mean of the children's offsets, so mean_shift.h serves every node.
+// clusters are found in the space of all the children's offsets j_l (Algorithm 10 line 10), with
+// the same kernel and bandwidth: a rotation of the palm about its centre moves the roots, not their
+// mean.
 // Payload: encode_gaussian_mixture (estimator/forest/gaussian_mixture_leaf.h).
 #include <span>
 #include <vector>

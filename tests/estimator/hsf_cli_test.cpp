@@ -47,7 +47,7 @@ TEST(HsfCli, TrainsAndEvaluatesWithSearchOptions) {
 TEST(HsfCli, RefusesOutOfRangeSearchAndOtherModelsWithOneLine) {
   const std::string data = testing::tiny_corpus();
   TempDir tmp;
-  for (const std::string args : {"--samples 1001", "--samples -1", "--hypotheses 101", "--hypotheses -3"}) {
+  for (const std::string args : {"--samples 1001", "--samples -1", "--hypotheses 1001", "--hypotheses -3"}) {
     const auto r = run_cli("eval --model " + hsf_model() + " --data " + data + " --frames 5 --report " + (tmp / "rep") + " " + args);
     expect_error(r, args.substr(0, args.find(' ')));
     EXPECT_FALSE(std::filesystem::exists(tmp / "rep")) << args;

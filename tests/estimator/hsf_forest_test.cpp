@@ -30,6 +30,7 @@ HsfOptions small_hsf(int threads = 0) {
   o.forest.tree.search.candidate_features = 60;
   o.forest.seed = 4;
   o.forest.threads = threads;
+  o.wrist_forest = o.forest;  // the tiny corpus needs no deeper wrist trees
   return o;
 }
 
@@ -94,6 +95,10 @@ TEST(HsfForest, RefusesTruncatedAndCorruptModelsWithOneLine) {
     EXPECT_EQ(e.rfind(path + ": ", 0), 0u) << n << ": " << e;
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
   }
+  // A model of the previous layout (version 1: finger probes not in the parent frame).
+  std::vector<uint8_t> old = payload;
+  old[0] = 1;
+  EXPECT_NE(refusal(old).find("hsf model version 1, this build reads 2"), std::string::npos) << refusal(old);
   // A valid container around wrong values: the search's M (after version, record, camera, shape).
   std::vector<uint8_t> bad = payload;
   const size_t record = bad[4] | bad[5] << 8 | bad[6] << 16 | size_t{bad[7]} << 24;
@@ -137,7 +142,7 @@ TEST(HsfForest, RefusesAnotherCameraAndOutOfRangeSearch) {
     return o;
   }());
   const HsoOptions before = model->search();
-  for (auto [m, n] : {std::pair{-1, 0}, {1001, 0}, {0, -2}, {0, 101}}) {
+  for (auto [m, n] : {std::pair{-1, 0}, {1001, 0}, {0, -2}, {0, 1001}}) {
     const std::string r = error_of([&] { apply_hso_overrides(*model, m, n, "x.model"); });
     EXPECT_NE(r.find(m ? "--samples" : "--hypotheses"), std::string::npos) << r;
   }

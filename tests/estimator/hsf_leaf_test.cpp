@@ -1,6 +1,7 @@
 // The HSF leaf (thesis Algorithm 10, §7.6.5): samples drawn from a known two-component mixture,
-// separated by their 3-D offsets, give back its weights, means and covariances; quaternions of
-// both signs fit one component; drawing from a mixture reproduces it.
+// separated by their 3-D offsets, give back its weights, means and covariances; clusters are found
+// in the offsets of all children; quaternions of both signs fit one component; drawing from a
+// mixture reproduces it.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -71,6 +72,34 @@ TEST(HsfLeaf, RecoversATwoComponentMixtureFromItsSamples) {
   const std::vector<GaussianComponent> decoded = decode_gaussian_mixture(leaf.fit(d.set, d.samples, leaf_rng));
   ASSERT_EQ(decoded.size(), 2u);
   EXPECT_NEAR(decoded[0].weight + decoded[1].weight, 1.0, 1e-6);
+}
+
+// Two children whose offsets swap between the clusters: their mean is the same in both (as the
+// five finger roots' mean hardly moves when the palm turns), so only clustering the whole offset
+// vector j_l (Algorithm 10) tells the clusters, and their partial poses, apart.
+TEST(HsfLeaf, ClustersTheOffsetsOfAllChildrenNotTheirMean) {
+  generator::Rng rng(3);
+  LeafData d;
+  d.set.target_points = 2;
+  for (uint32_t s = 0; s < 200; ++s) {
+    const bool a = s % 2 == 0;
+    const Eigen::Vector3f c(a ? 0.03f : -0.03f, 0.0f, 0.0f);
+    const Eigen::Vector3f jitter = 0.001f * Eigen::Vector3f(rng.normal(), rng.normal(), rng.normal());
+    d.set.images.emplace_back();
+    d.set.samples.push_back({s, FeaturePoint{}});
+    for (const Eigen::Vector3f& y : {Eigen::Vector3f(c + jitter), Eigen::Vector3f(-c - jitter)})
+      for (int k = 0; k < 3; ++k) d.set.image_points.push_back(y[k]);
+    for (int k = 0; k < 3; ++k) d.set.sample_xyz.push_back(0.0f);
+    d.params.push_back(a ? 0.5f : -0.5f);
+    d.samples.push_back(s);
+  }
+  const PartialPoseLeaf leaf(d.params, 1, false, 0.01, {});
+  std::vector<GaussianComponent> m = leaf.fit_mixture(d.set, d.samples);
+  ASSERT_EQ(m.size(), 2u);
+  if (m[0].mean[0] > m[1].mean[0]) std::swap(m[0], m[1]);
+  EXPECT_NEAR(m[0].mean[0], -0.5, 1e-6);
+  EXPECT_NEAR(m[1].mean[0], 0.5, 1e-6);
+  EXPECT_NEAR(m[0].weight, 0.5, 1e-6);
 }
 
 TEST(HsfLeaf, AlignsQuaternionSignsWithinACluster) {
