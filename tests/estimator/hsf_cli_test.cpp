@@ -55,6 +55,12 @@ TEST(HsfCli, RefusesOutOfRangeSearchAndOtherModelsWithOneLine) {
   const auto m = run_cli("train --kind mean-pose --data " + data + " --frames 20 --quiet --out " + (tmp / "m.model"));
   ASSERT_EQ(m.exit_code, 0) << m.err;
   expect_error(run_cli("eval --model " + (tmp / "m.model") + " --data " + data + " --samples 3"), "is a mean-pose model");
+  // bench estimate and run say the same, and run writes no overlays.
+  expect_error(run_cli("bench estimate --model " + (tmp / "m.model") + " --data " + data + " --hypotheses 2"),
+               "is a mean-pose model");
+  expect_error(run_cli("run --model " + (tmp / "m.model") + " --source dir:" + data + " --hypotheses 2 --out " + (tmp / "run")),
+               "is a mean-pose model");
+  EXPECT_FALSE(std::filesystem::exists(tmp / "run"));
   expect_error(run_cli("train --kind hsf --data " + data + " --frames 10 --hso-samples 0 --out " + (tmp / "x.model")),
                "--samples (HSO samples per node, M) 0, expected 1..1000");
   EXPECT_FALSE(std::filesystem::exists(tmp / "x.model"));
