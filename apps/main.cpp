@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <exception>
+#include <filesystem>
+#include <new>
 #include <iostream>
 #include <string_view>
 
@@ -45,6 +47,14 @@ int main(int argc, char** argv) {
     return e.get_exit_code();
   } catch (const Error& e) {
     std::cerr << "handforge: " << e.what() << "\n";
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // The library names files in its own errors; this is a file operation it did not wrap.
+    std::cerr << "handforge: " << e.path1().string() << ": " << e.code().message() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "handforge: out of memory: the input asks for more than this machine has (a count, an image "
+                 "size or a file too large; docs/reliability.md \"Resource limits\")\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "handforge: unexpected error: " << e.what() << "\n";

@@ -39,6 +39,10 @@ void copy_atomic(const std::string& from, const std::string& to, bool hard_link)
   const std::string tmp = temporary_path(to);
   std::error_code ec;
   fs::remove(tmp, ec);
+  // `to` already is `from` (linked by a run that was killed before it recorded the frame): done. A
+  // rename of a link onto another link of the same file does nothing and would leave `tmp` (POSIX
+  // rename()), a stray temporary in the finished folder.
+  if (fs::equivalent(from, to, ec)) return;
   ec.clear();
   if (hard_link) fs::create_hard_link(from, tmp, ec);
   if (!hard_link || ec) {

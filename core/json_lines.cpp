@@ -1,6 +1,8 @@
 #include "core/json_lines.h"
 
+#include "core/checked_file.h"
 #include "core/error.h"
+#include "core/json_numbers.h"
 
 namespace handforge {
 
@@ -11,16 +13,19 @@ bool is_blank(const std::string& line) { return line.find_first_not_of(" \t\r") 
 }  // namespace
 
 nlohmann::json parse_json_line(const std::string& text, const std::string& where) {
+  nlohmann::json j;
   try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e400
     fail(where, std::string("not a JSON line (") + e.what() + ")");
   }
+  require_float_range(j, where);
+  return j;
 }
 
 JsonLinesReader::JsonLinesReader(std::string path, const std::string& what, BlankLines blank)
-    : path_(std::move(path)), blank_(blank), in_(path_, std::ios::binary) {
-  if (!in_) fail(path_, "cannot read " + what);
+    : path_(std::move(path)), blank_(blank) {
+  open_checked_stream(in_, path_, "cannot read " + what);
 }
 
 bool JsonLinesReader::next() {

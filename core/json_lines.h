@@ -10,7 +10,8 @@
 namespace handforge {
 
 // Parses one JSON text, a line of a JSON-lines file or a one-line record file. Throws
-// Error("WHERE: not a JSON line (...)"); `where` names the file and line ("clicks.jsonl:7").
+// Error("WHERE: not a JSON line (...)"), or require_float_range()'s error for a number beyond
+// float range; `where` names the file and line ("clicks.jsonl:7").
 nlohmann::json parse_json_line(const std::string& text, const std::string& where);
 
 // Hand-written files (clicks, joints, pose lists) may hold blank lines between their records;

@@ -99,14 +99,10 @@ FrameResult evaluate_frame(const EvalContext& c, const generator::DatasetFrame& 
   out.labelled = rec.joints.has_value();
   if (!out.labelled) return out;
   const std::string file = c.reader.path(depth_file(rec, c.depth, where));
-  const cv::Mat1f depth_m = render::read_depth_png(file);
-  if (depth_m.cols != c.camera.width || depth_m.rows != c.camera.height)
-    throw Error(file + ": " + std::to_string(depth_m.cols) + "x" + std::to_string(depth_m.rows) +
-                " pixels, the dataset's camera is " + std::to_string(c.camera.width) + "x" +
-                std::to_string(c.camera.height));
+  const cv::Mat1f depth_m = render::read_depth_png(file, render::image_size(c.camera));
   cv::Mat1b labels;
   if (rec.files.label && (c.o.segmentation.needs_labels() || c.score_segmentation || c.patch))
-    labels = render::read_label_png(c.reader.path(*rec.files.label));
+    labels = render::read_label_png(c.reader.path(*rec.files.label), render::image_size(c.camera));
   if (c.o.segmentation.needs_labels() && labels.empty())
     throw Error(where + ": frame " + rec.id + " has no label map, expected one for --segment labels");
   SegmentedEstimate se = c.o.segmentation.segment_and_estimate(c.estimator, depth_m, labels, c.camera);

@@ -31,11 +31,11 @@ EstimateBenchmarkResult run_estimate_benchmark(const Estimator& estimator, const
   generator::DatasetFrame f;
   while ((o.max_frames == 0 || frames.size() < o.max_frames) && reader.next(f)) {
     const std::string where = reader.frames_path() + ":" + std::to_string(reader.line());
-    const cv::Mat1f d = render::read_depth_png(reader.path(depth_file(f, depth, where)));
+    const cv::Mat1f d = render::read_depth_png(reader.path(depth_file(f, depth, where)), render::image_size(camera));
     cv::Mat1b labels;
     if (o.segmentation.needs_labels()) {
       if (!f.files.label) throw Error(where + ": frame " + f.id + " has no label map, expected one for --segment labels");
-      labels = render::read_label_png(reader.path(*f.files.label));
+      labels = render::read_label_png(reader.path(*f.files.label), render::image_size(camera));
     }
     // The hand eval and run estimate from (for the blob: cut again at a first estimate; not timed).
     frames.push_back(o.segmentation.segment_and_estimate(estimator, d, labels, camera).segmented);

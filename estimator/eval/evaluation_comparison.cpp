@@ -1,10 +1,13 @@
 #include "estimator/eval/evaluation_comparison.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "core/checked_file.h"
 #include "core/error.h"
 #include "core/number_text.h"
 #include "generator/report/plot.h"
@@ -12,21 +15,50 @@
 
 namespace handforge::estimator {
 
+namespace {
+
+// What write_comparison() reads of an evaluation (docs/evaluation.md, `handforge eval --json`):
+// checked up front, so that a file of another shape gets one line naming the field.
+void require_metrics(const nlohmann::json& m, const std::string& path) {
+  const auto expect = [&](bool ok, const std::string& field, const char* what) {
+    if (!ok) fail(path, field, "expected " + std::string(what) + " (the output of handforge eval --json)");
+  };
+  expect(m.is_object(), "document", "a JSON object");
+  for (const char* key : {"mean_error_mm", "max_error_mm", "fraction_within", "joints"})
+    if (!m.contains(key) || m[key].is_null())
+      throw Error(path + ": no \"" + key + "\", expected the output of handforge eval --json");
+  expect(m["mean_error_mm"].is_number(), "mean_error_mm", "a number");
+  expect(m["max_error_mm"].is_number(), "max_error_mm", "a number");
+  expect(m["fraction_within"].is_object(), "fraction_within", "an object {\"D mm\": fraction}");
+  for (const auto& [key, value] : m["fraction_within"].items()) {
+    double mm = 0.0;
+    const auto r = std::from_chars(key.data(), key.data() + key.size(), mm);
+    expect(r.ec == std::errc() && r.ptr == key.data() + key.size(), "fraction_within." + key, "a key of millimetres");
+    expect(value.is_number(), "fraction_within." + key, "a number");
+  }
+  expect(m["joints"].is_array(), "joints", "an array of {name, mean_error_mm}");
+  for (size_t k = 0; k < m["joints"].size(); ++k) {
+    const nlohmann::json& j = m["joints"][k];
+    const std::string field = "joints[" + std::to_string(k) + "]";
+    expect(j.is_object() && j.contains("name") && j["name"].is_string(), field + ".name", "a string");
+    expect(j.contains("mean_error_mm") && j["mean_error_mm"].is_number(), field + ".mean_error_mm", "a number");
+  }
+}
+
+}  // namespace
+
 ComparedRun read_compared_run(const std::string& spec) {
   const auto eq = spec.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
     throw Error("--run '" + spec + "': expected NAME=FILE (a handforge eval --json output or a report's metrics.json)");
   ComparedRun run{spec.substr(0, eq), spec.substr(eq + 1), {}};
-  std::ifstream in(run.path);
-  if (!in) throw Error(run.path + ": cannot open");
+  const std::string text = read_checked_file(run.path, "an evaluation", kMaxDocumentFileBytes);
   try {
-    run.metrics = nlohmann::json::parse(in);
+    run.metrics = nlohmann::json::parse(text);
   } catch (const std::exception& e) {
     throw Error(run.path + ": not JSON (" + std::string(e.what()) + ")");
   }
-  for (const char* key : {"mean_error_mm", "max_error_mm", "fraction_within", "joints"})
-    if (!run.metrics.contains(key) || run.metrics[key].is_null())
-      throw Error(run.path + ": no \"" + key + "\", expected the output of handforge eval --json");
+  require_metrics(run.metrics, run.path);
   return run;
 }
 
@@ -72,7 +104,7 @@ std::string write_comparison(const std::vector<ComparedRun>& runs, const std::st
   for (const auto& r : runs) {
     // Keys are thresholds in mm; a parsed JSON object orders them as text ("10" before "2").
     std::vector<std::pair<double, double>> points;
-    for (const auto& [key, value] : r.metrics["fraction_within"].items()) points.emplace_back(std::stod(key), value.get<double>());
+    for (const auto& [key, value] : r.metrics["fraction_within"].items()) points.emplace_back(std::strtod(key.c_str(), nullptr), value.get<double>());
     std::sort(points.begin(), points.end());
     generator::LineSeries s;
     s.name = r.name;

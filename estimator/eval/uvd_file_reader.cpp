@@ -3,7 +3,9 @@
 #include <charconv>
 #include <cmath>
 
+#include "core/checked_file.h"
 #include "core/error.h"
+#include "core/json_numbers.h"
 
 namespace handforge::estimator {
 namespace {
@@ -31,9 +33,9 @@ bool parse_number(std::string_view t, double& value) {
 
 }  // namespace
 
-UvdFileReader::UvdFileReader(std::string path, int joints) : path_(std::move(path)), joints_(joints), in_(path_) {
+UvdFileReader::UvdFileReader(std::string path, int joints) : path_(std::move(path)), joints_(joints) {
   if (joints_ < 1) throw Error(path_ + ": " + std::to_string(joints) + " joints per line, expected >= 1");
-  if (!in_) throw Error(path_ + ": cannot open for reading");
+  open_checked_stream(in_, path_, "cannot open for reading");
 }
 
 bool UvdFileReader::next(UvdLine& out) {
@@ -50,25 +52,31 @@ bool UvdFileReader::next(UvdLine& out) {
                   ": blank line inside the file, expected one line per frame");
     const std::string where = path_ + ":" + std::to_string(line_) + ": ";
     double value = 0.0;
-    size_t first = 0;
-    out.name.reset();
-    if (!parse_number(tokens[0], value)) {  // a leading file name ("test/000/image_0000.png")
-      out.name = std::string(tokens[0]);
-      first = 1;
-    }
     const size_t expected = 3 * static_cast<size_t>(joints_);
+    // A leading file name ("test/000/image_0000.png") is a first token that is not a number on a
+    // line of one token more than the values; on a line of exactly the values every token is one.
+    const size_t first = tokens.size() != expected && !parse_number(tokens[0], value) ? 1 : 0;
+    out.name.reset();
+    if (first == 1) out.name = std::string(tokens[0]);
     const size_t values = tokens.size() - first;
+    out.uvd.assign(joints_, Eigen::Vector3d::Zero());
+    for (size_t k = 0; k < values; ++k) {
+      const std::string_view t = tokens[first + k];
+      if (!parse_number(t, value))
+        throw Error(where + "value " + std::to_string(k + 1) + " '" + std::string(t) + "' is not a number" +
+                    (k == 0 && first == 0 ? " (or a file name followed by " + std::to_string(expected - 1) +
+                                                " values, expected " + std::to_string(expected) + ")"
+                                          : ""));
+      if (!std::isfinite(value))
+        throw Error(where + "value " + std::to_string(k + 1) + " '" + std::string(t) + "' is not a finite number");
+      if (!within_float_range(value))
+        throw Error(where + "value " + std::to_string(k + 1) + " '" + std::string(t) +
+                    "' is outside the float range, expected pixels and millimetres");
+      if (k < expected) out.uvd[k / 3][k % 3] = value;
+    }
     if (values != expected)
       throw Error(where + std::to_string(values) + " values, expected " + std::to_string(expected) + " (" +
                   std::to_string(joints_) + " joints x u v d" + (out.name ? ", after the file name" : "") + ")");
-    out.uvd.resize(joints_);
-    for (size_t k = 0; k < values; ++k) {
-      const std::string_view t = tokens[first + k];
-      if (!parse_number(t, value) || !std::isfinite(value))
-        throw Error(where + "value " + std::to_string(k + 1) + " '" + std::string(t) +
-                    "' is not a finite number");
-      out.uvd[k / 3][k % 3] = value;
-    }
     ++frames_;
     return true;
   }

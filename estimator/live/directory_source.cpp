@@ -48,11 +48,7 @@ bool DirectorySource::next(SourceFrame& frame, const std::atomic<bool>& stop) {
     file = files_[next_];
     frame.name = fs::path(file).filename().string();
   }
-  frame.depth_m = render::read_depth_png(file);
-  if (frame.depth_m.cols != camera_.width || frame.depth_m.rows != camera_.height)
-    throw Error(file + ": " + std::to_string(frame.depth_m.cols) + "x" + std::to_string(frame.depth_m.rows) +
-                " pixels, expected " + std::to_string(camera_.width) + "x" + std::to_string(camera_.height) +
-                " (the camera of the stream)");
+  frame.depth_m = render::read_depth_png(file, render::image_size(camera_));
   if (next_ == 0) start_ = LiveClock::now();
   const auto due = start_ + std::chrono::duration_cast<LiveClock::duration>(
                                 std::chrono::duration<double>(static_cast<double>(next_) / fps_));

@@ -5,6 +5,7 @@
 #include <iterator>
 
 #include "core/atomic_file.h"
+#include "core/checked_file.h"
 #include "core/error.h"
 #include "estimator/model_file/binary_reader.h"
 #include "estimator/model_file/binary_writer.h"
@@ -35,9 +36,8 @@ void write_model_file(const std::string& path, const std::string& kind, const st
 }
 
 ModelFile read_model_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open model file");
-  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string file = read_checked_file(path, "a model file", kMaxModelFileBytes);
+  const std::vector<uint8_t> bytes(file.begin(), file.end());
   BinaryReader r(bytes, path);
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     r.fail("not a handforge model file (magic \"HFMODEL\" missing)");

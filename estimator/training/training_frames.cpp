@@ -48,13 +48,8 @@ void TrainingFrames::for_each(const std::function<void(size_t, const LoadedFrame
       LoadedFrame f;
       f.record = &r;
       const std::string depth_file = path(options_.depth == DepthSource::kNoisy ? *r.files.depth_noisy : r.files.depth);
-      f.depth_m = render::read_depth_png(depth_file);
-      f.labels = render::read_label_png(path(*r.files.label));
-      if (f.depth_m.cols != camera_.width || f.depth_m.rows != camera_.height || f.labels.size() != f.depth_m.size())
-        throw Error(depth_file + ": " + std::to_string(f.depth_m.cols) + "x" + std::to_string(f.depth_m.rows) +
-                    " depth / " + std::to_string(f.labels.cols) + "x" + std::to_string(f.labels.rows) +
-                    " labels, the dataset's camera is " + std::to_string(camera_.width) + "x" +
-                    std::to_string(camera_.height));
+      f.depth_m = render::read_depth_png(depth_file, render::image_size(camera_));
+      f.labels = render::read_label_png(path(*r.files.label), render::image_size(camera_));
       fn(i, f);
       progress.add();
     }

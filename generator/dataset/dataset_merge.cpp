@@ -77,19 +77,10 @@ MergeSummary merge_datasets(const std::string& out, const std::vector<std::strin
   if (writer.state() == DatasetWriter::State::kComplete) return summary;
   if (merged.layout == DatasetLayout::kNative) {
     for (const Shard& s : shards) {
+      // The reader refuses records out of order and a frame count other than dataset.json's.
       DatasetReader reader(s.dir);
-      DatasetFrame frame;
-      uint64_t expected = s.info.first();
-      while (reader.next(frame)) {
-        const std::string where = reader.frames_path() + ":" + std::to_string(reader.line());
-        if (frame.index != expected)
-          throw Error(where + ": frame index " + std::to_string(frame.index) + ", expected " + std::to_string(expected));
-        ++expected;
+      for (DatasetFrame frame; reader.next(frame);)
         if (!writer.frame_complete(frame.index)) writer.adopt_frame(frame, s.dir);
-      }
-      if (expected != s.info.end())
-        throw Error(reader.frames_path() + ": " + std::to_string(expected - s.info.first()) + " frames, expected " +
-                    std::to_string(s.info.end() - s.info.first()));
     }
     writer.finish();
     return summary;

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "generator/dataset/frame_record_checks.h"
 
 namespace handforge::generator {
 
@@ -28,8 +29,13 @@ DatasetReader::DatasetReader(std::string dir)
       frames_(frames_path(), "the frame records", BlankLines::kInvalid) {}
 
 bool DatasetReader::next(DatasetFrame& frame) {
-  if (!frames_.next()) return false;
+  if (!frames_.next()) {
+    check_frame_counts(counts_, info_, frames_path());
+    return false;
+  }
   frame = frame_from_json(frames_.value(), frames_.where());
+  check_frame_record(frame, info_, info_.first() + counts_.frames, frames_.where());
+  counts_.add(frame);
   return true;
 }
 

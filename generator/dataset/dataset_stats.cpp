@@ -96,21 +96,17 @@ bool is_hand_label(uint8_t label) { return label >= 1 && label <= render::kPartC
 // The images of a sampled frame.
 void add_images(DatasetStats& s, const DatasetReader& reader, const DatasetFrame& f) {
   ++s.image_frames;
-  const cv::Mat1f clean = render::read_depth_png(reader.path(f.files.depth));
+  // Every image has the camera's size, checked in its header before it is decoded.
+  const cv::Size size = render::image_size(reader.info().camera);
+  const cv::Mat1f clean = render::read_depth_png(reader.path(f.files.depth), size);
   cv::Mat1f noisy;
   if (f.files.depth_noisy) {
-    noisy = render::read_depth_png(reader.path(*f.files.depth_noisy));
-    if (noisy.size() != clean.size())
-      throw Error(reader.path(*f.files.depth_noisy) + ": " + std::to_string(noisy.cols) + "x" + std::to_string(noisy.rows) +
-                  ", expected the clean depth's size " + std::to_string(clean.cols) + "x" + std::to_string(clean.rows));
+    noisy = render::read_depth_png(reader.path(*f.files.depth_noisy), size);
     ++s.noisy_frames;
   }
   cv::Mat1b labels;
   if (f.files.label) {
-    labels = render::read_label_png(reader.path(*f.files.label));
-    if (labels.size() != clean.size())
-      throw Error(reader.path(*f.files.label) + ": " + std::to_string(labels.cols) + "x" + std::to_string(labels.rows) +
-                  ", expected the depth's size " + std::to_string(clean.cols) + "x" + std::to_string(clean.rows));
+    labels = render::read_label_png(reader.path(*f.files.label), size);
     ++s.label_frames;
   }
   uint64_t hand = 0;

@@ -7,8 +7,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/checked_file.h"
 #include "core/error.h"
+#include "core/json_numbers.h"
 #include "generator/dataset/dataset_reader.h"
+#include "generator/dataset/frame_record_checks.h"
 #include "generator/dataset/tar_archive.h"
 #include "render/image/image_io.h"
 #include "render/raycast/ray_caster.h"
@@ -80,13 +83,6 @@ void check_png_structure(const std::string& bytes, const std::string& path, int 
 
 namespace {
 
-void check_size(const cv::Mat& m, const render::CameraIntrinsics& k, const std::string& path) {
-  if (m.cols != k.width || m.rows != k.height)
-    throw Error(path + ": " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
-                " image, expected the dataset's camera size " + std::to_string(k.width) + "x" +
-                std::to_string(k.height));
-}
-
 void check_labels(const cv::Mat1b& labels, const std::string& path) {
   double lo, hi;
   cv::Point at_hi;
@@ -99,84 +95,43 @@ void check_labels(const cv::Mat1b& labels, const std::string& path) {
 
 // Checks one image file; `kind` is depth, label or exr.
 uint64_t check_file(const std::string& path, const std::string& kind, const render::CameraIntrinsics& k) {
-  std::error_code ec;
-  const auto size = fs::file_size(path, ec);
-  if (ec) throw Error(path + ": missing (" + ec.message() + ")");
-  if (kind != "exr") {
-    std::ifstream in(path, std::ios::binary);
-    std::string bytes(size, '\0');
-    if (!in.read(bytes.data(), static_cast<std::streamsize>(size))) throw Error(path + ": cannot read file");
-    check_png_structure(bytes, path, k.width, k.height, kind == "depth" ? 16 : 8, 0);
-  }
-  if (kind == "depth") check_size(render::read_depth_png(path), k, path);
-  else if (kind == "label") {
-    const cv::Mat1b labels = render::read_label_png(path);
-    check_size(labels, k, path);
-    check_labels(labels, path);
-  } else {
-    const render::ExrFrame exr = render::read_exr(path);
-    check_size(exr.depth, k, path);
-    check_labels(exr.labels, path);
-  }
+  const uint64_t size = checked_file_size(path, "an image file", kMaxImageFileBytes);
+  if (kind != "exr")
+    check_png_structure(read_checked_file(path, "an image file", kMaxImageFileBytes), path, k.width, k.height,
+                        kind == "depth" ? 16 : 8, 0);
+  if (kind == "depth") render::read_depth_png(path, render::image_size(k));
+  else if (kind == "label") check_labels(render::read_label_png(path, render::image_size(k)), path);
+  else check_labels(render::read_exr(path, render::image_size(k)).labels, path);
   return size;
 }
 
-void check_frame(const DatasetFrame& f, const DatasetInfo& info, uint64_t expected, const std::string& where) {
-  if (f.index != expected)
-    throw Error(where + ": frame index " + std::to_string(f.index) + ", expected " + std::to_string(expected));
-  if (f.id != frame_id(f.index)) throw Error(where + ": id '" + f.id + "', expected '" + frame_id(f.index) + "'");
-  if (f.files != frame_paths(info, f.index))
-    throw Error(where + ": files differ from the layout of dataset.json (expected " +
-                frame_paths(info, f.index).depth + ", ...)");
-  if (f.noise != render::noise_kind_name(info.noise.kind))
-    throw Error(where + ": noise '" + f.noise + "', dataset.json says '" +
-                std::string(render::noise_kind_name(info.noise.kind)) + "'");
-  // Generated frames carry all ground truth; imported ones name their source format.
-  if (!info.imported()) {
-    for (auto [missing, name] : {std::pair{!f.joints, "joints"}, std::pair{f.joints && !f.joints->visible, "joints.visible"},
-                                 std::pair{!f.pose, "pose"}, std::pair{!f.shape, "shape"},
-                                 std::pair{!f.view, "view"}, std::pair{!f.palm, "palm"}})
-      if (missing) throw Error(where + ": " + name + ": null, expected a value in a generated dataset");
-    if (f.source) throw Error(where + ": source: present, expected none in a generated dataset");
-  } else {
-    const std::string format = info.source.substr(std::string(kSourceImportedPrefix).size());
-    if (!f.source || f.source->format != format)
-      throw Error(where + ": source.format: " + (f.source ? "'" + f.source->format + "'" : std::string("missing")) +
-                  ", expected '" + format + "' (dataset.json source " + info.source + ")");
-  }
-}
-
-void check_counts(const DatasetCounts& c, const DatasetInfo& info, const std::string& where) {
-  if (c.frames != info.end() - info.first())
-    throw Error(where + ": " + std::to_string(c.frames) + " frames, expected " +
-                std::to_string(info.end() - info.first()) + " (dataset.json frames [" +
-                std::to_string(info.first()) + ", " + std::to_string(info.end()) + "))");
-  if (!(c == info.counts)) throw Error(where + ": counts differ from dataset.json counts");
-}
-
 VerifySummary verify_native(const std::string& dir) {
+  // The reader checks every record and the counts against dataset.json (frame_record_checks.h).
   DatasetReader reader(dir);
-  const DatasetInfo& info = reader.info();
   VerifySummary s;
-  DatasetCounts counts;
-  DatasetFrame f;
-  uint64_t expected = info.first();
-  while (reader.next(f)) {
-    const std::string where = reader.frames_path() + ":" + std::to_string(reader.line());
-    if (expected >= info.end())
-      throw Error(where + ": more frames than dataset.json's " + std::to_string(info.end() - info.first()));
-    check_frame(f, info, expected, where);
-    s.bytes += check_file(reader.path(f.files.depth), "depth", info.camera);
-    if (f.files.depth_noisy) s.bytes += check_file(reader.path(*f.files.depth_noisy), "depth", info.camera);
-    if (f.files.label) s.bytes += check_file(reader.path(*f.files.label), "label", info.camera);
-    if (f.files.exr) s.bytes += check_file(reader.path(*f.files.exr), "exr", info.camera);
+  for (DatasetFrame f; reader.next(f);) {
+    check_frame_details(f, reader.info(), reader.frames_path() + ":" + std::to_string(reader.line()));
+    const render::CameraIntrinsics& camera = reader.info().camera;
+    s.bytes += check_file(reader.path(f.files.depth), "depth", camera);
+    if (f.files.depth_noisy) s.bytes += check_file(reader.path(*f.files.depth_noisy), "depth", camera);
+    if (f.files.label) s.bytes += check_file(reader.path(*f.files.label), "label", camera);
+    if (f.files.exr) s.bytes += check_file(reader.path(*f.files.exr), "exr", camera);
     s.files += 1 + f.files.depth_noisy.has_value() + f.files.label.has_value() + f.files.exr.has_value();
-    counts.add(f);
-    ++expected;
+    ++s.frames;
   }
-  check_counts(counts, info, reader.frames_path());
-  s.frames = counts.frames;
   return s;
+}
+
+// Leftovers of an interrupted atomic write (name.tmp, core/atomic_file.h) are never part of a
+// finished dataset: the command that wrote the folder removes them when it is run again.
+void check_no_temporaries(const std::string& dir) {
+  for (const char* sub : {"", "/depth", "/label", "/exr"}) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir + sub, ec))
+      if (e.path().extension() == ".tmp")
+        throw Error(e.path().string() + ": leftover of an interrupted write, expected none in a finished dataset "
+                    "(run the command that wrote the folder again)");
+  }
 }
 
 // Images inside a tar are checked through a temporary file (the image readers take paths).
@@ -228,11 +183,13 @@ VerifySummary verify_webdataset(const std::string& dir, const DatasetInfo& info)
             nlohmann::json j;
             try {
               j = nlohmann::json::parse(members[m].data);
-            } catch (const nlohmann::json::parse_error& e) {
+            } catch (const nlohmann::json::exception& e) {
               throw Error(where + ": invalid JSON (" + std::string(e.what()) + ")");
             }
+            require_float_range(j, where);
             const DatasetFrame f = frame_from_json(j, where);
-            check_frame(f, info, i, where);
+            check_frame_record(f, info, i, where);
+            check_frame_details(f, info, where);
             counts.add(f);
             s.bytes += members[m].data.size();
           } else {
@@ -244,7 +201,7 @@ VerifySummary verify_webdataset(const std::string& dir, const DatasetInfo& info)
       }
       if (m != members.size()) throw Error(tar + ": " + std::to_string(members.size() - m) + " unexpected extra members");
     }
-  check_counts(counts, info, dir);
+  check_frame_counts(counts, info, dir);
   s.frames = counts.frames;
   return s;
 }
@@ -255,6 +212,7 @@ VerifySummary verify_dataset(const std::string& dir) {
   std::error_code ec;
   if (fs::exists(dir + "/.parts", ec))
     throw Error(dir + "/.parts: unfinished run (run the same generate command again to finish it)");
+  check_no_temporaries(dir);
   const std::string info_path = dir + "/dataset.json";
   if (!fs::exists(info_path, ec)) throw Error(info_path + ": no such file (not a finished handforge dataset)");
   const DatasetInfo info = read_dataset_info(info_path);

@@ -3,9 +3,11 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <new>
 #include <vector>
 
 #include "core/atomic_file.h"
+#include "core/checked_file.h"
 #include "core/error.h"
 #include "core/json_lines.h"
 #include "generator/dataset/tar_archive.h"
@@ -24,13 +26,7 @@ bool exists(const std::string& path) {
   return fs::exists(path, ec);
 }
 
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open file");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read_bytes(const std::string& path) { return read_checked_file(path, "a frame file", kMaxImageFileBytes); }
 
 void make_dir(const std::string& path) {
   std::error_code ec;
@@ -44,6 +40,32 @@ void remove_tmp_files(const std::string& dir) {
   if (!fs::is_directory(dir, ec)) return;
   for (const auto& e : fs::directory_iterator(dir, ec))
     if (e.path().extension() == ".tmp") fs::remove(e.path(), ec);
+}
+
+// The names a claimed folder holds before its first frame is complete: the work folder with the
+// run's identity and frame records, the image folders, and temporaries of interrupted writes.
+bool is_claim_entry(const fs::path& p) {
+  const std::string name = p.filename().string();
+  return name == ".parts" || name == "depth" || name == "label" || name == "exr" || p.extension() == ".tmp";
+}
+
+// True when `dir` holds a run's claim (.parts/run.json) and no frame: no image file, no frame
+// record, nothing else.
+bool holds_only_a_claim(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_regular_file(dir + "/.parts/run.json", ec)) return false;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (!is_claim_entry(e.path())) return false;
+  for (const char* sub : {"/.parts", "/depth", "/label", "/exr"})
+    for (const auto& e : fs::directory_iterator(dir + sub, ec))
+      if (e.path().extension() != ".tmp" && e.path().filename() != "run.json") return false;
+  return true;
+}
+
+void release_claim(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) fs::remove_all(e.path(), ec);
+  if (ec) throw Error(dir + ": cannot remove the claim of a run that wrote no frame (" + ec.message() + ")");
 }
 
 std::string tar_name(uint64_t shard) {
@@ -62,6 +84,14 @@ json dataset_identity(const DatasetInfo& info) {
 
 DatasetWriter::DatasetWriter(std::string dir, DatasetInfo info) : dir_(std::move(dir)), info_(std::move(info)) {
   if (dir_.empty()) throw Error("--out: empty, expected an output folder");
+  // Before the folder is claimed: a count this machine cannot track fails with nothing written.
+  const uint64_t frames = info_.end() - info_.first();
+  try {
+    counted_frame_.assign(frames, 0);
+  } catch (const std::bad_alloc&) {
+    throw Error("count: " + std::to_string(frames) + " frames: tracking them needs " + byte_size_text(frames) +
+                " of memory, more than this machine can give");
+  }
   const json identity = dataset_identity(info_);
   const std::string dataset_json = dir_ + "/dataset.json", run_json = part("run.json");
   auto refuse = [&](const std::string& existing_fingerprint) {
@@ -83,6 +113,9 @@ DatasetWriter::DatasetWriter(std::string dir, DatasetInfo info) : dir_(std::move
       refuse(existing.contains("fingerprint") ? existing["fingerprint"].dump() : std::string("?"));
   };
   std::error_code ec;
+  // A run that failed before it completed a frame (bad options found at run time) leaves only its
+  // claim: the folder holds no data, so any run may take it, the corrected command included.
+  if (!exists(dataset_json) && holds_only_a_claim(dir_)) release_claim(dir_);
   if (exists(dataset_json)) {
     same(dataset_json);
     state_ = exists(part("")) ? State::kResume : State::kComplete;
@@ -97,7 +130,6 @@ DatasetWriter::DatasetWriter(std::string dir, DatasetInfo info) : dir_(std::move
     render::write_json_file(identity, run_json);
     state_ = State::kFresh;
   }
-  counted_frame_.assign(info_.end() - info_.first(), 0);
   if (state_ == State::kComplete) return;
   if (info_.layout == DatasetLayout::kNative) {
     make_dir(dir_ + "/depth");

@@ -3,7 +3,9 @@
 // resumably (docs/design.md §6 "Batch engine"):
 //   1. the constructor claims the folder: it writes .parts/run.json (the run's identity: dataset.json
 //      without counts) or finds the identical identity from an interrupted run; a folder holding a
-//      different dataset, or anything else, is refused and left untouched;
+//      different dataset, or anything else, is refused and left untouched, except the bare claim of
+//      a run that completed no frame (run.json, empty image folders, temporaries), which any run
+//      takes over, so that a command that failed at run time can be corrected;
 //   2. write_frame() writes the frame's images atomically, then its record .parts/<id>.json
 //      (atomically): the record is the completion marker, so a frame is complete exactly when its
 //      record and files exist (frame_complete()) and a crash at any point only loses incomplete frames;

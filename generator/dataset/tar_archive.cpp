@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "core/checked_file.h"
 #include "core/error.h"
 
 namespace handforge::generator {
@@ -105,11 +106,7 @@ void TarWriter::close() {
 }
 
 std::vector<TarMember> read_tar(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open file");
-  std::stringstream s;
-  s << in.rdbuf();
-  const std::string bytes = s.str();
+  const std::string bytes = read_checked_file(path, "a tar shard", kMaxModelFileBytes);
   std::vector<TarMember> members;
   size_t offset = 0;
   while (true) {

@@ -80,7 +80,7 @@ ExportSummary export_dataset(const ExportOptions& o) {
     const std::string& file = depth == "noisy" ? *f.files.depth_noisy : f.files.depth;
     e.depth_mm = read_depth_png_mm(reader.path(file), info.camera);
     // Only MSRA uses the labels (to segment the hand).
-    if (format == PublicFormat::kMsra && f.files.label) e.labels = render::read_label_png(reader.path(*f.files.label));
+    if (format == PublicFormat::kMsra && f.files.label) e.labels = render::read_label_png(reader.path(*f.files.label), render::image_size(info.camera));
     if (f.joints) e.xyz_m = f.joints->xyz_m;
     if (f.source && f.source->format == own_format) e.source = &*f.source;
     writer->add(e);

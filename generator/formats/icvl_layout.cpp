@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "core/checked_file.h"
 #include "core/error.h"
 #include "generator/formats/layout.h"
 #include "generator/formats/layout_io.h"
@@ -73,8 +74,8 @@ class IcvlReader : public LayoutReader {
       throw Error(src_ + "/Depth: no such folder (an ICVL layout has Depth/<relpath>.png and labels.txt)");
     labels_path_ = src_ + "/labels.txt";
     if (fs::exists(labels_path_, ec)) {
-      std::ifstream in(labels_path_, std::ios::binary);
-      if (!in) throw Error(labels_path_ + ": cannot open file");
+      std::ifstream in;
+      open_checked_stream(in, labels_path_, "cannot open file");
       std::string line;
       while (std::getline(in, line))
         if (!split_fields(line).empty()) ++count_;

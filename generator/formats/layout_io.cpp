@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/checked_file.h"
 #include "core/error.h"
 #include "generator/dataset/dataset_verify.h"
 #include "render/image/image_io.h"
@@ -13,17 +14,12 @@ namespace handforge::generator {
 namespace fs = std::filesystem;
 
 std::string read_file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open file");
-  std::stringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw Error(path + ": read failed");
-  return s.str();
+  return read_checked_file(path, "an image file", kMaxImageFileBytes);
 }
 
 cv::Mat_<uint16_t> read_depth_png_mm(const std::string& path, const render::CameraIntrinsics& camera) {
   check_png_structure(read_file_bytes(path), path, camera.width, camera.height, 16, 0);
-  return metres_to_millimetres(render::read_depth_png(path), path);
+  return metres_to_millimetres(render::read_depth_png(path, render::image_size(camera)), path);
 }
 
 void write_depth_png_mm(const std::string& path, const cv::Mat_<uint16_t>& depth_mm) {

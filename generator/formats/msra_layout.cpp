@@ -19,6 +19,7 @@
 #include <map>
 
 #include "core/atomic_file.h"
+#include "core/checked_file.h"
 #include "core/error.h"
 #include "generator/formats/layout.h"
 #include "generator/formats/layout_io.h"
@@ -270,7 +271,8 @@ class MsraReader : public LayoutReader {
     const std::string joint = dir + "/joint.txt";
     if (fs::exists(joint, ec)) {
       f.labelled = true;
-      std::ifstream in(joint, std::ios::binary);
+      std::ifstream in;
+      open_checked_stream(in, joint, "cannot open file");
       std::string first;
       std::getline(in, first);
       const auto fields = split_fields(first);
@@ -291,7 +293,8 @@ class MsraReader : public LayoutReader {
     if (bytes) {
       b = read_file_bytes(path);
     } else {
-      std::ifstream in(path, std::ios::binary);
+      std::ifstream in;
+      open_checked_stream(in, path, "cannot open file");
       b.resize(24);
       if (!in.read(b.data(), 24)) b.resize(static_cast<size_t>(in.gcount()));
     }

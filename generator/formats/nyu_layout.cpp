@@ -22,6 +22,7 @@
 #include "generator/dataset/dataset_verify.h"
 #include "generator/formats/layout.h"
 #include "generator/formats/layout_io.h"
+#include "generator/formats/mat_file_structure.h"
 #include "generator/formats/text_numbers.h"
 #include "render/hand/joint_sets.h"
 #include "render/image/image_io.h"
@@ -263,6 +264,7 @@ class NyuReader : public LayoutReader {
     count_ = files;
     mat_path_ = src_ + "/joint_data.mat";
     if (fs::exists(mat_path_, ec)) {
+      check_mat_structure(mat_path_);
       mat_.mat = Mat_Open(mat_path_.c_str(), MAT_ACC_RDONLY);
       if (!mat_.mat) throw Error(mat_path_ + ": not a readable MAT file");
       uvd_ = std::make_unique<MatJoints>(mat_.mat, "joint_uvd", mat_path_);

@@ -2,8 +2,11 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
+#include "core/json_numbers.h"
+#include "core/number_text.h"
 
 namespace handforge::generator {
 
@@ -31,7 +34,12 @@ double parse_number(std::string_view token, const std::string& where) {
   const char* first = token.data();
   if (!token.empty() && token.front() == '+') ++first;
   const auto r = std::from_chars(first, token.data() + token.size(), v);
-  if (r.ec != std::errc() || r.ptr != token.data() + token.size() || !std::isfinite(v))
+  const bool whole = r.ptr == token.data() + token.size();
+  const bool overflow = r.ec == std::errc::result_out_of_range || (r.ec == std::errc() && std::isfinite(v) && !within_float_range(v));
+  if (whole && overflow)
+    throw Error(where + ": '" + std::string(token) + "' is outside the float range (|x| <= " +
+                number_text(std::numeric_limits<float>::max()) + "), expected a float32 quantity");
+  if (r.ec != std::errc() || !whole || !std::isfinite(v))
     throw Error(where + ": '" + std::string(token) + "' is not a number");
   return v;
 }

@@ -15,7 +15,8 @@ std::string float_text(double v);
 // Whitespace-separated fields of a line (spaces, tabs, a trailing '\r').
 std::vector<std::string_view> split_fields(std::string_view line);
 
-// A finite decimal number; throws Error "<where>: '<token>' is not a number".
+// A finite decimal number within the float range (the label files' values are float32); throws
+// Error "<where>: '<token>' is not a number" or "... is outside the float range ...".
 double parse_number(std::string_view token, const std::string& where);
 
 }  // namespace handforge::generator

@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include "core/atomic_file.h"
+#include "core/checked_file.h"
 #include "core/error.h"
 #include "render/hand/skeleton.h"
 
@@ -118,9 +119,8 @@ void write_pose_database(const PoseDatabase& db, const std::string& path) {
 }
 
 PoseDatabase read_pose_database(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open pose database");
-  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string file = read_checked_file(path, "a pose database", kMaxModelFileBytes);
+  const std::vector<uint8_t> bytes(file.begin(), file.end());
   Reader header(bytes.data(), bytes.size(), path);
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     header.fail("not a handforge pose database (magic \"HFPOSEDB\" missing)");

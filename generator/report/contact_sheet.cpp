@@ -38,13 +38,9 @@ std::vector<ChosenFrame> read_chosen(DatasetReader& reader, const std::vector<ui
       throw Error(reader.frames_path() + ":" + std::to_string(reader.line()) + ": frame " + f.id +
                   " has no noisy depth (dataset noise '" + std::string(render::noise_kind_name(reader.info().noise.kind)) +
                   "'); drop --noisy");
-    c.depth = render::read_depth_png(reader.path(noisy ? *f.files.depth_noisy : f.files.depth));
-    if (f.files.label) {
-      c.labels = render::read_label_png(reader.path(*f.files.label));
-      if (c.labels.size() != c.depth.size())
-        throw Error(reader.path(*f.files.label) + ": " + std::to_string(c.labels.cols) + "x" + std::to_string(c.labels.rows) +
-                    ", expected the depth's size " + std::to_string(c.depth.cols) + "x" + std::to_string(c.depth.rows));
-    }
+    const cv::Size size = render::image_size(reader.info().camera);
+    c.depth = render::read_depth_png(reader.path(noisy ? *f.files.depth_noisy : f.files.depth), size);
+    if (f.files.label) c.labels = render::read_label_png(reader.path(*f.files.label), size);
     c.record = std::move(f);
     out.push_back(std::move(c));
   }

@@ -16,8 +16,8 @@ struct CameraIntrinsics {
   double cy = 120.0;  // pixels
 
   bool operator==(const CameraIntrinsics&) const = default;
-  // Throws Error naming the field: sizes 1..16384, focal lengths > 0 and finite, principal point
-  // finite and within a few image sizes of the image.
+  // Throws Error naming the field: sizes 1..16384, focal lengths finite and 0.05 to 1000 image
+  // sizes (fx / width, fy / height), principal point finite and within a few image sizes of the image.
   void validate() const;
 
   // Pixel (u, v) of a camera-frame point (m); z must be > 0.

@@ -9,10 +9,15 @@
 
 namespace handforge::render {
 
+// |x| and |y| of a ray (x, y, 1): valid intrinsics give at most 80 (CameraIntrinsics::validate).
+inline constexpr double kMaxRaySlope = 1e4;
+
 class PixelRays {
  public:
   // offsets: sub-pixel offsets in px ({0} = the pixel centres). `pad` extra columns and rows beyond
   // the image, so that a tile reaching over the image edge reads defined values for its unused lanes.
+  // Throws Error naming the camera field when a ray's direction is not finite or steeper than
+  // kMaxRaySlope (the ray caster requires finite, float-range directions).
   explicit PixelRays(const CameraIntrinsics& camera, int pad = 0, const std::vector<double>& offsets = {0.0});
 
   double x(int u, int a = 0) const { return x_[static_cast<size_t>(u) * n_ + a]; }  // (u + offsets[a] - cx) / fx

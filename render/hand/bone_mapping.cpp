@@ -122,8 +122,9 @@ Parsed parse_name(const std::string& name) {
     if (auto s = side_of_token(t)) p.side = s;
   // LibHand: finger N joint K.
   for (size_t i = 0; i + 3 < tok.size(); ++i)
-    if (tok[i] == "finger" && is_number(tok[i + 1]) && tok[i + 2] == "joint" &&
-        is_number(tok[i + 3])) {
+    // At most two digits each: a longer number is no LibHand index (and would overflow std::stoi).
+    if (tok[i] == "finger" && is_number(tok[i + 1]) && tok[i + 1].size() <= 2 && tok[i + 2] == "joint" &&
+        is_number(tok[i + 3]) && tok[i + 3].size() <= 2) {
       const int n = std::stoi(tok[i + 1]), k = std::stoi(tok[i + 3]);
       if (n >= 1 && n <= 5 && k >= 1 && k <= 4) {
         p.libhand_finger = n;
@@ -280,7 +281,9 @@ class BoneMapper {
   }
 
   // 3. The wrist: a "wrist" name, else a bare "hand" node above the fingers, else the common
-  // ancestor of everything named as a finger.
+  // ancestor of everything named as a finger. A named wrist may also be a sibling of the fingers
+  // (a child of their common ancestor): OpenXR / WebXR hand-tracking exports parent every joint to
+  // the armature, so the common ancestor is the armature, not the wrist.
   void find_wrist() {
     std::vector<int> finger_nodes;
     for (int i = 0; i < n_nodes_; ++i)
@@ -293,7 +296,8 @@ class BoneMapper {
     for (int rank = 2; rank >= 1; --rank)
       pick(kWrist, [&](int i) {
         return parsed_[i].wrist_rank == rank &&
-               (finger_ancestor < 0 || tree_.is_ancestor(i, finger_ancestor));
+               (finger_ancestor < 0 || tree_.is_ancestor(i, finger_ancestor) ||
+                tree_.parent[i] == finger_ancestor);
       });
     if (m_.node[kWrist] < 0 && finger_ancestor >= 0 && !used_[finger_ancestor] &&
         finger_nodes.size() >= 2)

@@ -8,7 +8,9 @@
 #include <set>
 #include <sstream>
 
+#include "core/checked_file.h"
 #include "core/error.h"
+#include "core/json_numbers.h"
 
 namespace handforge::render {
 namespace {
@@ -144,13 +146,15 @@ HandShape shape_from_json(const json& j, const std::string& source) {
 }
 
 json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot open file");
+  const std::string text = read_checked_file(path, "a JSON document", kMaxDocumentFileBytes);
+  json j;
   try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
+    j = json::parse(text);
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e400
     throw Error(path + ": invalid JSON (" + std::string(e.what()) + ")");
   }
+  require_float_range(j, path);
+  return j;
 }
 
 HandPose read_pose_json(const std::string& path) { return pose_from_json(read_json_file(path), path); }

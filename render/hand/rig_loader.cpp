@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <unordered_map>
 
+#include "core/checked_file.h"
 #include "core/error.h"
 #include "render/hand/part_palette.h"
 
@@ -591,11 +592,10 @@ void RigLoadOptions::validate() const {
 }
 
 std::map<std::string, std::string> read_bone_map(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": bone map file not found or not readable");
+  const std::string text = read_checked_file(path, "a bone map", kMaxDocumentFileBytes);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw Error(path + ": not valid JSON (" + e.what() + ")");
   }
@@ -620,7 +620,8 @@ HandModel load_hand_model(const std::string& path, const RigLoadOptions& options
                           RigLoadSummary* summary_out) {
   options.validate();
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": model file not found");
+  if (!std::filesystem::exists(path, ec)) throw Error(path + ": model file not found");
+  checked_file_size(path, "a rig", kMaxModelFileBytes);  // assimp would read a device or a FIFO whole
   Assimp::Importer importer;  // owns the scene the steps below read
   const RigScene scene = rig_scene_of(read_scene(importer, path), path);
   const std::vector<RigNode> rig = rig_nodes_of(scene);

@@ -10,6 +10,7 @@
 #include <system_error>
 #include <vector>
 
+#include "core/checked_file.h"
 #include "core/error.h"
 
 namespace handforge::render {
@@ -54,13 +55,23 @@ OIIO::ImageSpec png_spec(int width, int height, int channels, OIIO::TypeDesc typ
   return spec;
 }
 
-std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path, const char* expected_format) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw Error(path + ": no such file");
+std::string size_text(int64_t width, int64_t height) { return std::to_string(width) + "x" + std::to_string(height); }
+
+// Only the header is read here; pixels are decoded by the caller once the size is known to be sane.
+std::unique_ptr<OIIO::ImageInput> open_input(const std::string& path, const char* expected_format, cv::Size expected) {
+  checked_file_size(path, "an image file", kMaxImageFileBytes);
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw Error(path + ": cannot read, corrupt or not an image (" + one_line(OIIO::geterror()) + ")");
   if (std::string(in->format_name()) != expected_format)
     throw Error(path + ": " + in->format_name() + " file, expected " + expected_format);
+  const OIIO::ImageSpec& spec = in->spec();
+  const int64_t w = spec.width, h = spec.height;
+  if (!expected.empty() && (w != expected.width || h != expected.height))
+    throw Error(path + ": " + size_text(w, h) + " image, expected the camera size " +
+                size_text(expected.width, expected.height));
+  if (w < 1 || h < 1 || w * h > kMaxImagePixels || spec.nchannels < 1 || spec.nchannels > 4)
+    throw Error(path + ": header says " + size_text(w, h) + " pixels of " + std::to_string(spec.nchannels) +
+                " channels, expected at most " + std::to_string(kMaxImagePixels) + " pixels of 1..4 channels");
   return in;
 }
 
@@ -136,8 +147,8 @@ void write_depth_png(const std::string& path, const cv::Mat1f& depth_m) {
                OIIO::TypeDesc::UINT16, mm.ptr(), static_cast<OIIO::stride_t>(mm.step[0]));
 }
 
-cv::Mat1f read_depth_png(const std::string& path) {
-  auto in = open_input(path, "png");
+cv::Mat1f read_depth_png(const std::string& path, cv::Size expected) {
+  auto in = open_input(path, "png", expected);
   const OIIO::ImageSpec& spec = in->spec();
   require_png(spec, path, OIIO::TypeDesc::UINT16, "16-bit millimetres");
   cv::Mat_<uint16_t> mm(spec.height, spec.width);
@@ -153,8 +164,8 @@ void write_label_png(const std::string& path, const cv::Mat1b& labels) {
                OIIO::TypeDesc::UINT8, labels.ptr(), static_cast<OIIO::stride_t>(labels.step[0]));
 }
 
-cv::Mat1b read_label_png(const std::string& path) {
-  auto in = open_input(path, "png");
+cv::Mat1b read_label_png(const std::string& path, cv::Size expected) {
+  auto in = open_input(path, "png", expected);
   const OIIO::ImageSpec& spec = in->spec();
   require_png(spec, path, OIIO::TypeDesc::UINT8, "8-bit labels");
   cv::Mat1b labels(spec.height, spec.width);
@@ -227,8 +238,8 @@ int channel_index(const OIIO::ImageSpec& spec, const char* name, const std::stri
 
 }  // namespace
 
-ExrFrame read_exr(const std::string& path) {
-  auto in = open_input(path, "openexr");
+ExrFrame read_exr(const std::string& path, cv::Size expected) {
+  auto in = open_input(path, "openexr", expected);
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.nchannels != 3)
     throw Error(path + ": " + std::to_string(spec.nchannels) + " channels, expected 3 (Z, label, mask)");

@@ -17,14 +17,22 @@ namespace handforge::render {
 // `what` on NaN, infinite or negative depth.
 cv::Mat_<uint16_t> depth_to_millimetres(const cv::Mat1f& depth_m, const std::string& what);
 
+// Readers check the file before decoding it (docs/reliability.md): a regular file within the image
+// size limit (core/checked_file.h), a header of at most kMaxImagePixels pixels and, when `expected`
+// is not empty (the camera's width x height), of exactly that size, so that a header claiming
+// 20000x20000 pixels is refused before any pixel is decoded.
+inline constexpr int64_t kMaxImagePixels = int64_t{16384} * 16384;
+
 // depth_m: H x W, m, 0 = missing. Single-channel 16-bit PNG in mm.
 void write_depth_png(const std::string& path, const cv::Mat1f& depth_m);
 // H x W depth in m (mm / 1000; 0 = missing). Requires a single-channel 16-bit image.
-cv::Mat1f read_depth_png(const std::string& path);
+cv::Mat1f read_depth_png(const std::string& path, cv::Size expected = {});
+// The camera's image size, the `expected` size of the readers.
+inline cv::Size image_size(const CameraIntrinsics& camera) { return {camera.width, camera.height}; }
 
 // labels: H x W. Single-channel 8-bit PNG.
 void write_label_png(const std::string& path, const cv::Mat1b& labels);
-cv::Mat1b read_label_png(const std::string& path);  // requires single-channel 8-bit
+cv::Mat1b read_label_png(const std::string& path, cv::Size expected = {});  // requires single-channel 8-bit
 
 // rgb: H x W, channel order R, G, B (not OpenCV's BGR). 8-bit RGB PNG.
 void write_rgb_png(const std::string& path, const cv::Mat3b& rgb);
@@ -41,6 +49,6 @@ struct ExrFrame {
 };
 void write_exr(const std::string& path, const ExrFrame& frame);
 // Requires the Z, label and mask channels and the handforge: intrinsics attributes.
-ExrFrame read_exr(const std::string& path);
+ExrFrame read_exr(const std::string& path, cv::Size expected = {});
 
 }  // namespace handforge::render

@@ -56,10 +56,13 @@ TEST(BatchErrors, AFolderHoldingAnotherDatasetIsRefusedAndUntouched) {
   std::ofstream(tmp / "other/notes.txt") << "mine";
   expect_error(run_cli("generate --count 3 --out " + tmp / "other"), "not empty");
   EXPECT_EQ(testing::folder_bytes(tmp.path / "other").size(), 1u);
-  // Also the interrupted (unfinished) state: .parts/run.json of another run.
+  // Also the interrupted (unfinished) state: .parts/run.json of another run that wrote a frame (a
+  // bare claim without frames is taken over: dataset_consistency_test.cpp).
   std::filesystem::remove_all(tmp / "half");
   std::filesystem::create_directories(tmp / "half/.parts");
+  std::filesystem::create_directories(tmp / "half/depth");
   std::filesystem::copy_file(out + "/dataset.json", tmp / "half/.parts/run.json");
+  std::filesystem::copy_file(out + "/depth/00000000.png", tmp / "half/depth/00000000.png");
   expect_error(run_cli("generate --count 3 --seed 5 --out " + tmp / "half"), "different dataset");
 }
 

@@ -50,12 +50,11 @@ TEST(DatasetPaths, RecordsNamingFilesOutsideTheDatasetAreRefused) {
     expect_error(run_cli("dataset stats " + dir + " --quiet --out " + tmp / "s"), where);
     EXPECT_FALSE(fs::exists(tmp / "x"));
   }
-  // Names that merely contain dots stay valid.
-  const std::string dots = tmp / "dots";
-  fs::copy(tmp / "g", dots, fs::copy_options::recursive);
-  fs::copy_file(dots + "/depth/00000000.png", dots + "/depth/..00000000.png");
-  point_first_depth_at(dots, "depth/..00000000.png");
-  EXPECT_EQ(run_cli("dataset export " + dots + " --format icvl --out " + tmp / "y").exit_code, 0);
+  // Names that merely contain dots stay valid paths (readers then require the layout's own names,
+  // dataset_consistency_test.cpp).
+  nlohmann::json record = nlohmann::json::parse(slurp(tmp / "g/frames.jsonl").substr(0, slurp(tmp / "g/frames.jsonl").find('\n')));
+  record["files"]["depth"] = "depth/..00000000.png";
+  EXPECT_EQ(frame_from_json(record, "frames.jsonl:1").files.depth, "depth/..00000000.png");
 }
 
 }  // namespace

@@ -63,6 +63,13 @@ void expect_maps_names(const SyntheticRig& rig, const BoneMapping& m) {
 
 const char* kFingerWord[] = {"thumb", "index", "middle", "ring", "pinky"};
 
+// Numbers in names too long for an int are no joint indices (std::stoi would throw out_of_range,
+// which reached main as "unexpected error: stoi").
+TEST(BoneMapping, OverlongNumbersInNamesAreNotIndices) {
+  const std::vector<RigNode> nodes = {{"root", ""}, {"finger99999999999joint1", "root"}, {"finger1joint99999999999", "root"}};
+  EXPECT_NO_THROW(map_bones(nodes));
+}
+
 TEST(BoneMapping, Mixamo) {
   const std::string caps[] = {"Thumb", "Index", "Middle", "Ring", "Pinky"};
   auto names = [&](const std::string& side) {

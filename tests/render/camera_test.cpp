@@ -8,6 +8,8 @@
 
 #include "core/error.h"
 #include "render/camera/camera.h"
+#include "render/camera/pixel_rays.h"
+#include "tests/support/cli.h"
 #include "render/sensor/camera_presets.h"
 
 namespace handforge::render {
@@ -38,6 +40,37 @@ TEST(CameraValidate, AcceptsTheDefaultAndRejectsBadFields) {
   k = {};
   k.cy = INFINITY;
   EXPECT_THROW(k.validate(), Error);
+}
+
+// Focal lengths are bounded relative to the image size: a near-zero one gives ray directions beyond
+// float range, on which the ray caster asserts.
+TEST(CameraValidate, FocalLengthsOutsideASaneRangeAreRefused) {
+  CameraIntrinsics k;
+  k.fx = 1e-20;
+  EXPECT_EQ(error_of([&] { k.validate(); }),
+            "camera.fx: 1e-20, expected a finite focal length in [16, 320000] pixels for width 320 (0.05 to 1000 image widths)");
+  k = {};
+  k.fy = 1e-300;
+  EXPECT_NE(error_of([&] { k.validate(); }).find("camera.fy: 1e-300, expected a finite focal length in [12, 240000]"),
+            std::string::npos);
+  k = {};
+  k.fx = 1e9;
+  EXPECT_NE(error_of([&] { k.validate(); }).find("camera.fx: 1e+09"), std::string::npos);
+  // The ray tables check every direction themselves, for intrinsics that skipped validate().
+  k = {};
+  k.fy = 1e-20;
+  EXPECT_NE(error_of([&] { PixelRays rays(k); }).find("camera.fy: 1e-20 gives a ray direction of"), std::string::npos);
+  EXPECT_NO_THROW(PixelRays(CameraIntrinsics{}, 4, {-0.25, 0.25}));
+}
+
+TEST(CameraValidate, RenderRefusesATinyFocalLengthWithOneLine) {
+  for (const char* option : {"--fx 1e-20", "--fy 1e-300"}) {
+    const handforge::testing::CliResult r = handforge::testing::run_cli(
+        std::string("render --posture open --out ") + ::testing::TempDir() + "tiny_focal " + option);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_TRUE(r.error_is_one_line()) << r.err;
+    EXPECT_NE(r.err.find(std::string("camera.f") + option[3]), std::string::npos) << r.err;
+  }
 }
 
 TEST(CameraValidate, ProjectAndRayAreInverse) {

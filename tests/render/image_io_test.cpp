@@ -223,4 +223,41 @@ TEST_F(ImageIo, PreviewHasThreePanelsWithPaletteLabels) {
 }
 
 }  // namespace
+// A PNG whose header claims `width` x `height` pixels: a real 4x4 depth PNG with its IHDR rewritten
+// (and its CRC-32 recomputed), so only the header lies.
+void write_png_claiming(const std::string& path, uint32_t width, uint32_t height) {
+  write_depth_png(path, cv::Mat1f(4, 4, 0.5f));
+  std::ifstream in(path, std::ios::binary);
+  std::string png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  for (int k = 0; k < 4; ++k) {
+    png[16 + k] = static_cast<char>(width >> (24 - 8 * k));
+    png[20 + k] = static_cast<char>(height >> (24 - 8 * k));
+  }
+  uint32_t c = 0xffffffffu;
+  for (size_t i = 12; i < 12 + 4 + 13; ++i) {  // chunk type and data of IHDR
+    c ^= static_cast<unsigned char>(png[i]);
+    for (int b = 0; b < 8; ++b) c = c & 1 ? 0xedb88320u ^ (c >> 1) : c >> 1;
+  }
+  c ^= 0xffffffffu;
+  for (int k = 0; k < 4; ++k) png[29 + k] = static_cast<char>(c >> (24 - 8 * k));
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << png;
+}
+
+TEST_F(ImageIo, HeaderSizesAreCheckedBeforeDecoding) {
+  const std::string huge = path("huge.png");
+  write_png_claiming(huge, 20000, 20000);
+  EXPECT_EQ(error_of([&] { read_depth_png(huge, cv::Size(320, 240)); }),
+            huge + ": 20000x20000 image, expected the camera size 320x240");
+  EXPECT_EQ(error_of([&] { read_depth_png(huge); }),
+            huge + ": header says 20000x20000 pixels of 1 channels, expected at most 268435456 pixels of 1..4 channels");
+  const std::string small = path("small.png");
+  write_depth_png(small, cv::Mat1f(4, 4, 0.5f));
+  EXPECT_EQ(error_of([&] { read_label_png(small, cv::Size(4, 3)); }), small + ": 4x4 image, expected the camera size 4x3");
+  EXPECT_EQ(read_depth_png(small, cv::Size(4, 4)).rows, 4);
+  // Not a regular file: refused before the decoder opens it.
+  fs::create_symlink("/dev/zero", path("zero.png"));
+  EXPECT_EQ(error_of([&] { read_depth_png(path("zero.png")); }), path("zero.png") + ": a character device, expected a regular file");
+}
+
 }  // namespace handforge::render

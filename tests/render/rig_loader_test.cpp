@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -271,6 +272,85 @@ TEST(RigLoader, RoundTripThroughGlbKeepsPartsJointsAndPoses) {
       EXPECT_LT((pa.row(o) - pb.row(v)).norm(), 1e-4f) << "vertex " << v;
     }
   }
+}
+
+// Rewrites the glTF of a .glb written by write_glb the way OpenXR / WebXR hand-tracking exports lay
+// out their joints: every joint node a direct child of one armature node (placed `armature` away
+// from the wrist), its world transform kept, so the skin and its inverse bind matrices stay valid.
+void flatten_joints_under_armature(const std::string& path, const Eigen::Vector3d& armature) {
+  std::ifstream in(path, std::ios::binary);
+  std::string glb((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  const auto u32 = [&](size_t at) {
+    uint32_t v;
+    std::memcpy(&v, glb.data() + at, 4);
+    return v;
+  };
+  const uint32_t json_length = u32(12);
+  nlohmann::json gltf = nlohmann::json::parse(glb.substr(20, json_length));
+  const std::string bin = glb.substr(20 + json_length);  // the BIN chunk, header included
+  nlohmann::json& nodes = gltf["nodes"];
+  std::vector<int> parent(nodes.size(), -1);
+  for (size_t n = 0; n < nodes.size(); ++n)
+    for (const auto& c : nodes[n].value("children", nlohmann::json::array())) parent[c.get<int>()] = static_cast<int>(n);
+  const auto local = [&](size_t n) {
+    Eigen::Affine3d t = Eigen::Affine3d::Identity();
+    if (nodes[n].contains("translation"))
+      t.translate(Eigen::Vector3d(nodes[n]["translation"][0], nodes[n]["translation"][1], nodes[n]["translation"][2]));
+    if (nodes[n].contains("rotation"))
+      t.rotate(Eigen::Quaterniond(nodes[n]["rotation"][3], nodes[n]["rotation"][0], nodes[n]["rotation"][1],
+                                  nodes[n]["rotation"][2]));
+    return t;
+  };
+  std::vector<Eigen::Affine3d> world(nodes.size());
+  std::vector<int> joints;
+  for (size_t n = 0; n < nodes.size(); ++n) {
+    world[n] = local(n);
+    for (int a = parent[n]; a >= 0; a = parent[a]) world[n] = local(a) * world[n];
+    if (!nodes[n].contains("mesh")) joints.push_back(static_cast<int>(n));
+  }
+  const int armature_node = static_cast<int>(nodes.size());
+  for (const int n : joints) {
+    const Eigen::Affine3d t = Eigen::Translation3d(-armature) * world[n];
+    const Eigen::Quaterniond q(t.rotation());
+    nodes[n]["translation"] = {t.translation().x(), t.translation().y(), t.translation().z()};
+    nodes[n]["rotation"] = {q.x(), q.y(), q.z(), q.w()};
+    nodes[n].erase("children");
+  }
+  nodes.push_back({{"name", "Armature"}, {"translation", {armature.x(), armature.y(), armature.z()}}, {"children", joints}});
+  for (auto& scene : gltf["scenes"]) {
+    nlohmann::json roots = nlohmann::json::array();
+    for (const auto& r : scene["nodes"])
+      if (nodes[r.get<int>()].contains("mesh")) roots.push_back(r);
+    roots.push_back(armature_node);
+    scene["nodes"] = roots;
+  }
+  std::string text = gltf.dump();
+  text.resize((text.size() + 3) / 4 * 4, ' ');
+  std::string out = glb.substr(0, 12);
+  const uint32_t length = static_cast<uint32_t>(text.size()), total = static_cast<uint32_t>(20 + text.size() + bin.size());
+  std::memcpy(out.data() + 8, &total, 4);
+  out.append(reinterpret_cast<const char*>(&length), 4);
+  out.append("JSON");
+  out += text;
+  out += bin;
+  std::ofstream(path, std::ios::binary) << out;
+}
+
+TEST(RigLoader, SiblingJointsOfAnArmatureMapTheWristNode) {
+  TempDir dir;
+  const std::string path = dir / "openxr_layout.glb";
+  write_glb(box_model(), path);
+  flatten_joints_under_armature(path, Eigen::Vector3d(0.0, 0.06, 0.0));
+  RigLoadSummary s;
+  const HandModel loaded = load_hand_model(path, {}, &s);
+  EXPECT_EQ(s.joint_node[kWrist], "wrist");
+  for (int j = 0; j < kJointCount; ++j) EXPECT_EQ(s.joint_node[j], joint_name(j));
+  const PosedSkeleton a = forward_kinematics(box_model().skeleton, HandPose{});
+  const PosedSkeleton b = forward_kinematics(loaded.skeleton, HandPose{});
+  // Wrist to middle tip: taking the armature, 6 cm off the wrist, for the wrist gets it wrong.
+  EXPECT_NEAR(s.hand_length, (a.joints[kMiddleTip] - a.joints[kWrist]).norm(), 1e-6);
+  for (int j = 0; j < kJointCount; ++j) EXPECT_LT((a.joints[j] - b.joints[j]).norm(), 1e-5) << joint_name(j);
 }
 
 TEST(RigLoader, DefaultModelPathAndSideMirroring) {
