@@ -286,7 +286,7 @@ TEST(LiveRunner, BadSourcesAreRefused) {
   auto wrong_size = open_frame_source("dir:" + dir / "frames", o);
   std::atomic<bool> stop{false};
   SourceFrame f;
-  EXPECT_NE(error_of([&] { wrong_size->next(f, stop); }).find("32x24 pixels, expected 64x24"), std::string::npos);
+  EXPECT_NE(error_of([&] { wrong_size->next(f, stop); }).find("32x24 image, expected the camera size 64x24"), std::string::npos);
   // The CLI: one line, exit 1 (the model is checked before the source is opened).
   const auto r = handforge::testing::run_cli("run --model " + dir / "none.hfm" + " --source dir:" + dir / "frames");
   EXPECT_EQ(r.exit_code, 1);

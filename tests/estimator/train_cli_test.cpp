@@ -50,7 +50,8 @@ TEST(TrainCli, RefusesFramesWithoutLabels) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_TRUE(r.error_is_one_line()) << r.err;
   EXPECT_NE(r.err.find("frames.jsonl:4"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("no label map"), std::string::npos) << r.err;
+  // A generated dataset's record must name the layout's label file: the dataset reader refuses it.
+  EXPECT_NE(r.err.find("files differ from the layout of dataset.json"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(tmp / "m.model"));
 }
 
