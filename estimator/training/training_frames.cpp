@@ -64,13 +64,9 @@ LoadedFrame TrainingFrames::load(size_t position) const {
   f.record = &r;
   f.copy = position % per_record;
   const std::string depth_file = dir_ + "/" + (options_.depth == DepthSource::kNoisy ? *r.files.depth_noisy : r.files.depth);
-  f.depth_m = render::read_depth_png(depth_file);
-  f.labels = render::read_label_png(dir_ + "/" + *r.files.label);
-  if (f.depth_m.cols != camera_.width || f.depth_m.rows != camera_.height || f.labels.size() != f.depth_m.size())
-    throw Error(depth_file + ": " + std::to_string(f.depth_m.cols) + "x" + std::to_string(f.depth_m.rows) +
-                " depth / " + std::to_string(f.labels.cols) + "x" + std::to_string(f.labels.rows) +
-                " labels, the dataset's camera is " + std::to_string(camera_.width) + "x" +
-                std::to_string(camera_.height));
+  // Both readers check the header against the dataset's camera before decoding.
+  f.depth_m = render::read_depth_png(depth_file, render::image_size(camera_));
+  f.labels = render::read_label_png(dir_ + "/" + *r.files.label, render::image_size(camera_));
   f.joints = r.joints->xyz_m;
   if (f.copy > 0) rotate_inplane(f, inplane_angle_deg(options_.augment, r.index, f.copy), camera_);
   return f;
