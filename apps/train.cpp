@@ -101,7 +101,7 @@ TrainingFootprint admit(const TrainingFrames& frames, const FrameCost& cost, con
                    : " or " + samples_option + " " + std::to_string(f.samples_within(*limit))));
 }
 
-// "peak memory 0.70 GB (estimated 0.75 GB)" for a summary line.
+// "peak memory 589 MB (estimated 597 MB)" for a summary line.
 std::string memory_note(const std::optional<TrainingFootprint>& estimate) {
   return "peak memory " + memory_text(peak_rss_bytes()) +
          (estimate ? " (estimated " + memory_text(estimate->bytes()) + ")" : std::string());
@@ -127,8 +127,12 @@ void run(const TrainArgs& a) {
   fo.max_frames = a.frames;
   fo.progress = !a.quiet;
   fo.augment = {a.augment_deg, a.augment_copies, a.seed};
-  if (fo.augment.on() && a.kind != "holistic" && a.kind != "patch" && a.kind != "lrf")
+  const bool pose_forest = a.kind == "holistic" || a.kind == "patch" || a.kind == "lrf";
+  if (fo.augment.on() && !pose_forest)
     throw Error("--augment-copies applies to the pose forests (holistic, patch, lrf), not " + a.kind);
+  if (!a.max_memory.empty() && !pose_forest)
+    throw Error("--max-memory applies to the pose forests (holistic, patch, lrf), whose memory is estimated, not " + a.kind);
+  if (!a.max_memory.empty()) parse_memory_size(a.max_memory, "--max-memory");
   fo.validate();
   // Options are validated before any frame is read, so a typo fails at once.
   std::unique_ptr<Estimator> model;
@@ -377,7 +381,7 @@ const Verb train_verb("train", [](CLI::App& app) {
   cmd->add_option("--augment-copies", a->augment_copies,
                   "holistic / patch / lrf: rotated copies per training frame for --augment-inplane, 0..64 (default 0)");
   cmd->add_option("--max-memory", a->max_memory,
-                  "Refuse, before reading any image, a run whose estimated memory exceeds this size (8G, 512M; default: "
+                  "holistic / patch / lrf: refuse, before reading any image, a run whose estimated memory exceeds this size (8G, 512M; default: "
                   "the machine's available memory, MemAvailable); the message names the --frames (or --pixels) that fits");
   cmd->add_option("--out", a->out, "Model file to write (atomically)")->required();
   cmd->add_option("--validate", a->validate,

@@ -158,6 +158,10 @@ TEST(TrainingMemory, TrainRefusesARunOverMaxMemoryBeforeReadingIt) {
   const auto bad = run_cli("train --kind lrf --data " + data + " --max-memory 8X --out " + (tmp / "l.model"));
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("--max-memory '8X'"), std::string::npos) << bad.err;
+  const auto other = run_cli("train --kind mean-pose --data " + data + " --max-memory 1G --out " + (tmp / "m.model"));
+  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_TRUE(other.error_is_one_line()) << other.err;
+  EXPECT_NE(other.err.find("--max-memory applies to the pose forests"), std::string::npos) << other.err;
   const auto ok = run_cli("train --kind holistic --data " + data + " --frames 40 --trees 1 --depth-max 4 --features 20 "
                           "--max-memory 1G --out " + (tmp / "h.model"));
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
