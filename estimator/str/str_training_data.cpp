@@ -238,7 +238,8 @@ void add_unlabelled(StrSetBuilder& b, const std::string& real_dir, const std::ve
     tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size(), 4), [&](const tbb::blocked_range<size_t>& range) {
       for (size_t i = range.begin(); i != range.end(); ++i) {
         const generator::DatasetFrame& r = *todo[i];
-        const cv::Mat1f depth = render::read_depth_png(real_dir + "/" + (r.files.depth_noisy ? *r.files.depth_noisy : r.files.depth));
+        const cv::Mat1f depth = render::read_depth_png(real_dir + "/" + (r.files.depth_noisy ? *r.files.depth_noisy : r.files.depth),
+                                                       render::image_size(camera));
         const cv::Mat1f hand = blob.apply(depth, cv::Mat1b(), camera);
         if (!hand_centroid(hand, camera)) continue;
         slots[i] = StrFrame{DepthCrop::from_depth(hand),
