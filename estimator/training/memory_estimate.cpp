@@ -11,9 +11,10 @@ namespace handforge::estimator {
 
 namespace {
 
-// The process before it holds any frame: code, libraries, TBB's and the allocator's arenas, and a
-// forest of the default sizes while it grows (measured: docs/reproduction/scaling.md).
-constexpr double kFixedBytes = 250e6;
+// What does not grow with the frames: code, libraries, TBB's and the allocator's arenas, the split
+// searches' per-node sample rows (bounded by the node reservoir) and a forest of the default sizes
+// (fitted to the measured peaks: docs/reproduction/scaling.md).
+constexpr double kFixedBytes = 300e6;
 // One heap block's bookkeeping (glibc malloc: 16 bytes a block).
 constexpr double kBlockBytes = 16;
 // Per sample: the sample, its 3-D point, and per tree growing at once its index into the samples
