@@ -11,9 +11,9 @@
 // at every node and sets the weights alpha, beta of Q_apj from the node's viewpoint / part margins
 // (eq. 5.6-5.9); LRF's eq. 6.4 regresses different 6-D offsets at every stage. A QualityFunction is
 // therefore a factory that sees the node's samples and its random stream and returns the
-// objective for that node. (STR's transductive term Q_t, eq. 5.5, counts preserved real-synthetic
-// pairs; it is additive too: a row holds +1 per pair end, and the score needs the pair counts of
-// both sides, which the same sums give when each pair is keyed to one sample.)
+// objective for that node. STR's transductive term Q_t (eq. 5.5) is not additive: it counts the
+// real-synthetic pairs a threshold cuts, which no per-sample row sums, so the STR forest has its own
+// split search (estimator/str/str_split.h).
 #include <memory>
 #include <span>
 #include <string>

@@ -1,7 +1,6 @@
 #include "estimator/str/str_trainer.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <numeric>
 #include <string>
