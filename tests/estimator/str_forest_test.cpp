@@ -135,7 +135,7 @@ TEST(StrForest, BadInputIsOneLineAndWritesNothing) {
   // An empty real set.
   const std::string empty = tmp / "empty";
   copy_records(f.corpus, empty, [](std::string&, std::string& frames) { frames.clear(); });
-  expect_refused(with(empty, f.pairs), out, "no frames");
+  expect_refused(with(empty, f.pairs), out, "frames.jsonl: 0 frames");
   // --kind str without its inputs, and str's options on another kind.
   expect_refused("train --kind str --data " + f.corpus + " --out " + out, out, "--kind str needs --real");
   expect_refused("train --kind patch --data " + f.corpus + " --pairs " + f.pairs + " --out " + out, out,
