@@ -14,11 +14,16 @@
 //   GET  /api/jobs/N, POST /api/jobs/N/cancel
 //   GET  /files/PATH                     a file of the dataset folder (path_guard.h rules)
 // Every change is saved before the reply (frame_store.h); a change on an outdated version gets 409
-// with a message saying so. Malformed requests get 400, unknown frames 404, paths outside the
-// dataset 403, bodies over the limit 413; a handler error is a 500 with a message, never a crash.
-// Errors are JSON {"error": "one line"}.
+// with a message saying so. Malformed requests (bad JSON, numbers out of range, invalid UTF-8) get
+// 400, unknown frames 404, paths outside the dataset 403, bodies over the limit 413 (chunked ones
+// too, as soon as they pass it); a handler error is a 500 with a message, never a crash. Errors are
+// JSON {"error": "one line"}.
+// Only the page this run served may use the server: Host, Origin and the per-run token are checked
+// on every request (request_guard.h; refused with 403), and no client can hold a worker for longer
+// than the request deadline (bounded_http_server.h; docs/reliability.md, "Annotator server").
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "annotator/track/frame_annotator.h"
 
@@ -31,6 +36,8 @@ struct ServeOptions {
   int port = 8080;             // 0 = any free port
   int threads = 0;             // fit engine threads, 0 = all cores
   int http_threads = 16;       // request threads (each open keep-alive connection holds one)
+  int http_queue = 64;         // accepted connections waiting for a thread; more get 503 at once
+  double request_seconds = 10.0;  // a request must arrive, and its reply be taken, within this
   size_t max_body_bytes = 1 << 20;  // larger request bodies get 413
   int max_track_frames = 100;  // frames one "track forward" fits at most
   uint64_t seed = 1;           // PSO seed
@@ -57,6 +64,9 @@ class AnnotateServer {
   // Serves until stop() (from another thread or a signal watcher).
   void run();
   void stop();
+  // The reply bytes to the request bytes `input`, handled as on one connection but without a socket
+  // (fuzz/server_fuzz.cpp; bounded_http_server.h).
+  std::string respond(std::string_view input);
 
  private:
   struct Impl;

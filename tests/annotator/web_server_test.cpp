@@ -33,6 +33,7 @@
 #include "generator/posedb/pose_database_build.h"
 #include "generator/posedb/pose_database_file.h"
 #include "render/hand/skeleton.h"
+#include "render/image/image_io.h"
 #include "tests/support/cli.h"
 #include "tests/support/error_of.h"
 
@@ -94,6 +95,14 @@ std::string web_dataset_copy(const TempDir& dir) {
   return data;
 }
 
+// The token a page served at 127.0.0.1:port carries (request_guard.h), as the page's script reads it.
+std::string web_page_token(int port) {
+  const auto page = httplib::Client("127.0.0.1", port).Get("/");
+  const std::string marker = "name=\"handforge-token\" content=\"";
+  const size_t at = page ? page->body.find(marker) : std::string::npos;
+  return at == std::string::npos ? std::string() : page->body.substr(at + marker.size(), 32);
+}
+
 // A server on a free loopback port, serving on its own thread until destroyed.
 struct WebRunning {
   std::unique_ptr<AnnotateServer> server;
@@ -109,6 +118,7 @@ struct WebRunning {
     server = std::make_unique<AnnotateServer>(o);
     thread = std::thread([this] { server->run(); });
     for (int i = 0; i < 200; ++i) {
+      token = web_page_token(server->port());
       auto r = client().Get("/api/dataset");
       if (r && r->status == 200) return;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -119,12 +129,42 @@ struct WebRunning {
     server->stop();
     thread.join();
   }
+  // A client as the served page is: its Origin and token on every request.
   httplib::Client client() const {
     httplib::Client c("127.0.0.1", server->port());
     c.set_read_timeout(30);
+    c.set_default_headers({{"Origin", origin()}, {"X-Handforge-Token", token}});
     return c;
   }
+  std::string origin() const { return "http://127.0.0.1:" + std::to_string(server->port()); }
+  std::string token;
 };
+
+// Sends `request` on a new loopback connection, then reads the reply until the server closes the
+// connection or `wait_ms` pass without data.
+std::string web_raw_exchange(int port, const std::string& request, int wait_ms = 3000) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    ::close(fd);
+    return "";
+  }
+  for (size_t sent = 0; sent < request.size();) {
+    const ssize_t n = ::send(fd, request.data() + sent, request.size() - sent, MSG_NOSIGNAL);
+    if (n <= 0) break;  // the server stopped reading (and may have replied)
+    sent += static_cast<size_t>(n);
+  }
+  timeval tv{wait_ms / 1000, (wait_ms % 1000) * 1000};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  std::string reply;
+  char buf[4096];
+  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) reply.append(buf, static_cast<size_t>(n));
+  ::close(fd);
+  return reply;
+}
 
 int web_status(const httplib::Result& r) { return r ? r->status : -1; }
 json web_body(const httplib::Result& r) { return r ? json::parse(r->body) : json(); }
@@ -161,7 +201,7 @@ TEST(WebPathGuard, RefusesPathsOutsideTheFolder) {
       {"depth\\a.png", "backslash"},
   };
   for (const auto& [path, why] : refused) {
-    const std::string e = handforge::testing::error_of([&] { guard.resolve(path); });
+    const std::string e = handforge::testing::error_of([&, &p = path] { guard.resolve(p); });
     EXPECT_NE(e.find(why), std::string::npos) << path << ": " << e;
   }
   EXPECT_NE(handforge::testing::error_of([&] { guard.resolve(std::string("a\0b", 3)); }).find("control character"),
@@ -441,6 +481,206 @@ TEST(WebServer, TheLearnedForegroundReachesTheFits) {
   ASSERT_TRUE(fitted["annotation"].is_object()) << j.dump();
   const json flags = fitted["annotation"]["flags"];
   EXPECT_NE(std::find(flags.begin(), flags.end(), kFlagSmallHand), flags.end()) << flags.dump();
+}
+
+// docs/reliability.md, "Annotator server": another site's page, a DNS-rebound name, or a client
+// without this run's token gets 403 and changes nothing.
+TEST(WebServerAccess, OnlyThePageOfThisRunIsAnswered) {
+  TempDir dir;
+  const WebRunning s(web_dataset_copy(dir));
+  const int port = s.server->port();
+  ASSERT_EQ(s.token.size(), 32u);
+  EXPECT_EQ(s.token.find_first_not_of("0123456789abcdef"), std::string::npos) << s.token;
+  const std::string f = "/api/frames/00000000";
+  const std::string accept = R"({"version": 0, "accepted": true})";
+  const std::string clicks = R"({"version": 0, "clicks": [{"joint": "wrist", "u": 10, "v": 20, "visible": true}]})";
+  auto bare = [&] {
+    httplib::Client c("127.0.0.1", port);
+    c.set_read_timeout(10);
+    return c;
+  };
+  // No token: reads and writes refused; the page itself is served.
+  EXPECT_EQ(web_status(bare().Get("/api/dataset")), 403);
+  EXPECT_EQ(web_status(bare().Get(f + "/depth")), 403);
+  EXPECT_EQ(web_status(bare().Get("/files/dataset.json")), 403);
+  EXPECT_EQ(web_status(bare().Get("/")), 200);
+  // A cross-site form post carries the attacker's Origin and no token.
+  {
+    auto c = bare();
+    c.set_default_headers({{"Origin", "http://evil.example"}});
+    const auto r = c.Put(f + "/clicks", clicks, "text/plain");
+    EXPECT_EQ(web_status(r), 403);
+    EXPECT_NE(web_body(r)["error"].get<std::string>().find("Origin"), std::string::npos);
+  }
+  // The right token but another Origin, or none on a change; a wrong token with the right Origin.
+  for (const httplib::Headers& h : {httplib::Headers{{"Origin", "http://evil.example"}, {"X-Handforge-Token", s.token}},
+                                    httplib::Headers{{"Origin", "null"}, {"X-Handforge-Token", s.token}},
+                                    httplib::Headers{{"X-Handforge-Token", s.token}},
+                                    httplib::Headers{{"Origin", s.origin()}, {"X-Handforge-Token", std::string(32, '0')}},
+                                    httplib::Headers{{"Origin", s.origin()}}}) {
+    auto c = bare();
+    c.set_default_headers(h);
+    EXPECT_EQ(web_status(c.Post(f + "/accept", accept, "application/json")), 403);
+    EXPECT_EQ(web_status(c.Put(f + "/clicks", clicks, "application/json")), 403);
+    EXPECT_EQ(web_status(c.Post(f + "/fit", R"({"version": 0})", "application/json")), 403);
+  }
+  // A page on another name resolving to 127.0.0.1 (DNS rebinding) sends its own Host: not even the
+  // page (which holds the token) is served to it.
+  for (const std::string& host : {"evil.example:" + std::to_string(port), std::string("localhost.evil.example"), std::string("127.0.0.1")}) {
+    auto c = bare();
+    c.set_default_headers({{"Host", host}, {"X-Handforge-Token", s.token}});
+    const auto page = c.Get("/");
+    EXPECT_EQ(web_status(page), 403) << host;
+    if (page) EXPECT_EQ(page->body.find(s.token), std::string::npos) << host;
+    EXPECT_EQ(web_status(c.Get("/api/frames")), 403) << host;
+  }
+  // Nothing was changed; the page's own requests work; another run has another token.
+  EXPECT_EQ(web_body(s.client().Get(f))["version"], 0);
+  EXPECT_EQ(web_status(s.client().Put(f + "/clicks", clicks, "application/json")), 200);
+  TempDir other;
+  const WebRunning t(web_dataset_copy(other));
+  EXPECT_NE(t.token, s.token);
+}
+
+TEST(WebServerLimits, ChunkedBodiesStopAtTheLimit) {
+  TempDir dir;
+  const WebRunning s(web_dataset_copy(dir));
+  const std::string f = "/api/frames/00000000";
+  // A valid 3 MB body in 64 KB chunks, against the 1 MB limit.
+  std::string request = "PUT " + f + "/clicks HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(s.server->port()) +
+                        "\r\nOrigin: " + s.origin() + "\r\nX-Handforge-Token: " + s.token +
+                        "\r\nContent-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n";
+  std::string body = R"({"version": 0, "clicks": [], "pad": ")" + std::string(3 << 20, 'x') + "\"}";
+  for (size_t at = 0; at < body.size(); at += 65536) {
+    const std::string chunk = body.substr(at, 65536);
+    char size[32];
+    std::snprintf(size, sizeof size, "%zx\r\n", chunk.size());
+    request += size + chunk + "\r\n";
+  }
+  request += "0\r\n\r\n";
+  const std::string reply = web_raw_exchange(s.server->port(), request);
+  EXPECT_EQ(reply.substr(0, 12), "HTTP/1.1 413") << reply.substr(0, 200);
+  EXPECT_NE(reply.find("over the limit of 1048576 bytes"), std::string::npos) << reply.substr(0, 300);
+  EXPECT_EQ(web_body(s.client().Get(f))["version"], 0);  // nothing saved
+  // A small chunked body is read as usual.
+  const std::string small = R"({"version": 0, "clicks": [{"joint": "wrist", "u": 10, "v": 20, "visible": true}]})";
+  char size[32];
+  std::snprintf(size, sizeof size, "%zx\r\n", small.size());
+  const std::string ok = web_raw_exchange(
+      s.server->port(), "PUT " + f + "/clicks HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(s.server->port()) +
+                            "\r\nOrigin: " + s.origin() + "\r\nX-Handforge-Token: " + s.token +
+                            "\r\nConnection: close\r\nTransfer-Encoding: chunked\r\n\r\n" + size + small + "\r\n0\r\n\r\n");
+  EXPECT_EQ(ok.substr(0, 12), "HTTP/1.1 200") << ok.substr(0, 300);
+}
+
+// 20 clients each sending a header line every 100 ms (more clients than request threads) delay a
+// normal request by one request deadline at most; connections beyond the threads and the queue get
+// 503 at once.
+TEST(WebServerLimits, SlowClientsDoNotHoldTheWorkers) {
+  TempDir dir;
+  const WebRunning s(web_dataset_copy(dir), 64, [](ServeOptions& o) {
+    o.http_threads = 4;
+    o.http_queue = 32;
+    o.request_seconds = 1.0;
+  });
+  std::atomic<bool> stop{false};
+  std::atomic<int> cut{0};
+  std::vector<std::thread> slow;
+  for (int i = 0; i < 20; ++i)
+    slow.emplace_back([&] {
+      const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+      sockaddr_in addr{};
+      addr.sin_family = AF_INET;
+      addr.sin_port = htons(static_cast<uint16_t>(s.server->port()));
+      addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+      if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0) {
+        std::string line = "GET /api/frames HTTP/1.1\r\n";
+        while (!stop && ::send(fd, line.data(), line.size(), MSG_NOSIGNAL) > 0) {
+          line = "X-Slow: 1\r\n";
+          std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        }
+        if (!stop) cut++;  // the server closed the connection
+      }
+      ::close(fd);
+    });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto t0 = std::chrono::steady_clock::now();
+  auto c = s.client();
+  c.set_read_timeout(10);
+  EXPECT_EQ(web_status(c.Get("/api/dataset")), 200);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(seconds, 3.0) << "a request behind 20 slow clients";
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  stop = true;
+  for (auto& t : slow) t.join();
+  EXPECT_EQ(cut.load(), 20) << "slow connections still open after twice the request deadline";
+}
+
+TEST(WebServerLimits, ConnectionsBeyondTheQueueAreRefusedAtOnce) {
+  TempDir dir;
+  const WebRunning s(web_dataset_copy(dir), 64, [](ServeOptions& o) {
+    o.http_threads = 2;
+    o.http_queue = 2;
+    o.request_seconds = 30.0;
+  });
+  std::vector<int> idle;
+  for (int i = 0; i < 4; ++i) {  // two held by the threads, two waiting
+    idle.push_back(::socket(AF_INET, SOCK_STREAM, 0));
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(s.server->port()));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(idle.back(), reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string reply = web_raw_exchange(s.server->port(), "GET / HTTP/1.1\r\n", 5000);
+  EXPECT_EQ(reply.substr(0, 12), "HTTP/1.1 503") << reply;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  for (const int fd : idle) ::close(fd);
+  // Served again once the idle connections are gone.
+  EXPECT_EQ(web_status(s.client().Get("/api/dataset")), 200);
+}
+
+TEST(WebServer, DepthOfAnotherSizeThanTheCameraIsRefused) {
+  TempDir dir;
+  const std::string data = web_dataset_copy(dir);
+  render::write_depth_png(data + "/depth/00000001.png", cv::Mat1f(2000, 3000, 0.5f));  // the camera is 320 x 240
+  const WebRunning s(data);
+  const auto r = s.client().Get("/api/frames/00000001/depth");
+  EXPECT_EQ(web_status(r), 500);
+  ASSERT_TRUE(r);
+  EXPECT_LT(r->body.size(), 1000u);
+  const std::string e = web_body(r)["error"];
+  EXPECT_NE(e.find("depth/00000001.png"), std::string::npos) << e;
+  EXPECT_NE(e.find("3000"), std::string::npos) << e;
+  EXPECT_EQ(web_status(s.client().Get("/api/frames/00000000/depth")), 200);
+}
+
+TEST(WebServer, MalformedNumbersAndTextAre400WithOneLine) {
+  TempDir dir;
+  const WebRunning s(web_dataset_copy(dir));
+  auto c = s.client();
+  const std::string f = "/api/frames/00000000";
+  for (const std::string& body : {std::string(R"({"version": 1e999, "clicks": []})"),
+                                 std::string(R"({"version": 0, "clicks": [{"joint": "wrist", "u": -1e400, "v": 1, "visible": true}]})"),
+                                 std::string("{\"version\": 0, \"clicks\": [], \"note\": \"\xff\xfe\"}"),
+                                 std::string("{\"version\": 0, \"clicks\": [{\"joint\": \"wr\xc3\", \"u\": 1, \"v\": 1}]}")}) {
+    const auto r = c.Put(f + "/clicks", body, "application/json");
+    EXPECT_EQ(web_status(r), 400) << body;
+    ASSERT_TRUE(r);
+    const std::string e = web_body(r)["error"];
+    EXPECT_EQ(e.find("json.exception"), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+    EXPECT_EQ(e.rfind("request body: ", 0), 0u) << e;
+  }
+  // A frame id that is not UTF-8 is quoted back readably.
+  for (const std::string& path : {"/api/frames/%FF%FE", "/api/frames/%C3", "/api/nothing%FF"}) {
+    const auto r = c.Get(path);
+    EXPECT_EQ(web_status(r), 404) << path;
+    ASSERT_TRUE(r);
+    EXPECT_TRUE(json::parse(r->body)["error"].is_string()) << r->body;
+  }
 }
 
 TEST(WebServeCli, BadInputIsOneLine) {

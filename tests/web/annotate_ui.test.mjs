@@ -65,8 +65,19 @@ function startServer(extra = []) {
     proc.on('exit', (code) => reject(new Error(`server exited with ${code}`)));
   });
 }
+// The server answers the API only with this run's token (from its page) and, on changes, its Origin.
+const tokens = new Map();
+async function tokenOf(url) {
+  if (!tokens.has(url)) {
+    const html = await (await fetch(url)).text();
+    tokens.set(url, html.match(/name="handforge-token" content="([0-9a-f]{32})"/)[1]);
+  }
+  return tokens.get(url);
+}
 async function api(url, method, p, body) {
-  const res = await fetch(url + p, { method, body: body && JSON.stringify(body), headers: body ? { 'Content-Type': 'application/json' } : {} });
+  const headers = { 'X-Handforge-Token': await tokenOf(url), Origin: url.replace(/\/$/, '') };
+  if (body) headers['Content-Type'] = 'application/json';
+  const res = await fetch(url + p, { method, body: body && JSON.stringify(body), headers });
   return { status: res.status, body: await res.json() };
 }
 const mm = (a, b) => 1000 * Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);

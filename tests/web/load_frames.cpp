@@ -69,6 +69,13 @@ int main(int argc, char** argv) {
   }
   if (port <= 0 || frames.empty() || rate <= 0 || seconds <= 0 || connections < 1) usage("--port and --frames are required");
 
+  // The API answers only with the token of the page the server serves (annotator/web/request_guard.h).
+  const auto page = httplib::Client(host, port).Get("/");
+  const std::string marker = "name=\"handforge-token\" content=\"";
+  const size_t at = page ? page->body.find(marker) : std::string::npos;
+  if (at == std::string::npos) usage("no page with a token at " + host + ":" + std::to_string(port));
+  const std::string token = page->body.substr(at + marker.size(), 32);
+
   const auto total = static_cast<uint64_t>(rate * seconds);
   std::atomic<uint64_t> next{0}, errors{0};
   std::mutex mutex;
@@ -82,6 +89,7 @@ int main(int argc, char** argv) {
     threads.emplace_back([&] {
       httplib::Client client(host, port);
       client.set_keep_alive(true);
+      client.set_default_headers({{"X-Handforge-Token", token}});
       client.set_connection_timeout(5);
       client.set_read_timeout(10);
       std::vector<double> due_ms, send_ms;

@@ -30,8 +30,11 @@ const S = {
 window.hf = S;  // for the browser tests and the curious
 
 // ---------- server ----------
+// Sent on every API request: the server answers only the page it served (annotator/web/request_guard.h).
+const TOKEN = document.querySelector('meta[name="handforge-token"]').content;
+
 async function api(method, path, body) {
-  const opts = { method, headers: {} };
+  const opts = { method, headers: { 'X-Handforge-Token': TOKEN } };
   if (body !== undefined) { opts.body = JSON.stringify(body); opts.headers['Content-Type'] = 'application/json'; }
   const res = await fetch(path, opts);
   const type = res.headers.get('Content-Type') || '';
