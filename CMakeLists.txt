@@ -21,6 +21,10 @@ option(HANDFORGE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HANDFORGE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HANDFORGE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(HANDFORGE_UNITY "Compile each target as batches of its sources (unity build)" ON)
+# libFuzzer harnesses (fuzz/, docs/reliability.md): clang only; every library gets the fuzzer's
+# coverage instrumentation, only the harness executables link libFuzzer's main, so one sanitized
+# build tree serves both the sanitizer test run and the fuzzers.
+option(HANDFORGE_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang, with HANDFORGE_SANITIZE)" OFF)
 
 # Most of a translation unit's compile time is instantiating and optimising the same json, Eigen,
 # CLI11 and GoogleTest templates that every other unit instantiates too: six apps/ files took 101 s
@@ -35,6 +39,12 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
 if(HANDFORGE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(HANDFORGE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT HANDFORGE_SANITIZE)
+    message(FATAL_ERROR "HANDFORGE_FUZZ needs clang (CXX=clang++) and HANDFORGE_SANITIZE=ON (scripts/build.sh fuzz)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # Every dependency is a Debian package (docs/design.md, scripts/install-deps.sh).
@@ -125,4 +135,7 @@ if(HANDFORGE_BUILD_TESTS)
 endif()
 if(HANDFORGE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(HANDFORGE_FUZZ)
+  add_subdirectory(fuzz)
 endif()

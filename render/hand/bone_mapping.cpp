@@ -252,7 +252,7 @@ class BoneMapper {
                     names + ")");
       }
       const auto it = std::find_if(nodes_.begin(), nodes_.end(),
-                                   [&](const RigNode& n) { return n.name == node_name; });
+                                   [&, &name = node_name](const RigNode& n) { return n.name == name; });
       if (it == nodes_.end())
         throw Error("bone map: '" + joint_key + "' names bone '" + node_name +
                     "', which is not in the rig");

@@ -138,7 +138,7 @@ TEST(HsfForest, RefusesAnotherCameraAndOutOfRangeSearch) {
   }());
   const HsoOptions before = model->search();
   for (auto [m, n] : {std::pair{-1, 0}, {1001, 0}, {0, -2}, {0, 101}}) {
-    const std::string r = error_of([&] { apply_hso_overrides(*model, m, n, "x.model"); });
+    const std::string r = error_of([&, m = m, n = n] { apply_hso_overrides(*model, m, n, "x.model"); });
     EXPECT_NE(r.find(m ? "--samples" : "--hypotheses"), std::string::npos) << r;
   }
   EXPECT_EQ(model->search().samples, before.samples);

@@ -1,0 +1,8 @@
+// MSRA layout import (generator/formats/msra_layout.cpp): the label file (P0/1/joint.txt) or the depth file of a
+// one-frame capture replaced by the input (layout_fuzz.h).
+#include "fuzz/layout_fuzz.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  handforge::fuzz::fuzz_layout({handforge::generator::PublicFormat::kMsra, "P0/1/joint.txt"}, data, size);
+  return 0;
+}

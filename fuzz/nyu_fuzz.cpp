@@ -1,0 +1,8 @@
+// NYU layout import (generator/formats/nyu_layout.cpp): the label file (joint_data.mat) or the depth file of a
+// one-frame capture replaced by the input (layout_fuzz.h).
+#include "fuzz/layout_fuzz.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  handforge::fuzz::fuzz_layout({handforge::generator::PublicFormat::kNyu, "joint_data.mat"}, data, size);
+  return 0;
+}
