@@ -12,6 +12,8 @@ packages=(
   # tested: the package's test device "Dummy" stands in for a sensor)
   libopenni2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the sanitized test run and the libFuzzer harnesses (scripts/build.sh fuzz, scripts/fuzz.sh)
+  clang
   # the annotator's browser test (tests/web): Playwright (playwright-core from npm) drives Debian's Chromium
   chromium
   # the Python package (python/, docs/python.md): its runtime, the torch adapter, its tests and an

@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Every test on a fresh machine: install dependencies, build the release configuration and run
-# ctest on it. CI runs exactly this (.ci/run).
-#   scripts/run-tests.sh              release build + every test
-#   scripts/run-tests.sh --sanitize   also the AddressSanitizer + UndefinedBehaviorSanitizer build and
-#                                     every test on it (about three times as long; run before merging
-#                                     changes to memory-handling code)
+# ctest on it, then the same tests under clang's AddressSanitizer + UndefinedBehaviorSanitizer and
+# each libFuzzer harness for a short budget, from one clang tree (scripts/build.sh fuzz;
+# docs/reliability.md, "Fuzzing and sanitizers"). CI runs exactly this (.ci/run).
+#   scripts/run-tests.sh              release build + every test; sanitized tests; fuzzers
+#                                     (HANDFORGE_FUZZ_SECONDS each, default 20)
+#   scripts/run-tests.sh --sanitize   also GCC's AddressSanitizer + UndefinedBehaviorSanitizer build
+#                                     and every test on it (about three times as long; run before
+#                                     merging changes to memory-handling code)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-configs=(release)
+configs=(release fuzz)
 case "${1:-}" in
   "") ;;
   --sanitize) configs+=(sanitize) ;;
@@ -33,3 +36,4 @@ for config in "${configs[@]}"; do
   phase "build $config" scripts/build.sh "$config"
   phase "ctest $config" ctest --test-dir "build/$config" --output-on-failure -j"$jobs"
 done
+phase "fuzz" scripts/fuzz.sh --no-build --seconds "${HANDFORGE_FUZZ_SECONDS:-20}"
