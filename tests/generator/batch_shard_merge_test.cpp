@@ -42,7 +42,7 @@ TEST(BatchShards, FourShardsMergedEqualOneRun) {
     GenerateOptions o = small_run(tmp / ("s" + std::to_string(k)), kCount);
     o.shard = {k, 4};
     const GenerateSummary s = generate(o);
-    EXPECT_EQ(s.first, ShardSpec(k, 4).first(kCount));
+    EXPECT_EQ(s.first, (ShardSpec{k, 4}.first(kCount)));
     EXPECT_EQ(s.rendered, s.end - s.first);
     EXPECT_EQ(verify_dataset(tmp / ("s" + std::to_string(k))).frames, s.end - s.first);
     shards[k] = tmp / ("s" + std::to_string(k));
