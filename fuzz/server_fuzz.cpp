@@ -60,13 +60,22 @@ void replace_all(std::string& s, const std::string& from, const std::string& to)
   for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
 }
 
+FuzzedServer* fuzzed = nullptr;
+
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+// The dataset is made before the first input, so that its time does not count against the
+// per-input timeout.
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
   static FuzzedServer s;
+  fuzzed = &s;
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string input(fuzz::as_text(data, size));
-  replace_all(input, "@HOST@", s.host);
-  replace_all(input, "@TOKEN@", s.token);
-  s.server->respond(input);
+  replace_all(input, "@HOST@", fuzzed->host);
+  replace_all(input, "@TOKEN@", fuzzed->token);
+  fuzzed->server->respond(input);
   return 0;
 }

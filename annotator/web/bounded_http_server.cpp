@@ -215,6 +215,9 @@ void refuse_busy(socket_t sock) {
 
 BoundedHttpServer::BoundedHttpServer(const ConnectionLimits& limits) : limits_(limits) {
   new_task_queue = [limits] { return new BoundedPool(limits.workers, limits.queue); };
+  // httplib announces these in each reply's Keep-Alive header; the connection loop below keeps them.
+  set_keep_alive_max_count(static_cast<size_t>(limits.requests_per_connection));
+  set_keep_alive_timeout(std::chrono::duration_cast<std::chrono::seconds>(limits.idle).count());
 }
 
 bool BoundedHttpServer::process_and_close_socket(socket_t sock) {
