@@ -1,20 +1,22 @@
 #!/usr/bin/env bash
 # Every test on a fresh machine: install dependencies, build the release configuration and run
-# ctest on it, then the same tests under clang's AddressSanitizer + UndefinedBehaviorSanitizer and
-# each libFuzzer harness for a short budget, from one clang tree (scripts/build.sh fuzz;
-# docs/reliability.md, "Fuzzing and sanitizers"). CI runs exactly this (.ci/run).
-#   scripts/run-tests.sh              release build + every test; sanitized tests; fuzzers
-#                                     (HANDFORGE_FUZZ_SECONDS each, default 20)
+# ctest on it. CI runs exactly this (.ci/run).
+#   scripts/run-tests.sh              release build + every test
+#   scripts/run-tests.sh --fuzz       also clang's AddressSanitizer + UndefinedBehaviorSanitizer tree
+#                                     (scripts/build.sh fuzz): every test on it, then each libFuzzer
+#                                     harness for HANDFORGE_FUZZ_SECONDS (default 20; docs/reliability.md,
+#                                     "Fuzzing and sanitizers")
 #   scripts/run-tests.sh --sanitize   also GCC's AddressSanitizer + UndefinedBehaviorSanitizer build
 #                                     and every test on it (about three times as long; run before
 #                                     merging changes to memory-handling code)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-configs=(release fuzz)
+configs=(release)
 case "${1:-}" in
   "") ;;
+  --fuzz) configs+=(fuzz) ;;
   --sanitize) configs+=(sanitize) ;;
-  *) echo "run-tests.sh: unknown option '$1', expected --sanitize or nothing" >&2; exit 2 ;;
+  *) echo "run-tests.sh: unknown option '$1', expected --fuzz, --sanitize or nothing" >&2; exit 2 ;;
 esac
 jobs=${HANDFORGE_JOBS:-$(nproc)}
 timings=()
@@ -36,4 +38,6 @@ for config in "${configs[@]}"; do
   phase "build $config" scripts/build.sh "$config"
   phase "ctest $config" ctest --test-dir "build/$config" --output-on-failure -j"$jobs"
 done
-phase "fuzz" scripts/fuzz.sh --no-build --seconds "${HANDFORGE_FUZZ_SECONDS:-20}"
+if [[ " ${configs[*]} " == *" fuzz "* ]]; then
+  phase "fuzz" scripts/fuzz.sh --no-build --seconds "${HANDFORGE_FUZZ_SECONDS:-20}"
+fi
