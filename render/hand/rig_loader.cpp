@@ -110,6 +110,13 @@ void compute_bind(std::vector<SceneNode>& nodes, const std::vector<MeshInstance>
       const auto it = by_name.find(bone->mName.C_Str());
       if (it == by_name.end())
         throw Error(path + ": bone '" + bone->mName.C_Str() + "' has no node in the scene");
+      // append_weights indexes vertices by these ids: one past the mesh would write out of bounds.
+      for (unsigned k = 0; k < bone->mNumWeights; ++k)
+        if (bone->mWeights[k].mVertexId >= mi.mesh->mNumVertices || !std::isfinite(bone->mWeights[k].mWeight))
+          throw Error(path + ": bone '" + bone->mName.C_Str() + "' weights vertex " +
+                      std::to_string(bone->mWeights[k].mVertexId) + " by " + std::to_string(bone->mWeights[k].mWeight) +
+                      ", expected a finite weight of one of the mesh's " + std::to_string(mi.mesh->mNumVertices) +
+                      " vertices");
       SceneNode& n = nodes[it->second];
       n.skin_bone = true;
       if (!n.bind) n.bind = Matrix4d(nodes[mi.node].global * to_eigen(bone->mOffsetMatrix).inverse());

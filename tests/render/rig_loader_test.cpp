@@ -455,6 +455,11 @@ TEST(RigLoader, ClearErrors) {
   EXPECT_TRUE(contains(e, dir / "chain.gltf") && contains(e, "unmapped") &&
               contains(e, "wrist") && contains(e, "little_dip"))
       << e;
+  // A skin weight naming a vertex past its mesh (a fuzzer's input, fuzz/findings/README.md).
+  const std::string weights = std::string(HANDFORGE_SOURCE_DIR) + "/fuzz/findings/rig-weight-vertex-out-of-range.glb";
+  e = error_of([&] { load_hand_model(weights); });
+  EXPECT_TRUE(contains(e, weights) && contains(e, "expected a finite weight of one of the mesh's")) << e;
+  EXPECT_FALSE(contains(e, "\n")) << e;
   RigLoadOptions bad;
   bad.units_scale = -1;
   e = error_of([&] { load_hand_model(dir / "chain.gltf", bad); });
