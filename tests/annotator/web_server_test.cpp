@@ -531,7 +531,9 @@ TEST(WebServerAccess, OnlyThePageOfThisRunIsAnswered) {
     c.set_default_headers({{"Host", host}, {"X-Handforge-Token", s.token}});
     const auto page = c.Get("/");
     EXPECT_EQ(web_status(page), 403) << host;
-    if (page) EXPECT_EQ(page->body.find(s.token), std::string::npos) << host;
+    if (page) {
+      EXPECT_EQ(page->body.find(s.token), std::string::npos) << host;
+    }
     EXPECT_EQ(web_status(c.Get("/api/frames")), 403) << host;
   }
   // Nothing was changed; the page's own requests work; another run has another token.
@@ -675,7 +677,7 @@ TEST(WebServer, MalformedNumbersAndTextAre400WithOneLine) {
     EXPECT_EQ(e.rfind("request body: ", 0), 0u) << e;
   }
   // A frame id that is not UTF-8 is quoted back readably.
-  for (const std::string& path : {"/api/frames/%FF%FE", "/api/frames/%C3", "/api/nothing%FF"}) {
+  for (const char* path : {"/api/frames/%FF%FE", "/api/frames/%C3", "/api/nothing%FF"}) {
     const auto r = c.Get(path);
     EXPECT_EQ(web_status(r), 404) << path;
     ASSERT_TRUE(r);
