@@ -640,8 +640,14 @@ TEST(WebServerLimits, ConnectionsBeyondTheQueueAreRefusedAtOnce) {
   EXPECT_EQ(reply.substr(0, 12), "HTTP/1.1 503") << reply;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
   for (const int fd : idle) ::close(fd);
-  // Served again once the idle connections are gone.
-  EXPECT_EQ(web_status(s.client().Get("/api/dataset")), 200);
+  // Served again once the workers have seen the idle connections close (within a few seconds, far
+  // inside the 30 s request deadline, which would otherwise free them).
+  int status = 0;
+  for (int attempt = 0; attempt < 50 && status != 200; ++attempt) {
+    status = web_status(s.client().Get("/api/dataset"));
+    if (status != 200) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_EQ(status, 200);
 }
 
 TEST(WebServer, DepthOfAnotherSizeThanTheCameraIsRefused) {

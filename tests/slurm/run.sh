@@ -100,13 +100,38 @@ sinfo -h -o %t 2> /dev/null | grep -q idle ||
 job_states() { scontrol -o show job "$1" | grep -o 'JobState=[A-Z_]*' | sort | uniq -c | tr '\n' ' '; }
 task_state() { scontrol -o show job "$1_$2" | grep -o 'JobState=[A-Z_]*' | head -1 | cut -d= -f2; }
 # Waits until no task of array job $1 is pending or running; fails unless every task completed.
+# A task requeued right after its kill may be refused by slurmd ("Job N already killed, do not
+# launch batch job": slurmd still remembers the killed run) and end FAILED without running; that
+# task ($2) is requeued again, as a user would, at most three times.
 wait_done() {
-  for _ in $(seq 1200); do
-    job_states "$1" | grep -qE 'PENDING|RUNNING|CONFIGURING|COMPLETING|REQUEUED' || break
-    sleep 0.5
+  local job=$1 task=${2:-} id
+  for _ in 1 2 3 4; do
+    for _ in $(seq 1200); do
+      job_states "$job" | grep -qE 'PENDING|RUNNING|CONFIGURING|COMPLETING|REQUEUED' || break
+      sleep 0.5
+    done
+    [ "$(scontrol -o show job "$job" | grep -o 'JobState=[A-Z_]*' | sort -u)" = JobState=COMPLETED ] && return 0
+    [ -n "$task" ] && [ "$(task_state "$job" "$task")" = FAILED ] || break
+    id=$(scontrol -o show job "${job}_$task" | grep -o 'JobId=[0-9]*' | head -1 | cut -d= -f2)
+    grep -q "Job $id already killed, do not launch" "$tmp/log/slurmd.log" || break
+    requeue_task "$job" "$task"
   done
-  [ "$(scontrol -o show job "$1" | grep -o 'JobState=[A-Z_]*' | sort -u)" = JobState=COMPLETED ] ||
-    fail "job $1: $(job_states "$1")"
+  fail "job $job: $(job_states "$job")"
+}
+restarts() { scontrol -o show job "$1_$2" | grep -o 'Restarts=[0-9]*' | head -1 | cut -d= -f2; }
+# Requeues task $2 of job $1 and starts it now (a requeued job otherwise waits out a two-minute
+# begin time). The controller may still be completing the failed task and refuse or drop the
+# requeue: repeat it until the task counts one more restart.
+requeue_task() {
+  local job=$1 task=$2 before
+  before=$(restarts "$job" "$task")
+  for _ in $(seq 50); do
+    scontrol requeue "${job}_$task" 2> /dev/null || true
+    [ "$(restarts "$job" "$task")" -gt "$before" ] && break
+    sleep 0.2
+  done
+  [ "$(restarts "$job" "$task")" -gt "$before" ] || fail "task $task was not requeued"
+  scontrol update JobId="${job}_$task" StartTime=now
 }
 # The handforge process of one task, found by the output path only it writes.
 task_pid() { pgrep -f -- "$1" | head -1; }
@@ -126,16 +151,7 @@ kill_and_requeue() {
     sleep 0.1
   done
   [ "$(task_state "$job" "$task")" = FAILED ] || fail "task $task after SIGKILL: $(task_state "$job" "$task"), expected FAILED"
-  # The controller may still be completing the failed task and refuse or drop the requeue: repeat
-  # it until the task counts a restart.
-  for _ in $(seq 50); do
-    scontrol requeue "${job}_$task" 2> /dev/null || true
-    scontrol -o show job "${job}_$task" | grep -q 'Restarts=[1-9]' && break
-    sleep 0.2
-  done
-  scontrol -o show job "${job}_$task" | grep -q 'Restarts=[1-9]' || fail "task $task was not requeued"
-  # A requeued job waits out a begin time (two minutes) first; start it now.
-  scontrol update JobId="${job}_$task" StartTime=now
+  requeue_task "$job" "$task"
 }
 
 cd "$src"
@@ -155,7 +171,7 @@ parts=$out/gen/shard-2/.parts
 kill_and_requeue "$job" 2 '[ "$(ls "$parts" 2> /dev/null | wc -l)" -ge 25 ]' "--out $out/gen/shard-2"
 left=$(ls "$parts" | wc -l)
 [ "$left" -lt 100 ] && [ ! -e "$out/gen/shard-2/dataset.json" ] || fail "task 2 had finished when it was killed"
-wait_done "$job"
+wait_done "$job" 2
 grep -q "kept from an interrupted run" "$out/gen-${job}_2.log" || fail "requeued task 2 did not resume: $(tail -n 1 "$out/gen-${job}_2.log")"
 scripts/distributed/merge.sh "$out/gen" 4 > "$out/merge.log"
 "$HANDFORGE" generate --config "$config" --out "$out/one" --quiet
@@ -171,7 +187,7 @@ started=""
 kill_and_requeue "$job" 1 '{ [ -n "$started" ] || started=$SECONDS; [ $((SECONDS - started)) -ge 1 ]; }' \
   "--out $out/forest/shard-1.model"
 [ ! -e "$out/forest/shard-1.model" ] || fail "task 1 had written its shard when it was killed"
-wait_done "$job"
+wait_done "$job" 1
 scripts/distributed/merge-model.sh "$out/forest" 4 > "$out/merge-model.log"
 # shellcheck disable=SC2086
 "$HANDFORGE" train $train --threads 2 --quiet --out "$out/one.model"
