@@ -227,17 +227,17 @@ void add_unlabelled(StrSetBuilder& b, const std::string& real_dir, const std::ve
                     const StrDataOptions& o, StrDataSummary& s) {
   std::map<std::string, bool> named;
   for (const auto& id : paired) named[id] = true;
-  std::vector<const generator::DatasetFrame*> todo;
+  std::vector<const generator::DatasetFrame*> unpaired;
   for (const auto& r : records)
-    if (!named.count(r.id)) todo.push_back(&r);
+    if (!named.count(r.id)) unpaired.push_back(&r);
   HandSegmentation blob;
   blob.kind = SegmentationKind::kBlob;
-  std::vector<std::optional<StrFrame>> slots(todo.size());
+  std::vector<std::optional<StrFrame>> slots(unpaired.size());
   tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::info::default_concurrency());
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size(), 4), [&](const tbb::blocked_range<size_t>& range) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, unpaired.size(), 4), [&](const tbb::blocked_range<size_t>& range) {
       for (size_t i = range.begin(); i != range.end(); ++i) {
-        const generator::DatasetFrame& r = *todo[i];
+        const generator::DatasetFrame& r = *unpaired[i];
         const cv::Mat1f depth = render::read_depth_png(real_dir + "/" + (r.files.depth_noisy ? *r.files.depth_noisy : r.files.depth),
                                                        render::image_size(camera));
         const cv::Mat1f hand = blob.apply(depth, cv::Mat1b(), camera);
