@@ -1,8 +1,9 @@
 // handforge render: one posed hand rendered through a camera preset to depth, labels, EXR, JSON and
-// a preview.
+// a preview, optionally its amodal part mask.
 #include <algorithm>
 #include <iostream>
 #include <optional>
+#include <vector>
 
 #include "apps/verb.h"
 #include "core/error.h"
@@ -11,6 +12,7 @@
 #include "render/hand/pose_io.h"
 #include "render/hand/postures.h"
 #include "render/image/frame_files.h"
+#include "render/image/image_io.h"
 #include "render/noise/apply_noise.h"
 #include "render/raycast/hand_placement.h"
 #include "render/raycast/hand_renderer.h"
@@ -34,6 +36,7 @@ struct RenderArgs {
   std::string noise = "none";
   uint64_t seed = 0;
   bool clamp = false;
+  bool amodal = false;
   std::optional<double> background;
   std::vector<double> forearm;  // length m [, flexion deg [, deviation deg]]
   int threads = 1;
@@ -80,6 +83,7 @@ void run(const RenderArgs& a) {
   HandRenderOptions options;
   options.render.threads = a.threads;
   options.render.normals = needs.normals;
+  options.render.amodal = a.amodal;
   options.background_depth_m = a.background;
   if (!a.forearm.empty()) {
     ForearmParams f;
@@ -110,7 +114,12 @@ void run(const RenderArgs& a) {
   record.noise = noise_json;
   record.result = &result;
   record.depth = &depth;
-  const auto paths = write_frame_files(a.out, record);
+  std::vector<std::string> paths;
+  for (const std::string& p : write_frame_files(a.out, record)) paths.push_back(p);
+  if (a.amodal) {
+    paths.push_back(a.out + ".amodal.png");
+    write_amodal_png(paths.back(), result.image.amodal);
+  }
 
   int visible = 0;
   for (bool v : result.visible) visible += v;
@@ -127,7 +136,7 @@ const Verb render_verb("render", [](CLI::App& app) {
       "render",
       "Render one posed hand to PREFIX.depth.png (16-bit mm), PREFIX.label.png (parts 0-18), "
       "PREFIX.exr (Z m, label, mask, intrinsics), PREFIX.json (camera, pose, shape, 21 joints with "
-      "xyz, uvd, visibility) and PREFIX.preview.png");
+      "xyz, uvd, visibility) and PREFIX.preview.png; with --amodal also PREFIX.amodal.png");
   cmd->add_option("--camera", a->camera, "Camera preset (see 'handforge cameras')")->capture_default_str();
   cmd->add_option("--width", a->overrides.width, "Override the preset's image width (px)");
   cmd->add_option("--height", a->overrides.height, "Override the preset's image height (px)");
@@ -171,6 +180,9 @@ const Verb render_verb("render", [](CLI::App& app) {
       ->check(CLI::IsMember({"none", "structured-light", "tof"}))
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "Noise seed (the result depends on it only)")->capture_default_str();
+  cmd->add_flag("--amodal", a->amodal,
+                "Also write PREFIX.amodal.png: 16-bit PNG whose bit k-1 is set where hand part k (1-16) "
+                "projects, visible or hidden behind other parts (docs/formats.md)");
   cmd->add_flag("--clamp", a->clamp, "Clamp joint angles into the anatomical limits instead of failing");
   cmd->add_option("--threads", a->threads, "Ray-casting threads (0 = all cores); the image does not depend on it")
       ->capture_default_str();

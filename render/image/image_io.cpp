@@ -173,6 +173,21 @@ cv::Mat1b read_label_png(const std::string& path, cv::Size expected) {
   return labels;
 }
 
+void write_amodal_png(const std::string& path, const cv::Mat_<uint16_t>& amodal) {
+  require_image(amodal, path, "amodal mask");
+  write_atomic(path, "png", png_spec(amodal.cols, amodal.rows, 1, OIIO::TypeDesc::UINT16),
+               OIIO::TypeDesc::UINT16, amodal.ptr(), static_cast<OIIO::stride_t>(amodal.step[0]));
+}
+
+cv::Mat_<uint16_t> read_amodal_png(const std::string& path, cv::Size expected) {
+  auto in = open_input(path, "png", expected);
+  const OIIO::ImageSpec& spec = in->spec();
+  require_png(spec, path, OIIO::TypeDesc::UINT16, "a 16-bit amodal part mask");
+  cv::Mat_<uint16_t> amodal(spec.height, spec.width);
+  read_pixels(*in, path, 0, 1, OIIO::TypeDesc::UINT16, amodal.ptr());
+  return amodal;
+}
+
 void write_rgb_png(const std::string& path, const cv::Mat3b& rgb) {
   require_image(rgb, path, "RGB");
   write_atomic(path, "png", png_spec(rgb.cols, rgb.rows, 3, OIIO::TypeDesc::UINT8),

@@ -34,6 +34,11 @@ inline cv::Size image_size(const CameraIntrinsics& camera) { return {camera.widt
 void write_label_png(const std::string& path, const cv::Mat1b& labels);
 cv::Mat1b read_label_png(const std::string& path, cv::Size expected = {});  // requires single-channel 8-bit
 
+// amodal: H x W amodal part mask (render/raycast/amodal_mask.h: bit k - 1 = hand part k).
+// Single-channel 16-bit PNG of the bits as they are.
+void write_amodal_png(const std::string& path, const cv::Mat_<uint16_t>& amodal);
+cv::Mat_<uint16_t> read_amodal_png(const std::string& path, cv::Size expected = {});  // requires single-channel 16-bit
+
 // rgb: H x W, channel order R, G, B (not OpenCV's BGR). 8-bit RGB PNG.
 void write_rgb_png(const std::string& path, const cv::Mat3b& rgb);
 

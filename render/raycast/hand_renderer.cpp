@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "render/hand/skinning.h"
+#include "render/raycast/amodal_mask.h"
 
 namespace handforge::render {
 
@@ -98,6 +99,7 @@ HandRenderResult HandRenderer::render(const HandPose& pose, const std::optional<
   if (!(options.visibility_tolerance_m >= 0.0))
     throw Error("render.visibility_tolerance_m: " + std::to_string(options.visibility_tolerance_m) +
                 ", expected >= 0 m");
+  if (options.render.amodal) require_amodal_parts(model_.mesh.triangle_part, model_.source);
   const RestSkeleton skeleton = model_.skeleton_for(shape);
   const PosedSkeleton posed = forward_kinematics(skeleton, pose);
   skin(model_.mesh, skin_matrices(model_, posed), vertices_);

@@ -64,6 +64,33 @@ struct GeometrySlot {
   bool enabled = false;
 };
 
+namespace {
+
+// The context of RayCaster::trace_tile_labels: Embree hands the filter its address, so the filter
+// reaches the slots' labels and the lanes' label bits through it (base must stay the first member).
+struct LabelGatherContext {
+  RTCIntersectContext base;
+  const std::array<GeometrySlot, kGeometryRoleCount>* slots;
+  uint32_t* bits;  // kTileLanes, indexed by ray id (= lane)
+};
+
+// Occlusion filter of every geometry (called by rtcOccluded only, never by the primary trace):
+// records the label of each hit and rejects it, so the ray goes on to its next crossing. A triangle
+// reported twice sets its bit twice, which changes nothing.
+void gather_labels(const RTCFilterFunctionNArguments* args) {
+  const auto* context = reinterpret_cast<const LabelGatherContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned lane = RTCRayN_id(args->ray, args->N, i);
+    const unsigned geometry = RTCHitN_geomID(args->hit, args->N, i);
+    const uint8_t label = (*context->slots)[geometry].labels[RTCHitN_primID(args->hit, args->N, i)];
+    if (label <= 32) context->bits[lane] |= 1u << (label - 1);
+    args->valid[i] = 0;
+  }
+}
+
+}  // namespace
+
 struct RayCaster::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
@@ -327,6 +354,7 @@ void RayCaster::set_mesh(GeometryRole role, const VerticesF& vertices, const Tri
   rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, slot.indices.data(), 0,
                              3 * sizeof(uint32_t), static_cast<size_t>(triangles.rows()));
   rtcSetGeometryBuildQuality(g, impl_->quality());
+  rtcSetGeometryOccludedFilterFunction(g, &gather_labels);
   rtcCommitGeometry(g);
   rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(r));
   impl_->check("rtcAttachGeometryByID");
@@ -405,6 +433,24 @@ void RayCaster::trace_tile(const PixelRays& rays, int u0, int v0, uint16_t lanes
   }
   rtcIntersect16(valid, impl_->scene, &context, &p);
   for (int lane = 0; lane < kTileLanes; ++lane) read_lane(p, lane, impl_->slots, out[lane]);
+}
+
+void RayCaster::trace_tile_labels(const PixelRays& rays, int u0, int v0, uint16_t lanes,
+                                  std::span<uint32_t, kTileLanes> out) const {
+  std::fill(out.begin(), out.end(), 0u);
+  LabelGatherContext context;
+  rtcInitIntersectContext(&context.base);
+  context.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  context.slots = &impl_->slots;
+  context.bits = out.data();
+  alignas(64) RTCRayHit16 p;
+  alignas(64) int valid[kTileLanes];
+  for (int lane = 0; lane < kTileLanes; ++lane) {
+    valid[lane] = (lanes >> lane) & 1u ? -1 : 0;
+    init_lane(p, lane, static_cast<float>(rays.x(u0 + lane % kTileSize)),
+              static_cast<float>(rays.y(v0 + lane / kTileSize)));
+  }
+  rtcOccluded16(valid, impl_->scene, &context.base, &p.ray);
 }
 
 void RayCaster::intersect(const std::vector<Eigen::Vector3f>& origins,

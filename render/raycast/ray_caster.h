@@ -96,6 +96,14 @@ class RayCaster : public SceneQuery {
   void trace_tile(const PixelRays& rays, int u0, int v0, uint16_t lanes,
                   std::span<RayHit, kTileLanes> out) const;
 
+  // Every label the camera ray of each lane of the 4x4 tile (as trace_tile) crosses, in front of
+  // its first hit or behind it: bit l - 1 of out[k] is set when the ray of lane k meets a triangle
+  // of label l (1..32; higher labels are not recorded), 0 for the lanes not cast. The amodal part
+  // masks (docs/formats.md, "Amodal part masks"): an occlusion query whose filter records each
+  // hit and rejects it, so that traversal goes on to every triangle along the ray.
+  void trace_tile_labels(const PixelRays& rays, int u0, int v0, uint16_t lanes,
+                         std::span<uint32_t, kTileLanes> out) const;
+
   // SceneQuery: arbitrary rays (camera frame, m), t in (t_near, t_far), +infinity when no hit.
   void intersect(const std::vector<Eigen::Vector3f>& origins,
                  const std::vector<Eigen::Vector3f>& directions, float t_near, float t_far,

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "render/raycast/amodal_mask.h"
 
 namespace handforge::render {
 
@@ -90,6 +91,7 @@ RenderOutput empty_output(const CameraIntrinsics& camera, const RenderOptions& o
   out.mask = cv::Mat1b::zeros(camera.height, camera.width);
   if (options.normals) out.normals = cv::Mat3f(camera.height, camera.width, cv::Vec3f(0, 0, 0));
   if (options.triangle_ids) out.triangle_ids = cv::Mat1i(camera.height, camera.width, -1);
+  if (options.amodal) out.amodal = cv::Mat_<uint16_t>::zeros(camera.height, camera.width);
   return out;
 }
 
@@ -152,8 +154,18 @@ struct BandTracer {
           store_hit(hits[k], u0 + k % kTileSize, v + k / kTileSize, out, rays, normals, triangle_ids);
           ++cast;
         }
+      if (!out.amodal.empty()) store_amodal(u0, v, lanes);
     }
     return cast;
+  }
+
+  // The amodal part bits of the tile's cast lanes (RenderOutput::amodal): the same pixels as the
+  // labels, each ray followed through every triangle it crosses.
+  void store_amodal(int u0, int v0, uint16_t lanes) const {
+    std::array<uint32_t, kTileLanes> labels;
+    caster.trace_tile_labels(rays, u0, v0, lanes, labels);
+    for (int k = 0; k < kTileLanes; ++k)
+      if ((lanes >> k) & 1u) out.amodal(v0 + k / kTileSize, u0 + k % kTileSize) = amodal_bits(labels[k]);
   }
 
   // Row v: the whole region row, or each run of the mask on it. hits: region.width entries.
@@ -172,6 +184,10 @@ struct BandTracer {
       const std::span<RayHit> run = std::span(hits).first(static_cast<size_t>(x1 - x0));
       caster.trace_row(rays, v, x0, *row_mode, run);
       for (int k = 0; k < x1 - x0; ++k) store_hit(run[k], x0 + k, v, out, rays, normals, triangle_ids);
+      // A row run as the top row of tiles: lanes 0..3 are the first row of a tile.
+      if (!out.amodal.empty())
+        for (int x = x0; x < x1; x += kTileSize)
+          store_amodal(x, v, static_cast<uint16_t>((1u << std::min(kTileSize, x1 - x)) - 1u));
       cast += x1 - x0;
       x0 = x1;
     }

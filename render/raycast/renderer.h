@@ -26,6 +26,7 @@ struct RenderOptions {
   const Coverage* coverage = nullptr;
   bool normals = false;       // fill RenderOutput::normals
   bool triangle_ids = false;  // fill RenderOutput::triangle_ids
+  bool amodal = false;        // fill RenderOutput::amodal (one occlusion query more per cast pixel)
   // Unset: 4x4 tile packets, the fastest on the default mesh (RayCaster::trace_tile,
   // docs/PERFORMANCE.md); else rows traced in this mode (RayCaster::trace_row).
   std::optional<RowMode> row_mode;
@@ -41,6 +42,9 @@ struct RenderOutput {
                            // empty unless RenderOptions::normals
   cv::Mat1i triangle_ids;  // H x W index of the hit hand-mesh triangle, -1 elsewhere (forearm
                            // mesh, scene, no hit); empty unless RenderOptions::triangle_ids
+  cv::Mat_<uint16_t> amodal;  // H x W amodal part mask: bit k - 1 set when the pixel's ray crosses
+                              // hand part k (1..16), visible or hidden (amodal_mask.h); empty
+                              // unless RenderOptions::amodal
   cv::Rect region;         // bounding rectangle of the pixels that were cast (the culled box, the
                            // coverage's bounds, or the whole image); no ray outside it hits anything
   int cast_pixels = 0;     // rays cast
