@@ -16,7 +16,7 @@ using namespace handforge::generator;
 struct GenerateArgs {
   GenerateOptions options;
   std::string shard;
-  bool exr = false, quiet = false;
+  bool exr = false, amodal = false, quiet = false;
   std::optional<int64_t> count;
 };
 
@@ -24,6 +24,7 @@ void run(GenerateArgs& a) {
   GenerateOptions& o = a.options;
   if (!a.shard.empty()) o.shard = parse_shard(a.shard);
   if (a.exr) o.exr = true;
+  if (a.amodal) o.amodal = true;
   o.count = a.count;
   o.progress = !a.quiet;
   const GenerateSummary s = [&] {
@@ -54,7 +55,7 @@ const Verb generate_verb("generate", [](CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "generate",
       "Batch-render a labelled training corpus into --out: a native dataset folder (dataset.json, "
-      "frames.jsonl, depth/ clean and noisy 16-bit mm PNG, label/ 8-bit PNG, optional exr/; see "
+      "frames.jsonl, depth/ clean and noisy 16-bit mm PNG, label/ 8-bit PNG, optional exr/ and amodal/; see "
       "docs/formats.md) or WebDataset tar shards. Frame i depends only on (config, seed, i): the same "
       "command writes the same bytes at any --threads, any --shard split, and after an interruption "
       "(Ctrl-C or kill -9: run the same command again to resume; complete frames are kept). A folder "
@@ -88,6 +89,10 @@ const Verb generate_verb("generate", [](CLI::App& app) {
       ->check(CLI::IsMember({"native", "webdataset"}));
   cmd->add_option("--frames-per-shard", o.frames_per_shard, "Frames per WebDataset tar (overrides the config)");
   cmd->add_flag("--exr", a->exr, "Also write exr/<id>.exr (Z m, label, mask, metadata; native format)");
+  cmd->add_flag("--amodal", a->amodal,
+                "Also write the amodal part masks: amodal/<id>.png (<id>.amodal.png in tar shards), "
+                "16-bit PNG whose bit k-1 is set where hand part k (1-16) projects, visible or "
+                "hidden; config key output.amodal (docs/formats.md)");
   cmd->add_flag("--quiet", a->quiet, "No progress and no summary (errors are still printed)");
   cmd->callback([a] { run(*a); });
 });

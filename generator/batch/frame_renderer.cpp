@@ -8,9 +8,10 @@ namespace handforge::generator {
 using namespace handforge::render;
 
 FrameRenderer::FrameRenderer(const HandModel& right, const HandModel& left,
-                             const CameraIntrinsics& camera, const NoiseModel& noise)
+                             const CameraIntrinsics& camera, const NoiseModel& noise, bool amodal)
     : right_(right), left_(left), camera_(camera), noise_(noise) {
   options_.render.threads = 1;  // parallelism is over frames
+  options_.render.amodal = amodal;
   const NoiseInputs needs = noise_.needs();
   options_.render.normals = needs.normals;
   options_.noise_queries = needs.occluder_extents;
@@ -28,6 +29,7 @@ void FrameRenderer::render(const FrameSpec& spec, uint64_t index, FrameImages& i
   images.depth = r.image.depth;
   images.labels = r.image.labels;
   images.mask = r.image.mask;
+  images.amodal = r.image.amodal;
   images.noisy_depth = noise_.kind == NoiseKind::kNone
                            ? cv::Mat1f()
                            : apply_noise(noise_, camera_, r.image.depth, r.image.labels, r.image.normals,

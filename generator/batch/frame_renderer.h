@@ -1,6 +1,6 @@
 #pragma once
 // One worker's frame pipeline (docs/design.md §6: sample -> skin -> render -> noise): a FrameSpec to
-// its clean depth, labels, mask, noisy depth and the frames.jsonl record. Each worker thread owns
+// its clean depth, labels, mask, noisy depth, optional amodal part mask and the frames.jsonl record. Each worker thread owns
 // one FrameRenderer (two HandRenderers: the right-hand model and its mirror for left hands), so no
 // state is shared; every pixel is a function of the FrameSpec and the frame index only. The forearm
 // and the background plane are drawn by the HandRenderer (render/raycast/forearm.h).
@@ -18,9 +18,10 @@ namespace handforge::generator {
 class FrameRenderer {
  public:
   FrameRenderer(const render::HandModel& right, const render::HandModel& left,
-                const render::CameraIntrinsics& camera, const render::NoiseModel& noise);
+                const render::CameraIntrinsics& camera, const render::NoiseModel& noise, bool amodal = false);
 
-  // Renders frame `index` described by `spec`; fills images (noisy_depth empty for noise none) and
+  // Renders frame `index` described by `spec`; fills images (noisy_depth empty for noise none,
+  // amodal empty unless the constructor was asked for it) and
   // every field of `frame` except `files`.
   void render(const FrameSpec& spec, uint64_t index, FrameImages& images, DatasetFrame& frame);
 

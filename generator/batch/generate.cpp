@@ -42,6 +42,7 @@ GeneratorConfig GenerateOptions::resolve() const {
   if (seed) c.seed = *seed;
   if (format) c.format = layout_from_name(*format, "--format");
   if (exr) c.exr = *exr;
+  if (amodal) c.amodal = *amodal;
   if (frames_per_shard) c.frames_per_shard = *frames_per_shard;
   c.validate();
   return c;
@@ -56,6 +57,7 @@ DatasetInfo dataset_info_for(const GeneratorConfig& c, const ShardSpec& shard) {
   info.count = static_cast<uint64_t>(c.count);
   info.layout = c.format;
   info.exr = c.exr;
+  info.amodal = c.amodal;
   info.frames_per_shard = c.frames_per_shard;
   if (shard.count > 1) {
     const uint64_t n = info.count;
@@ -122,7 +124,7 @@ GenerateSummary generate(const GenerateOptions& options) {
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<uint64_t>(s.first, s.end, 1), [&](const tbb::blocked_range<uint64_t>& r) {
       auto& worker = workers.local();
-      if (!worker) worker = std::make_unique<FrameRenderer>(right, left, camera, noise);
+      if (!worker) worker = std::make_unique<FrameRenderer>(right, left, camera, noise, config.amodal);
       FrameImages images;
       DatasetFrame frame;
       for (uint64_t i = r.begin(); i != r.end(); ++i) {

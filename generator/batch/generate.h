@@ -34,6 +34,7 @@ struct GenerateOptions {
   std::optional<uint64_t> seed;
   std::optional<std::string> format;  // native, webdataset
   std::optional<bool> exr;
+  std::optional<bool> amodal;
   std::optional<int> frames_per_shard;
   // How to run (never changes the bytes).
   int threads = 0;                    // worker threads; 0 = all cores

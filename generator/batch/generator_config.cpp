@@ -131,7 +131,7 @@ GeneratorConfig generator_config_from_json(const json& j, const std::string& sou
   }
   if (j.contains("output")) {
     const json& o = j["output"];
-    check_keys(o, source, "output", {"format", "exr", "frames_per_shard"});
+    check_keys(o, source, "output", {"format", "exr", "amodal", "frames_per_shard"});
     if (o.contains("format")) {
       if (!o["format"].is_string()) fail(source, "output.format", "expected native or webdataset");
       c.format = layout_from_name(o["format"].get<std::string>(), source + ": output.format");
@@ -139,6 +139,10 @@ GeneratorConfig generator_config_from_json(const json& j, const std::string& sou
     if (o.contains("exr")) {
       if (!o["exr"].is_boolean()) fail(source, "output.exr", "expected true or false");
       c.exr = o["exr"].get<bool>();
+    }
+    if (o.contains("amodal")) {
+      if (!o["amodal"].is_boolean()) fail(source, "output.amodal", "expected true or false");
+      c.amodal = o["amodal"].get<bool>();
     }
     std::optional<int> per;
     get_number(o, "frames_per_shard", source, "output", per);
@@ -172,13 +176,15 @@ json generator_config_to_json(const GeneratorConfig& c) {
     noise = c.noise_params;
     noise["kind"] = c.noise;
   }
+  json output = {{"format", std::string(layout_name(c.format))}, {"exr", c.exr},
+                 {"frames_per_shard", c.frames_per_shard}};
+  if (c.amodal) output["amodal"] = true;  // absent when off: earlier runs keep their fingerprint
   return {{"count", c.count},
           {"seed", c.seed},
           {"camera", camera},
           {"noise", noise},
           {"model", c.model},
-          {"output", {{"format", std::string(layout_name(c.format))}, {"exr", c.exr},
-                      {"frames_per_shard", c.frames_per_shard}}},
+          {"output", output},
           {"sampling", sampling_config_to_json(c.sampling)}};
 }
 

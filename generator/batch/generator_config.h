@@ -16,6 +16,9 @@
 //                                        model the generator supports, see generate.h)
 //    "output": {"format": "native",      native | webdataset
 //               "exr": false,            also write exr/<id>.exr (native only)
+//               "amodal": false,         also write the amodal part masks, amodal/<id>.png
+//                                        (docs/formats.md); written to dataset.json only when true,
+//                                        so that the runs before it keep their fingerprint
 //               "frames_per_shard": 1000},  frames per tar (webdataset)
 //    "sampling": {...}}                  generator/sampling/sampling_config.h
 // Every key is optional (defaults above); unknown keys are errors.
@@ -40,6 +43,7 @@ struct GeneratorConfig {
   std::string model;
   DatasetLayout format = DatasetLayout::kNative;
   bool exr = false;
+  bool amodal = false;
   int frames_per_shard = 1000;
   SamplingConfig sampling;
 

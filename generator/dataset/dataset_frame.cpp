@@ -138,6 +138,7 @@ json frame_to_json(const DatasetFrame& f) {
                 {"depth_noisy", optional_json(f.files.depth_noisy)},
                 {"label", optional_json(f.files.label)},
                 {"exr", optional_json(f.files.exr)}};
+  if (f.files.amodal) files["amodal"] = *f.files.amodal;  // absent otherwise: earlier records keep their bytes
   json joints = nullptr;
   if (f.joints) {
     json visible = nullptr;
@@ -184,6 +185,7 @@ DatasetFrame frame_from_json(const json& j, const std::string& source) {
   f.files.label = optional_file(files, "label", source);
   f.files.depth_noisy = optional_file(files, "depth_noisy", source);
   f.files.exr = optional_file(files, "exr", source);
+  f.files.amodal = optional_file(files, "amodal", source);
   if (const json& joints = field(j, "joints", source, ""); !joints.is_null()) {
     FrameJoints fj;
     read_points(field(joints, "xyz_m", source, "joints"), source, "joints.xyz_m", fj.xyz_m);

@@ -26,6 +26,7 @@ struct FramePaths {
   std::optional<std::string> depth_noisy;  // depth/<id>.noisy.png, absent when the noise is "none"
   std::optional<std::string> label;   // label/<id>.png: 8-bit part labels 0..18; absent when imported
   std::optional<std::string> exr;     // exr/<id>.exr when the run wrote EXR files
+  std::optional<std::string> amodal;  // amodal/<id>.png: 16-bit amodal part mask, when the run wrote them
   bool operator==(const FramePaths&) const = default;
 };
 

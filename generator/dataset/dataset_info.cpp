@@ -1,5 +1,6 @@
 #include "generator/dataset/dataset_info.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "core/error.h"
@@ -56,10 +57,12 @@ FramePaths frame_paths(const DatasetInfo& info, uint64_t index) {
     if (noisy) p.depth_noisy = "depth/" + id + ".noisy.png";
     if (info.labels) p.label = "label/" + id + ".png";
     if (info.exr) p.exr = "exr/" + id + ".exr";
+    if (info.amodal) p.amodal = "amodal/" + id + ".png";
   } else {
     p.depth = id + ".depth.png";
     if (noisy) p.depth_noisy = id + ".noisy.png";
     if (info.labels) p.label = id + ".label.png";
+    if (info.amodal) p.amodal = id + ".amodal.png";
   }
   return p;
 }
@@ -105,9 +108,13 @@ json counts_json(const DatasetCounts& c, bool imported) {
   return j;
 }
 
+constexpr const char* kAmodalNative = "amodal/<id>.png";
+constexpr const char* kAmodalMember = "<id>.amodal.png";
+
+// The amodal masks are named only when written: datasets without them keep their bytes.
 json layout_json(const DatasetInfo& info) {
-  if (info.layout == DatasetLayout::kNative)
-    return {{"kind", "native"},
+  if (info.layout == DatasetLayout::kNative) {
+    json native = {{"kind", "native"},
             {"frames", "frames.jsonl"},
             {"id", "frame index, zero-padded to at least 8 digits"},
             {"depth", "depth/<id>.png"},
@@ -115,11 +122,22 @@ json layout_json(const DatasetInfo& info) {
                                                                         : json("depth/<id>.noisy.png")},
             {"label", info.labels ? json("label/<id>.png") : json(nullptr)},
             {"exr", info.exr ? json("exr/<id>.exr") : json(nullptr)}};
+    if (info.amodal) native["amodal"] = kAmodalNative;
+    return native;
+  }
+  json members = {"<id>.depth.png", "<id>.noisy.png", "<id>.label.png", "<id>.json"};
+  if (info.amodal) members.insert(members.end() - 1, kAmodalMember);
   return {{"kind", "webdataset"},
           {"shards", "shard-%06d.tar"},
           {"frames_per_shard", info.frames_per_shard},
           {"shard_of_frame", "index / frames_per_shard"},
-          {"members", {"<id>.depth.png", "<id>.noisy.png", "<id>.label.png", "<id>.json"}}};
+          {"members", members}};
+}
+
+bool names_amodal(const json& layout, DatasetLayout kind) {
+  if (kind == DatasetLayout::kNative) return layout.contains("amodal") && !layout["amodal"].is_null();
+  const auto it = layout.find("members");
+  return it != layout.end() && it->is_array() && std::find(it->begin(), it->end(), kAmodalMember) != it->end();
 }
 
 [[noreturn]] void bad(const std::string& source, const std::string& field, const std::string& what) {
@@ -216,6 +234,7 @@ DatasetInfo dataset_info_from_json(const json& j, const std::string& source) {
     info.frames_per_shard = static_cast<int>(need_u64(layout, "frames_per_shard", source, "layout"));
     if (info.frames_per_shard < 1) bad(source, "layout.frames_per_shard", "expected >= 1");
   }
+  info.amodal = names_amodal(layout, info.layout);
   const json& shard = need(j, "shard", source);
   if (!shard.is_null()) {
     ShardRange s;

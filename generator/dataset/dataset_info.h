@@ -64,6 +64,7 @@ struct DatasetInfo {
   DatasetLayout layout = DatasetLayout::kNative;
   bool exr = false;                     // exr/<id>.exr written (native layout)
   bool labels = true;                   // label/<id>.png written (false for imported datasets)
+  bool amodal = false;                  // amodal part masks written (amodal/<id>.png, <id>.amodal.png)
   int frames_per_shard = 1000;          // frames per tar (webdataset layout)
   std::optional<ShardRange> shard;      // set in the output of one shard of a sharded run
   DatasetCounts counts;                 // of the frames this folder holds
@@ -84,8 +85,9 @@ DatasetInfo read_dataset_info(const std::string& path);
 std::string fnv1a64_hex(const std::string& bytes);
 
 // File names of frame `index` in a dataset of this layout: relative paths for native
-// (depth/<id>.png, depth/<id>.noisy.png when noisy, label/<id>.png when labels, exr/<id>.exr when exr), tar
-// member names for webdataset (<id>.depth.png, <id>.noisy.png, <id>.label.png).
+// (depth/<id>.png, depth/<id>.noisy.png when noisy, label/<id>.png when labels, exr/<id>.exr when exr,
+// amodal/<id>.png when amodal), tar member names for webdataset (<id>.depth.png, <id>.noisy.png,
+// <id>.label.png, <id>.amodal.png).
 FramePaths frame_paths(const DatasetInfo& info, uint64_t index);
 
 }  // namespace handforge::generator

@@ -93,14 +93,16 @@ void check_labels(const cv::Mat1b& labels, const std::string& path) {
 }
 
 
-// Checks one image file; `kind` is depth, label or exr.
+// Checks one image file; `kind` is depth, label, amodal or exr. Every value of an amodal mask is a
+// valid set of hand parts (16 bits, 16 parts): it is checked for its type and size.
 uint64_t check_file(const std::string& path, const std::string& kind, const render::CameraIntrinsics& k) {
   const uint64_t size = checked_file_size(path, "an image file", kMaxImageFileBytes);
   if (kind != "exr")
     check_png_structure(read_checked_file(path, "an image file", kMaxImageFileBytes), path, k.width, k.height,
-                        kind == "depth" ? 16 : 8, 0);
+                        kind == "depth" || kind == "amodal" ? 16 : 8, 0);
   if (kind == "depth") render::read_depth_png(path, render::image_size(k));
   else if (kind == "label") check_labels(render::read_label_png(path, render::image_size(k)), path);
+  else if (kind == "amodal") render::read_amodal_png(path, render::image_size(k));
   else check_labels(render::read_exr(path, render::image_size(k)).labels, path);
   return size;
 }
@@ -116,7 +118,9 @@ VerifySummary verify_native(const std::string& dir) {
     if (f.files.depth_noisy) s.bytes += check_file(reader.path(*f.files.depth_noisy), "depth", camera);
     if (f.files.label) s.bytes += check_file(reader.path(*f.files.label), "label", camera);
     if (f.files.exr) s.bytes += check_file(reader.path(*f.files.exr), "exr", camera);
-    s.files += 1 + f.files.depth_noisy.has_value() + f.files.label.has_value() + f.files.exr.has_value();
+    if (f.files.amodal) s.bytes += check_file(reader.path(*f.files.amodal), "amodal", camera);
+    s.files += 1 + f.files.depth_noisy.has_value() + f.files.label.has_value() + f.files.exr.has_value() +
+               f.files.amodal.has_value();
     ++s.frames;
   }
   return s;
@@ -125,7 +129,7 @@ VerifySummary verify_native(const std::string& dir) {
 // Leftovers of an interrupted atomic write (name.tmp, core/atomic_file.h) are never part of a
 // finished dataset: the command that wrote the folder removes them when it is run again.
 void check_no_temporaries(const std::string& dir) {
-  for (const char* sub : {"", "/depth", "/label", "/exr"}) {
+  for (const char* sub : {"", "/depth", "/label", "/exr", "/amodal"}) {
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(dir + sub, ec))
       if (e.path().extension() == ".tmp")
@@ -173,6 +177,7 @@ VerifySummary verify_webdataset(const std::string& dir, const DatasetInfo& info)
         std::vector<std::pair<std::string, std::string>> want = {{p.depth, "depth"}};
         if (p.depth_noisy) want.push_back({*p.depth_noisy, "depth"});
         if (p.label) want.push_back({*p.label, "label"});
+        if (p.amodal) want.push_back({*p.amodal, "amodal"});
         want.push_back({frame_id(i) + ".json", "json"});
         for (const auto& [member, kind] : want) {
           if (m >= members.size() || members[m].name != member)

@@ -46,7 +46,8 @@ void remove_tmp_files(const std::string& dir) {
 // run's identity and frame records, the image folders, and temporaries of interrupted writes.
 bool is_claim_entry(const fs::path& p) {
   const std::string name = p.filename().string();
-  return name == ".parts" || name == "depth" || name == "label" || name == "exr" || p.extension() == ".tmp";
+  return name == ".parts" || name == "depth" || name == "label" || name == "exr" || name == "amodal" ||
+         p.extension() == ".tmp";
 }
 
 // True when `dir` holds a run's claim (.parts/run.json) and no frame: no image file, no frame
@@ -56,7 +57,7 @@ bool holds_only_a_claim(const std::string& dir) {
   if (!fs::is_regular_file(dir + "/.parts/run.json", ec)) return false;
   for (const auto& e : fs::directory_iterator(dir, ec))
     if (!is_claim_entry(e.path())) return false;
-  for (const char* sub : {"/.parts", "/depth", "/label", "/exr"})
+  for (const char* sub : {"/.parts", "/depth", "/label", "/exr", "/amodal"})
     for (const auto& e : fs::directory_iterator(dir + sub, ec))
       if (e.path().extension() != ".tmp" && e.path().filename() != "run.json") return false;
   return true;
@@ -135,9 +136,10 @@ DatasetWriter::DatasetWriter(std::string dir, DatasetInfo info) : dir_(std::move
     make_dir(dir_ + "/depth");
     make_dir(dir_ + "/label");
     if (info_.exr) make_dir(dir_ + "/exr");
+    if (info_.amodal) make_dir(dir_ + "/amodal");
   }
   if (state_ == State::kResume) {
-    for (const char* sub : {"depth", "label", "exr", ".parts", "."}) remove_tmp_files(dir_ + "/" + sub);
+    for (const char* sub : {"depth", "label", "exr", "amodal", ".parts", "."}) remove_tmp_files(dir_ + "/" + sub);
   }
 }
 
@@ -157,6 +159,7 @@ bool DatasetWriter::frame_complete(uint64_t index) const {
   if (p.label && !exists(where(*p.label))) return false;
   if (p.depth_noisy && !exists(where(*p.depth_noisy))) return false;
   if (p.exr && !exists(where(*p.exr))) return false;
+  if (p.amodal && !exists(where(*p.amodal))) return false;
   return true;
 }
 
@@ -173,6 +176,10 @@ void DatasetWriter::write_frame(const DatasetFrame& frame, const FrameImages& im
     render::write_depth_png(where(*frame.files.depth_noisy), images.noisy_depth);
   }
   if (frame.files.label) render::write_label_png(where(*frame.files.label), images.labels);
+  if (frame.files.amodal) {
+    if (images.amodal.empty()) throw Error("frame " + frame.id + ": no amodal part mask for " + *frame.files.amodal);
+    render::write_amodal_png(where(*frame.files.amodal), images.amodal);
+  }
   if (frame.files.exr) {
     if (!frame.files.label) throw Error("frame " + frame.id + ": EXR files need part labels");
     const cv::Mat1f& depth = images.noisy_depth.empty() ? images.depth : images.noisy_depth;
@@ -207,6 +214,7 @@ void DatasetWriter::adopt_frame(const DatasetFrame& frame, const std::string& so
   if (frame.files.label) names.push_back(*frame.files.label);
   if (frame.files.depth_noisy) names.push_back(*frame.files.depth_noisy);
   if (frame.files.exr) names.push_back(*frame.files.exr);
+  if (frame.files.amodal) names.push_back(*frame.files.amodal);
   for (const std::string& name : names) {
     // A hard link shares the bytes at no cost; across file systems, copy.
     copy_atomic(source_dir + "/" + name, file(name), /*hard_link=*/true);
@@ -263,6 +271,7 @@ void DatasetWriter::finish_webdataset(DatasetCounts& counts) const {
       tar.add(frame.files.depth, read_bytes(part(frame.files.depth)));
       if (frame.files.depth_noisy) tar.add(*frame.files.depth_noisy, read_bytes(part(*frame.files.depth_noisy)));
       if (frame.files.label) tar.add(*frame.files.label, read_bytes(part(*frame.files.label)));
+      if (frame.files.amodal) tar.add(*frame.files.amodal, read_bytes(part(*frame.files.amodal)));
       tar.add(id + ".json", record);
     }
     tar.close();

@@ -29,6 +29,7 @@ struct FrameImages {
   cv::Mat1f noisy_depth;  // H x W noisy depth, m; empty when the dataset's noise kind is none
   cv::Mat1b labels;       // H x W part labels 0..18
   cv::Mat1b mask;         // H x W hand mask 0 / 255 (EXR only)
+  cv::Mat_<uint16_t> amodal;  // H x W amodal part mask (render/raycast/amodal_mask.h); empty unless written
 };
 
 class DatasetWriter {
