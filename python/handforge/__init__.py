@@ -9,7 +9,7 @@ handforge.torch wraps a Dataset for torch.utils.data.DataLoader (imports torch).
 """
 from handforge.annotations import read_annotations
 from handforge.clicks import write_clicks
-from handforge.dataset import Dataset
+from handforge.dataset import AMODAL_PART_COUNT, Dataset, amodal_parts
 from handforge.errors import FormatError
 from handforge.estimates import read_estimates
 from handforge.hands2017 import Hands2017
@@ -18,7 +18,7 @@ from handforge.predictions import PUBLIC_FORMATS, write_predictions
 from handforge.skeleton import ANGLE_NAMES, FINGER_NAMES, JOINT_NAMES, frame_id
 
 __all__ = [
-    "ANGLE_NAMES", "FINGER_NAMES", "JOINT_NAMES", "PUBLIC_FORMATS", "Dataset", "FormatError", "Hands2017",
-    "frame_id", "read_annotations", "read_depth_png", "read_estimates", "read_label_png",
+    "AMODAL_PART_COUNT", "ANGLE_NAMES", "FINGER_NAMES", "JOINT_NAMES", "PUBLIC_FORMATS", "Dataset", "FormatError", "Hands2017",
+    "amodal_parts", "frame_id", "read_annotations", "read_depth_png", "read_estimates", "read_label_png",
     "write_clicks", "write_predictions",
 ]

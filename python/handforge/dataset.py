@@ -2,12 +2,27 @@
 import operator
 import os
 
+import numpy as np
+
 from handforge.dataset_info import read_dataset_info
 from handforge.errors import FormatError
 from handforge.frame_record import parse_frame
 from handforge.native_store import NativeStore
-from handforge.png import decode_depth_png, decode_label_png
+from handforge.png import decode_amodal_png, decode_depth_png, decode_label_png
 from handforge.shard_store import ShardStore
+
+
+AMODAL_PART_COUNT = 16  # bits of an amodal mask: hand parts 1..16 (docs/formats.md)
+
+
+def amodal_parts(amodal):
+    """The (..., H, W) uint16 amodal mask (numpy array or torch tensor) as a (..., H, W, 16) bool
+    array of the same kind: channel k - 1 is True where hand part k projects, visible or hidden."""
+    bits = [(amodal >> k) & 1 for k in range(AMODAL_PART_COUNT)]
+    if isinstance(amodal, np.ndarray):
+        return np.stack(bits, axis=-1).astype(bool)
+    import torch  # only a tensor gets here, so torch is importable
+    return torch.stack(bits, dim=-1).bool()
 
 
 class Dataset:
@@ -20,6 +35,9 @@ class Dataset:
     - ``depth``: float32 (H, W), clean depth in m (imported captures: the captured depth), 0 = none
     - ``depth_noisy``: float32 (H, W) m, through the sensor noise model (when the dataset has noise)
     - ``labels``: uint8 (H, W) part labels 0..18 (when the frame has them)
+    - ``amodal``: uint16 (H, W) amodal part mask, bit k - 1 set where hand part k (1..16)
+      projects, visible or hidden (when the dataset was generated with ``--amodal``);
+      ``amodal_parts(frame["amodal"])`` gives the (H, W, 16) bool view
     - ``xyz_m`` (21, 3) m camera frame, ``uvd`` (21, 3) px px mm, ``visible`` (21,) bool
     - ``camera``: fx, fy, cx, cy (px), width, height
     - ``pose``: translation_m (3,), rotation_wxyz (4,), angles_rad (21,) in ANGLE_NAMES order
@@ -64,6 +82,8 @@ class Dataset:
                                                "files.depth_noisy")
         if files["label"] is not None:
             frame["labels"] = self._image(decode_label_png, position, files["label"], where, "files.label")
+        if files["amodal"] is not None:
+            frame["amodal"] = self._image(decode_amodal_png, position, files["amodal"], where, "files.amodal")
         frame["camera"] = self.camera
         return frame
 

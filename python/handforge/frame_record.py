@@ -10,8 +10,8 @@ _VIEW_ANGLES = ("roll", "pitch", "yaw", "inplane")
 def parse_frame(record, where, index):
     """(files, frame) of the record of global frame `index`.
 
-    files: {"depth": name, "depth_noisy": name or None, "label": name or None} as the record names
-    them. frame: "id", "index" and, where the record has them (generated frames have all; imported
+    files: {"depth": name, "depth_noisy": name or None, "label": name or None, "amodal": name or
+    None} as the record names them. frame: "id", "index" and, where the record has them (generated frames have all; imported
     captures only joints, and those only when labelled), "xyz_m", "uvd", "visible", "pose",
     "shape", "view"."""
     frame = {"id": fields.string(fields.member(record, "id", where), where, "id"),
@@ -21,7 +21,7 @@ def parse_frame(record, where, index):
                     [frame["id"], frame["index"]])
     files = fields.member(record, "files", where)
     paths = {"depth": fields.string(fields.member(files, "depth", where, "files."), where, "files.depth")}
-    for key in ("depth_noisy", "label"):
+    for key in ("depth_noisy", "label", "amodal"):
         paths[key] = fields.optional_string(files.get(key), where, "files." + key)
     joints = fields.member(record, "joints", where)
     if joints is not None:

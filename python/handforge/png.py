@@ -1,5 +1,5 @@
-"""The two PNG kinds of a dataset (docs/formats.md): 16-bit greyscale depth in millimetres and
-8-bit greyscale part labels. The header is checked before decoding (render/image/image_io.cpp
+"""The PNG kinds of a dataset (docs/formats.md): 16-bit greyscale depth in millimetres, 8-bit
+greyscale part labels and the optional 16-bit amodal part masks. The header is checked before decoding (render/image/image_io.cpp
 refuses other bit depths too), so an 8-bit file is never read as depth."""
 import io
 import struct
@@ -31,6 +31,11 @@ def decode_label_png(data, source):
     if labels.size and labels.max() >= LABEL_COUNT:
         raise FormatError(f"{source}: label value {int(labels.max())}, expected 0..{LABEL_COUNT - 1}")
     return labels
+
+
+def decode_amodal_png(data, source):
+    """Amodal part mask, uint16 (H, W): bit k - 1 set where hand part k (1..16) projects."""
+    return _decode(data, source, 16, "16-bit greyscale (amodal part mask)")
 
 
 def read_depth_png(path):

@@ -8,7 +8,8 @@ from handforge.dataset import Dataset
 
 class TorchDataset(torch.utils.data.Dataset):
     """A handforge.Dataset whose frames hold torch tensors instead of numpy arrays (same keys,
-    shapes and dtypes), for torch.utils.data.DataLoader: its default collate stacks them into
+    shapes and dtypes, except the uint16 ``amodal`` mask, which becomes int32 with the same values:
+    torch before 2.3 has no uint16), for torch.utils.data.DataLoader: its default collate stacks them into
     batches (strings become lists). Frames are read from disk on each access, so DataLoader
     workers (num_workers > 0) each read their own frames.
 
@@ -28,7 +29,7 @@ class TorchDataset(torch.utils.data.Dataset):
 
 def _tensors(value):
     if isinstance(value, np.ndarray):
-        return torch.from_numpy(value)
+        return torch.from_numpy(value.astype(np.int32) if value.dtype == np.uint16 else value)
     if isinstance(value, dict):
         return {k: _tensors(v) for k, v in value.items()}
     return value

@@ -46,6 +46,21 @@ def webdataset(work):
 
 
 @pytest.fixture(scope="session")
+def amodal_native(work):
+    out = work / "amodal_native"
+    run_cli("generate", "--config", CONFIG, "--count", FRAMES, "--amodal", "--out", out, "--quiet")
+    return out
+
+
+@pytest.fixture(scope="session")
+def amodal_webdataset(work):
+    out = work / "amodal_webdataset"
+    run_cli("generate", "--config", CONFIG, "--count", FRAMES, "--amodal", "--format", "webdataset",
+            "--frames-per-shard", FRAMES_PER_SHARD, "--out", out, "--quiet")
+    return out
+
+
+@pytest.fixture(scope="session")
 def clean_only(work):
     out = work / "clean_only"
     run_cli("generate", "--config", CONFIG, "--count", 2, "--noise", "none", "--out", out, "--quiet")
