@@ -154,14 +154,24 @@ struct BandTracer {
           store_hit(hits[k], u0 + k % kTileSize, v + k / kTileSize, out, rays, normals, triangle_ids);
           ++cast;
         }
-      if (!out.amodal.empty()) store_amodal(u0, v, lanes);
+      if (!out.amodal.empty()) store_amodal(u0, v, hit_lanes(lanes, hits));
     }
     return cast;
   }
 
-  // The amodal part bits of the tile's cast lanes (RenderOutput::amodal): the same pixels as the
-  // labels, each ray followed through every triangle it crosses.
+  // The cast lanes whose ray hit something. A ray without a first hit crosses no triangle, so its
+  // amodal bits are 0 without a query: this spares the empty tiles of the projected box.
+  static uint16_t hit_lanes(uint16_t lanes, const std::array<RayHit, kTileLanes>& hits) {
+    uint16_t hit = 0;
+    for (int k = 0; k < kTileLanes; ++k)
+      if (((lanes >> k) & 1u) && hits[k].label != 0) hit |= static_cast<uint16_t>(1u << k);
+    return hit;
+  }
+
+  // The amodal part bits of the tile's given lanes (RenderOutput::amodal): pixels of the label
+  // render, each ray followed through every triangle it crosses.
   void store_amodal(int u0, int v0, uint16_t lanes) const {
+    if (lanes == 0) return;
     std::array<uint32_t, kTileLanes> labels;
     caster.trace_tile_labels(rays, u0, v0, lanes, labels);
     for (int k = 0; k < kTileLanes; ++k)
