@@ -1,11 +1,13 @@
 // handforge generate: batch-renders a training corpus (dataset format v1 or WebDataset tars) from a
 // generator config, resumably and deterministically (generator/batch/generate.h).
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 
 #include "apps/cancel_on_interrupt.h"
 #include "apps/verb.h"
 #include "core/error.h"
+#include "core/stage_profile.h"
 #include "generator/batch/generate.h"
 
 namespace handforge::apps {
@@ -16,9 +18,28 @@ using namespace handforge::generator;
 struct GenerateArgs {
   GenerateOptions options;
   std::string shard;
-  bool exr = false, quiet = false;
+  bool exr = false, quiet = false, profile = false;
   std::optional<int64_t> count;
 };
+
+// The --profile table: each stage's thread CPU time per frame, then their sum beside the rendering
+// wall time times the threads (on an idle machine nearly equal; the difference is waiting: file
+// system, scheduler, other processes on the cores).
+void print_profile(const StageTimes& t, const GenerateSummary& s) {
+  const double frames = static_cast<double>(std::max<uint64_t>(t.frames, 1));
+  const double total = t.total();
+  std::cout << "profile: thread CPU time per frame over " << t.frames << " frames (threads: " << s.threads << ")\n"
+            << std::fixed;
+  for (int i = 0; i < kStageCount; ++i)
+    std::cout << "  " << std::left << std::setw(30) << stage_name(static_cast<Stage>(i)) << std::right
+              << std::setw(8) << std::setprecision(3) << 1e3 * t.seconds[i] / frames << " ms"
+              << std::setw(7) << std::setprecision(1) << (total > 0 ? 100.0 * t.seconds[i] / total : 0.0)
+              << " %\n";
+  const double wall = s.frames_per_second > 0 ? static_cast<double>(s.rendered) / s.frames_per_second : 0.0;
+  std::cout << "  " << std::left << std::setw(30) << "total" << std::right << std::setw(8)
+            << std::setprecision(3) << 1e3 * total / frames << " ms  (rendering wall time x threads: "
+            << 1e3 * wall * s.threads / frames << " ms per frame)\n";
+}
 
 void run(GenerateArgs& a) {
   GenerateOptions& o = a.options;
@@ -26,6 +47,7 @@ void run(GenerateArgs& a) {
   if (a.exr) o.exr = true;
   o.count = a.count;
   o.progress = !a.quiet;
+  o.profile = a.profile;
   const GenerateSummary s = [&] {
     const CancelOnInterrupt interrupt;
     o.cancel = interrupt.flag();
@@ -34,6 +56,7 @@ void run(GenerateArgs& a) {
   if (!s.stopped.empty())
     throw Error(s.out + ": " + s.stopped + " after " + std::to_string(s.kept + s.rendered) + " of " +
                 std::to_string(s.end - s.first) + " frames; run the same command again to resume");
+  if (s.profile) print_profile(*s.profile, s);
   if (a.quiet) return;
   if (s.already_complete) {
     std::cout << s.out << ": already complete (" << s.counts.frames << " frames, fingerprint "
@@ -89,6 +112,11 @@ const Verb generate_verb("generate", [](CLI::App& app) {
   cmd->add_option("--frames-per-shard", o.frames_per_shard, "Frames per WebDataset tar (overrides the config)");
   cmd->add_flag("--exr", a->exr, "Also write exr/<id>.exr (Z m, label, mask, metadata; native format)");
   cmd->add_flag("--quiet", a->quiet, "No progress and no summary (errors are still printed)");
+  cmd->add_flag("--profile", a->profile,
+                "Time every rendered frame's stages (sampling, skinning, BVH refit, forearm, coverage, "
+                "primary rays, noise, PNG encoding, file writing) on each worker thread and print a table "
+                "of thread CPU time per frame at the end, also with --quiet. The written files are the same "
+                "bytes with or without it");
   cmd->callback([a] { run(*a); });
 });
 

@@ -1,5 +1,7 @@
 #include "generator/batch/frame_renderer.h"
 
+#include "core/stage_profile.h"
+
 #include "generator/sampling/scene_sampler.h"
 #include "render/noise/apply_noise.h"
 
@@ -28,10 +30,13 @@ void FrameRenderer::render(const FrameSpec& spec, uint64_t index, FrameImages& i
   images.depth = r.image.depth;
   images.labels = r.image.labels;
   images.mask = r.image.mask;
-  images.noisy_depth = noise_.kind == NoiseKind::kNone
-                           ? cv::Mat1f()
-                           : apply_noise(noise_, camera_, r.image.depth, r.image.labels, r.image.normals,
-                                         &renderer.scene(), spec.noise_seed, index);
+  {
+    const StageScope stage(Stage::kNoise);
+    images.noisy_depth = noise_.kind == NoiseKind::kNone
+                             ? cv::Mat1f()
+                             : apply_noise(noise_, camera_, r.image.depth, r.image.labels, r.image.normals,
+                                           &renderer.scene(), spec.noise_seed, index);
+  }
 
   frame.id = frame_id(index);
   frame.index = index;

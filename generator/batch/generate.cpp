@@ -118,11 +118,14 @@ GenerateSummary generate(const GenerateOptions& options) {
   const auto t_render = std::chrono::steady_clock::now();
   s.setup_seconds = std::chrono::duration<double>(t_render - t0).count();
   tbb::enumerable_thread_specific<std::unique_ptr<FrameRenderer>> workers;
+  tbb::enumerable_thread_specific<StageTimes> profiles;
   tbb::task_arena arena(s.threads);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<uint64_t>(s.first, s.end, 1), [&](const tbb::blocked_range<uint64_t>& r) {
       auto& worker = workers.local();
       if (!worker) worker = std::make_unique<FrameRenderer>(right, left, camera, noise);
+      std::optional<StageProfile> profile;
+      if (options.profile) profile.emplace(profiles.local());
       FrameImages images;
       DatasetFrame frame;
       for (uint64_t i = r.begin(); i != r.end(); ++i) {
@@ -131,15 +134,20 @@ GenerateSummary generate(const GenerateOptions& options) {
           return;
         }
         if (resume && writer.frame_complete(i)) continue;
+        StageScope stage(Stage::kSampling);
         const FrameSpec spec = sampler.frame(config.seed, i);
+        stage.next(Stage::kOther);
         worker->render(spec, i, images, frame);
         frame.files = writer.paths(i);
+        stage.next(Stage::kWriting);
         writer.write_frame(frame, images);
+        if (profile) ++profiles.local().frames;
         rendered.fetch_add(1, std::memory_order_relaxed);
         progress.add();
       }
     });
   });
+  if (options.profile) s.profile = profiles.combine([](StageTimes a, const StageTimes& b) { return a += b; });
   const double render_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count();
   progress.finish();

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "core/shard.h"
+#include "core/stage_profile.h"
 #include "generator/batch/generator_config.h"
 #include "generator/dataset/dataset_info.h"
 
@@ -40,6 +41,7 @@ struct GenerateOptions {
   ShardSpec shard;
   std::string out;                    // output folder
   bool progress = true;               // progress bar / lines on stderr
+  bool profile = false;               // time each frame's stages (GenerateSummary::profile)
   const std::atomic<bool>* cancel = nullptr;  // set by a signal handler: stop after current frames
 
   // Throws Error naming the option: out set, threads >= 0, 0 <= shard.index < shard.count, count >= 0.
@@ -63,6 +65,9 @@ struct GenerateSummary {
   int threads = 0;
   std::string fingerprint;
   DatasetCounts counts;
+  // With GenerateOptions::profile: every worker thread's time in the rendered frames, by stage,
+  // summed over the threads (frames = rendered).
+  std::optional<StageTimes> profile;
 };
 
 GenerateSummary generate(const GenerateOptions& options);

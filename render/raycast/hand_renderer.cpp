@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/stage_profile.h"
 #include "render/hand/skinning.h"
 
 namespace handforge::render {
@@ -98,21 +99,25 @@ HandRenderResult HandRenderer::render(const HandPose& pose, const std::optional<
   if (!(options.visibility_tolerance_m >= 0.0))
     throw Error("render.visibility_tolerance_m: " + std::to_string(options.visibility_tolerance_m) +
                 ", expected >= 0 m");
+  StageScope stage(Stage::kSkinning);
   const RestSkeleton skeleton = model_.skeleton_for(shape);
   const PosedSkeleton posed = forward_kinematics(skeleton, pose);
   skin(model_.mesh, skin_matrices(model_, posed), vertices_);
+  stage.next(Stage::kRefit);
   if (hand_built_) {
     caster_.update_vertices(GeometryRole::kHand, vertices_);
   } else {
     caster_.set_mesh(GeometryRole::kHand, vertices_, model_.mesh.triangles, model_.mesh.triangle_part);
     hand_built_ = true;
   }
+  stage.next(Stage::kForearm);
   set_background(options.background_depth_m);
   set_forearm(options.forearm, shape, pose, posed);
 
   // With a background plane or noise queries, rays only where a hand or forearm triangle may cover the
   // pixel centre, the plane (perpendicular to the axis) filled in analytically around them; else
   // rays in the projected box (see HandRenderOptions::noise_queries).
+  stage.next(Stage::kCoverage);
   HandRenderResult result;
   RenderOptions render_options = options.render;
   coverage_.reset(camera);
@@ -124,7 +129,9 @@ HandRenderResult HandRenderer::render(const HandPose& pose, const std::optional<
   } else {
     coverage_.cover_all();  // unknown to the scene's noise queries
   }
+  stage.next(Stage::kPrimaryRays);
   result.image = render::render(caster_, camera, render_options);
+  stage.next(Stage::kBackground);
   if (render_options.coverage == &coverage_) fill_background(result.image, render_options.normals);
   result.joints = posed.joints;
   for (int j = 0; j < kJointCount; ++j) {
