@@ -60,6 +60,7 @@ find_package(OpenImageIO REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # NYU joint_data.mat (generator/formats)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # the generator's PNGs (render/image/png_encoder.h)
 
 # One library target per module folder; sources are every .cpp below it (docs/design.md).
 function(handforge_module name)
@@ -83,7 +84,7 @@ set_source_files_properties(core/data_dir.cpp PROPERTIES COMPILE_DEFINITIONS
 
 handforge_module(render
   PUBLIC handforge::core Eigen3::Eigen TBB::tbb ${OpenCV_LIBS}
-  PRIVATE assimp::assimp CGAL::CGAL embree OpenImageIO::OpenImageIO)
+  PRIVATE assimp::assimp CGAL::CGAL embree OpenImageIO::OpenImageIO PkgConfig::LIBDEFLATE)
 target_include_directories(handforge_render PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Dependencies point one way: core <- render <- generator <- {annotator, estimator} <- apps

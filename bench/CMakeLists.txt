@@ -11,3 +11,6 @@ target_compile_definitions(bench_estimator PRIVATE HANDFORGE_SOURCE_DIR="${PROJE
 # bench_posedb / bench_fit measure the annotator's pose database (generator) and PSO / IK fitting (annotator).
 target_link_libraries(bench_posedb PRIVATE handforge::generator)
 target_link_libraries(bench_fit PRIVATE handforge::annotator)
+# bench_png renders default-config frames (generator) and writes them with both PNG writers.
+target_link_libraries(bench_png PRIVATE handforge::generator OpenImageIO::OpenImageIO)
+target_compile_definitions(bench_png PRIVATE HANDFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -28,6 +28,10 @@ foreach(module core render generator estimator annotator)
   endforeach()
 endforeach()
 
+# The PNG encoder's files must decode in OpenCV too (tests/render/png_encoder_test.cpp).
+find_package(OpenCV REQUIRED COMPONENTS imgcodecs)
+target_link_libraries(test_render PRIVATE opencv_imgcodecs)
+
 # The annotator's web server (docs/annotator.md): the load generator runs as a second process against a
 # server the test starts (tests/annotator/web_server_test.cpp), and the browser test drives
 # Debian's Chromium with Playwright (tests/web/run.sh installs playwright-core with npm ci).

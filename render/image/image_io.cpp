@@ -13,6 +13,7 @@
 #include "core/checked_file.h"
 #include "core/error.h"
 #include "core/stage_profile.h"
+#include "render/image/png_encoder.h"
 
 namespace handforge::render {
 
@@ -143,10 +144,12 @@ cv::Mat_<uint16_t> depth_to_millimetres(const cv::Mat1f& depth_m, const std::str
 
 void write_depth_png(const std::string& path, const cv::Mat1f& depth_m) {
   require_image(depth_m, path, "depth");
-  const StageScope stage(Stage::kEncoding);  // with the file write: OpenImageIO does both
-  const cv::Mat_<uint16_t> mm = depth_to_millimetres(depth_m, path);
-  write_atomic(path, "png", png_spec(mm.cols, mm.rows, 1, OIIO::TypeDesc::UINT16),
-               OIIO::TypeDesc::UINT16, mm.ptr(), static_cast<OIIO::stride_t>(mm.step[0]));
+  std::string png;
+  {
+    const StageScope stage(Stage::kEncoding);
+    png = encode_grey_png(depth_to_millimetres(depth_m, path), path);
+  }
+  write_file_atomic(path, png);
 }
 
 cv::Mat1f read_depth_png(const std::string& path, cv::Size expected) {
@@ -162,9 +165,12 @@ cv::Mat1f read_depth_png(const std::string& path, cv::Size expected) {
 
 void write_label_png(const std::string& path, const cv::Mat1b& labels) {
   require_image(labels, path, "label");
-  const StageScope stage(Stage::kEncoding);  // with the file write: OpenImageIO does both
-  write_atomic(path, "png", png_spec(labels.cols, labels.rows, 1, OIIO::TypeDesc::UINT8),
-               OIIO::TypeDesc::UINT8, labels.ptr(), static_cast<OIIO::stride_t>(labels.step[0]));
+  std::string png;
+  {
+    const StageScope stage(Stage::kEncoding);
+    png = encode_grey_png(labels, path);
+  }
+  write_file_atomic(path, png);
 }
 
 cv::Mat1b read_label_png(const std::string& path, cv::Size expected) {

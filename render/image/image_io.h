@@ -1,10 +1,12 @@
 #pragma once
-// Image files, all through OpenImageIO (docs/design.md §3): 16-bit depth PNG in millimetres, 8-bit label
-// PNG, RGB preview PNG, and a multi-channel EXR with intrinsics and frame metadata as attributes.
-// Every write is atomic (name.tmp, then rename). PNGs are written with zlib level 1 and no row
-// filter: at hand-image sizes the PNG encoder, not the ray caster, bounds generation speed
-// (docs/design.md §9). Readers reject a wrong bit depth, channel count, truncated or corrupt file with a
-// one-line Error naming the file, e.g. "depth.png: 8-bit image, expected 16-bit millimetres".
+// Image files (docs/design.md §3): 16-bit depth PNG in millimetres, 8-bit label PNG, RGB preview
+// PNG, and a multi-channel EXR with intrinsics and frame metadata as attributes. Every write is
+// atomic (name.tmp, then rename). The grey depth and label PNGs are encoded by
+// render/image/png_encoder.h (libdeflate): at hand-image sizes the PNG encoder is a quarter of a
+// generated frame (docs/design.md §9, docs/PERFORMANCE.md "Generation"); everything else is written
+// and everything is read through OpenImageIO. Readers reject a wrong bit depth, channel count,
+// truncated or corrupt file with a one-line Error naming the file, e.g. "depth.png: 8-bit image,
+// expected 16-bit millimetres".
 #include <opencv2/core.hpp>
 #include <string>
 
