@@ -35,9 +35,11 @@ TEST(BatchProfile, StagesAreTimedAndSumToTheWorkersTime) {
   const StageTimes& t = *s.profile;
   EXPECT_EQ(t.frames, 24u);
   // small_run has forearms, background planes and time-of-flight noise: every stage runs.
-  for (int i = 0; i < kStageCount; ++i)
-    if (static_cast<Stage>(i) != Stage::kOther)
+  for (int i = 0; i < kStageCount; ++i) {
+    if (static_cast<Stage>(i) != Stage::kOther) {
       EXPECT_GT(t.seconds[i], 0.0) << stage_name(static_cast<Stage>(i));
+    }
+  }
   // The frames are nearly all of generate's time (the rest: config, sampler, writer, dataset.json).
   EXPECT_LE(t.total(), generate_cpu);
   EXPECT_GE(t.total(), 0.8 * generate_cpu);
