@@ -1,6 +1,7 @@
 // Annotator fitting (annotator/fit): one PSO fit of 64 particles x 30 generations at 320x240
-// (goal: <= 0.5 s per frame on two cores), a tracked frame's 32 x 15 fit, the objective of
-// one hypothesis at full and reduced resolution, and IK from exact 3D joints.
+// (goal: <= 0.1 s per frame on two cores), a tracked frame's 32 x 15 fit, both with one level and
+// coarse to fine, with their accuracy (joint_error_mm) and wall time per hypothesis; the objective
+// of one hypothesis at full and reduced resolution, and IK from exact 3D joints.
 //   build/release/bench/bench_fit
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -84,30 +85,53 @@ BENCHMARK(BM_FitObjective)
     ->Args({2, 1})
     ->Unit(benchmark::kMicrosecond);
 
-// range(0): threads; range(1): fitting mesh.
+// Mean distance of the fit's 21 joints to the truth's, mm: the fit's accuracy on this frame.
+double joint_error_mm(const HandPose& fit, const HandPose& truth) {
+  const RestSkeleton s = model().skeleton_for(std::nullopt);
+  const auto a = forward_kinematics(s, fit).joints, b = forward_kinematics(s, truth).joints;
+  double e = 0;
+  for (int j = 0; j < kJointCount; ++j) e += (a[j] - b[j]).norm();
+  return 1000.0 * e / kJointCount;
+}
+
+// The counters of a fit: its energy and accuracy, and its wall time per hypothesis (every cost of
+// the swarm included) in us.
+void report_fit(benchmark::State& state, const PoseFitResult& r, const HandPose& truth) {
+  state.counters["energy"] = r.summary.best.total;
+  state.counters["joint_error_mm"] = joint_error_mm(r.pose, truth);
+  state.counters["us_per_hypothesis"] = 1e6 * r.summary.seconds / static_cast<double>(r.summary.evaluations);
+}
+
+// range(0): threads; range(1): fitting mesh; range(2): coarse_downscale (2 = one level, 4 = coarse to
+// fine, PoseFitOptions).
 void BM_PsoFit64x30(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
-  const PoseFitter fitter(hypothesis_model(state.range(1) != 0), std::nullopt, PoseFitOptions{});
+  PoseFitOptions o;
+  o.coarse_downscale = static_cast<int>(state.range(2));
+  const PoseFitter fitter(hypothesis_model(state.range(1) != 0), std::nullopt, o);
   const FitTarget t = target();
-  double energy = 0;
-  for (auto _ : state) energy = fitter.fit(t, {perturbed(1), perturbed(2)}).summary.best.total;
-  state.counters["energy"] = energy;
+  PoseFitResult r;
+  for (auto _ : state) r = fitter.fit(t, {perturbed(1), perturbed(2)});
+  report_fit(state, r, truth_pose());
 }
 BENCHMARK(BM_PsoFit64x30)
-    ->ArgNames({"threads", "fitting_mesh"})
-    ->Args({1, 0})
-    ->Args({2, 0})
-    ->Args({1, 1})
-    ->Args({2, 1})
+    ->ArgNames({"threads", "fitting_mesh", "coarse_downscale"})
+    ->Args({1, 0, 2})
+    ->Args({2, 0, 2})
+    ->Args({1, 1, 2})
+    ->Args({2, 1, 2})
+    ->Args({1, 1, 4})
+    ->Args({2, 1, 4})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 // A tracked frame (annotate fit --track, frames without clicks of their own): no click terms, the
 // previous frame's fit as the seed and the temporal term, the tracked frames' 32 x 15 swarm on the
-// fitting mesh. range(0): threads.
+// fitting mesh. range(0): threads; range(1): coarse_downscale.
 void BM_PsoFitTracked32x15(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
   PoseFitOptions o;
+  o.coarse_downscale = static_cast<int>(state.range(1));
   o.weights.temporal = 0.05;
   SwarmOptions tracked = o.swarm;
   tracked.particles = 32;
@@ -118,11 +142,18 @@ void BM_PsoFitTracked32x15(benchmark::State& state) {
   t.joints_uv = {};
   const HandPose previous = perturbed(4);
   t.previous = previous;
-  double energy = 0;
-  for (auto _ : state) energy = fitter.fit(t, {previous}, tracked).summary.best.total;
-  state.counters["energy"] = energy;
+  PoseFitResult r;
+  for (auto _ : state) r = fitter.fit(t, {previous}, tracked);
+  report_fit(state, r, truth_pose());
 }
-BENCHMARK(BM_PsoFitTracked32x15)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PsoFitTracked32x15)
+    ->ArgNames({"threads", "coarse_downscale"})
+    ->Args({1, 2})
+    ->Args({2, 2})
+    ->Args({1, 4})
+    ->Args({2, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_IkExactJoints(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);

@@ -278,7 +278,7 @@ IkResult solve(const IkTarget& target, const IkOptions& o, std::optional<render:
     initial_swarm.push_back(x.cwiseMax(lo).cwiseMin(hi));
   }
   const SwarmResult swarm =
-      minimise_swarm([&](const Eigen::VectorXd& x, int) { return p.cost(x); }, initial_swarm, lo, hi, o.swarm);
+      minimise_swarm([&](const Eigen::VectorXd& x, int, double) { return p.cost(x); }, initial_swarm, lo, hi, o.swarm);
 
   // Stage 3: local refinement.
   Eigen::VectorXd x = swarm.best;

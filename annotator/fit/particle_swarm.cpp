@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 #include "generator/sampling/random.h"
@@ -65,11 +66,14 @@ SwarmResult minimise_swarm(const SwarmObjective& objective, const std::vector<Ei
     x[i] = initial[i].cwiseMax(lower).cwiseMin(upper);
   }
   SwarmResult result;
-  auto evaluate_all = [&] {
-    tbb::parallel_for(0, n, [&](int i) { value[i] = objective(x[i], tbb::this_task_arena::current_thread_index()); });
+  auto evaluate_all = [&](bool initial) {
+    tbb::parallel_for(0, n, [&](int i) {
+      const double bound = initial ? std::numeric_limits<double>::infinity() : best_value[i];
+      value[i] = objective(x[i], tbb::this_task_arena::current_thread_index(), bound);
+    });
     result.evaluations += n;
   };
-  evaluate_all();
+  evaluate_all(true);
   int g = 0;
   for (int i = 0; i < n; ++i) {
     best[i] = x[i], best_value[i] = value[i];
@@ -94,7 +98,7 @@ SwarmResult minimise_swarm(const SwarmObjective& objective, const std::vector<Ei
         x[i](k) = xk, v[i](k) = vk;
       }
     }
-    evaluate_all();
+    evaluate_all(false);
     for (int i = 0; i < n; ++i) {
       if (value[i] < best_value[i]) best[i] = x[i], best_value[i] = value[i];
       if (value[i] < global_value) global = x[i], global_value = value[i];
@@ -114,6 +118,7 @@ SwarmResult minimise_swarm(const SwarmObjective& objective, const std::vector<Ei
   }
   result.best = global;
   result.best_value = global_value;
+  result.particle_best = std::move(best);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

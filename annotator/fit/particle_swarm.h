@@ -49,6 +49,7 @@ struct SwarmResult {
   double seconds = 0.0;
   StopReason reason = StopReason::kMaxGenerations;
   std::vector<double> history;      // best value after the initial evaluation and each generation
+  std::vector<Eigen::VectorXd> particle_best;  // each particle's best position (p_i), in order
 };
 
 // Minimises `objective` over the box [lower, upper] (each of dimension D) from `initial`: exactly
@@ -56,7 +57,11 @@ struct SwarmResult {
 // perturbations of them (pose_fitter.h). The objective is called concurrently for different
 // particles and must be thread-safe; `worker` is the calling thread's slot in the TBB arena
 // (0 <= worker < tbb::this_task_arena::max_concurrency()), for per-thread scratch such as a renderer.
-using SwarmObjective = std::function<double(const Eigen::VectorXd& x, int worker)>;
+// `bound` is the particle's best value so far (+infinity in the initial evaluation). The swarm only
+// compares a value with that bound and with the swarm's best, which is no higher, so an objective
+// that finds its value >= bound before finishing may return any value >= bound instead: the swarm
+// takes the same path (pose_fitter.cpp skips the ray casting of such hypotheses).
+using SwarmObjective = std::function<double(const Eigen::VectorXd& x, int worker, double bound)>;
 
 SwarmResult minimise_swarm(const SwarmObjective& objective, const std::vector<Eigen::VectorXd>& initial,
                            const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <mutex>
 #include <numbers>
 
@@ -43,6 +44,8 @@ void PoseFitOptions::validate() const {
   swarm.validate();
   weights.validate();
   require_range("downscale", downscale, 1, 8);
+  require_range("coarse_downscale", coarse_downscale, downscale, 8);
+  require_range("coarse_fraction", coarse_fraction, 0.0, 1.0);
   require_range("roi_margin_px", roi_margin_px, 0, 1000);
   require_range("tau_m", tau_m, 1e-3, 1.0);
   require_range("limit_slack_deg", limit_slack_deg, 0.0, 30.0);
@@ -148,7 +151,7 @@ struct Frame {
   std::optional<std::array<Eigen::Vector3d, render::kJointCount>> previous_joints;
 };
 
-Frame prepare_frame(const FitTarget& target, const PoseFitOptions& o, const render::RestSkeleton& skeleton) {
+Frame prepare_frame(const FitTarget& target, const PoseFitOptions& o, int downscale, const render::RestSkeleton& skeleton) {
   target.camera.validate();
   if (target.depth.cols != target.camera.width || target.depth.rows != target.camera.height)
     throw Error("fit: observed depth is " + std::to_string(target.depth.cols) + "x" + std::to_string(target.depth.rows) +
@@ -161,8 +164,8 @@ Frame prepare_frame(const FitTarget& target, const PoseFitOptions& o, const rend
       throw Error("fit: 2D click of " + std::string(render::joint_name(j)) + " is not finite");
   }
   Frame f;
-  const cv::Mat1f small = downscale_depth(target.depth, o.downscale);
-  const render::CameraIntrinsics small_camera = downscale_camera(target.camera, o.downscale);
+  const cv::Mat1f small = downscale_depth(target.depth, downscale);
+  const render::CameraIntrinsics small_camera = downscale_camera(target.camera, downscale);
   cv::Rect roi(0, 0, small.cols, small.rows);
   const render::ObservedDepth whole(small);
   if (!whole.silhouette_box().empty()) {
@@ -176,10 +179,10 @@ Frame prepare_frame(const FitTarget& target, const PoseFitOptions& o, const rend
         uv = *target.joints_uv[j];
       else
         continue;
-      const cv::Point p(static_cast<int>(std::floor(uv.x() / o.downscale)), static_cast<int>(std::floor(uv.y() / o.downscale)));
+      const cv::Point p(static_cast<int>(std::floor(uv.x() / downscale)), static_cast<int>(std::floor(uv.y() / downscale)));
       box |= cv::Rect(p.x, p.y, 1, 1);
     }
-    const int m = (o.roi_margin_px + o.downscale - 1) / o.downscale;
+    const int m = (o.roi_margin_px + downscale - 1) / downscale;
     roi = cv::Rect(box.x - m, box.y - m, box.width + 2 * m, box.height + 2 * m) & roi;
   }
   f.depth = small(roi).clone();
@@ -217,25 +220,40 @@ struct Evaluator {
 
   // E(q) at `pose` (angles possibly beyond the limits: evaluated clamped, the excess charged).
   EnergyTerms operator()(render::HandRenderer& renderer, const render::HandPose& pose) const {
-    EnergyTerms e;
+    return evaluate(renderer, pose, std::numeric_limits<double>::infinity());
+  }
+
+  // E(q), or, when the terms that need no rendering already sum to >= `bound` (eq. 7.2 is >= 0),
+  // those terms with depth 0 and their sum in `total`: the swarm's bound (particle_swarm.h).
+  EnergyTerms evaluate(render::HandRenderer& renderer, const render::HandPose& pose, double bound) const {
     render::LimitOptions limits;
     limits.extra_thumb_dof = o.extra_thumb_dof;
-    e.limits = limit_excess_deg(pose, o.extra_thumb_dof);
     const render::HandPose q = render::clamp_to_limits(pose, limits);
-    render::HandRenderOptions ro;
-    ro.render.cull_to_bounds = false;  // the window is small: every pixel is cast, no coverage built
-    const render::HandRenderResult r = renderer.render(q, shape, frame.camera, ro);
+    EnergyTerms e = pose_terms(pose, q);
+    if (e.total >= bound) return e;
     if (o.weights.depth > 0.0) {
+      // Rays only in the hypothesis' projected box within the window: no pixel outside it can be
+      // hit, so eq. 7.2 is the same as over the whole window (golden_energy.h), at fewer rays.
+      const render::HandRenderResult r = renderer.render(q, shape, frame.camera, render::HandRenderOptions{});
       const double golden = render::golden_energy(*frame.observed, r.image.depth, r.image.region, o.tau_m);
       e.depth = 1000.0 * golden / std::max(frame.observed_pixels, 1);  // eq. 7.2 per observed pixel, mm
     }
+    e.total = weighted_total(e);
+    return e;
+  }
+
+  // Every term but the depth (forward kinematics only), with depth 0 in `total`.
+  EnergyTerms pose_terms(const render::HandPose& pose, const render::HandPose& clamped) const {
+    EnergyTerms e;
+    e.limits = limit_excess_deg(pose, o.extra_thumb_dof);
+    const auto joints = render::forward_kinematics(skeleton, clamped).joints;
     int n3 = 0, n2 = 0;
     for (int j = 0; j < render::kJointCount; ++j) {
       if (target.joints_xyz[j]) {
-        e.click3d += 1000.0 * (r.joints[j] - *target.joints_xyz[j]).norm();
+        e.click3d += 1000.0 * (joints[j] - *target.joints_xyz[j]).norm();
         ++n3;
       } else if (target.joints_uv[j]) {
-        const Eigen::Vector3d& p = r.joints[j];
+        const Eigen::Vector3d& p = joints[j];
         const double err = p.z() > 1e-3 ? (target.camera.project(p) - *target.joints_uv[j]).norm() : 1000.0;
         e.click2d += err;
         ++n2;
@@ -245,24 +263,61 @@ struct Evaluator {
     if (n2) e.click2d /= n2;
     if (o.collisions && o.weights.collision > 0.0) {
       generator::Contact contact;
-      if (generator::self_intersects(skeleton, q, o.collision, &contact)) e.collision = 1000.0 * contact.depth_m;
+      if (generator::self_intersects(skeleton, clamped, o.collision, &contact)) e.collision = 1000.0 * contact.depth_m;
     }
     if (frame.previous_joints) {
-      for (int j = 0; j < render::kJointCount; ++j) e.temporal += 1000.0 * (r.joints[j] - (*frame.previous_joints)[j]).norm();
+      for (int j = 0; j < render::kJointCount; ++j) e.temporal += 1000.0 * (joints[j] - (*frame.previous_joints)[j]).norm();
       e.temporal /= render::kJointCount;
     }
-    const EnergyWeights& w = o.weights;
-    e.total = w.depth * e.depth + w.click3d * e.click3d + w.click2d * e.click2d + w.limits * e.limits +
-              w.collision * e.collision + w.temporal * e.temporal;
+    e.total = weighted_total(e);
     return e;
+  }
+
+  // The weighted sum of E(q); with depth 0 it is a lower bound of the sum with any depth >= 0
+  // (adding a non-negative first term cannot lower a floating-point sum).
+  double weighted_total(const EnergyTerms& e) const {
+    const EnergyWeights& w = o.weights;
+    return w.depth * e.depth + w.click3d * e.click3d + w.click2d * e.click2d + w.limits * e.limits +
+           w.collision * e.collision + w.temporal * e.temporal;
   }
 };
 
 }  // namespace
 
+namespace {
+
+// The swarm's first `coarse_generations` on the coarse objective, then a restart from the particles'
+// bests on the fine one (PoseFitOptions::coarse_downscale). The restart's evaluation of those bests
+// takes the place of one generation, so a fit makes as many evaluations as with one level; its
+// random draws come from the next seed, so they are not the coarse level's again.
+SwarmResult coarse_to_fine(const SwarmObjective& coarse, const SwarmObjective& fine,
+                           const std::vector<Eigen::VectorXd>& initial, const Eigen::VectorXd& lower,
+                           const Eigen::VectorXd& upper, const SwarmOptions& options, int coarse_generations) {
+  SwarmOptions first = options;
+  first.generations = coarse_generations;
+  const SwarmResult a = minimise_swarm(coarse, initial, lower, upper, first);
+  SwarmOptions second = options;
+  second.seed = options.seed + 1;
+  second.generations = std::max(0, options.generations - coarse_generations - 1);
+  if (options.time_budget_s > 0.0) {
+    const double left = options.time_budget_s - a.seconds;
+    if (left <= 0.0) second.generations = 0;  // the bests are still ranked on the fine level
+    second.time_budget_s = std::max(left, 1e-9);
+  }
+  SwarmResult b = minimise_swarm(fine, a.particle_best, lower, upper, second);
+  b.generations += a.generations + 1;  // the restart counts as a generation (history has one value each)
+  b.evaluations += a.evaluations;
+  b.seconds += a.seconds;
+  b.history.insert(b.history.begin(), a.history.begin(), a.history.end());
+  if (a.reason == StopReason::kTimeBudget) b.reason = StopReason::kTimeBudget;
+  return b;
+}
+
+}  // namespace
+
 EnergyTerms PoseFitter::energy(const FitTarget& target, const render::HandPose& pose) const {
   const render::RestSkeleton skeleton = model_.skeleton_for(shape_);
-  const Frame frame = prepare_frame(target, options_, skeleton);
+  const Frame frame = prepare_frame(target, options_, options_.downscale, skeleton);
   const Evaluator eval{target, options_, skeleton, shape_, frame};
   if (!impl_->begun()) impl_->begin(pose, shape_, frame.camera);
   return eval(impl_->renderer(std::max(0, tbb::this_task_arena::current_thread_index())), pose);
@@ -280,7 +335,7 @@ PoseFitResult PoseFitter::fit(const FitTarget& target, const std::vector<render:
   PoseFitOptions o = options_;
   o.swarm = swarm_options;
   const render::RestSkeleton skeleton = model_.skeleton_for(shape_);
-  const Frame frame = prepare_frame(target, o, skeleton);
+  const Frame frame = prepare_frame(target, o, o.downscale, skeleton);
   const Evaluator eval{target, o, skeleton, shape_, frame};
   render::LimitOptions limits;
   limits.extra_thumb_dof = o.extra_thumb_dof;
@@ -339,10 +394,18 @@ PoseFitResult PoseFitter::fit(const FitTarget& target, const std::vector<render:
     initial.push_back(x);
   }
 
-  const SwarmObjective objective = [&](const Eigen::VectorXd& x, int worker) {
-    return eval(impl_->renderer(worker), space.to_pose(x)).total;
+  const Frame coarse_frame = prepare_frame(target, o, o.coarse_downscale, skeleton);
+  const Evaluator coarse_eval{target, o, skeleton, shape_, coarse_frame};
+  auto objective = [&](const Evaluator& e) -> SwarmObjective {
+    return [&](const Eigen::VectorXd& x, int worker, double bound) {
+      return e.evaluate(impl_->renderer(worker), space.to_pose(x), bound).total;
+    };
   };
-  const SwarmResult swarm = minimise_swarm(objective, initial, lower, upper, o.swarm);
+  const int coarse_generations = static_cast<int>(std::lround(o.coarse_fraction * o.swarm.generations));
+  const SwarmResult swarm = o.coarse_downscale == o.downscale || coarse_generations == 0
+                                ? minimise_swarm(objective(eval), initial, lower, upper, o.swarm)
+                                : coarse_to_fine(objective(coarse_eval), objective(eval), initial, lower, upper, o.swarm,
+                                                 coarse_generations);
 
   PoseFitResult result;
   result.pose = render::clamp_to_limits(space.to_pose(swarm.best), limits);

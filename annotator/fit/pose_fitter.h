@@ -12,7 +12,8 @@
 //
 // D is evaluated on a camera downscaled by `downscale` (the observed depth sampled at the same rays,
 // depth_pyramid.h) and cropped to a window around the observed hand (roi_margin_px), so a
-// hypothesis costs a fraction of a full-resolution render; click terms use the full camera.
+// hypothesis costs a fraction of a full-resolution render; click terms use the full camera. The
+// first generations use a coarser camera still (coarse_downscale, coarse to fine).
 // The swarm (particle_swarm.h) is seeded with the given candidates (NN matches, the previous frame)
 // and Gaussian perturbations of them; it searches the angle box (limits widened by
 // `limit_slack_deg`, so L acts as a soft wall and the particles keep their momentum), translations
@@ -48,6 +49,12 @@ struct PoseFitOptions {
   SwarmOptions swarm;                 // 64 x 30, phi 2.8 / 1.3 (FORTH)
   EnergyWeights weights;
   int downscale = 2;                  // golden energy on a camera 1/downscale the size, 1..8
+  // Coarse to fine: the first coarse_fraction of the swarm's generations evaluate the golden energy
+  // at coarse_downscale (downscale..8; equal to downscale: one level), where a hypothesis casts
+  // (downscale / coarse_downscale)^2 of the rays, then the swarm restarts from its particles' bests
+  // at `downscale` (docs/PERFORMANCE.md, "PSO fit and tracking").
+  int coarse_downscale = 2;
+  double coarse_fraction = 0.5;       // 0..1
   // The golden energy is summed over the observed silhouette's box (and the clicks) grown by this
   // many full-resolution pixels: a hypothesis' pixels beyond that window are not charged (such a
   // hypothesis is far off and the click terms reject it). 0..1000.

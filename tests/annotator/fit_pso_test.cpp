@@ -2,6 +2,8 @@
 // the fit recovers a known pose from a rendered frame starting from a perturbed one (with and
 // without clicks), the energy terms mean what they say, and results are the same at 1 and 2 threads.
 #include <gtest/gtest.h>
+#include <atomic>
+#include <cmath>
 
 #include <numbers>
 #include <tbb/global_control.h>
@@ -86,7 +88,7 @@ TEST(FitSwarm, MinimisesAShiftedSphereDeterministically) {
     for (int k = 0; k < 5; ++k) x(k) = rng.uniform(-5, 5);
     init.push_back(x);
   }
-  const auto f = [&](const Eigen::VectorXd& x, int) { return (x - c).squaredNorm(); };
+  const auto f = [&](const Eigen::VectorXd& x, int, double) { return (x - c).squaredNorm(); };
   const SwarmResult r = minimise_swarm(f, init, lo, hi, o);
   EXPECT_LT((r.best - c).norm(), 0.05);
   EXPECT_EQ(r.generations, 60);
@@ -104,6 +106,41 @@ TEST(FitSwarm, MinimisesAShiftedSphereDeterministically) {
   EXPECT_NE(handforge::testing::error_of([&] { minimise_swarm(f, {init[0]}, lo, hi, o); }).find("initial positions"), std::string::npos);
   o.phi_social = 1.0;
   EXPECT_NE(handforge::testing::error_of([&] { o.validate(); }).find("> 4"), std::string::npos);
+}
+
+// The bound contract of SwarmObjective: answering "at least the bound" for a position that is no
+// better than the particle's best leaves the swarm's path unchanged, and the bound is that best.
+TEST(FitSwarm, ABoundedObjectiveTakesTheSamePath) {
+  SwarmOptions o;
+  o.particles = 16;
+  o.generations = 40;
+  const Eigen::VectorXd lo = Eigen::VectorXd::Constant(4, -3.0), hi = Eigen::VectorXd::Constant(4, 3.0);
+  std::vector<Eigen::VectorXd> init;
+  generator::Rng rng(3);
+  for (int i = 0; i < o.particles; ++i) init.push_back(Eigen::VectorXd::NullaryExpr(4, [&] { return rng.uniform(-3, 3); }));
+  const auto rastrigin = [](const Eigen::VectorXd& x) {
+    double e = 10.0 * x.size();
+    for (Eigen::Index k = 0; k < x.size(); ++k) e += x(k) * x(k) - 10.0 * std::cos(2.0 * std::numbers::pi * x(k));
+    return e;
+  };
+  std::atomic<int> initial_calls{0}, bounded{0};
+  const auto exact = [&](const Eigen::VectorXd& x, int, double bound) {
+    if (std::isinf(bound)) ++initial_calls;
+    return rastrigin(x);
+  };
+  // Returns the bound plus a constant whenever the value reaches it: a wrong bound (e.g. the
+  // swarm's best, or the value of the position before) would change which positions are kept.
+  const auto lazy = [&](const Eigen::VectorXd& x, int, double bound) {
+    const double e = rastrigin(x);
+    if (e < bound) return e;
+    ++bounded;
+    return bound + 7.0;
+  };
+  const SwarmResult a = minimise_swarm(exact, init, lo, hi, o), b = minimise_swarm(lazy, init, lo, hi, o);
+  EXPECT_EQ(initial_calls.load(), o.particles);
+  EXPECT_GT(bounded.load(), o.particles * o.generations / 4);  // most moves do not improve
+  EXPECT_EQ(a.best, b.best);
+  EXPECT_EQ(a.history, b.history);
 }
 
 TEST(FitDownscale, CameraSeesTheSampledPixels) {
