@@ -53,7 +53,7 @@ struct PoseFitOptions {
   // at coarse_downscale (downscale..8; equal to downscale: one level), where a hypothesis casts
   // (downscale / coarse_downscale)^2 of the rays, then the swarm restarts from its particles' bests
   // at `downscale` (docs/PERFORMANCE.md, "PSO fit and tracking").
-  int coarse_downscale = 2;
+  int coarse_downscale = 4;
   double coarse_fraction = 0.5;       // 0..1
   // The golden energy is summed over the observed silhouette's box (and the clicks) grown by this
   // many full-resolution pixels: a hypothesis' pixels beyond that window are not charged (such a

@@ -212,6 +212,28 @@ TEST(FitPso, RecoversAKnownPoseFromDepthAlone) {
   EXPECT_LT(r.summary.best.depth, r.summary.initial.depth);
 }
 
+// Coarse to fine (PoseFitOptions::coarse_downscale): as many evaluations and generations as one
+// level, the pose still recovered, and the reported terms those of the fine level.
+TEST(FitPso, CoarseToFineKeepsTheBudgetAndRecoversThePose) {
+  const Scene s = scene("open", false);
+  PoseFitOptions one;
+  one.swarm.particles = 32;
+  one.swarm.generations = 30;
+  one.coarse_downscale = one.downscale;
+  PoseFitOptions two = one;
+  two.coarse_downscale = 4;
+  const HandPose start = perturbed(s.truth, 5);
+  const PoseFitter single(model(), std::nullopt, one), pyramid(model(), std::nullopt, two);
+  const PoseFitResult a = single.fit(s.target, {start}), b = pyramid.fit(s.target, {start});
+  EXPECT_EQ(b.summary.evaluations, a.summary.evaluations);
+  EXPECT_EQ(b.summary.generations, 30);
+  EXPECT_EQ(b.summary.history.size(), 31u);
+  EXPECT_LT(mean_joint_error(b.pose, s.truth), 0.6 * mean_joint_error(start, s.truth)) << b.summary.brief_report();
+  EXPECT_EQ(b.summary.best.total, pyramid.energy(s.target, b.pose).total);
+  two.coarse_downscale = 1;
+  EXPECT_NE(handforge::testing::error_of([&] { two.validate(); }).find("fit.coarse_downscale = 1"), std::string::npos);
+}
+
 TEST(FitPso, TermsMeanWhatTheySay) {
   Scene s = scene("open", true);
   PoseFitOptions o;
