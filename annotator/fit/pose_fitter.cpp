@@ -397,8 +397,8 @@ PoseFitResult PoseFitter::fit(const FitTarget& target, const std::vector<render:
   const Frame coarse_frame = prepare_frame(target, o, o.coarse_downscale, skeleton);
   const Evaluator coarse_eval{target, o, skeleton, shape_, coarse_frame};
   auto objective = [&](const Evaluator& e) -> SwarmObjective {
-    return [&](const Eigen::VectorXd& x, int worker, double bound) {
-      return e.evaluate(impl_->renderer(worker), space.to_pose(x), bound).total;
+    return [&, level = &e](const Eigen::VectorXd& x, int worker, double bound) {
+      return level->evaluate(impl_->renderer(worker), space.to_pose(x), bound).total;
     };
   };
   const int coarse_generations = static_cast<int>(std::lround(o.coarse_fraction * o.swarm.generations));
