@@ -1,176 +1,64 @@
 // handforge train: grows a forest estimator (or the mean-pose reference) from a native dataset
 // and writes it as one model file (estimator/model_file/); optionally reports held-out errors.
+// This file is the command line; apps/train_kinds.cpp trains each kind.
 #include <cstdio>
 #include <iostream>
 
+#include "apps/train_kinds.h"
 #include "apps/verb.h"
 #include "core/error.h"
 #include "core/memory.h"
-#include "core/number_text.h"
-#include "core/progress.h"
 #include "core/shard.h"
-#include "estimator/baselines/holistic_forest.h"
-#include "estimator/baselines/mean_pose.h"
-#include "estimator/baselines/patch_forest.h"
-#include "estimator/hsf/hierarchical_sampling_forest.h"
-#include "estimator/lrf/latent_regression_forest.h"
-#include "estimator/lrf/ltm_picture.h"
-#include "estimator/lrf/part_set.h"
-#include "estimator/model_file/model_shard.h"
-#include "estimator/segmentation/segmentation_forest.h"
-#include "estimator/str/str_forest.h"
 #include "estimator/training/heldout_error.h"
-#include "estimator/training/memory_estimate.h"
-#include "estimator/training/training_frames.h"
 
 namespace handforge::apps {
 namespace {
 
 using namespace handforge::estimator;
 
-struct TrainArgs {
-  std::string kind, data, depth = "clean", out, validate;
-  size_t frames = 0;
-  std::optional<int> trees, max_depth, features, thresholds, min_leaf, node_reservoir, pixels;
-  std::optional<size_t> samples;
-  std::optional<double> radius, leaf_bandwidth, vote_bandwidth;
-  std::optional<int> modes, stride;
-  std::optional<double> vote_radius;
-  std::string objective = "parts";
-  std::string topology = "geodesic", parts = "thesis16";
-  std::optional<std::string> topology_points;
-  std::optional<uint64_t> topology_seed;
-  std::optional<double> min_gain_mm2;
-  std::optional<int> error_depth;
-  std::optional<int> hso_samples, hso_hypotheses, jitters;
-  bool no_error_regressor = false, all_frames_every_stage = false, refine_parts = false;
-  int threads = 0;
-  uint64_t seed = 0;
-  std::string shard;  // "K/N": grow only that shard of the trees (core/shard.h)
-  std::string real, pairs, posedb;  // str
-  std::optional<double> tss_probability, t_alpha, t_beta, omega;
-  bool no_unsupervised = false;
-  double augment_deg = 0;
-  int augment_copies = 0;
-  std::string max_memory;  // empty: the machine's available memory
-  bool quiet = false;
+// The kinds each kind-specific option applies to: given to another kind, it is refused rather
+// than ignored. Options absent here (--data, --depth, --frames, --threads, --seed, --out,
+// --validate, --quiet) apply to every kind.
+struct OptionKinds {
+  std::vector<std::string> options, kinds;
 };
 
-void apply(const TrainArgs& a, ForestOptions& f) {
-  if (a.trees) f.trees = *a.trees;
-  if (a.max_depth) f.tree.max_depth = *a.max_depth;
-  if (a.features) f.tree.search.candidate_features = *a.features;
-  if (a.thresholds) f.tree.search.candidate_thresholds = *a.thresholds;
-  if (a.min_leaf) f.tree.min_samples_leaf = *a.min_leaf;
-  if (a.node_reservoir) f.tree.node_reservoir = *a.node_reservoir;
-  if (a.samples) f.samples_per_tree = *a.samples;
-  if (a.radius) f.tree.search.offset_radius_m = *a.radius;
-  f.threads = a.threads;
-  f.seed = a.seed;
-  f.progress = !a.quiet;
-  if (!a.shard.empty()) f.shard = parse_shard(a.shard);
+const std::vector<OptionKinds>& option_kinds() {
+  static const std::vector<OptionKinds> table = {
+      {{"--trees", "--depth-max", "--features", "--thresholds", "--min-leaf", "--node-reservoir", "--samples", "--radius"},
+       {"holistic", "patch", "lrf", "hsf", "str", "segmentation"}},
+      {{"--pixels"}, {"patch", "str", "segmentation"}},
+      {{"--modes"}, {"holistic", "patch", "str"}},
+      {{"--leaf-bandwidth"}, {"holistic", "patch", "lrf", "hsf", "str"}},
+      {{"--vote-bandwidth"}, {"holistic", "patch", "lrf", "str"}},
+      {{"--vote-radius", "--stride"}, {"patch", "str"}},
+      {{"--objective"}, {"patch"}},
+      {{"--topology", "--topology-seed", "--topology-points", "--parts", "--min-gain", "--error-depth",
+        "--no-error-regressor", "--all-frames-every-stage", "--refine-parts"},
+       {"lrf"}},
+      {{"--jitters", "--hso-samples", "--hso-hypotheses"}, {"hsf"}},
+      {{"--real", "--pairs", "--posedb", "--tss-probability", "--t-alpha", "--t-beta", "--omega", "--no-unsupervised"},
+       {"str"}},
+      // hsf's 12 node forests and str's shared patches train in one run.
+      {{"--shard"}, {"holistic", "patch", "lrf", "segmentation"}},
+      // The trainers whose memory is estimated from the crops (estimator/training/memory_estimate.h).
+      {{"--augment-inplane", "--augment-copies", "--max-memory"}, {"holistic", "patch", "lrf"}},
+  };
+  return table;
 }
 
-std::string shard_note(const TrainArgs& a) {
-  return a.shard.empty() ? "" : " (model shard " + parse_shard(a.shard).text() + ": join the shards with handforge model merge)";
+void check_options_apply(const CLI::App& cmd, const std::string& kind) {
+  for (const auto& [options, kinds] : option_kinds())
+    for (const auto& option : options)
+      if (cmd.count(option) > 0 && std::find(kinds.begin(), kinds.end(), kind) == kinds.end())
+        throw Error(option + " applies to --kind " + or_list(kinds) + ", not " + kind);
 }
 
-// The model file, or with --shard the model shard `handforge model merge` joins
-// (estimator/model_file/model_shard.h).
-template <class Model>
-void save(const Model& m, const std::string& kind, const ShardSpec& shard, int trees, const std::string& out) {
-  if (shard.whole())
-    m.save(out);
-  else
-    write_model_shard(out, kind, m.encode(), m.forest(), shard, trees);
-}
-
-// Refuses, before any image is read, a run whose estimated memory exceeds --max-memory or the
-// machine's available memory, naming the option that bounds it (estimator/training/memory_estimate.h).
-TrainingFootprint admit(const TrainingFrames& frames, const FrameCost& cost, const TrainArgs& a,
-                        const std::string& samples_option = "") {
-  const TrainingFootprint f = training_footprint(frames, cost);
-  const auto available = available_memory_bytes();
-  const std::optional<uint64_t> limit =
-      a.max_memory.empty() ? available : std::optional<uint64_t>(parse_memory_size(a.max_memory, "--max-memory"));
-  if (!limit || f.bytes() <= *limit) return f;
-  const size_t copies = 1 + static_cast<size_t>(a.augment_copies);
-  const size_t fit = f.frames_within(*limit) / copies;
-  throw Error("training on " + std::to_string(f.frames) + " frames needs about " + memory_text(f.bytes()) + " (" +
-              fixed_text(f.bytes_per_frame() / 1e3, 1) + " KB a frame, hand crops " + fixed_text(f.crop_bytes / 1e3, 1) +
-              " KB), more than " + (a.max_memory.empty() ? "the available " : "--max-memory ") + memory_text(*limit) +
-              (fit ? "; bound it with --frames " + std::to_string(fit) : "; not even the fixed part fits") +
-              (samples_option.empty() || f.samples_within(*limit) == 0
-                   ? std::string()
-                   : " or " + samples_option + " " + std::to_string(f.samples_within(*limit))));
-}
-
-// "peak memory 589 MB (estimated 597 MB)" for a summary line.
-std::string memory_note(const std::optional<TrainingFootprint>& estimate) {
-  return "peak memory " + memory_text(peak_rss_bytes()) +
-         (estimate ? " (estimated " + memory_text(estimate->bytes()) + ")" : std::string());
-}
-
-void print_forest(const std::string& what, const ForestSummary& s, double read_seconds, size_t frames,
-                  size_t skipped, const std::string& memory) {
-  std::printf("trained %s: %d trees, %llu nodes, %llu leaves, max depth %u, from %zu frames%s (%llu samples, %llu "
-              "per tree); read %s, grown %s on %d threads, %s\n",
-              what.c_str(), s.trees, static_cast<unsigned long long>(s.nodes),
-              static_cast<unsigned long long>(s.leaves), s.max_depth, frames,
-              skipped ? (" (" + std::to_string(skipped) + " without hand pixels skipped)").c_str() : "",
-              static_cast<unsigned long long>(s.samples), static_cast<unsigned long long>(s.samples_per_tree),
-              format_duration(read_seconds).c_str(), format_duration(s.seconds).c_str(),
-              s.threads, memory.c_str());
-}
-
-// STR (thesis Ch. 5): synthetic frames (--data / --synthetic), real frames and their pairs.
-std::unique_ptr<Estimator> train_str_kind(const TrainArgs& a, const TrainingFrameOptions& fo) {
-  if (!a.shard.empty()) throw Error("--shard applies to holistic, patch, lrf and segmentation forests; str trains in one run");
-  if (a.real.empty() || a.pairs.empty())
-    throw Error("--kind str needs --real DIR (the real frames) and --pairs PAIRS (the folder handforge pair wrote)");
-  StrOptions o;
-  apply(a, o.forest.forest);
-  if (a.pixels) o.data.pixels_per_frame = *a.pixels;
-  if (a.leaf_bandwidth) o.forest.leaf.mean_shift.bandwidth_m = static_cast<float>(*a.leaf_bandwidth);
-  if (a.modes) o.forest.leaf.mean_shift.max_modes = *a.modes;
-  if (a.vote_bandwidth) o.votes.mean_shift.bandwidth_m = static_cast<float>(*a.vote_bandwidth);
-  if (a.vote_radius) o.forest.leaf.vote_radius_m = static_cast<float>(*a.vote_radius);
-  if (a.stride) o.test_stride = *a.stride;
-  if (a.tss_probability) o.forest.quality.tss_probability = *a.tss_probability;
-  if (a.t_alpha) o.forest.quality.t_alpha = *a.t_alpha;
-  if (a.t_beta) o.forest.quality.t_beta = *a.t_beta;
-  if (a.omega) o.forest.quality.omega = *a.omega;
-  o.forest.quality.unsupervised = !a.no_unsupervised;
-  o.data.synthetic_depth = fo.depth;
-  o.data.synthetic_frames = fo.max_frames;
-  o.data.progress = fo.progress;
-  o.posedb = a.posedb;
-  o.validate();
-  StrSummary s;
-  auto m = train_str(a.data, a.real, a.pairs, o, &s);
-  m->save(a.out);
-  if (!a.quiet) {
-    const auto& d = s.data;
-    print_forest("str forest", s.forest, d.read_seconds, d.synthetic_frames + 2 * d.pairs + d.unlabelled_frames, d.skipped,
-                 memory_note(std::nullopt));
-    std::printf("  %zu synthetic frames, %zu real-synthetic pairs, %zu unlabelled real frames; %llu synthetic, %llu "
-                "labelled real, %llu unlabelled real patches; split nodes: %llu viewpoint, %llu part, %llu regression, "
-                "%llu transductive\n",
-                d.synthetic_frames, d.pairs, d.unlabelled_frames, static_cast<unsigned long long>(d.synthetic_patches),
-                static_cast<unsigned long long>(d.labelled_patches), static_cast<unsigned long long>(d.unlabelled_patches),
-                static_cast<unsigned long long>(s.tasks.nodes[0]), static_cast<unsigned long long>(s.tasks.nodes[1]),
-                static_cast<unsigned long long>(s.tasks.nodes[2]), static_cast<unsigned long long>(s.tasks.nodes[3]));
-    if (s.refinement)
-      std::printf("  kinematic refinement: %d-component GMMs of %d poses (%s)\n", o.refinement.components,
-                  s.pose_database, a.posedb.c_str());
-  }
-  return m;
+std::string held_out_text(const TrainedModel& m, const TrainingFrames& held_out) {
+  return m.pose ? brief(heldout_error(*m.pose, held_out)) : brief(segmentation_accuracy(*m.segmenter, held_out));
 }
 
 void run(const TrainArgs& a) {
-  if (a.kind != "str" && !(a.real.empty() && a.pairs.empty() && a.posedb.empty() && !a.tss_probability && !a.t_alpha &&
-                           !a.t_beta && !a.omega && !a.no_unsupervised))
-    throw Error("--real, --pairs, --posedb, --tss-probability, --t-alpha, --t-beta, --omega and --no-unsupervised apply to --kind str only");
   if (!a.shard.empty() && !a.validate.empty())
     throw Error("--validate needs the whole model, not a --shard: validate the merged model with handforge eval");
   TrainingFrameOptions fo;
@@ -178,165 +66,19 @@ void run(const TrainArgs& a) {
   fo.max_frames = a.frames;
   fo.progress = !a.quiet;
   fo.augment = {a.augment_deg, a.augment_copies, a.seed};
-  const bool pose_forest = a.kind == "holistic" || a.kind == "patch" || a.kind == "lrf";
-  if (fo.augment.on() && !pose_forest)
-    throw Error("--augment-copies applies to the pose forests (holistic, patch, lrf), not " + a.kind);
-  if (!a.max_memory.empty() && !pose_forest)
-    throw Error("--max-memory applies to the pose forests (holistic, patch, lrf), whose memory is estimated, not " + a.kind);
   if (!a.max_memory.empty()) parse_memory_size(a.max_memory, "--max-memory");
   fo.validate();
   // Options are validated before any frame is read, so a typo fails at once.
-  std::unique_ptr<Estimator> model;
-  if (a.kind == "segmentation") {
-    SegmentationTrainingOptions o;
-    apply(a, o.forest);
-    if (a.pixels) o.pixels_per_frame = *a.pixels;
-    o.validate();
-    SegmentationTrainingSummary s;
-    const auto m = train_segmentation(TrainingFrames(a.data, fo), o, &s);
-    save(*m, "segmentation", o.forest.shard, o.forest.trees, a.out);
-    if (!a.quiet) {
-      print_forest("segmentation forest", s.forest, s.read_seconds, s.frames, s.skipped, memory_note(std::nullopt));
-      std::printf("wrote %s%s\n", a.out.c_str(), shard_note(a).c_str());
-    }
-    if (!a.validate.empty()) {
-      TrainingFrameOptions vo;
-      vo.depth = fo.depth;
-      const TrainingFrames held_out(a.validate, vo);
-      std::printf("held-out %s (%s depth): %s\n", a.validate.c_str(), a.depth.c_str(),
-                  brief(segmentation_accuracy(*m, held_out)).c_str());
-    }
-    return;
-  }
-  if (a.kind == "holistic") {
-    HolisticOptions o;
-    apply(a, o.forest);
-    if (a.pixels) throw Error("--pixels applies to patch and segmentation forests, not holistic (one sample per frame)");
-    if (a.leaf_bandwidth) o.leaf.mean_shift.bandwidth_m = static_cast<float>(*a.leaf_bandwidth);
-    if (a.modes) o.leaf.mean_shift.max_modes = *a.modes;
-    if (a.vote_bandwidth) o.votes.mean_shift.bandwidth_m = static_cast<float>(*a.vote_bandwidth);
-    o.validate();
-    HolisticSummary s;
-    const TrainingFrames frames(a.data, fo);
-    const TrainingFootprint estimate = admit(frames, holistic_frame_cost(), a);
-    auto m = train_holistic(frames, o, &s);
-    save(*m, m->kind(), o.forest.shard, o.forest.trees, a.out);
-    if (!a.quiet) print_forest("holistic forest", s.forest, s.read_seconds, s.frames, s.skipped, memory_note(estimate));
-    model = std::move(m);
-  } else if (a.kind == "patch") {
-    PatchOptions o;
-    apply(a, o.forest);
-    if (a.pixels) o.pixels_per_frame = *a.pixels;
-    if (a.leaf_bandwidth) o.leaf.mean_shift.bandwidth_m = static_cast<float>(*a.leaf_bandwidth);
-    if (a.modes) o.leaf.mean_shift.max_modes = *a.modes;
-    if (a.vote_bandwidth) o.votes.mean_shift.bandwidth_m = static_cast<float>(*a.vote_bandwidth);
-    if (a.vote_radius) o.leaf.vote_radius_m = static_cast<float>(*a.vote_radius);
-    if (a.stride) o.test_stride = *a.stride;
-    if (a.objective == "offsets") o.objective = PatchObjective::kOffsets;
-    o.validate();
-    PatchSummary s;
-    const TrainingFrames frames(a.data, fo);
-    const int in_flight = static_cast<int>(o.forest.shard.end(o.forest.trees) - o.forest.shard.first(o.forest.trees));
-    const TrainingFootprint estimate = admit(frames, patch_frame_cost(o.pixels_per_frame, in_flight), a, "--pixels");
-    auto m = train_patch(frames, o, &s);
-    save(*m, m->kind(), o.forest.shard, o.forest.trees, a.out);
-    if (!a.quiet) print_forest("patch forest", s.forest, s.read_seconds, s.frames, s.skipped, memory_note(estimate));
-    model = std::move(m);
-  } else if (a.kind == "lrf") {
-    LrfOptions o;
-    if (a.trees) o.trees = *a.trees;
-    if (a.max_depth) o.max_stage_depth = *a.max_depth;
-    if (a.features) o.search.candidate_features = *a.features;
-    if (a.thresholds) o.search.candidate_thresholds = *a.thresholds;
-    if (a.min_leaf) o.min_samples_leaf = *a.min_leaf;
-    if (a.node_reservoir) o.node_reservoir = *a.node_reservoir;
-    if (a.samples) o.frames_per_tree = *a.samples;
-    if (a.radius) o.search.offset_radius_m = *a.radius;
-    if (a.vote_bandwidth) o.vote_bandwidth_m = static_cast<float>(*a.vote_bandwidth);
-    if (a.leaf_bandwidth) o.division_bandwidth_m = static_cast<float>(*a.leaf_bandwidth);
-    if (a.pixels || a.modes || a.stride || a.vote_radius)
-      throw Error("--pixels, --modes, --stride and --vote-radius apply to patch / holistic forests, not lrf");
-    o.topology = parse_lrf_topology(a.topology);
-    if (a.topology_seed) {
-      if (o.topology != LrfTopology::kRandom) throw Error("--topology-seed applies to --topology random only");
-      o.topology_seed = *a.topology_seed;
-    }
-    o.parts = a.parts;
-    if (a.topology_points) o.topology_points = parse_lrf_topology_points(*a.topology_points);
-    if (a.min_gain_mm2) o.min_gain_m2 = *a.min_gain_mm2 * 1e-6;
-    if (a.error_depth) o.max_error_depth = *a.error_depth;
-    o.error_regressor = !a.no_error_regressor;
-    o.stage_subsets = !a.all_frames_every_stage;
-    o.refine_parts = a.refine_parts;
-    o.threads = a.threads;
-    o.seed = a.seed;
-    o.progress = !a.quiet;
-    if (!a.shard.empty()) o.shard = parse_shard(a.shard);
-    o.validate();
-    LrfSummary s;
-    const TrainingFrames frames(a.data, fo);
-    const TrainingFootprint estimate = admit(frames, lrf_frame_cost(static_cast<int>(part_names(o.parts).size())), a);
-    auto m = train_lrf(frames, o, &s);
-    save(*m, m->kind(), o.shard, o.trees, a.out);
-    const std::string picture = a.out + ".ltm.png";
-    write_latent_tree_png(picture, m->latent_tree(), m->geodesic_distances(), o.parts,
-                          std::string("LTM (") + lrf_topology_name(o.topology) + "), geodesic distance matrix (eq. 6.2)");
-    if (!a.quiet)
-      std::printf("trained latent regression forest: %d trees, %llu nodes (%llu divisions, %llu leaves), %d stages, "
-                  "%s topology, from %zu frames%s; read %s, grown %s on %d threads, %s\nwrote %s (latent tree)\n",
-                  o.trees, static_cast<unsigned long long>(s.shape.nodes), static_cast<unsigned long long>(s.shape.forks),
-                  static_cast<unsigned long long>(s.shape.leaves), s.stages, lrf_topology_name(o.topology), s.frames,
-                  s.skipped ? (" (" + std::to_string(s.skipped) + " without hand pixels skipped)").c_str() : "",
-                  format_duration(s.read_seconds).c_str(), format_duration(s.train_seconds).c_str(),
-                  s.threads, memory_note(estimate).c_str(), picture.c_str());
-    model = std::move(m);
-  } else if (a.kind == "hsf") {
-    if (!a.shard.empty())
-      throw Error("--shard applies to holistic, patch, lrf and segmentation forests; hsf's 12 node forests train in one run");
-    HsfOptions o;
-    apply(a, o.forest);
-    apply(a, o.wrist_forest);
-    if (a.pixels || a.modes || a.stride || a.vote_radius || a.vote_bandwidth)
-      throw Error("--pixels, --modes, --stride, --vote-radius and --vote-bandwidth apply to patch / holistic forests, not hsf");
-    if (a.leaf_bandwidth) o.leaf.mean_shift.bandwidth_m = static_cast<float>(*a.leaf_bandwidth);
-    if (a.jitters) o.jitters = *a.jitters;
-    if (a.hso_samples) o.search.samples = *a.hso_samples;
-    if (a.hso_hypotheses) o.search.hypotheses = *a.hso_hypotheses;
-    o.validate();
-    HsfSummary s;
-    auto m = train_hsf(TrainingFrames(a.data, fo), o, &s);
-    m->save(a.out);
-    if (!a.quiet)
-      std::printf("trained hierarchical sampling forests: 12 nodes x %d trees, %llu nodes, %llu leaves, max depth %u, from "
-                  "%zu frames%s (%llu samples); read %s, grown %s on %d threads, %s\n",
-                  s.trees, static_cast<unsigned long long>(s.nodes), static_cast<unsigned long long>(s.leaves),
-                  s.max_depth, s.frames,
-                  s.skipped ? (" (" + std::to_string(s.skipped) + " without hand pixels skipped)").c_str() : "",
-                  static_cast<unsigned long long>(s.samples), format_duration(s.read_seconds).c_str(),
-                  format_duration(s.train_seconds).c_str(), s.threads, memory_note(std::nullopt).c_str());
-    model = std::move(m);
-  } else if (a.kind == "str") {
-    model = train_str_kind(a, fo);
-  } else if (a.kind == "mean-pose") {
-    if (!a.shard.empty()) throw Error("--shard applies to forests (holistic, patch, lrf, segmentation), not mean-pose");
-    MeanPoseSummary s;
-    auto m = train_mean_pose(TrainingFrames(a.data, fo), &s);
-    m->save(a.out);
-    if (!a.quiet)
-      std::printf("mean pose of %zu frames (%s), %s\n", s.frames, format_duration(s.seconds).c_str(),
-                  memory_note(std::nullopt).c_str());
-    model = std::move(m);
-  } else {
-    throw Error("--kind " + a.kind + ": expected holistic, patch, lrf, hsf, str, segmentation or mean-pose");
-  }
-  if (!a.quiet) std::printf("wrote %s%s\n", a.out.c_str(), shard_note(a).c_str());
+  const TrainedModel model = train_kind(a, fo);
+  if (!a.quiet)
+    std::printf("wrote %s%s\n", a.out.c_str(),
+                a.shard.empty() ? "" : (" (model shard " + parse_shard(a.shard).text() +
+                                        ": join the shards with handforge model merge)").c_str());
   if (!a.validate.empty()) {
     TrainingFrameOptions vo;
     vo.depth = fo.depth;
-    vo.progress = false;
     const TrainingFrames held_out(a.validate, vo);
-    std::printf("held-out %s (%s depth): %s\n", a.validate.c_str(), a.depth.c_str(),
-                brief(heldout_error(*model, held_out)).c_str());
+    std::printf("held-out %s (%s depth): %s\n", a.validate.c_str(), a.depth.c_str(), held_out_text(model, held_out).c_str());
   }
 }
 
@@ -358,9 +100,7 @@ const Verb train_verb("train", [](CLI::App& app) {
       "and shape parameters). str (Ch. 5: semi-supervised transductive regression forest) learns from the synthetic "
       "frames of --data (alias --synthetic), the real frames of --real and the real-synthetic pairs of --pairs "
       "(handforge pair); with --posedb its joints are refined by the pose database (eq. 5.10-5.15). The same --seed gives the same model bytes at any --threads.");
-  cmd->add_option("--kind,--method", a->kind, "holistic, patch, lrf, hsf, str, segmentation or mean-pose")
-      ->required()
-      ->check(CLI::IsMember({"holistic", "patch", "lrf", "hsf", "str", "segmentation", "mean-pose"}));
+  cmd->add_option("--kind,--method", a->kind, or_list(train_kinds()))->required()->check(CLI::IsMember(train_kinds()));
   cmd->add_option("--data,--synthetic", a->data, "Training dataset folder (native format); str: the synthetic frames S")->required();
   cmd->add_option("--real", a->real,
                   "str: native dataset of real frames, depth only (dataset import); those no pair names are the "
@@ -380,17 +120,17 @@ const Verb train_verb("train", [](CLI::App& app) {
       ->check(CLI::IsMember({"clean", "noisy"}))
       ->capture_default_str();
   cmd->add_option("--frames", a->frames, "Use the first N frames of the dataset (0 = all)")->capture_default_str();
-  cmd->add_option("--trees", a->trees, "Trees T (default: holistic 16, lrf 16, patch 3, segmentation 3)");
-  cmd->add_option("--depth-max", a->max_depth, "Maximum tree depth, root = 0 (default: holistic 20, patch 20, segmentation 16; lrf: split layers per stage, 12)");
-  cmd->add_option("--features", a->features, "Candidate features per node (default: holistic 500, lrf 200, patch 100, segmentation 100)");
-  cmd->add_option("--thresholds", a->thresholds, "Candidate thresholds per feature (default: holistic 20, lrf 10, patch 10, segmentation 10)");
-  cmd->add_option("--min-leaf", a->min_leaf, "Fewest training samples in a child of a split (default: holistic 5, lrf 5, patch 20, segmentation 20)");
+  cmd->add_option("--trees", a->trees, "Trees T (" + per_kind_defaults(ForestSetting::kTrees) + "; hsf: per node)");
+  cmd->add_option("--depth-max", a->max_depth, "Maximum tree depth, root = 0; lrf: split layers per stage (" + per_kind_defaults(ForestSetting::kMaxDepth) + ")");
+  cmd->add_option("--features", a->features, "Candidate features per node (" + per_kind_defaults(ForestSetting::kFeatures) + ")");
+  cmd->add_option("--thresholds", a->thresholds, "Candidate thresholds per feature (" + per_kind_defaults(ForestSetting::kThresholds) + ")");
+  cmd->add_option("--min-leaf", a->min_leaf, "Fewest training samples in a child of a split (" + per_kind_defaults(ForestSetting::kMinLeaf) + ")");
   cmd->add_option("--samples", a->samples,
                   "Training samples (lrf: frames) per tree, a reservoir sample of all samples (thesis §5.4.2.1); 0 = all (default 0)");
   cmd->add_option("--node-reservoir", a->node_reservoir,
                   "Samples a node's split search evaluates at most (reservoir; all samples are still partitioned); "
                   "0 = all (default 20000; lrf 5000)");
-  cmd->add_option("--pixels", a->pixels, "patch / segmentation: pixels sampled per training frame (default: patch 100, segmentation 200)");
+  cmd->add_option("--pixels", a->pixels, "patch / str / segmentation: pixels (str: patches) sampled per training frame (default: patch 100, str 100, segmentation 200)");
   cmd->add_option("--radius", a->radius, "Probe offsets uniform in [-r, r]^2 metres at the reference depth (default: 0.12, segmentation 0.15)");
   cmd->add_option("--modes", a->modes, "holistic / patch: mean-shift modes kept per joint in a leaf (eq. 3.5; default: holistic 2, patch 1)");
   cmd->add_option("--leaf-bandwidth", a->leaf_bandwidth,
@@ -458,7 +198,10 @@ const Verb train_verb("train", [](CLI::App& app) {
                   "Held-out dataset (same --depth): print the mean and mean-max joint error (pose kinds) or the pixel accuracy "
                   "(segmentation) on it after training");
   cmd->add_flag("--quiet", a->quiet, "No progress and no summary");
-  cmd->callback([a] { run(*a); });
+  cmd->callback([a, cmd] {
+    check_options_apply(*cmd, a->kind);
+    run(*a);
+  });
 });
 
 }  // namespace

@@ -10,7 +10,11 @@
 // features are evaluated in parallel; each feature's sums run serially in sample order; the best
 // candidate is the largest gain, ties broken by the lower feature then threshold index. The result
 // does not depend on the thread count.
+#include <cstdint>
+#include <functional>
 #include <span>
+#include <utility>
+#include <vector>
 
 #include "estimator/forest/quality_function.h"
 #include "estimator/forest/training_set.h"
@@ -34,7 +38,22 @@ struct SplitCandidate {
   double gain = 0;
 };
 
+// What a search scores besides the features: each sample's row of additive statistics, and the
+// gain of a partition from the parent's and the two sides' row sums. `cut_pairs` counts the
+// `pairs` (positions in the searched samples) whose two samples the partition separates: STR's
+// transductive term (eq. 5.5, estimator/str/str_split.h) is not a sum of rows and needs it; a
+// NodeObjective has no pairs.
+struct SplitScoring {
+  int row_size = 0;
+  std::function<void(uint32_t sample, double* row)> row;  // called from several threads
+  std::function<double(const double* parent, const double* left, const double* right, uint64_t cut_pairs)> gain;
+  std::vector<std::pair<uint32_t, uint32_t>> pairs;
+};
+
 // samples: the node's samples to search with (already reservoir-sampled); rng: the node's stream.
+SplitCandidate find_best_split(const TrainingSet& data, const SplitScoring& scoring, std::span<const uint32_t> samples,
+                               const SplitSearchOptions& options, generator::Rng& rng);
+// The same, scored by a node objective's rows and gain.
 SplitCandidate find_best_split(const TrainingSet& data, const NodeObjective& objective,
                                std::span<const uint32_t> samples, const SplitSearchOptions& options,
                                generator::Rng& rng);

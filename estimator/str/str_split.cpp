@@ -3,9 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include "estimator/str/viewpoint.h"
 
 namespace handforge::estimator {
@@ -25,59 +22,6 @@ std::vector<double> sum_rows(const StrTrainingSet& data, StrTask task, std::span
     for (int k = 0; k < w; ++k) sum[k] += row[k];
   }
   return sum;
-}
-
-struct StrFeatureResult {
-  double gain = 0;
-  float threshold = 0;
-  bool valid = false;
-};
-
-StrFeatureResult best_str_threshold(const StrTrainingSet& data, StrTask task, const StrQualityOptions& quality,
-                                    std::span<const uint32_t> samples, const std::vector<double>& rows,
-                                    const std::vector<double>& parent, const PairList& pairs, const DepthFeature& f,
-                                    std::span<const uint32_t> threshold_samples, int min_child) {
-  const size_t n = samples.size();
-  const int w = str_row_size(task);
-  std::vector<float> response(n);
-  for (size_t i = 0; i < n; ++i) response[i] = data.set.response(samples[i], f);
-  std::vector<float> thresholds;
-  for (uint32_t i : threshold_samples) thresholds.push_back(response[i]);
-  std::sort(thresholds.begin(), thresholds.end());
-  thresholds.erase(std::unique(thresholds.begin(), thresholds.end()), thresholds.end());
-  const size_t t_count = thresholds.size();
-  const auto bin_of = [&](float r) {
-    return static_cast<size_t>(std::lower_bound(thresholds.begin(), thresholds.end(), r) - thresholds.begin());
-  };
-  // Bin b: thresholds[b - 1] < response <= thresholds[b]; threshold k's left side is bins 0..k.
-  std::vector<double> bins((t_count + 1) * w, 0.0);
-  std::vector<int> counts(t_count + 1, 0);
-  for (size_t i = 0; i < n; ++i) {
-    const size_t b = bin_of(response[i]);
-    for (int k = 0; k < w; ++k) bins[b * w + k] += rows[i * w + k];
-    ++counts[b];
-  }
-  // A pair is cut by threshold k when exactly one end is left: min bin <= k < max bin.
-  std::vector<int64_t> cut(t_count + 1, 0);
-  for (const auto& [a, b] : pairs) {
-    const size_t ba = bin_of(response[a]), bb = bin_of(response[b]);
-    ++cut[std::min(ba, bb)];
-    --cut[std::max(ba, bb)];
-  }
-  StrFeatureResult best;
-  std::vector<double> left(w, 0.0), right(w);
-  int left_count = 0;
-  int64_t cuts = 0;
-  for (size_t k = 0; k < t_count; ++k) {
-    for (int j = 0; j < w; ++j) left[j] += bins[k * w + j];
-    left_count += counts[k];
-    cuts += cut[k];
-    if (left_count < min_child || static_cast<int>(n) - left_count < min_child) continue;
-    for (int j = 0; j < w; ++j) right[j] = parent[j] - left[j];
-    const double g = str_gain(task, quality, parent.data(), left.data(), right.data(), pairs.size(), static_cast<uint64_t>(cuts));
-    if (std::isfinite(g) && (!best.valid || g > best.gain)) best = {g, thresholds[k], true};
-  }
-  return best;
 }
 
 }  // namespace
@@ -163,40 +107,15 @@ double str_partition_gain(const StrTrainingSet& data, StrTask task, const StrQua
 
 SplitCandidate str_best_split(const StrTrainingSet& data, StrTask task, const StrQualityOptions& quality,
                               std::span<const uint32_t> samples, const SplitSearchOptions& options, generator::Rng& rng) {
-  SplitCandidate out;
-  const size_t n = samples.size();
-  if (n < 2) return out;
-  const int w = str_row_size(task);
-  std::vector<double> rows(n * w);
-  for (size_t i = 0; i < n; ++i) str_row(data, task, samples[i], rows.data() + i * w);
-  std::vector<double> parent(w, 0.0);
-  for (size_t i = 0; i < n; ++i)
-    for (int k = 0; k < w; ++k) parent[k] += rows[i * w + k];
-  const PairList pairs = task == StrTask::kTransductive ? whole_pairs(data, samples) : PairList{};
-
-  // Every draw up front, serially (split_search.h's order), then the features in parallel.
-  const int f_count = options.candidate_features, t_count = options.candidate_thresholds;
-  std::vector<DepthFeature> features(f_count);
-  std::vector<uint32_t> threshold_samples(static_cast<size_t>(f_count) * t_count);
-  for (int f = 0; f < f_count; ++f) {
-    features[f] = random_feature(rng, options.offset_radius_m);
-    for (int t = 0; t < t_count; ++t) threshold_samples[static_cast<size_t>(f) * t_count + t] = static_cast<uint32_t>(rng.below(n));
-  }
-  std::vector<StrFeatureResult> results(f_count);
-  tbb::parallel_for(tbb::blocked_range<int>(0, f_count, 1), [&](const tbb::blocked_range<int>& r) {
-    for (int f = r.begin(); f != r.end(); ++f)
-      results[f] = best_str_threshold(data, task, quality, samples, rows, parent, pairs, features[f],
-                                      {threshold_samples.data() + static_cast<size_t>(f) * t_count, static_cast<size_t>(t_count)},
-                                      options.min_child_samples);
-  });
-  for (int f = 0; f < f_count; ++f)
-    if (results[f].valid && (!out.valid || results[f].gain > out.gain)) {
-      out.valid = true;
-      out.gain = results[f].gain;
-      out.threshold = results[f].threshold;
-      out.feature = features[f];
-    }
-  return out;
+  SplitScoring scoring;
+  scoring.row_size = str_row_size(task);
+  scoring.row = [&](uint32_t sample, double* row) { str_row(data, task, sample, row); };
+  if (task == StrTask::kTransductive) scoring.pairs = whole_pairs(data, samples);
+  const uint64_t pairs = scoring.pairs.size();
+  scoring.gain = [&](const double* parent, const double* left, const double* right, uint64_t cut_pairs) {
+    return str_gain(task, quality, parent, left, right, pairs, cut_pairs);
+  };
+  return find_best_split(data.set, scoring, samples, options, rng);
 }
 
 }  // namespace handforge::estimator

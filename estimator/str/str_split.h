@@ -26,8 +26,8 @@ double str_partition_gain(const StrTrainingSet& data, StrTask task, const StrQua
 // Positions (i < j) in `samples` of the pairs of Psi with both patches among them.
 std::vector<std::pair<uint32_t, uint32_t>> whole_pairs(const StrTrainingSet& data, std::span<const uint32_t> samples);
 
-// Best (feature, threshold) for `task` over random candidates (split_search.h's draws, in the
-// same order); deterministic at any thread count.
+// Best (feature, threshold) for `task`: split_search.h's search, scored by the task's rows and
+// gain, with the node's whole pairs for Q_tss; deterministic at any thread count.
 SplitCandidate str_best_split(const StrTrainingSet& data, StrTask task, const StrQualityOptions& quality,
                               std::span<const uint32_t> samples, const SplitSearchOptions& options, generator::Rng& rng);
 

@@ -139,7 +139,7 @@ TEST(StrForest, BadInputIsOneLineAndWritesNothing) {
   // --kind str without its inputs, and str's options on another kind.
   expect_refused("train --kind str --data " + f.corpus + " --out " + out, out, "--kind str needs --real");
   expect_refused("train --kind patch --data " + f.corpus + " --pairs " + f.pairs + " --out " + out, out,
-                 "apply to --kind str only");
+                 "--pairs applies to --kind str, not patch");
 }
 
 }  // namespace

@@ -69,5 +69,25 @@ TEST(TrainCli, BadOptionsAreOneLine) {
   EXPECT_NE(missing.err.find("dataset.json"), std::string::npos) << missing.err;
 }
 
+// An option of another kind is refused by name, not ignored: a holistic forest has no test stride,
+// LRF no leaf modes, HSF no vote radius, the mean pose no trees.
+TEST(TrainCli, OptionsOfAnotherKindAreRefused) {
+  const std::string data = testing::tiny_corpus();
+  TempDir tmp;
+  const std::pair<std::string, std::string> cases[] = {
+      {"--kind holistic --stride 2", "--stride applies to --kind patch or str, not holistic"},
+      {"--kind lrf --modes 2", "--modes applies to --kind holistic, patch or str, not lrf"},
+      {"--kind hsf --vote-radius 0.1", "--vote-radius applies to --kind patch or str, not hsf"},
+      {"--kind mean-pose --trees 3", "--trees applies to --kind holistic, patch, lrf, hsf, str or segmentation, not mean-pose"},
+      {"--kind patch --jitters 3", "--jitters applies to --kind hsf, not patch"}};
+  for (const auto& [args, message] : cases) {
+    const auto r = run_cli("train " + args + " --data " + data + " --frames 10 --out " + (tmp / "x.model"));
+    EXPECT_EQ(r.exit_code, 1) << args;
+    EXPECT_TRUE(r.error_is_one_line()) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(tmp / "x.model")) << args;
+  }
+}
+
 }  // namespace
 }  // namespace handforge::estimator

@@ -161,7 +161,7 @@ TEST(TrainingMemory, TrainRefusesARunOverMaxMemoryBeforeReadingIt) {
   const auto other = run_cli("train --kind mean-pose --data " + data + " --max-memory 1G --out " + (tmp / "m.model"));
   EXPECT_EQ(other.exit_code, 1);
   EXPECT_TRUE(other.error_is_one_line()) << other.err;
-  EXPECT_NE(other.err.find("--max-memory applies to the pose forests"), std::string::npos) << other.err;
+  EXPECT_NE(other.err.find("--max-memory applies to --kind holistic, patch or lrf, not mean-pose"), std::string::npos) << other.err;
   const auto ok = run_cli("train --kind holistic --data " + data + " --frames 40 --trees 1 --depth-max 4 --features 20 "
                           "--max-memory 1G --out " + (tmp / "h.model"));
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
