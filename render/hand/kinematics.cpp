@@ -149,43 +149,75 @@ RestSkeleton rest_skeleton_from_joints(const std::array<Vector3d, kJointCount>& 
   return s;
 }
 
-PosedSkeleton forward_kinematics(const RestSkeleton& s, const HandPose& pose) {
-  const auto& a = pose.angles;
-  std::array<Eigen::Isometry3d, kJointCount> local;  // model frame, right-handed
-  local[kWrist] = Eigen::Isometry3d::Identity();
-  local[kWrist].translate(s.offset[kWrist]).rotate(s.rest_rotation[kWrist]);
-  for (int f = 0; f < kFingerCount; ++f) {
-    const int root = finger_root_joint(f);
-    for (int k = 0; k < 4; ++k) {
-      const int j = root + k;
-      Matrix3d articulation = Matrix3d::Identity();
-      if (k == 0) {  // CMC / MCP: abduction about the palm normal, then flexion
-        articulation = rot_z(kAbductionSign[f] * a[finger_angle(f, 1)]) * rot_x(a[finger_angle(f, 0)]);
-      } else if (k < 3) {
-        articulation = rot_x(a[finger_angle(f, k + 1)]);  // PIP / DIP, thumb MCP / IP flexion
-        if (f == kThumb && k == 1) articulation = rot_z(a[kThumbMcpAbd]) * articulation;
-      }
-      Eigen::Isometry3d t = local[joint_parent(j)];
-      t.translate(s.offset[j]).rotate(Matrix3d(s.rest_rotation[j] * articulation));
-      local[j] = t;
-    }
-  }
+namespace {
 
-  PosedSkeleton out;
+Eigen::Isometry3d wrist_local(const RestSkeleton& s) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translate(s.offset[kWrist]).rotate(s.rest_rotation[kWrist]);
+  return t;
+}
+
+// Joint k (0 = root) of finger f in the model frame, from its parent's frame there.
+Eigen::Isometry3d finger_joint_local(const RestSkeleton& s, const HandPose& pose, int f, int k,
+                                     const Eigen::Isometry3d& parent) {
+  const auto& a = pose.angles;
+  Matrix3d articulation = Matrix3d::Identity();
+  if (k == 0) {  // CMC / MCP: abduction about the palm normal, then flexion
+    articulation = rot_z(kAbductionSign[f] * a[finger_angle(f, 1)]) * rot_x(a[finger_angle(f, 0)]);
+  } else if (k < 3) {
+    articulation = rot_x(a[finger_angle(f, k + 1)]);  // PIP / DIP, thumb MCP / IP flexion
+    if (f == kThumb && k == 1) articulation = rot_z(a[kThumbMcpAbd]) * articulation;
+  }
+  Eigen::Isometry3d t = parent;
+  t.translate(s.offset[finger_root_joint(f) + k]).rotate(Matrix3d(s.rest_rotation[finger_root_joint(f) + k] * articulation));
+  return t;
+}
+
+Eigen::Isometry3d global_transform(const HandPose& pose) {
   Eigen::Isometry3d global = Eigen::Isometry3d::Identity();
   global.translate(pose.translation).rotate(pose.rotation.normalized());
-  const bool left = s.side == Side::kLeft;
-  for (int j = 0; j < kJointCount; ++j) {
-    Eigen::Isometry3d m = local[j];
-    if (left) {
-      m.linear() = mirror_x() * m.linear() * mirror_x();
-      m.translation() = mirror_x() * m.translation();
+  return global;
+}
+
+// A model-frame joint frame in the camera frame (mirrored first for a left hand).
+Eigen::Isometry3d camera_frame(const Eigen::Isometry3d& global, Eigen::Isometry3d m, Side side) {
+  if (side == Side::kLeft) {
+    m.linear() = mirror_x() * m.linear() * mirror_x();
+    m.translation() = mirror_x() * m.translation();
+  }
+  return global * m;
+}
+
+}  // namespace
+
+PosedSkeleton forward_kinematics(const RestSkeleton& s, const HandPose& pose) {
+  std::array<Eigen::Isometry3d, kJointCount> local;  // model frame, right-handed
+  local[kWrist] = wrist_local(s);
+  for (int f = 0; f < kFingerCount; ++f)
+    for (int k = 0; k < 4; ++k) {
+      const int j = finger_root_joint(f) + k;
+      local[j] = finger_joint_local(s, pose, f, k, local[joint_parent(j)]);
     }
-    out.frames[j] = global * m;
+
+  PosedSkeleton out;
+  const Eigen::Isometry3d global = global_transform(pose);
+  for (int j = 0; j < kJointCount; ++j) {
+    out.frames[j] = camera_frame(global, local[j], s.side);
     out.joints[j] = out.frames[j].translation();
   }
   for (int b = 0; b < kBoneCount; ++b)
     out.bones[b] = out.frames[bone_joint(b)] * Eigen::Scaling(s.bone_scale[b]);
+  return out;
+}
+
+std::array<Eigen::Vector3d, 4> finger_joints(const RestSkeleton& s, const HandPose& pose, int finger) {
+  const Eigen::Isometry3d global = global_transform(pose);
+  std::array<Eigen::Vector3d, 4> out;
+  Eigen::Isometry3d local = wrist_local(s);
+  for (int k = 0; k < 4; ++k) {
+    local = finger_joint_local(s, pose, finger, k, local);
+    out[k] = camera_frame(global, local, s.side).translation();
+  }
   return out;
 }
 

@@ -42,6 +42,11 @@ struct PosedSkeleton {
 // then the global transform T(translation) * R(rotation). The rotation is normalised.
 PosedSkeleton forward_kinematics(const RestSkeleton& skeleton, const HandPose& pose);
 
+// The four joints of one finger (root first), by the same operations as forward_kinematics, so
+// equal to its joints[finger_root_joint(finger) + k]: a fifth of its work, for searches that vary
+// one finger's angles at a time (HSO's layers 3 and 4, estimator/hsf).
+std::array<Eigen::Vector3d, 4> finger_joints(const RestSkeleton& skeleton, const HandPose& pose, int finger);
+
 // Mirror x -> -x in the model frame (right <-> left).
 inline const Eigen::Matrix3d& mirror_x() {
   static const Eigen::Matrix3d m = Eigen::Vector3d(-1.0, 1.0, 1.0).asDiagonal();

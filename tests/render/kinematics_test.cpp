@@ -50,6 +50,25 @@ TEST(Kinematics, RotatingOneJointMovesExactlyItsDescendants) {
   }
 }
 
+// HSO scores finger samples with finger_joints: it must give forward_kinematics' joints bit for
+// bit, for every finger, both sides, any global pose and thumb MCP abduction.
+TEST(Kinematics, FingerJointsEqualForwardKinematics) {
+  for (const Side side : {Side::kRight, Side::kLeft}) {
+    HandShape shape;
+    shape.side = side;
+    const RestSkeleton s = make_rest_skeleton(shape);
+    HandPose pose;
+    pose.translation = {0.03, -0.02, 0.41};
+    pose.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()));
+    for (int a = 0; a < kAngleCount; ++a) pose.angles[a] = 0.05 + 0.11 * a;
+    const PosedSkeleton full = forward_kinematics(s, pose);
+    for (int f = 0; f < kFingerCount; ++f) {
+      const std::array<Eigen::Vector3d, 4> joints = finger_joints(s, pose, f);
+      for (int k = 0; k < 4; ++k) EXPECT_EQ(joints[k], full.joints[finger_root_joint(f) + k]) << finger_name(f) << " " << k;
+    }
+  }
+}
+
 TEST(Kinematics, GlobalTransformIsRigid) {
   const RestSkeleton s = make_rest_skeleton(HandShape{});
   HandPose pose;
