@@ -10,12 +10,12 @@
 #include <mutex>
 #include <numbers>
 
-#include "annotator/fit/depth_pyramid.h"
 #include "annotator/fit/ik_fit.h"
 #include "annotator/fit/pose_vector.h"
 #include "core/error.h"
 #include "core/units.h"
 #include "generator/sampling/random.h"
+#include "render/energy/depth_pyramid.h"
 #include "render/energy/golden_energy.h"
 #include "render/hand/kinematics.h"
 #include "render/raycast/hand_renderer.h"
@@ -164,8 +164,8 @@ Frame prepare_frame(const FitTarget& target, const PoseFitOptions& o, int downsc
       throw Error("fit: 2D click of " + std::string(render::joint_name(j)) + " is not finite");
   }
   Frame f;
-  const cv::Mat1f small = downscale_depth(target.depth, downscale);
-  const render::CameraIntrinsics small_camera = downscale_camera(target.camera, downscale);
+  const cv::Mat1f small = render::downscale_depth(target.depth, downscale);
+  const render::CameraIntrinsics small_camera = render::downscale_camera(target.camera, downscale);
   cv::Rect roi(0, 0, small.cols, small.rows);
   const render::ObservedDepth whole(small);
   if (!whole.silhouette_box().empty()) {

@@ -11,7 +11,7 @@
 //        + w_temporal  * T(q)   mean |joint_j(q) - joint_j(previous)|, mm (only with a previous pose)
 //
 // D is evaluated on a camera downscaled by `downscale` (the observed depth sampled at the same rays,
-// depth_pyramid.h) and cropped to a window around the observed hand (roi_margin_px), so a
+// render/energy/depth_pyramid.h) and cropped to a window around the observed hand (roi_margin_px), so a
 // hypothesis costs a fraction of a full-resolution render; click terms use the full camera. The
 // first generations use a coarser camera still (coarse_downscale, coarse to fine).
 // The swarm (particle_swarm.h) is seeded with the given candidates (NN matches, the previous frame)

@@ -7,6 +7,7 @@
 #include "core/number_text.h"
 #include "estimator/hand_centroid.h"
 #include "estimator/model_file/model_file.h"
+#include "render/energy/depth_pyramid.h"
 #include "render/energy/golden_energy.h"
 #include "render/hand/default_model.h"
 #include "render/hand/joint_limits.h"
@@ -49,30 +50,11 @@ double golden_energy_of(render::HandRenderer& renderer, const render::ObservedDe
   return render::golden_energy(observed, r.image.depth, r.image.region);
 }
 
-// Eq. 7.2 ranks the N hypotheses on every 4th pixel's ray in u and v: the camera 4 times smaller
-// looks along exactly those rays and the observed depth is sampled there (no blending, so the right
-// pose still matches pixel for pixel). On the benchmark of docs/reproduction/hso.md this ranks as
+// Eq. 7.2 ranks the N hypotheses on every 4th pixel's ray in u and v (render/energy/depth_pyramid.h:
+// the same rays, no blending, so the right pose still matches pixel for pixel). On the benchmark of docs/reproduction/hso.md this ranks as
 // well as the full image (300 test frames, M = 30: N = 20 23.5 against 24.0 mm, N = 100 20.1 against
 // 19.8 mm) at a sixteenth of the rays.
 constexpr int kGoldenStep = 4;
-
-render::CameraIntrinsics golden_camera(const render::CameraIntrinsics& camera) {
-  render::CameraIntrinsics c = camera;
-  c.width = (camera.width + kGoldenStep - 1) / kGoldenStep;
-  c.height = (camera.height + kGoldenStep - 1) / kGoldenStep;
-  c.fx = camera.fx / kGoldenStep;
-  c.fy = camera.fy / kGoldenStep;
-  c.cx = camera.cx / kGoldenStep;
-  c.cy = camera.cy / kGoldenStep;
-  return c;
-}
-
-cv::Mat1f golden_depth(const cv::Mat1f& depth) {
-  cv::Mat1f out((depth.rows + kGoldenStep - 1) / kGoldenStep, (depth.cols + kGoldenStep - 1) / kGoldenStep);
-  for (int j = 0; j < out.rows; ++j)
-    for (int i = 0; i < out.cols; ++i) out(j, i) = depth(j * kGoldenStep, i * kGoldenStep);
-  return out;
-}
 
 }  // namespace
 
@@ -264,8 +246,8 @@ JointEstimate HierarchicalSamplingForest::estimate(const cv::Mat1f& depth_m, con
   Search search(*this, depth_m, *centroid);
   render::HandPose best = search.hypothesis(0);
   if (search_.hypotheses > 1) {  // eq. 7.2 ranks the hypotheses; one needs no ranking
-    const render::CameraIntrinsics coarse = golden_camera(camera);
-    const cv::Mat1f coarse_depth = golden_depth(depth_m);
+    const render::CameraIntrinsics coarse = render::downscale_camera(camera, kGoldenStep);
+    const cv::Mat1f coarse_depth = render::downscale_depth(depth_m, kGoldenStep);
     const render::ObservedDepth observed(coarse_depth);
     std::unique_ptr<render::HandRenderer> renderer = renderers_->acquire();
     double best_energy = golden_energy_of(*renderer, observed, best, shape_, coarse);

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <tbb/global_control.h>
 
-#include "annotator/fit/depth_pyramid.h"
+#include "render/energy/depth_pyramid.h"
 #include "annotator/fit/pose_fitter.h"
 #include "core/units.h"
 #include "generator/sampling/random.h"
@@ -145,7 +145,7 @@ TEST(FitSwarm, ABoundedObjectiveTakesTheSamePath) {
 
 TEST(FitDownscale, CameraSeesTheSampledPixels) {
   const CameraIntrinsics c;
-  const CameraIntrinsics h = downscale_camera(c, 2);
+  const CameraIntrinsics h = render::downscale_camera(c, 2);
   EXPECT_EQ(h.width, 160);
   // Pixel (i, j) of the small camera looks along the ray of pixel (2 i, 2 j).
   const Eigen::Vector3d p(0.03, -0.02, 0.5);
@@ -153,7 +153,7 @@ TEST(FitDownscale, CameraSeesTheSampledPixels) {
   EXPECT_LT((h.ray(7, 9) - c.ray(14, 18)).norm(), 1e-12);
   cv::Mat1f d(5, 5, 0.0f);
   d(2, 4) = 3.0f, d(1, 1) = 5.0f;
-  const cv::Mat1f r = downscale_depth(d, 2);
+  const cv::Mat1f r = render::downscale_depth(d, 2);
   EXPECT_EQ(r.cols, 3);
   EXPECT_FLOAT_EQ(r(1, 2), 3.0f);
   EXPECT_FLOAT_EQ(r(0, 0), 0.0f);

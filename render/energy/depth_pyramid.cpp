@@ -1,13 +1,13 @@
-#include "annotator/fit/depth_pyramid.h"
+#include "render/energy/depth_pyramid.h"
 
 #include "core/error.h"
 
-namespace handforge::annotator {
+namespace handforge::render {
 
-render::CameraIntrinsics downscale_camera(const render::CameraIntrinsics& camera, int factor) {
+CameraIntrinsics downscale_camera(const CameraIntrinsics& camera, int factor) {
   if (factor < 1) throw Error("downscale factor " + std::to_string(factor) + ": expected >= 1");
   if (factor == 1) return camera;
-  render::CameraIntrinsics c = camera;
+  CameraIntrinsics c = camera;
   c.width = (camera.width + factor - 1) / factor;
   c.height = (camera.height + factor - 1) / factor;
   c.fx = camera.fx / factor;
@@ -27,4 +27,4 @@ cv::Mat1f downscale_depth(const cv::Mat1f& depth, int factor) {
   return out;
 }
 
-}  // namespace handforge::annotator
+}  // namespace handforge::render
