@@ -27,13 +27,6 @@ using namespace handforge::generator::testing;
 // TIP per finger; the thumb's MCP / PIP / DIP are its CMC / MCP / IP).
 constexpr int kHandsToCanonical[21] = {0, 1, 5, 9, 13, 17, 2, 3, 4, 6, 7, 8, 10, 11, 12, 14, 15, 16, 18, 19, 20};
 
-std::vector<std::string> lines_of(const std::string& path) {
-  std::vector<std::string> lines;
-  std::istringstream in(slurp(path));
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 void write_text(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
 }

@@ -2,7 +2,9 @@
 // Fixtures of the public-layout tests: a tiny generated dataset in a format's camera, export and import.
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "generator/dataset/dataset_reader.h"
 #include "generator/formats/dataset_export.h"
@@ -57,6 +59,14 @@ inline cv::Mat_<uint16_t> depth_mm(const std::string& dir, const std::string& fi
 
 inline bool same_image(const cv::Mat& a, const cv::Mat& b) {
   return a.size() == b.size() && a.type() == b.type() && cv::countNonZero(a != b) == 0;
+}
+
+// The lines of a text file, without their newlines.
+inline std::vector<std::string> lines_of(const std::string& path) {
+  std::vector<std::string> lines;
+  std::istringstream in(handforge::testing::slurp(path));
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
 }
 
 }  // namespace handforge::generator::testing
