@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 
 #include "core/checked_file.h"
@@ -14,6 +15,7 @@ namespace {
 constexpr uint64_t kHeaderBytes = 128;  // MAT-File Format (MathWorks), "Level 5 MAT-File Format"
 constexpr uint64_t kTagBytes = 8;
 constexpr uint16_t kVersion5 = 0x0100;
+constexpr uint16_t kVersion73 = 0x0200;  // HDF5 inside
 
 uint32_t u32(const unsigned char* p, bool little) {
   return little ? uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24
@@ -33,7 +35,14 @@ void check_mat_structure(const std::string& path) {
   if (!little && !(header[126] == 'M' && header[127] == 'I'))
     fail(path, "no MAT-file endian indicator at byte 126, expected a MATLAB 5 MAT-file");
   const uint16_t version = little ? uint16_t(header[124] | header[125] << 8) : uint16_t(header[125] | header[124] << 8);
-  if (version != kVersion5) return;  // MAT 7.3: HDF5, checked by its own library
+  if (version == kVersion73) return;  // HDF5, checked by its own library
+  // matio reads a file of any other version as MAT v4 and allocates what those bytes claim (a
+  // 35-byte file made it allocate 1.2 GB: fuzz/findings/README.md).
+  if (version != kVersion5) {
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "0x%04x", version);
+    fail(path, std::string("MAT-file version ") + hex + " at byte 124, expected 0x0100 (MATLAB 5) or 0x0200 (MATLAB 7.3)");
+  }
   for (uint64_t at = kHeaderBytes; at < size;) {
     std::array<unsigned char, kTagBytes> tag{};
     if (size - at < kTagBytes || !in.seekg(static_cast<std::streamoff>(at)) ||

@@ -9,7 +9,8 @@
 namespace handforge::generator {
 
 // Throws Error("PATH: ...") naming the first element that runs past the end of the file (or
-// trailing bytes after the last one). MAT 7.3 files (HDF5 inside) are left to matio.
+// trailing bytes after the last one), or a header of another version than MATLAB 5 or 7.3 (which
+// matio would read as MAT v4). MAT 7.3 files (HDF5 inside) are left to matio.
 void check_mat_structure(const std::string& path);
 
 }  // namespace handforge::generator

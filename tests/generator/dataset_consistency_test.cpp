@@ -123,6 +123,25 @@ TEST(DatasetConsistency, TruncatedNyuJointDataIsRefused) {
                "joint_data.mat: truncated MAT-file: 5 bytes at byte ");
 }
 
+// The fuzzer's input (fuzz/findings/nyu-mat-open-allocates-1.2GB, its byte 0 chose the label file)
+// made matio read the bytes as a MAT v4 header and allocate 1.2 GB; so would any header of an
+// unknown version. Both are refused before matio opens the file.
+TEST(DatasetConsistency, NyuJointDataThatMatioWouldReadAsMatV4IsRefused) {
+  TempDir tmp;
+  generate_small(tmp / "g", "nyu", 1);
+  export_to(tmp / "g", "nyu", tmp / "n");
+  const std::string mat = tmp / "n/joint_data.mat";
+  const std::string finding = slurp(std::string(HANDFORGE_SOURCE_DIR) + "/fuzz/findings/nyu-mat-open-allocates-1.2GB");
+  const std::string import = "dataset import " + tmp / "n" + " --format nyu --quiet --out " + tmp / "i";
+  std::ofstream(mat, std::ios::binary | std::ios::trunc) << finding.substr(1);
+  expect_error(run_cli(import), "joint_data.mat: 34 bytes, expected a MAT-file header of 128 bytes at least");
+  std::string header = finding.substr(1) + std::string(128 - 34 + 64, '\0');
+  header.replace(124, 4, std::string("\0\0IM", 4));  // version 0, little-endian
+  std::ofstream(mat, std::ios::binary | std::ios::trunc) << header;
+  expect_error(run_cli(import), "joint_data.mat: MAT-file version 0x0000 at byte 124, expected 0x0100");
+  EXPECT_FALSE(fs::exists(tmp / "i"));
+}
+
 TEST(DatasetConsistency, NumbersBeyondFloatRangeAreRefusedWhereTheyAreRead) {
   TempDir tmp;
   generate_small(tmp / "g", "icvl", 2);
