@@ -7,6 +7,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "render/hand/gltf_structure.h"
 #include "render/hand/part_palette.h"
 
 namespace handforge::render {
@@ -17,7 +18,6 @@ using nlohmann::json;
 // glTF constants (glTF 2.0 spec §3.6, §5).
 constexpr int kFloat = 5126, kUnsignedByte = 5121, kUnsignedInt = 5125;
 constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
-constexpr uint32_t kGlbMagic = 0x46546C67, kChunkJson = 0x4E4F534A, kChunkBin = 0x004E4942;
 
 class BinaryBuilder {
  public:
@@ -224,8 +224,8 @@ void write_container(json& gltf, std::vector<uint8_t>& data, const std::string& 
   const uint32_t total = 12 + 8 + static_cast<uint32_t>(text.size()) + 8 +
                          static_cast<uint32_t>(data.size());
   const std::string header = u32_bytes(kGlbMagic) + u32_bytes(2) + u32_bytes(total) +
-                             u32_bytes(static_cast<uint32_t>(text.size())) + u32_bytes(kChunkJson);
-  const std::string bin_header = u32_bytes(static_cast<uint32_t>(data.size())) + u32_bytes(kChunkBin);
+                             u32_bytes(static_cast<uint32_t>(text.size())) + u32_bytes(kGlbChunkJson);
+  const std::string bin_header = u32_bytes(static_cast<uint32_t>(data.size())) + u32_bytes(kGlbChunkBin);
   write_file_atomic(path, {header, text, bin_header,
                            std::string_view(reinterpret_cast<const char*>(data.data()), data.size())});
 }

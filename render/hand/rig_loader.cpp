@@ -15,6 +15,7 @@
 
 #include "core/checked_file.h"
 #include "core/error.h"
+#include "render/hand/gltf_structure.h"
 #include "render/hand/part_palette.h"
 
 namespace handforge::render {
@@ -629,6 +630,7 @@ HandModel load_hand_model(const std::string& path, const RigLoadOptions& options
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw Error(path + ": model file not found");
   checked_file_size(path, "a rig", kMaxModelFileBytes);  // assimp would read a device or a FIFO whole
+  check_gltf_structure(path);  // assimp follows a glTF's lengths and indices unchecked
   Assimp::Importer importer;  // owns the scene the steps below read
   const RigScene scene = rig_scene_of(read_scene(importer, path), path);
   const std::vector<RigNode> rig = rig_nodes_of(scene);

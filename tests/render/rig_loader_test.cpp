@@ -437,7 +437,7 @@ TEST(RigLoader, ClearErrors) {
 
   std::ofstream(dir / "garbage.gltf") << "{ this is not glTF";
   e = error_of([&] { load_hand_model(dir / "garbage.gltf"); });
-  EXPECT_TRUE(contains(e, dir / "garbage.gltf") && contains(e, "assimp")) << e;
+  EXPECT_TRUE(contains(e, dir / "garbage.gltf") && contains(e, "the glTF JSON does not parse")) << e;
   EXPECT_FALSE(contains(e, "\n")) << e;
 
   std::ofstream(dir / "tetra.obj") << "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0\nv 0 0 0.1\n"
