@@ -11,3 +11,5 @@ target_compile_definitions(bench_estimator PRIVATE HANDFORGE_SOURCE_DIR="${PROJE
 # bench_posedb / bench_fit measure the annotator's pose database (generator) and PSO / IK fitting (annotator).
 target_link_libraries(bench_posedb PRIVATE handforge::generator)
 target_link_libraries(bench_fit PRIVATE handforge::annotator)
+# bench_sampling measures the generator's per-frame sampling.
+target_link_libraries(bench_sampling PRIVATE handforge::generator)

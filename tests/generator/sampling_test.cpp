@@ -7,7 +7,6 @@
 
 #include "core/error.h"
 
-#include <chrono>
 #include <functional>
 #include <fstream>
 #include <numbers>
@@ -234,21 +233,6 @@ TEST(SamplingConfig, BadConfigsNameTheField) {
   EXPECT_TRUE(has(e, "expected a JSON object")) << e;
   // Every message is one line.
   EXPECT_EQ(err(R"({"veiw": {}})").find('\n'), std::string::npos);
-}
-
-TEST(FrameSampler, SamplingIsFarCheaperThanRendering) {
-  SamplingConfig c;
-  c.background.probability = 0.5;
-  const FrameSampler sampler(c, render::camera_preset("icvl").intrinsics);
-  constexpr int n = 3000;
-  const auto t0 = std::chrono::steady_clock::now();
-  uint64_t sink = 0;
-  for (uint64_t i = 0; i < n; ++i) sink += sampler.frame(5, i).noise_seed;
-  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / n;
-  std::printf("FrameSampler::frame: %.2f us per frame (bending, grid)\n", us);
-  EXPECT_NE(sink, 0u);
-  // Generous for a loaded shared machine and unoptimised builds; typical is far below.
-  EXPECT_LT(us, 500.0);
 }
 
 }  // namespace
