@@ -1,23 +1,16 @@
 #!/usr/bin/env bash
-# Every test on a fresh machine: install dependencies, build the release configuration and run
-# ctest on it. CI runs exactly this (.ci/run).
-#   scripts/run-tests.sh              release build + every test
-#   scripts/run-tests.sh --fuzz       also clang's AddressSanitizer + UndefinedBehaviorSanitizer tree
-#                                     (scripts/build.sh fuzz): every test on it, then each libFuzzer
-#                                     harness for HANDFORGE_FUZZ_SECONDS (default 20; docs/reliability.md,
-#                                     "Fuzzing and sanitizers")
-#   scripts/run-tests.sh --sanitize   also GCC's AddressSanitizer + UndefinedBehaviorSanitizer build
-#                                     and every test on it (about three times as long; run before
-#                                     merging changes to memory-handling code)
+# Every test on a fresh machine; CI runs exactly this (.ci/run), within its 30 minutes
+# (docs/PERFORMANCE.md, "Build and CI"):
+#   1. install the dependencies (scripts/install-deps.sh);
+#   2. the release tree (scripts/build.sh release) and every test on it;
+#   3. clang's AddressSanitizer + UndefinedBehaviorSanitizer tree with the libFuzzer harnesses
+#      (scripts/build.sh fuzz) and every test on it but those labelled `release_only`
+#      (docs/reliability.md, "What the sanitized run leaves out");
+#   4. each fuzz harness for HANDFORGE_FUZZ_SECONDS (default 10) from its seeds (scripts/fuzz.sh).
+# Usage: scripts/run-tests.sh   (no options; HANDFORGE_JOBS sets the build and ctest parallelism)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-configs=(release)
-case "${1:-}" in
-  "") ;;
-  --fuzz) configs+=(fuzz) ;;
-  --sanitize) configs+=(sanitize) ;;
-  *) echo "run-tests.sh: unknown option '$1', expected --fuzz, --sanitize or nothing" >&2; exit 2 ;;
-esac
+[ $# -eq 0 ] || { echo "run-tests.sh: unexpected argument '$1', expected none (it runs every test)" >&2; exit 2; }
 jobs=${HANDFORGE_JOBS:-$(nproc)}
 timings=()
 # The summary prints on failure too, so a red CI log still shows where the time went.
@@ -34,10 +27,8 @@ phase() {  # phase NAME COMMAND...: runs COMMAND, records its wall time for the 
 phase "install dependencies" scripts/install-deps.sh
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp:print_suppressions=0
-for config in "${configs[@]}"; do
-  phase "build $config" scripts/build.sh "$config"
-  phase "ctest $config" ctest --test-dir "build/$config" --output-on-failure -j"$jobs"
-done
-if [[ " ${configs[*]} " == *" fuzz "* ]]; then
-  phase "fuzz" scripts/fuzz.sh --no-build --seconds "${HANDFORGE_FUZZ_SECONDS:-20}"
-fi
+phase "build release" scripts/build.sh release
+phase "ctest release" ctest --test-dir build/release --output-on-failure -j"$jobs"
+phase "build fuzz (ASan + UBSan)" scripts/build.sh fuzz
+phase "ctest fuzz (ASan + UBSan)" ctest --test-dir build/fuzz --output-on-failure -j"$jobs" -LE release_only
+phase "fuzz" scripts/fuzz.sh --no-build --seconds "${HANDFORGE_FUZZ_SECONDS:-10}"

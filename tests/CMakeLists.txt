@@ -57,3 +57,9 @@ set_tests_properties(InstallPrefix PROPERTIES TIMEOUT 300 LABELS install)
 # cluster set up and torn down by the script; skipped (exit 77) when it cannot start (not root).
 add_test(NAME SlurmCluster COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(SlurmCluster PROPERTIES TIMEOUT 600 LABELS slurm SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+
+# Suites the sanitized run (scripts/run-tests.sh, build/fuzz) leaves out; the release run runs them
+# all. Each only repeats under ASan + UBSan code that smaller sanitized suites already run, at a
+# cost CI's 30 minutes cannot hold (docs/reliability.md, "What the sanitized run leaves out").
+set_property(TEST HsfForest HolisticForest AnnotateBrowserUi InstallPrefix SlurmCluster
+             APPEND PROPERTY LABELS release_only)
