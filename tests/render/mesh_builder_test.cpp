@@ -4,6 +4,8 @@
 #include <assimp/scene.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -234,15 +236,34 @@ TEST(MeshBuilder, BuildingTwiceGivesByteIdenticalGlb) {
 }
 
 // The committed asset is what `handforge model build` makes from this source: a change to the
-// skeleton, the mesher or the writer without a rebuilt asset fails here.
+// skeleton, the mesher or the writer without a rebuilt asset fails here. Under any compiler its
+// vertices lie on this source's surface (default_hand_sdf). Its bytes are compared only in GCC
+// builds, the compiler that wrote it: CGAL's surface mesher, given a bit-identical field and
+// skeleton, places its vertices differently when built by clang 14 (-O1, ASan: 7354 vertices at
+// kCoarse where GCC 12 -O3 gives 7265; -frounding-math, which CGAL's CMake adds for GCC only, does
+// not change that), so those bytes are compiler-specific (docs/reliability.md).
 TEST(MeshBuilder, CommittedDefaultAssetIsUpToDate) {
+  const std::string path = std::string(HANDFORGE_SOURCE_DIR) + "/assets/models/default_hand.glb";
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path, 0);
+  ASSERT_NE(scene, nullptr) << importer.GetErrorString();
+  ASSERT_EQ(scene->mNumMeshes, 1u);
+  const aiMesh* mesh = scene->mMeshes[0];
+  const MeshBuildOptions options;
+  double farthest = 0.0;
+  for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+    const aiVector3D& p = mesh->mVertices[v];
+    farthest = std::max(farthest, std::abs(default_hand_sdf(options, Eigen::Vector3d(p.x, p.y, p.z))));
+  }
+  EXPECT_LT(farthest, 1e-5) << "a vertex of assets/models/default_hand.glb is off this source's surface: "
+                               "the asset is stale, run 'handforge model build'";
+#if defined(__GNUC__) && !defined(__clang__)
   const fs::path dir = temp_dir();
   write_glb(default_model(), (dir / "default.glb").string());
-  const std::string built = read_bytes(dir / "default.glb");
-  const std::string committed =
-      read_bytes(fs::path(HANDFORGE_SOURCE_DIR) / "assets/models/default_hand.glb");
-  EXPECT_TRUE(built == committed) << "assets/models/default_hand.glb is stale: run 'handforge model build'";
+  EXPECT_TRUE(read_bytes(dir / "default.glb") == read_bytes(path))
+      << "assets/models/default_hand.glb is stale: run 'handforge model build'";
   fs::remove_all(dir);
+#endif
 }
 
 TEST(MeshBuilder, GlbReadsBackThroughAssimp) {
