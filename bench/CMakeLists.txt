@@ -14,3 +14,5 @@ target_link_libraries(bench_fit PRIVATE handforge::annotator)
 # bench_png renders default-config frames (generator) and writes them with both PNG writers.
 target_link_libraries(bench_png PRIVATE handforge::generator OpenImageIO::OpenImageIO)
 target_compile_definitions(bench_png PRIVATE HANDFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# bench_sampling measures the generator's per-frame sampling.
+target_link_libraries(bench_sampling PRIVATE handforge::generator)
