@@ -87,7 +87,9 @@ TEST(AmodalMask, HoldsTheVisibleLabelsBitAndNothingWhereNoRayHits) {
       for (int u = 0; u < r.image.labels.cols; ++u) {
         const int label = r.image.labels(v, u);
         const uint16_t bits = r.image.amodal(v, u);
-        if (label == 0) ASSERT_EQ(bits, 0) << u << "," << v;
+        if (label == 0) {
+          ASSERT_EQ(bits, 0) << u << "," << v;
+        }
         if (label >= 1 && label <= kAmodalPartCount) {
           ASSERT_NE(bits & amodal_bit(label), 0) << u << "," << v << " label " << label;
           ++visible;
@@ -166,7 +168,9 @@ TEST(AmodalMask, RenderVerbWritesItNextToTheOtherFilesOnlyWhenAsked) {
   for (int v = 0; v < labels.rows; ++v)
     for (int u = 0; u < labels.cols; ++u) {
       const int label = labels(v, u);
-      if (label >= 1 && label <= kAmodalPartCount) ASSERT_NE(amodal(v, u) & amodal_bit(label), 0);
+      if (label >= 1 && label <= kAmodalPartCount) {
+        ASSERT_NE(amodal(v, u) & amodal_bit(label), 0);
+      }
       hidden += label != kMiddleDistal && (amodal(v, u) & amodal_bit(kMiddleDistal)) != 0;
     }
   EXPECT_GT(hidden, 20);  // the curled middle finger behind the back of the hand
