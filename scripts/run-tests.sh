@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# Every test on a fresh machine; CI runs exactly this (.ci/run), within its 30 minutes
-# (docs/PERFORMANCE.md, "Build and CI"):
+# Every test on a fresh machine; CI runs exactly this (.ci/run); its phases' times are in
+# docs/PERFORMANCE.md, "Build and CI":
 #   1. install the dependencies (scripts/install-deps.sh);
 #   2. the release tree (scripts/build.sh release) and every test on it;
 #   3. clang's AddressSanitizer + UndefinedBehaviorSanitizer tree with the libFuzzer harnesses
 #      (scripts/build.sh fuzz) and every test on it but those labelled `release_only`
 #      (docs/reliability.md, "What the sanitized run leaves out");
-#   4. each fuzz harness for HANDFORGE_FUZZ_SECONDS (default 10) from its seeds (scripts/fuzz.sh).
+# The libFuzzer harnesses that tree builds run separately (scripts/fuzz.sh --no-build): a mutation
+# run can find a new input at any time, and an open finding must not block every other change
+# (docs/reliability.md, "Fuzzing and sanitizers").
 # Usage: scripts/run-tests.sh   (no options; HANDFORGE_JOBS sets the build and ctest parallelism)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,4 +33,3 @@ phase "build release" scripts/build.sh release
 phase "ctest release" ctest --test-dir build/release --output-on-failure -j"$jobs"
 phase "build fuzz (ASan + UBSan)" scripts/build.sh fuzz
 phase "ctest fuzz (ASan + UBSan)" ctest --test-dir build/fuzz --output-on-failure -j"$jobs" -LE release_only
-phase "fuzz" scripts/fuzz.sh --no-build --seconds "${HANDFORGE_FUZZ_SECONDS:-10}"
