@@ -60,6 +60,7 @@ find_package(OpenImageIO REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # NYU joint_data.mat (generator/formats)
+find_package(ZLIB REQUIRED)  # compressed arrays in a MAT-file (generator/formats/mat_file_structure.h)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # the generator's PNGs (render/image/png_encoder.h)
 
 # One library target per module folder; sources are every .cpp below it (docs/design.md).
@@ -89,7 +90,7 @@ target_include_directories(handforge_render PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 # Dependencies point one way: core <- render <- generator <- {annotator, estimator} <- apps
 # (docs/design.md; tests/core/layering_test.cpp checks every include).
-handforge_module(generator PUBLIC handforge::render PRIVATE OpenImageIO::OpenImageIO PkgConfig::MATIO)
+handforge_module(generator PUBLIC handforge::render PRIVATE OpenImageIO::OpenImageIO PkgConfig::MATIO ZLIB::ZLIB)
 handforge_module(estimator PUBLIC handforge::generator PRIVATE OpenImageIO::OpenImageIO)
 handforge_module(annotator PUBLIC handforge::generator PRIVATE OpenImageIO::OpenImageIO)
 # The annotator's browser UI (annotator/web): Debian's cpp-httplib (a shared library; its pkg-config

@@ -7,7 +7,7 @@ packages=(
   libassimp-dev libembree-dev libopenexr-dev libopenimageio-dev libeigen3-dev libopencv-dev
   libtbb-dev libcgal-dev libgmp-dev libmpfr-dev openimageio-tools
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcpp-httplib-dev
-  libmatio-dev
+  libmatio-dev zlib1g-dev
   libdeflate-dev
   # `handforge run --source openni2|oni:FILE` (optional in CMake; installed so that path is built and
   # tested: the package's test device "Dummy" stands in for a sensor)

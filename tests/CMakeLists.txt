@@ -32,6 +32,9 @@ endforeach()
 find_package(OpenCV REQUIRED COMPONENTS imgcodecs)
 target_link_libraries(test_render PRIVATE opencv_imgcodecs)
 
+# The MAT-file check's compressed fixtures (tests/generator/mat_file_structure_test.cpp).
+target_link_libraries(test_generator PRIVATE ZLIB::ZLIB)
+
 # The annotator's web server (docs/annotator.md): the load generator runs as a second process against a
 # server the test starts (tests/annotator/web_server_test.cpp), and the browser test drives
 # Debian's Chromium with Playwright (tests/web/run.sh installs playwright-core with npm ci).
