@@ -92,7 +92,15 @@ void require_png(const OIIO::ImageSpec& spec, const std::string& path, OIIO::Typ
 
 void read_pixels(OIIO::ImageInput& in, const std::string& path, int chbegin, int chend,
                  OIIO::TypeDesc type, void* data) {
-  if (!in.read_image(0, 0, chbegin, chend, type, data))
+  // All of a scanline image's channels in its one format: straight into `data`. read_image()
+  // reads through two buffers of 64 MB a call (OpenImageIO 2.4; strace: two mmaps an image),
+  // which only the pages touched make cheap, and which ASan's shadow poisoning makes ~40 ms.
+  const OIIO::ImageSpec& spec = in.spec();
+  const bool native = type == spec.format && spec.channelformats.empty() && chbegin == 0 && chend == spec.nchannels &&
+                      spec.tile_width == 0;
+  const bool ok = native ? in.read_native_scanlines(0, 0, spec.y, spec.y + spec.height, spec.z, data)
+                         : in.read_image(0, 0, chbegin, chend, type, data);
+  if (!ok)
     throw Error(path + ": truncated or corrupt image data (" + one_line(in.geterror()) + ")");
 }
 
