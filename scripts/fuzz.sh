@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses (fuzz/*_fuzz.cpp; clang, ASan + UBSan: scripts/build.sh fuzz) and
 # runs each for a bounded time (docs/reliability.md, "Fuzzing and sanitizers").
-#   scripts/fuzz.sh [--seconds S] [--no-build] [--keep-going] [NAME...]   every harness by default, S = 60
+#   scripts/fuzz.sh [--seconds S] [--seed N] [--no-build] [--keep-going] [NAME...]
+# every harness by default, S = 60; --seed fixes libFuzzer's random seed (default: a new one each
+# run), so that from the same corpus and binary a run mutates the same inputs (the test command's).
 # Each harness starts from its committed seeds (fuzz/corpus/NAME/); inputs it finds that reach new
 # code go to build/fuzz/corpus/NAME/ (kept between runs, never committed). A crash, leak, timeout
 # (20 s on one input) or out-of-memory (2 GB) stops the harness and leaves the input in
@@ -13,13 +15,16 @@ cd "$(dirname "$0")/.."
 seconds=60
 build=1
 keep_going=()
+seed=()
 names=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) seconds=${2:?--seconds needs a number}; shift 2 ;;
+    --seed) [[ "${2:-}" =~ ^[1-9][0-9]*$ ]] || { echo "fuzz.sh: --seed '${2:-}': expected a whole number > 0 (0 is libFuzzer's random seed)" >&2; exit 2; }
+            seed=(-seed="$2"); shift 2 ;;
     --no-build) build=0; shift ;;
     --keep-going) keep_going=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1); shift ;;
-    -*) echo "fuzz.sh: unknown option '$1', expected --seconds S, --no-build, --keep-going or harness names" >&2; exit 2 ;;
+    -*) echo "fuzz.sh: unknown option '$1', expected --seconds S, --seed N, --no-build, --keep-going or harness names" >&2; exit 2 ;;
     *) names+=("$1"); shift ;;
   esac
 done
@@ -42,7 +47,7 @@ for n in "${names[@]}"; do
   log=build/fuzz/logs/$n.log
   rc=0
   build/fuzz/fuzz/fuzz_$n -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 -print_final_stats=1 \
-    "${keep_going[@]}" -artifact_prefix="build/fuzz/findings/$n/" "build/fuzz/corpus/$n" "fuzz/corpus/$n" > "$log" 2>&1 || rc=$?
+    "${keep_going[@]}" "${seed[@]}" -artifact_prefix="build/fuzz/findings/$n/" "build/fuzz/corpus/$n" "fuzz/corpus/$n" > "$log" 2>&1 || rc=$?
   # Executions: the final stats, or in fork mode the last status line ("#123456: cov: ...").
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   [ -n "$execs" ] || execs=$(sed -n 's/^#\([0-9]*\)[: \t].*/\1/p' "$log" | tail -1)

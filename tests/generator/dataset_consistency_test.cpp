@@ -18,10 +18,6 @@ namespace handforge::generator {
 namespace {
 
 namespace fs = std::filesystem;
-using handforge::testing::expect_error;
-using handforge::testing::run_cli;
-using handforge::testing::slurp;
-using handforge::testing::TempDir;
 using namespace handforge::generator::testing;
 
 void write_lines(const std::string& path, const std::vector<std::string>& lines) {

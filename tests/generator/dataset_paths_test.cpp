@@ -13,10 +13,6 @@ namespace handforge::generator {
 namespace {
 
 namespace fs = std::filesystem;
-using handforge::testing::expect_error;
-using handforge::testing::run_cli;
-using handforge::testing::slurp;
-using handforge::testing::TempDir;
 using namespace handforge::generator::testing;
 
 // The dataset at `dir` with the first frame's clean depth renamed to `path` in frames.jsonl.

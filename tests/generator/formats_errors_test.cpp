@@ -13,13 +13,8 @@ namespace handforge::generator {
 namespace {
 
 namespace fs = std::filesystem;
-using handforge::testing::CliResult;
-using handforge::testing::run_cli;
-using handforge::testing::slurp;
-using handforge::testing::TempDir;
 using namespace handforge::generator::testing;
 
-using handforge::testing::expect_error;
 
 void write(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;

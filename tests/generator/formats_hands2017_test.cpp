@@ -17,10 +17,6 @@ namespace handforge::generator {
 namespace {
 
 namespace fs = std::filesystem;
-using handforge::testing::expect_error;
-using handforge::testing::run_cli;
-using handforge::testing::slurp;
-using handforge::testing::TempDir;
 using namespace handforge::generator::testing;
 
 // hands21 file position -> canonical joint (the challenge's order: wrist, five MCPs, then PIP, DIP,

@@ -15,7 +15,6 @@
 namespace handforge::generator {
 namespace {
 
-using handforge::testing::TempDir;
 using namespace handforge::generator::testing;
 
 // Float32 label values: ~1e-7 relative, i.e. well below 0.01 mm at hand distances.

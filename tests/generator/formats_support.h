@@ -14,6 +14,13 @@
 
 namespace handforge::generator::testing {
 
+// The CLI helpers every layout test uses (tests/support/cli.h), so `using namespace` brings them.
+using handforge::testing::CliResult;
+using handforge::testing::expect_error;
+using handforge::testing::run_cli;
+using handforge::testing::slurp;
+using handforge::testing::TempDir;
+
 // `count` frames through the camera preset `camera` (its own noise), forearms and background planes
 // on some frames, into `out`.
 inline void generate_small(const std::string& out, const std::string& camera, int64_t count = 6,

@@ -20,10 +20,6 @@ namespace handforge::generator {
 namespace {
 
 namespace fs = std::filesystem;
-using handforge::testing::expect_error;
-using handforge::testing::run_cli;
-using handforge::testing::slurp;
-using handforge::testing::TempDir;
 using namespace handforge::generator::testing;
 
 uint32_t get_u32(const std::string& b, size_t at) {
