@@ -82,14 +82,23 @@ void StrQualityOptions::validate() const {
   if (!(omega >= 0) || !std::isfinite(omega)) throw Error("omega " + std::to_string(omega) + ", expected a finite value >= 0");
 }
 
-StrTask choose_task(const StrQualityOptions& o, std::span<const double> viewpoints, std::span<const double> parts,
-                    bool tss_possible, generator::Rng& rng) {
+StrPhase node_phase(const StrQualityOptions& o, StrPhase parent, std::span<const double> viewpoints,
+                    std::span<const double> parts) {
+  StrPhase phase = parent;
+  if (phase == StrPhase::kViewpoint && switch_weight(class_margin(viewpoints), o.t_alpha) == 0) phase = StrPhase::kPart;
+  if (phase == StrPhase::kPart && switch_weight(class_margin(parts), o.t_beta) == 0) phase = StrPhase::kRegression;
+  return phase;
+}
+
+StrTask choose_task(const StrQualityOptions& o, StrPhase phase, bool tss_possible, generator::Rng& rng) {
   const bool tss = rng.bernoulli(o.tss_probability);
   if (tss && tss_possible) return StrTask::kTransductive;
-  const double alpha = switch_weight(class_margin(viewpoints), o.t_alpha);
-  const double beta = switch_weight(class_margin(parts), o.t_beta);
-  if (alpha > 0) return StrTask::kViewpoint;
-  return beta > 0 ? StrTask::kPart : StrTask::kRegression;
+  switch (phase) {
+    case StrPhase::kViewpoint: return StrTask::kViewpoint;
+    case StrPhase::kPart: return StrTask::kPart;
+    case StrPhase::kRegression: return StrTask::kRegression;
+  }
+  return StrTask::kRegression;
 }
 
 }  // namespace handforge::estimator

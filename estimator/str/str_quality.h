@@ -49,9 +49,17 @@ struct StrQualityOptions {
   void validate() const;         // throws Error naming the field
 };
 
-// The task of a node from its labelled viewpoint / part histograms and whether Q_tss can score
-// it (real patches to cluster, or with Q_u fixed to 1 pairs to keep). Draws from rng exactly once.
-StrTask choose_task(const StrQualityOptions& options, std::span<const double> viewpoints,
-                    std::span<const double> parts, bool tss_possible, generator::Rng& rng);
+// Algorithm 3's learning phase (a, b) of a node: a tree starts classifying viewpoints (a = 1,
+// b = 0); a node moves on once the margin of its labelled patches reaches the threshold (eq. 5.8,
+// then eq. 5.9), and its children start from the phase it reached ("update a and b with the
+// current partition", passed down to SPLIT), so a branch never returns to an earlier objective:
+// viewpoints at the top, parts in the middle, regression at the bottom (§5.4.2.6, Fig. 5.2).
+enum class StrPhase : uint8_t { kViewpoint = 0, kPart = 1, kRegression = 2 };
+StrPhase node_phase(const StrQualityOptions& options, StrPhase parent, std::span<const double> viewpoints,
+                    std::span<const double> parts);
+
+// The task of a node in `phase`, and whether Q_tss can score it (real patches to cluster, or with
+// Q_u fixed to 1 pairs to keep). Draws from rng exactly once.
+StrTask choose_task(const StrQualityOptions& options, StrPhase phase, bool tss_possible, generator::Rng& rng);
 
 }  // namespace handforge::estimator

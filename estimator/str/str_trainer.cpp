@@ -39,19 +39,22 @@ struct StrPending {
   uint64_t key;
   size_t begin, end;
   int depth;
+  StrPhase phase;  // the parent's (Algorithm 3)
 };
 
 struct StrDecision {
   bool split = false;
   StrTask task = StrTask::kViewpoint;
+  StrPhase phase = StrPhase::kViewpoint;  // the node's, its children's start
   DepthFeature feature;
   float threshold = 0;
   size_t middle = 0;
 };
 
-// The histograms of eq. 5.6 / 5.7 over the node's labelled patches, and whether Q_tss can score it.
-StrTask node_task(const StrTrainingSet& d, std::span<const uint32_t> search, const StrQualityOptions& q,
-                  generator::Rng& rng) {
+// The node's phase from the histograms of eq. 5.6 / 5.7 over its labelled patches, and its task
+// given whether Q_tss can score it.
+void node_task(const StrTrainingSet& d, std::span<const uint32_t> search, const StrQualityOptions& q, StrPhase parent,
+               generator::Rng& rng, StrDecision& out) {
   std::vector<double> views(kViewpoints, 0.0), parts(16, 0.0);
   uint64_t real = 0;
   for (uint32_t s : search) {
@@ -61,7 +64,8 @@ StrTask node_task(const StrTrainingSet& d, std::span<const uint32_t> search, con
     parts[d.set.labels[s]] += 1;
   }
   const bool tss_possible = q.unsupervised ? real >= 2 : !whole_pairs(d, search).empty();
-  return choose_task(q, views, parts, tss_possible, rng);
+  out.phase = node_phase(q, parent, views, parts);
+  out.task = choose_task(q, out.phase, tss_possible, rng);
 }
 
 StrDecision str_decide(const StrTrainingSet& d, std::vector<uint32_t>& index, const StrPending& p,
@@ -78,7 +82,7 @@ StrDecision str_decide(const StrTrainingSet& d, std::vector<uint32_t>& index, co
     std::sort(subset.begin(), subset.end());
     search = subset;
   }
-  out.task = node_task(d, search, o.quality, rng);
+  node_task(d, search, o.quality, p.phase, rng, out);
   SplitSearchOptions so = t.search;
   so.min_child_samples = std::max<int>(1, static_cast<int>(static_cast<double>(t.min_samples_leaf) * search.size() / n));
   const SplitCandidate best = str_best_split(d, out.task, o.quality, search, so, rng);
@@ -132,7 +136,7 @@ Tree train_str_tree(const StrTrainingSet& d, std::vector<uint32_t> index, const 
                     StrTreeTaskCounts& tasks, const std::function<void()>& on_level) {
   Tree tree;
   tree.nodes.emplace_back();
-  std::vector<StrPending> frontier{{0, 1, 0, index.size(), 0}}, leaves;
+  std::vector<StrPending> frontier{{0, 1, 0, index.size(), 0, StrPhase::kViewpoint}}, leaves;
   while (!frontier.empty()) {
     std::vector<StrDecision> decisions(frontier.size());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, frontier.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
@@ -153,8 +157,8 @@ Tree train_str_tree(const StrTrainingSet& d, std::vector<uint32_t> index, const 
       n.threshold = c.threshold;
       n.left = static_cast<uint32_t>(tree.nodes.size());
       n.right = n.left + 1;
-      next.push_back({n.left, child_key(p.key, 0), p.begin, c.middle, p.depth + 1});
-      next.push_back({n.left + 1, child_key(p.key, 1), c.middle, p.end, p.depth + 1});
+      next.push_back({n.left, child_key(p.key, 0), p.begin, c.middle, p.depth + 1, c.phase});
+      next.push_back({n.left + 1, child_key(p.key, 1), c.middle, p.end, p.depth + 1, c.phase});
       tree.nodes.emplace_back();
       tree.nodes.emplace_back();
     }

@@ -4,9 +4,10 @@
 // split search, stable partitioning; tree_trainer.h), with STR's own split search: eq. 5.5's
 // transductive term counts the real-synthetic pairs a threshold cuts, which is not a sum of
 // per-sample rows, so the generic binned search cannot score it. Per node:
-//   1. the task: Q_tss with probability tss_probability (eq. 5.3), else Q_apj's a and b from the
-//      viewpoint and part margins of the node's labelled patches (eq. 5.6-5.9), so a tree
-//      classifies viewpoints at its top, parts in its middle and regresses offsets at its bottom;
+//   1. the task: Q_tss with probability tss_probability (eq. 5.3), else Q_apj's a and b of the
+//      node's phase: its parent's, moved on by the viewpoint and part margins of the node's
+//      labelled patches (eq. 5.6-5.9, Algorithm 3; str_quality.h node_phase), so a tree classifies
+//      viewpoints at its top, parts in its middle and regresses offsets at its bottom;
 //   2. random features and thresholds (eq. 3.12, Algorithm 1), each scored by that task's term
 //      (str_quality.h); Q_t's pair cuts come from a difference array over the threshold bins;
 //   3. the best one splits the node, or the node becomes a leaf.

@@ -54,14 +54,29 @@ TEST(StrQuality, MarginsAndSwitching) {
   EXPECT_EQ(switch_weight(0.7, 0.5), 0.0);
 
   StrQualityOptions o;
-  o.tss_probability = 0;  // Q_apj only: a, b from the margins
+  const StrPhase top = StrPhase::kViewpoint;
+  EXPECT_EQ(node_phase(o, top, even, even), StrPhase::kViewpoint);
+  EXPECT_EQ(node_phase(o, top, pure, even), StrPhase::kPart);
+  EXPECT_EQ(node_phase(o, top, pure, pure), StrPhase::kRegression);
+  EXPECT_EQ(node_phase(o, top, even, pure), StrPhase::kViewpoint);  // parts wait for the viewpoints
+  o.tss_probability = 0;  // Q_apj only: the task is the phase's term
   generator::Rng rng(1);
-  EXPECT_EQ(choose_task(o, even, even, true, rng), StrTask::kViewpoint);
-  EXPECT_EQ(choose_task(o, pure, even, true, rng), StrTask::kPart);
-  EXPECT_EQ(choose_task(o, pure, pure, true, rng), StrTask::kRegression);
+  EXPECT_EQ(choose_task(o, StrPhase::kViewpoint, true, rng), StrTask::kViewpoint);
+  EXPECT_EQ(choose_task(o, StrPhase::kPart, true, rng), StrTask::kPart);
+  EXPECT_EQ(choose_task(o, StrPhase::kRegression, true, rng), StrTask::kRegression);
   o.tss_probability = 1;
-  EXPECT_EQ(choose_task(o, even, even, true, rng), StrTask::kTransductive);
-  EXPECT_EQ(choose_task(o, pure, even, false, rng), StrTask::kPart);  // Q_tss impossible: Q_apj
+  EXPECT_EQ(choose_task(o, StrPhase::kViewpoint, true, rng), StrTask::kTransductive);
+  EXPECT_EQ(choose_task(o, StrPhase::kPart, false, rng), StrTask::kPart);  // Q_tss impossible: Q_apj
+}
+
+// Algorithm 3 passes a and b down: a child whose labelled patches mix viewpoints again (a part
+// split regroups them) keeps classifying parts, and a regressing branch keeps regressing.
+TEST(StrQuality, ABranchNeverReturnsToAnEarlierPhase) {
+  const std::vector<double> pure{5, 0}, even{1, 1};
+  const StrQualityOptions o;
+  EXPECT_EQ(node_phase(o, StrPhase::kPart, even, even), StrPhase::kPart);
+  EXPECT_EQ(node_phase(o, StrPhase::kPart, even, pure), StrPhase::kRegression);
+  EXPECT_EQ(node_phase(o, StrPhase::kRegression, even, even), StrPhase::kRegression);
 }
 
 // A node of 11 patches: real r0 paired with its synthetic twin y0 (both part A), synthetic a1, a2
