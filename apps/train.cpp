@@ -107,7 +107,8 @@ const Verb train_verb("train", [](CLI::App& app) {
                   "unlabelled R_u, segmented from depth (the blob of eval --segment blob)");
   cmd->add_option("--pairs", a->pairs,
                   "str: the folder handforge pair wrote from annotations of --real frames (PAIRS/real, PAIRS/synthetic, "
-                  "PAIRS/pairs.jsonl): the labelled real frames R_l and their synthetic twins, paired patch by patch (eq. 5.2)");
+                  "PAIRS/pairs.jsonl): the labelled real frames R_l and their synthetic twins, paired patch by patch (eq. 5.2); "
+                  "without it no real frame is labelled (every --real frame is R_u)");
   cmd->add_option("--posedb", a->posedb,
                   "str: pose database (handforge posedb build) whose per-viewpoint GMMs refine the joints and reject "
                   "impossible ones (eq. 5.10-5.15); without it the densest vote mode is the estimate");

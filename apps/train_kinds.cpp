@@ -91,8 +91,8 @@ void print_forest(const std::string& what, const ForestSummary& s, double read_s
 
 // STR (thesis Ch. 5): synthetic frames (--data / --synthetic), real frames and their pairs.
 TrainedModel train_str_kind(const TrainArgs& a, const TrainingFrameOptions& fo) {
-  if (a.real.empty() || a.pairs.empty())
-    throw Error("--kind str needs --real DIR (the real frames) and --pairs PAIRS (the folder handforge pair wrote)");
+  if (a.real.empty())
+    throw Error("--kind str needs --real DIR (the real frames; --pairs PAIRS, the folder handforge pair wrote, labels some of them)");
   StrOptions o;
   apply(a, o.forest.forest);
   if (a.pixels) o.data.pixels_per_frame = *a.pixels;

@@ -32,4 +32,13 @@ class Estimator {
   virtual JointEstimate estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const = 0;
 };
 
+// Estimators with a per-pixel hand-part classification step (the patch and STR forests): the
+// evaluation scores it with eq. 4.1 over the 16 parts (thesis Fig. 5.5).
+class PartClassifier {
+ public:
+  virtual ~PartClassifier() = default;
+  // Part labels 1..16 at every pixel with depth > 0 of the segmented hand, 0 elsewhere. H x W.
+  virtual cv::Mat1b classify(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const = 0;
+};
+
 }  // namespace handforge::estimator

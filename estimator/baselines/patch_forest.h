@@ -70,7 +70,7 @@ struct PatchSummary {
   double read_seconds = 0;
 };
 
-class PatchForest final : public Estimator {
+class PatchForest final : public Estimator, public PartClassifier {
  public:
   PatchForest(Forest forest, JointOffsets mean_offsets, OffsetModesOptions leaf, VoteAggregation votes,
               int test_stride, std::string training_json);
@@ -79,7 +79,7 @@ class PatchForest final : public Estimator {
   JointEstimate estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const override;
   // Per-pixel hand-part labels 1..16 (argmax of the tree-averaged histograms, eq. 3.2) at every
   // pixel with depth > 0 (all pixels, no stride); 0 elsewhere. H x W.
-  cv::Mat1b classify(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const;
+  cv::Mat1b classify(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const override;
 
   const Forest& forest() const { return forest_; }
   const std::string& training_json() const { return training_json_; }

@@ -11,7 +11,6 @@
 
 #include "core/error.h"
 #include "core/progress.h"
-#include "estimator/baselines/patch_forest.h"
 #include "estimator/eval/dataset_depth.h"
 #include "estimator/eval/public_format.h"
 #include "estimator/eval/public_prediction_writer.h"
@@ -33,7 +32,7 @@ struct FrameResult {
   std::optional<FrameError> error;   // absent: no estimate (failure) or unlabelled
   cv::Mat1f segmented;               // kept only until the chunk is accumulated
   cv::Mat1b hand_truth, hand_predicted, has_depth;  // segmentation accuracy inputs (blob / custom)
-  cv::Mat1b part_truth, part_predicted, part_mask;  // part classification accuracy inputs (patch)
+  cv::Mat1b part_truth, part_predicted, part_mask;  // part classification accuracy inputs (PartClassifier)
 };
 
 // Human names of the part classes 0..16 (0 never occurs: only hand pixels are scored).
@@ -81,9 +80,9 @@ struct EvalContext {
   const render::JointSet& set;
   render::CameraIntrinsics camera;
   bool score_segmentation;
-  // The one estimator interface returns joints only; the patch forest's part labels are read
-  // through its own classify() (costs a second pass over the pixels).
-  const PatchForest* patch;
+  // The one estimator interface returns joints only; the part labels of the forests that classify
+  // parts (patch, STR) are read through their classify() (costs a second pass over the pixels).
+  const PartClassifier* parts;
 };
 
 cv::Mat1b hand_mask(const cv::Mat1b& labels) {
@@ -101,7 +100,7 @@ FrameResult evaluate_frame(const EvalContext& c, const generator::DatasetFrame& 
   const std::string file = c.reader.path(depth_file(rec, c.depth, where));
   const cv::Mat1f depth_m = render::read_depth_png(file, render::image_size(c.camera));
   cv::Mat1b labels;
-  if (rec.files.label && (c.o.segmentation.needs_labels() || c.score_segmentation || c.patch))
+  if (rec.files.label && (c.o.segmentation.needs_labels() || c.score_segmentation || c.parts))
     labels = render::read_label_png(c.reader.path(*rec.files.label), render::image_size(c.camera));
   if (c.o.segmentation.needs_labels() && labels.empty())
     throw Error(where + ": frame " + rec.id + " has no label map, expected one for --segment labels");
@@ -113,8 +112,8 @@ FrameResult evaluate_frame(const EvalContext& c, const generator::DatasetFrame& 
     out.hand_predicted = cv::Mat1b(out.segmented > 0.0f) / 255;
     out.hand_truth = hand_mask(labels);
   }
-  if (c.patch && !labels.empty()) {
-    out.part_predicted = c.patch->classify(out.segmented, c.camera);
+  if (c.parts && !labels.empty()) {
+    out.part_predicted = c.parts->classify(out.segmented, c.camera);
     out.part_truth = labels;
     out.part_mask = hand_mask(labels).mul(cv::Mat1b(out.segmented > 0.0f) / 255);
   }
@@ -172,7 +171,7 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
                       render::joint_set(o.joint_set),
                       info.camera,
                       o.segmentation.kind == SegmentationKind::kBlob || o.segmentation.kind == SegmentationKind::kCustom,
-                      dynamic_cast<const PatchForest*>(&estimator)};
+                      dynamic_cast<const PartClassifier*>(&estimator)};
 
   DatasetEvaluation ev(PoseErrorAccumulator(joint_names(c.set), o.max_threshold_mm));
   ev.dir = dir;
@@ -182,7 +181,7 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
   ev.segmentation = o.segmentation.describe();
   ev.camera = c.camera;
   if (c.score_segmentation) ev.segmentation_accuracy.emplace(2);
-  if (c.patch) ev.part_accuracy.emplace(17);
+  if (c.parts) ev.part_accuracy.emplace(17);
   PublicExports exports;
   if (!o.export_predictions.empty())
     exports.predictions = std::make_unique<PublicPredictionWriter>(o.export_predictions, public_format(o.export_format));

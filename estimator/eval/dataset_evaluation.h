@@ -3,7 +3,8 @@
 // metrics against its ground truth: pose errors per joint and per frame (eq. 4.2-4.5, in any joint
 // set of render/hand/joint_sets.h) and, when the frames are segmented from depth rather than by
 // their labels, the per-pixel hand / non-hand accuracy of that segmentation (eq. 4.1), and for the
-// patch forest the per-pixel accuracy of its hand-part classification (eq. 4.1 over 16 parts).
+// patch and STR forests (PartClassifier) the per-pixel accuracy of their hand-part classification
+// (eq. 4.1 over 16 parts).
 // Frames are read in order in chunks, estimated in parallel (TBB), and accumulated in frame
 // order, so every number and every exported byte is the same at any thread count; memory is one
 // chunk of frames, independent of the dataset size.
@@ -51,7 +52,8 @@ struct DatasetEvaluation {
   // depth (blob, custom), where the labels are the truth.
   std::optional<PixelAccuracy> segmentation_accuracy;
   // eq. 4.1 over the 16 hand parts (labels 1..16) for estimators with a per-pixel part
-  // classification step (the patch forest), on the ground-truth hand pixels the estimator saw.
+  // classification step (PartClassifier: the patch and STR forests), on the ground-truth hand
+  // pixels the estimator saw.
   std::optional<PixelAccuracy> part_accuracy;
   uint64_t unlabelled = 0;   // frames without joints, skipped
   std::vector<ExampleFrame> examples;

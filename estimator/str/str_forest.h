@@ -50,7 +50,7 @@ struct StrVotes {
   int viewpoint() const;           // the most voted viewpoint
 };
 
-class StrForest final : public Estimator {
+class StrForest final : public Estimator, public PartClassifier {
  public:
   StrForest(Forest forest, JointOffsets mean_offsets, OffsetModesOptions leaf, VoteAggregation votes, int test_stride,
             std::optional<KinematicModel> refinement, std::string training_json);
@@ -59,7 +59,7 @@ class StrForest final : public Estimator {
   JointEstimate estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const override;
   StrVotes votes(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const;
   // Per-pixel part labels 1..16 at every pixel with depth (argmax of the tree-averaged part histograms).
-  cv::Mat1b classify(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const;
+  cv::Mat1b classify(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const override;
 
   const Forest& forest() const { return forest_; }
   bool refines() const { return refinement_.has_value(); }

@@ -265,15 +265,18 @@ StrData read_str_data(const std::string& synthetic_dir, const std::string& real_
   o.validate();
   const auto start = std::chrono::steady_clock::now();
   StrData out;
-  out.camera = common_camera({synthetic_dir, real_dir, pairs_dir + "/real", pairs_dir + "/synthetic"});
+  const bool pairs = !pairs_dir.empty();
+  out.camera = pairs ? common_camera({synthetic_dir, real_dir, pairs_dir + "/real", pairs_dir + "/synthetic"})
+                     : common_camera({synthetic_dir, real_dir});
   const auto real = all_records(real_dir);
   if (real.empty()) throw Error(real_dir + "/frames.jsonl: no frames; STR needs real frames (labelled through --pairs, the rest unlabelled)");
-  const auto paired = read_pair_frames(pairs_dir, real, real_dir, all_records(pairs_dir + "/real").size(),
-                                       all_records(pairs_dir + "/synthetic").size());
+  const auto paired = pairs ? read_pair_frames(pairs_dir, real, real_dir, all_records(pairs_dir + "/real").size(),
+                                               all_records(pairs_dir + "/synthetic").size())
+                            : std::vector<std::string>();
   StrSetBuilder b(out.camera);
   StrDataSummary& s = out.summary;
   s.synthetic_patches = add_synthetic(b, synthetic_dir, o, s);
-  add_pairs(b, pairs_dir, paired.size(), o, s);
+  if (pairs) add_pairs(b, pairs_dir, paired.size(), o, s);
   add_unlabelled(b, real_dir, real, paired, out.camera, o, s);
   out.data = b.take();
   out.data.validate();

@@ -7,7 +7,9 @@
 //              PAIRS/synthetic/ frame i its re-render at the fitted pose, and PAIRS/pairs.jsonl
 //              names the real frame of pair i (docs/annotator.md, "Real-synthetic pairs").
 // The real frames that no pair names are R_u, segmented from depth alone (the blob of
-// estimator/eval/hand_segmenter.h, as `eval --segment blob` does at test time).
+// estimator/eval/hand_segmenter.h, as `eval --segment blob` does at test time). Without a pairs
+// folder ("") no real frame is labelled: R_l and Psi are empty and every real frame is R_u (the
+// 0 % point of the labelled-fraction experiment).
 //
 // Patches (§5.4.2.1, Girshick et al. 2011): per frame a reservoir sample of its hand pixels, seeded
 // by (seed, frame, domain). A pair's patches are drawn from the pixels that are hand in both halves
@@ -16,6 +18,7 @@
 //
 // Bad input is refused with one line before anything is sampled: all four datasets must share one
 // camera, the real set must hold frames, every pair must name a real frame and exist in both halves.
+// `handforge pair` writes no empty folder, so 0 labelled frames is "no pairs folder", not an empty one.
 #include <cstdint>
 #include <string>
 

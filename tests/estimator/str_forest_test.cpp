@@ -9,9 +9,13 @@
 #include <fstream>
 
 #include "estimator/baselines/mean_pose.h"
+#include "estimator/eval/dataset_evaluation.h"
 #include "estimator/registry/load_estimator.h"
 #include "estimator/str/str_forest.h"
 #include "estimator/training/heldout_error.h"
+#include "estimator/training/label_segmentation.h"
+#include "generator/dataset/dataset_reader.h"
+#include "render/image/image_io.h"
 #include "tests/estimator/str_fixture.h"
 #include "tests/support/cli.h"
 
@@ -60,6 +64,25 @@ TEST(StrForest, SummaryNamesTheDomainsAndTasks) {
   EXPECT_NE(r.out.find("transductive"), std::string::npos) << r.out;
 }
 
+// The 0 % point of the labelled-fraction experiment: no --pairs, every real frame unlabelled.
+// Without pairs Q_t is 1 everywhere, so with Q_u fixed to 1 no node can take Q_tss.
+TEST(StrForest, TrainsWithoutPairs) {
+  TempDir tmp;
+  const auto f = testing::str_fixture();
+  auto args = testing::str_train_args(f, tmp / "u.model");
+  args.replace(args.find(" --pairs " + f.pairs), 9 + f.pairs.size(), "");
+  args.replace(args.find(" --quiet"), 8, "");
+  const auto r = run_cli(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find(" 0 real-synthetic pairs"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find(" 0 transductive"), std::string::npos) << r.out;  // Q_u clusters R_u
+  const auto q = run_cli(args.replace(args.find("u.model"), 7, "q.model") + " --no-unsupervised");
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  EXPECT_NE(q.out.find(" 0 transductive"), std::string::npos) << q.out;
+  EXPECT_NE(run_cli("eval --model " + (tmp / "u.model") + " --data " + f.corpus + " --json").out.find("mean_error_mm"),
+            std::string::npos);
+}
+
 TEST(StrForest, EvalAndBenchWorkOnItUnchanged) {
   const std::string data = testing::tiny_corpus();
   const auto e = run_cli("eval --model " + str_model_file() + " --data " + data + " --json");
@@ -67,6 +90,35 @@ TEST(StrForest, EvalAndBenchWorkOnItUnchanged) {
   EXPECT_NE(e.out.find("mean_error_mm"), std::string::npos) << e.out;
   const auto b = run_cli("bench estimate --model " + str_model_file() + " --data " + data + " --frames 10 --seconds 0.1");
   ASSERT_EQ(b.exit_code, 0) << b.err;
+}
+
+// Fig. 5.5 compares part classification across training regimes: eval scores STR's classify() as
+// it scores the patch forest's, pixel for pixel.
+TEST(StrForest, EvalScoresItsPartClassification) {
+  const auto model = load_estimator(str_model_file());
+  const auto& str = dynamic_cast<const StrForest&>(*model);
+  const DatasetEvaluation ev = evaluate_dataset(str, testing::tiny_corpus(), DatasetEvalOptions{});
+  ASSERT_TRUE(ev.part_accuracy);
+  generator::DatasetReader reader(testing::tiny_corpus());
+  std::vector<double> right(17, 0), total(17, 0);
+  generator::DatasetFrame f;
+  while (reader.next(f)) {
+    const cv::Mat1b labels = render::read_label_png(reader.path(*f.files.label));
+    const cv::Mat1f hand = segment_by_labels(render::read_depth_png(reader.path(*f.files.depth_noisy)), labels);
+    const cv::Mat1b parts = str.classify(hand, reader.info().camera);
+    for (int v = 0; v < labels.rows; ++v)
+      for (int u = 0; u < labels.cols; ++u)
+        if (hand(v, u) > 0) {
+          total[labels(v, u)] += 1;
+          right[labels(v, u)] += parts(v, u) == labels(v, u);
+        }
+  }
+  for (int p = 1; p <= 16; ++p)
+    if (total[p] > 0) EXPECT_NEAR(ev.part_accuracy->class_accuracy(p), right[p] / total[p], 1e-12) << "part " << p;
+  EXPECT_GT(ev.part_accuracy->overall_accuracy(), 2.0 / 16);  // well above chance: the leaves' part histograms are read
+  const auto e = run_cli("eval --model " + str_model_file() + " --data " + testing::tiny_corpus() + " --json");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_NE(e.out.find("\"part_accuracy\""), std::string::npos) << e.out;
 }
 
 TEST(StrForest, CorruptAndTruncatedModelsAreRefusedWithOneLine) {
