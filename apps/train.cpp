@@ -37,7 +37,8 @@ const std::vector<OptionKinds>& option_kinds() {
         "--no-error-regressor", "--all-frames-every-stage", "--refine-parts"},
        {"lrf"}},
       {{"--jitters", "--hso-samples", "--hso-hypotheses"}, {"hsf"}},
-      {{"--real", "--pairs", "--posedb", "--tss-probability", "--t-alpha", "--t-beta", "--omega", "--no-unsupervised"},
+      {{"--real", "--pairs", "--posedb", "--tss-probability", "--t-alpha", "--t-beta", "--omega", "--no-unsupervised",
+        "--labelled-share-votes"},
        {"str"}},
       // hsf's 12 node forests and str's shared patches train in one run.
       {{"--shard"}, {"holistic", "patch", "lrf", "segmentation"}},
@@ -117,6 +118,9 @@ const Verb train_verb("train", [](CLI::App& app) {
   cmd->add_option("--t-beta", a->t_beta, "str: part margin below which a node classifies parts (eq. 5.9; default 0.5)");
   cmd->add_option("--omega", a->omega, "str: exponent w of the transductive term in Q_tss = Q_t^w Q_u (eq. 5.3; default 1)");
   cmd->add_flag("--no-unsupervised", a->no_unsupervised, "str: Q_u fixed to 1 (transductive term only; the ablation of Fig. 5.5)");
+  cmd->add_flag("--labelled-share-votes", a->labelled_share_votes,
+                "str: weight each leaf's votes by the share of labelled patches in the leaf, so leaves of mostly unlabelled "
+                "real patches vote weakly (not in the thesis, whose leaves vote by their labelled patches alone; default off)");
   cmd->add_option("--depth", a->depth, "Train on clean depth (files.depth) or noisy depth (files.depth_noisy)")
       ->check(CLI::IsMember({"clean", "noisy"}))
       ->capture_default_str();

@@ -106,6 +106,7 @@ TrainedModel train_str_kind(const TrainArgs& a, const TrainingFrameOptions& fo) 
   if (a.t_beta) o.forest.quality.t_beta = *a.t_beta;
   if (a.omega) o.forest.quality.omega = *a.omega;
   o.forest.quality.unsupervised = !a.no_unsupervised;
+  o.forest.labelled_share_votes = a.labelled_share_votes;
   o.data.synthetic_depth = fo.depth;
   o.data.synthetic_frames = fo.max_frames;
   o.data.progress = fo.progress;

@@ -36,7 +36,7 @@ struct TrainArgs {
   std::string shard;  // "K/N": grow only that shard of the trees (core/shard.h)
   std::string real, pairs, posedb;  // str
   std::optional<double> tss_probability, t_alpha, t_beta, omega;
-  bool no_unsupervised = false;
+  bool no_unsupervised = false, labelled_share_votes = false;
   double augment_deg = 0;
   int augment_copies = 0;
   std::string max_memory;  // empty: the machine's available memory

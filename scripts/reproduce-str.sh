@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# First measurement of the STR forest (thesis Ch. 5) on a domain-shifted stand-in, written up in
+# The STR forest (thesis Ch. 5) on a domain-shifted stand-in, written up in
 # docs/reproduction/str.md. Expects a release build (scripts/build.sh release). Everything goes to
 # $OUT (default out/str). What the stand-in is, and what it is not yet:
 #   S (synthetic)  generated ICVL-camera frames of the default mesh, clean depth, no forearm or
@@ -66,19 +66,22 @@ if [ ! -f "$OUT/pairs-clicks/pairs.jsonl" ]; then
     --threads "$THREADS" --quiet
   $H pair --data "$OUT/real" --annotations "$OUT/ann-clicks.jsonl" --out "$OUT/pairs-clicks" --include-flagged --quiet
 fi
-if [ ! -f "$OUT/pairs-ik/pairs.jsonl" ]; then
-  python3 - "$OUT" "$EVERY" <<'PY'
+ik_pairs() {  # ik_pairs EVERY NAME: every EVERY-th real frame fitted by IK to its true joints, paired
+  local every=$1 name=$2
+  [ -f "$OUT/$name/pairs.jsonl" ] && return
+  python3 - "$OUT" "$every" "$name" <<'PY'
 import json, sys
-out, every = sys.argv[1], int(sys.argv[2])
-with open(f"{out}/joints.jsonl", "w") as o:
+out, every, name = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+with open(f"{out}/{name}.joints.jsonl", "w") as o:
     for i, line in enumerate(open(f"{out}/real/frames.jsonl")):
         if i % every == 0:
             r = json.loads(line)
             o.write(json.dumps({"frame": r["id"], "joints_m": r["joints"]["xyz_m"]}) + "\n")
 PY
-  $H annotate fit --data "$OUT/real" --from-joints "$OUT/joints.jsonl" --out "$OUT/ann-ik.jsonl" --threads "$THREADS" --quiet
-  $H pair --data "$OUT/real" --annotations "$OUT/ann-ik.jsonl" --out "$OUT/pairs-ik" --include-flagged --quiet
-fi
+  $H annotate fit --data "$OUT/real" --from-joints "$OUT/$name.joints.jsonl" --out "$OUT/ann-$name.jsonl" --threads "$THREADS" --quiet
+  $H pair --data "$OUT/real" --annotations "$OUT/ann-$name.jsonl" --out "$OUT/$name" --include-flagged --quiet
+}
+[ -f "$OUT/pairs-ik/pairs.jsonl" ] || ik_pairs "$EVERY" pairs-ik
 
 model() {  # model NAME TRAIN-OPTIONS...: trained (output, wall time and peak memory in NAME.train.txt), evaluated, timed
   local name=$1
@@ -90,16 +93,39 @@ model() {  # model NAME TRAIN-OPTIONS...: trained (output, wall time and peak me
   [ -f "$OUT/$name.bench.txt" ] || $H bench estimate --model "$OUT/$name.model" --data "$OUT/real-test" --segment blob \
     --frames 200 --seconds 5 --threads 1 > "$OUT/$name.bench.txt"
 }
+parts() {  # parts NAME: Fig. 5.5's per-part accuracy, on the test frames as rendered (their label maps), blob-segmented
+  [ -f "$OUT/$1.parts.json" ] || $H eval --model "$OUT/$1.model" --data "$OUT/real-test-rendered" --segment blob --json --quiet \
+    > "$OUT/$1.parts.json"
+}
 # The same forest (3 trees, depth 20, 100 x 10 candidates, 100 pixels per frame), most telling first.
-STR=(--kind str --synthetic "$OUT/synthetic" --real "$OUT/real")
+# STR's leaves weight their votes by their labelled share (--labelled-share-votes, docs/reproduction/str.md):
+# with the thesis' votes alone a leaf of mostly unlabelled real patches votes as surely as a labelled one.
+STR=(--kind str --synthetic "$OUT/synthetic" --real "$OUT/real" --labelled-share-votes)
 model patch-synthetic --kind patch --data "$OUT/synthetic"
 model str-ik-refined "${STR[@]}" --pairs "$OUT/pairs-ik" --posedb "$OUT/posedb.hfdb"
 model str-ik "${STR[@]}" --pairs "$OUT/pairs-ik"
 model str-clicks-refined "${STR[@]}" --pairs "$OUT/pairs-clicks" --posedb "$OUT/posedb.hfdb"
 model str-ik-transductive-only "${STR[@]}" --pairs "$OUT/pairs-ik" --no-unsupervised
 
+# How much each real-data ingredient buys: 0, 5, 20 (above) and 50 % of the real frames labelled.
+model str-none-refined "${STR[@]}" --posedb "$OUT/posedb.hfdb"
+ik_pairs 20 pairs-ik-5pc
+model str-ik-5pc-refined "${STR[@]}" --pairs "$OUT/pairs-ik-5pc" --posedb "$OUT/posedb.hfdb"
+ik_pairs 2 pairs-ik-50pc
+model str-ik-50pc-refined "${STR[@]}" --pairs "$OUT/pairs-ik-50pc" --posedb "$OUT/posedb.hfdb"
+
+# Fig. 5.5: part classification of the baseline on real only (the labelled real frames, PAIRS/real),
+# synthetic only, real + synthetic (the patch trainer reads one dataset: an STR forest that learns
+# Q_p at every node, --t-alpha 0 --t-beta 1 --tss-probability 0, from S and the pairs, with the
+# thesis' votes, is the patch forest on both), STR with Q_u = 1, and STR.
+model patch-real --kind patch --data "$OUT/pairs-ik/real"
+model patch-real-synthetic --kind str --synthetic "$OUT/synthetic" --real "$OUT/real" --pairs "$OUT/pairs-ik" \
+  --t-alpha 0 --t-beta 1 --tss-probability 0 --no-unsupervised
+for m in patch-real patch-synthetic patch-real-synthetic str-ik-transductive-only str-ik; do parts "$m"; done
+
 runs=()
-for m in patch-synthetic str-ik-refined str-ik str-clicks-refined str-ik-transductive-only; do
+for m in patch-synthetic str-ik-refined str-ik str-clicks-refined str-ik-transductive-only str-none-refined \
+  str-ik-5pc-refined str-ik-50pc-refined patch-real patch-real-synthetic; do
   [ -f "$OUT/$m.eval.json" ] && runs+=(--run "$m=$OUT/$m.eval.json")
 done
 $H compare --title "STR stand-in: real test frames, blob segmentation" --out "$OUT/compare" "${runs[@]}"

@@ -201,6 +201,7 @@ std::unique_ptr<StrForest> train_str(const std::string& synthetic_dir, const std
                                  {"t_beta", o.forest.quality.t_beta},
                                  {"omega", o.forest.quality.omega},
                                  {"unsupervised", o.forest.quality.unsupervised},
+                                 {"labelled_share_votes", o.forest.labelled_share_votes},
                                  {"posedb", o.posedb},
                                  {"seed", fo.forest.seed},
                                  {"trees", fo.forest.trees},

@@ -99,7 +99,7 @@ StrDecision str_decide(const StrTrainingSet& d, std::vector<uint32_t>& index, co
 }
 
 std::vector<float> str_leaf(const StrTrainingSet& d, std::span<const uint32_t> samples, const OffsetModesLeaf& votes,
-                            generator::Rng& rng) {
+                            bool labelled_share_votes, generator::Rng& rng) {
   std::vector<float> payload(kViewpoints, 0.0f);
   double labelled = 0;
   for (uint32_t s : samples) {
@@ -109,20 +109,23 @@ std::vector<float> str_leaf(const StrTrainingSet& d, std::span<const uint32_t> s
   if (labelled > 0)
     for (float& x : payload) x = static_cast<float>(x / labelled);
   const std::vector<float> parts = ClassHistogramLeaf().fit(d.set, samples, rng);
-  const std::vector<float> modes = votes.fit(d.set, samples, rng);
+  std::vector<float> modes = votes.fit(d.set, samples, rng);
+  if (labelled_share_votes && !samples.empty())  // layout x, y, z, weight per mode (offset_modes_leaf.h)
+    for (size_t w = 3; w < modes.size(); w += 4) modes[w] = static_cast<float>(modes[w] * labelled / samples.size());
   payload.insert(payload.end(), parts.begin(), parts.end());
   payload.insert(payload.end(), modes.begin(), modes.end());
   return payload;
 }
 
 void fit_str_leaves(const StrTrainingSet& d, const std::vector<uint32_t>& index, std::vector<StrPending>& leaves,
-                    const OffsetModesLeaf& votes, uint64_t seed, Tree& tree) {
+                    const OffsetModesLeaf& votes, bool labelled_share_votes, uint64_t seed, Tree& tree) {
   std::sort(leaves.begin(), leaves.end(), [](const StrPending& a, const StrPending& b) { return a.node < b.node; });
   std::vector<std::vector<float>> payloads(leaves.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t i = r.begin(); i != r.end(); ++i) {
       generator::Rng rng(generator::frame_seed(seed, leaves[i].key, 2));
-      payloads[i] = str_leaf(d, {index.data() + leaves[i].begin, leaves[i].end - leaves[i].begin}, votes, rng);
+      payloads[i] = str_leaf(d, {index.data() + leaves[i].begin, leaves[i].end - leaves[i].begin}, votes,
+                             labelled_share_votes, rng);
     }
   });
   for (size_t i = 0; i < leaves.size(); ++i) {
@@ -165,7 +168,7 @@ Tree train_str_tree(const StrTrainingSet& d, std::vector<uint32_t> index, const 
     frontier = std::move(next);
     on_level();
   }
-  fit_str_leaves(d, index, leaves, OffsetModesLeaf(o.leaf), seed, tree);
+  fit_str_leaves(d, index, leaves, OffsetModesLeaf(o.leaf), o.labelled_share_votes, seed, tree);
   return tree;
 }
 

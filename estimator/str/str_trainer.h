@@ -12,7 +12,8 @@
 //      (str_quality.h); Q_t's pair cuts come from a difference array over the threshold bins;
 //   3. the best one splits the node, or the node becomes a leaf.
 // Leaves (StrLeafLayout): the viewpoint histogram and the part histogram of the labelled patches
-// (eq. 3.2) and per joint the densest mean-shift mode of their offset votes (Girshick et al. 2011).
+// (eq. 3.2) and per joint the densest mean-shift mode of their offset votes (Girshick et al. 2011),
+// optionally down-weighted by the leaf's labelled share (StrForestOptions::labelled_share_votes).
 // The same seed gives the same trees at any thread count.
 #include <cstddef>
 
@@ -40,6 +41,12 @@ struct StrForestOptions {
   ForestOptions forest;         // trees, seed, threads, samples per tree, tree growth (shard: whole only)
   StrQualityOptions quality;
   OffsetModesOptions leaf;
+  // Leaf votes (a choice the thesis does not make): false, the thesis' Hough votes of L, each mode
+  // weighted by its share of the leaf's labelled patches, so a leaf of 2 labelled and 30
+  // unlabelled real patches votes as surely as one of 32 labelled; true, that weight times the
+  // labelled share of the leaf's patches, so a leaf that holds mostly R_u (real appearance the
+  // labels did not reach) votes weakly.
+  bool labelled_share_votes = false;
   void validate() const;        // throws Error naming the field
 };
 

@@ -83,6 +83,36 @@ TEST(StrForest, TrainsWithoutPairs) {
             std::string::npos);
 }
 
+// --labelled-share-votes changes the leaves' vote weights only: the same trees, every mode weight
+// scaled by its leaf's labelled share (<= 1), and below 1 where unlabelled real patches reached the leaf.
+TEST(StrForest, LabelledShareVotesOnlyScaleTheLeafVotes) {
+  TempDir tmp;
+  const auto r = run_cli(testing::str_train_args(testing::str_fixture(), tmp / "share.model") + " --labelled-share-votes");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto plain = load_estimator(str_model_file()), share = load_estimator(tmp / "share.model");
+  const Forest &a = dynamic_cast<const StrForest&>(*plain).forest(), &b = dynamic_cast<const StrForest&>(*share).forest();
+  ASSERT_EQ(a.trees.size(), b.trees.size());
+  size_t lowered = 0;
+  for (size_t t = 0; t < a.trees.size(); ++t) {
+    ASSERT_EQ(a.trees[t].nodes, b.trees[t].nodes);
+    const size_t votes = StrLeafLayout::votes_offset();
+    for (uint32_t p = 0; p < a.trees[t].payload_count(); ++p) {
+      const auto x = a.trees[t].payload(p), y = b.trees[t].payload(p);
+      ASSERT_EQ(x.size(), y.size());
+      for (size_t i = 0; i < votes; ++i) EXPECT_EQ(x[i], y[i]);  // the histograms are untouched
+      const float share_of_leaf = [&] {  // the ratio of any voting mode's weights
+        for (size_t w = votes + 3; w < x.size(); w += 4)
+          if (x[w] > 0) return y[w] / x[w];
+        return 1.0f;
+      }();
+      EXPECT_LE(share_of_leaf, 1.0f + 1e-6f);
+      lowered += share_of_leaf < 0.999f;
+      for (size_t w = votes + 3; w < x.size(); w += 4) EXPECT_NEAR(y[w], x[w] * share_of_leaf, 1e-6f);
+    }
+  }
+  EXPECT_GT(lowered, 0u);  // the fixture's unlabelled real frames reach some leaves
+}
+
 TEST(StrForest, EvalAndBenchWorkOnItUnchanged) {
   const std::string data = testing::tiny_corpus();
   const auto e = run_cli("eval --model " + str_model_file() + " --data " + data + " --json");
