@@ -37,7 +37,8 @@ const std::vector<OptionKinds>& option_kinds() {
         "--no-error-regressor", "--all-frames-every-stage", "--refine-parts"},
        {"lrf"}},
       {{"--jitters", "--hso-samples", "--hso-hypotheses"}, {"hsf"}},
-      {{"--real", "--pairs", "--posedb", "--tss-probability", "--t-alpha", "--t-beta", "--omega", "--no-unsupervised"},
+      {{"--real", "--pairs", "--posedb", "--tss-probability", "--t-alpha", "--t-beta", "--omega", "--no-unsupervised",
+        "--labelled-share-votes"},
        {"str"}},
       // hsf's 12 node forests and str's shared patches train in one run.
       {{"--shard"}, {"holistic", "patch", "lrf", "segmentation"}},
@@ -107,7 +108,8 @@ const Verb train_verb("train", [](CLI::App& app) {
                   "unlabelled R_u, segmented from depth (the blob of eval --segment blob)");
   cmd->add_option("--pairs", a->pairs,
                   "str: the folder handforge pair wrote from annotations of --real frames (PAIRS/real, PAIRS/synthetic, "
-                  "PAIRS/pairs.jsonl): the labelled real frames R_l and their synthetic twins, paired patch by patch (eq. 5.2)");
+                  "PAIRS/pairs.jsonl): the labelled real frames R_l and their synthetic twins, paired patch by patch (eq. 5.2); "
+                  "without it no real frame is labelled (every --real frame is R_u)");
   cmd->add_option("--posedb", a->posedb,
                   "str: pose database (handforge posedb build) whose per-viewpoint GMMs refine the joints and reject "
                   "impossible ones (eq. 5.10-5.15); without it the densest vote mode is the estimate");
@@ -116,6 +118,9 @@ const Verb train_verb("train", [](CLI::App& app) {
   cmd->add_option("--t-beta", a->t_beta, "str: part margin below which a node classifies parts (eq. 5.9; default 0.5)");
   cmd->add_option("--omega", a->omega, "str: exponent w of the transductive term in Q_tss = Q_t^w Q_u (eq. 5.3; default 1)");
   cmd->add_flag("--no-unsupervised", a->no_unsupervised, "str: Q_u fixed to 1 (transductive term only; the ablation of Fig. 5.5)");
+  cmd->add_flag("--labelled-share-votes", a->labelled_share_votes,
+                "str: weight each leaf's votes by the share of labelled patches in the leaf, so leaves of mostly unlabelled "
+                "real patches vote weakly (not in the thesis, whose leaves vote by their labelled patches alone; default off)");
   cmd->add_option("--depth", a->depth, "Train on clean depth (files.depth) or noisy depth (files.depth_noisy)")
       ->check(CLI::IsMember({"clean", "noisy"}))
       ->capture_default_str();

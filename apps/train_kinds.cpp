@@ -91,8 +91,8 @@ void print_forest(const std::string& what, const ForestSummary& s, double read_s
 
 // STR (thesis Ch. 5): synthetic frames (--data / --synthetic), real frames and their pairs.
 TrainedModel train_str_kind(const TrainArgs& a, const TrainingFrameOptions& fo) {
-  if (a.real.empty() || a.pairs.empty())
-    throw Error("--kind str needs --real DIR (the real frames) and --pairs PAIRS (the folder handforge pair wrote)");
+  if (a.real.empty())
+    throw Error("--kind str needs --real DIR (the real frames; --pairs PAIRS, the folder handforge pair wrote, labels some of them)");
   StrOptions o;
   apply(a, o.forest.forest);
   if (a.pixels) o.data.pixels_per_frame = *a.pixels;
@@ -106,6 +106,7 @@ TrainedModel train_str_kind(const TrainArgs& a, const TrainingFrameOptions& fo) 
   if (a.t_beta) o.forest.quality.t_beta = *a.t_beta;
   if (a.omega) o.forest.quality.omega = *a.omega;
   o.forest.quality.unsupervised = !a.no_unsupervised;
+  o.forest.labelled_share_votes = a.labelled_share_votes;
   o.data.synthetic_depth = fo.depth;
   o.data.synthetic_frames = fo.max_frames;
   o.data.progress = fo.progress;

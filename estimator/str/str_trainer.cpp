@@ -39,19 +39,22 @@ struct StrPending {
   uint64_t key;
   size_t begin, end;
   int depth;
+  StrPhase phase;  // the parent's (Algorithm 3)
 };
 
 struct StrDecision {
   bool split = false;
   StrTask task = StrTask::kViewpoint;
+  StrPhase phase = StrPhase::kViewpoint;  // the node's, its children's start
   DepthFeature feature;
   float threshold = 0;
   size_t middle = 0;
 };
 
-// The histograms of eq. 5.6 / 5.7 over the node's labelled patches, and whether Q_tss can score it.
-StrTask node_task(const StrTrainingSet& d, std::span<const uint32_t> search, const StrQualityOptions& q,
-                  generator::Rng& rng) {
+// The node's phase from the histograms of eq. 5.6 / 5.7 over its labelled patches, and its task
+// given whether Q_tss can score it.
+void node_task(const StrTrainingSet& d, std::span<const uint32_t> search, const StrQualityOptions& q, StrPhase parent,
+               generator::Rng& rng, StrDecision& out) {
   std::vector<double> views(kViewpoints, 0.0), parts(16, 0.0);
   uint64_t real = 0;
   for (uint32_t s : search) {
@@ -61,7 +64,8 @@ StrTask node_task(const StrTrainingSet& d, std::span<const uint32_t> search, con
     parts[d.set.labels[s]] += 1;
   }
   const bool tss_possible = q.unsupervised ? real >= 2 : !whole_pairs(d, search).empty();
-  return choose_task(q, views, parts, tss_possible, rng);
+  out.phase = node_phase(q, parent, views, parts);
+  out.task = choose_task(q, out.phase, tss_possible, rng);
 }
 
 StrDecision str_decide(const StrTrainingSet& d, std::vector<uint32_t>& index, const StrPending& p,
@@ -78,7 +82,7 @@ StrDecision str_decide(const StrTrainingSet& d, std::vector<uint32_t>& index, co
     std::sort(subset.begin(), subset.end());
     search = subset;
   }
-  out.task = node_task(d, search, o.quality, rng);
+  node_task(d, search, o.quality, p.phase, rng, out);
   SplitSearchOptions so = t.search;
   so.min_child_samples = std::max<int>(1, static_cast<int>(static_cast<double>(t.min_samples_leaf) * search.size() / n));
   const SplitCandidate best = str_best_split(d, out.task, o.quality, search, so, rng);
@@ -95,7 +99,7 @@ StrDecision str_decide(const StrTrainingSet& d, std::vector<uint32_t>& index, co
 }
 
 std::vector<float> str_leaf(const StrTrainingSet& d, std::span<const uint32_t> samples, const OffsetModesLeaf& votes,
-                            generator::Rng& rng) {
+                            bool labelled_share_votes, generator::Rng& rng) {
   std::vector<float> payload(kViewpoints, 0.0f);
   double labelled = 0;
   for (uint32_t s : samples) {
@@ -105,20 +109,23 @@ std::vector<float> str_leaf(const StrTrainingSet& d, std::span<const uint32_t> s
   if (labelled > 0)
     for (float& x : payload) x = static_cast<float>(x / labelled);
   const std::vector<float> parts = ClassHistogramLeaf().fit(d.set, samples, rng);
-  const std::vector<float> modes = votes.fit(d.set, samples, rng);
+  std::vector<float> modes = votes.fit(d.set, samples, rng);
+  if (labelled_share_votes && !samples.empty())  // layout x, y, z, weight per mode (offset_modes_leaf.h)
+    for (size_t w = 3; w < modes.size(); w += 4) modes[w] = static_cast<float>(modes[w] * labelled / samples.size());
   payload.insert(payload.end(), parts.begin(), parts.end());
   payload.insert(payload.end(), modes.begin(), modes.end());
   return payload;
 }
 
 void fit_str_leaves(const StrTrainingSet& d, const std::vector<uint32_t>& index, std::vector<StrPending>& leaves,
-                    const OffsetModesLeaf& votes, uint64_t seed, Tree& tree) {
+                    const OffsetModesLeaf& votes, bool labelled_share_votes, uint64_t seed, Tree& tree) {
   std::sort(leaves.begin(), leaves.end(), [](const StrPending& a, const StrPending& b) { return a.node < b.node; });
   std::vector<std::vector<float>> payloads(leaves.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t i = r.begin(); i != r.end(); ++i) {
       generator::Rng rng(generator::frame_seed(seed, leaves[i].key, 2));
-      payloads[i] = str_leaf(d, {index.data() + leaves[i].begin, leaves[i].end - leaves[i].begin}, votes, rng);
+      payloads[i] = str_leaf(d, {index.data() + leaves[i].begin, leaves[i].end - leaves[i].begin}, votes,
+                             labelled_share_votes, rng);
     }
   });
   for (size_t i = 0; i < leaves.size(); ++i) {
@@ -132,7 +139,7 @@ Tree train_str_tree(const StrTrainingSet& d, std::vector<uint32_t> index, const 
                     StrTreeTaskCounts& tasks, const std::function<void()>& on_level) {
   Tree tree;
   tree.nodes.emplace_back();
-  std::vector<StrPending> frontier{{0, 1, 0, index.size(), 0}}, leaves;
+  std::vector<StrPending> frontier{{0, 1, 0, index.size(), 0, StrPhase::kViewpoint}}, leaves;
   while (!frontier.empty()) {
     std::vector<StrDecision> decisions(frontier.size());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, frontier.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
@@ -153,15 +160,15 @@ Tree train_str_tree(const StrTrainingSet& d, std::vector<uint32_t> index, const 
       n.threshold = c.threshold;
       n.left = static_cast<uint32_t>(tree.nodes.size());
       n.right = n.left + 1;
-      next.push_back({n.left, child_key(p.key, 0), p.begin, c.middle, p.depth + 1});
-      next.push_back({n.left + 1, child_key(p.key, 1), c.middle, p.end, p.depth + 1});
+      next.push_back({n.left, child_key(p.key, 0), p.begin, c.middle, p.depth + 1, c.phase});
+      next.push_back({n.left + 1, child_key(p.key, 1), c.middle, p.end, p.depth + 1, c.phase});
       tree.nodes.emplace_back();
       tree.nodes.emplace_back();
     }
     frontier = std::move(next);
     on_level();
   }
-  fit_str_leaves(d, index, leaves, OffsetModesLeaf(o.leaf), seed, tree);
+  fit_str_leaves(d, index, leaves, OffsetModesLeaf(o.leaf), o.labelled_share_votes, seed, tree);
   return tree;
 }
 
