@@ -23,6 +23,8 @@ struct RunArgs {
   uint64_t frames = 0;
   int overlay_scale = 2;
   int samples = 0, hypotheses = 0;
+  int bone_points = -1;
+  double finger_golden = -1;
   bool json = false, quiet = false;
 };
 
@@ -31,7 +33,7 @@ void run(const RunArgs& a) {
   if (!a.camera.empty()) so.camera = render::camera_preset(a.camera).intrinsics;
   if (!a.depth.empty()) so.depth = parse_depth_source(a.depth);
   const auto estimator = load_estimator(a.model);
-  apply_hso_overrides(*estimator, a.samples, a.hypotheses, a.model);
+  apply_hso_overrides(*estimator, a.samples, a.hypotheses, a.model, a.bone_points, a.finger_golden);
   const auto source = open_frame_source(a.source, so);
   LiveOptions o;
   o.segmentation = HandSegmentation::from_name(a.segment, "--segment");
@@ -83,6 +85,8 @@ const Verb run_verb("run", [](CLI::App& app) {
   run_cmd->add_option("--overlay-scale", a->overlay_scale, "Magnification of the overlays (1..8)")->capture_default_str();
   run_cmd->add_option("--samples", a->samples, "hsf models: samples M drawn per kinematic node and ranked by the silver energy (1..1000; 0 = the model's)")->capture_default_str();
   run_cmd->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..1000; 0 = the model's)")->capture_default_str();
+  run_cmd->add_option("--bone-points", a->bone_points, "hsf models: silver-energy points scored inside each bone besides the joints (0..16; 0 = the thesis' joints only; -1 = the model's, which is 0)")->capture_default_str();
+  run_cmd->add_option("--finger-golden", a->finger_golden, "hsf models: weight of the finger-level golden energy added to the silver energy of finger samples (0..100; 0 = the thesis' silver energy alone; -1 = the model's, which is 0)")->capture_default_str();
   run_cmd->add_option("--frames", a->frames, "Stop after this many source frames (0 = until the source ends)")
       ->capture_default_str();
   run_cmd->add_flag("--json", a->json,

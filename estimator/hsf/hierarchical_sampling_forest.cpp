@@ -1,11 +1,14 @@
 #include "estimator/hsf/hierarchical_sampling_forest.h"
 
+#include <algorithm>
 #include <limits>
 #include <mutex>
 
 #include "core/error.h"
 #include "core/number_text.h"
 #include "estimator/hand_centroid.h"
+#include "estimator/hsf/bone_points.h"
+#include "estimator/hsf/finger_golden_energy.h"
 #include "estimator/model_file/model_file.h"
 #include "render/energy/depth_pyramid.h"
 #include "render/energy/golden_energy.h"
@@ -56,11 +59,20 @@ double golden_energy_of(render::HandRenderer& renderer, const render::ObservedDe
 // 19.8 mm) at a sixteenth of the rays.
 constexpr int kGoldenStep = 4;
 
+// How many of a finger node's samples, the best by the silver energy, the finger-level golden
+// energy ranks (HsoOptions::finger_golden). On the first 300 test frames of docs/reproduction/hso.md
+// (M = 30, N = 5) 10 rank as well as all 30 (26.8 mm both), 4 lose most of the gain (27.7 mm).
+constexpr size_t kFingerGoldenCandidates = 10;
+
 }  // namespace
 
 void HsoOptions::validate() const {
   require_in("--samples (HSO samples per node, M)", samples, 1, kMaxSamples);
   require_in("--hypotheses (HSO full hypotheses, N)", hypotheses, 1, kMaxHypotheses);
+  require_in("--bone-points (HSO silver points per bone)", bone_points, 0, kMaxBonePoints);
+  if (!(finger_golden >= 0 && finger_golden <= kMaxFingerGolden))
+    throw Error("--finger-golden (HSO finger-level golden weight) " + number_text(finger_golden) + ", expected 0.." +
+                number_text(kMaxFingerGolden));
   silver.validate();
 }
 
@@ -106,7 +118,9 @@ class HierarchicalSamplingForest::Renderers {
 class HierarchicalSamplingForest::Search {
  public:
   Search(const HierarchicalSamplingForest& model, const cv::Mat1f& depth, const HandCentroid& centroid)
-      : model_(model), image_(depth), silver_(depth, model.camera_, model.search_.silver), centroid_(centroid.xyz_m) {}
+      : model_(model), image_(depth), silver_(depth, model.camera_, model.search_.silver), centroid_(centroid.xyz_m),
+        coarse_camera_(render::downscale_camera(model.camera_, kGoldenStep)),
+        coarse_depth_(render::downscale_depth(depth, kGoldenStep)), finger_golden_(coarse_depth_, coarse_camera_) {}
 
   render::HandPose hypothesis(int n) {
     generator::Rng rng(generator::stream_seed(model_.search_.seed, static_cast<uint64_t>(n), 1));
@@ -118,6 +132,9 @@ class HierarchicalSamplingForest::Search {
   }
 
   const render::SilverEnergy& silver() const { return silver_; }
+  // The observation on the coarse grid the golden energy ranks hypotheses on.
+  const render::CameraIntrinsics& coarse_camera() const { return coarse_camera_; }
+  const cv::Mat1f& coarse_depth() const { return coarse_depth_; }
 
  private:
   // The leaf each of the node's trees reaches from x.
@@ -155,26 +172,77 @@ class HierarchicalSamplingForest::Search {
     for (size_t i = 0; i < k.outputs.size(); ++i) out[i] = posed.joints[k.outputs[i]];
   }
 
+  // Eq. 7.5-7.6 inside the bones the candidate places (bone_points.h), with the joints' t1.
+  double bone_energy(const KinematicNode& k, const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>& children) {
+    if (model_.search_.bone_points == 0) return 0.0;
+    bone_points(k, x, children, model_.search_.bone_points, bone_points_);
+    return silver_.energy(bone_points_, silver_.options().front_joint_m);
+  }
+
+  // The finger-level golden energy of the bones a finger node's candidate places (the bones of
+  // bone_points.h), each of its two joints' mean flesh radius.
+  double finger_energy(const KinematicNode& k, const Eigen::Vector3d& x, const std::vector<Eigen::Vector3d>& children) {
+    if (model_.search_.finger_golden == 0 || k.layer < 3) return 0.0;
+    const std::array<double, render::kJointCount>& radius = model_.renderers_->skeleton().radius;
+    std::array<CapsuleBone, 2> bones;
+    for (size_t i = 0; i < children.size(); ++i) {
+      const bool chained = i > 0;  // layer 4's second bone starts at its first output
+      const int from = chained ? k.outputs[i - 1] : k.input_joint;
+      bones[i] = {chained ? children[i - 1] : x, children[i], 0.5 * (radius[from] + radius[k.outputs[i]])};
+    }
+    return model_.search_.finger_golden * finger_golden_.energy(std::span(bones.data(), children.size()));
+  }
+
+  // Draws the node's M samples of q_l into candidates_, each with its silver energy (eq. 7.4, plus
+  // the bone points').
+  void score_samples(int node, const KinematicNode& k, const Eigen::Vector3d& x, const render::HandPose& pose,
+                     generator::Rng& rng) {
+    candidates_.resize(static_cast<size_t>(model_.search_.samples));
+    std::vector<Eigen::Vector3d> children(k.outputs.size());
+    for (int m = 0; m < model_.search_.samples; ++m) {
+      Candidate& c = candidates_[static_cast<size_t>(m)];
+      c.pose = pose;
+      set_partial_pose(node, draw(m, rng), x, c.pose);
+      c.pose = render::clamp_to_limits(c.pose);
+      candidate_outputs(k, c.pose, children);
+      c.energy = silver_.energy(children, silver_.options().front_m(k.outputs.front())) + bone_energy(k, x, children);
+      std::copy(children.begin(), children.end(), c.children.begin());
+    }
+  }
+
+  // The sample with the lowest silver energy (the first of equals); with the finger-level golden
+  // energy, the lowest silver + weighted golden energy among the kFingerGoldenCandidates best by
+  // silver: the silver energy filters, the dearer term ranks what it kept.
+  const render::HandPose& choose(const KinematicNode& k, const Eigen::Vector3d& x) {
+    auto by_energy = [](const Candidate& a, const Candidate& b) { return a.energy < b.energy; };
+    if (model_.search_.finger_golden == 0 || k.layer < 3)
+      return std::min_element(candidates_.begin(), candidates_.end(), by_energy)->pose;
+    const size_t kept = std::min(candidates_.size(), kFingerGoldenCandidates);
+    std::stable_sort(candidates_.begin(), candidates_.end(), by_energy);
+    std::vector<Eigen::Vector3d> children(k.outputs.size());
+    for (size_t i = 0; i < kept; ++i) {
+      std::copy_n(candidates_[i].children.begin(), children.size(), children.begin());
+      candidates_[i].energy += finger_energy(k, x, children);
+    }
+    return std::min_element(candidates_.begin(), candidates_.begin() + static_cast<long>(kept), by_energy)->pose;
+  }
+
   void descend(int node, const Eigen::Vector3d& x, const NodeFrame& frame, render::HandPose& pose, generator::Rng& rng) {
     const KinematicNode& k = hsf_nodes()[node];
     reach_leaves(node, x, frame);
-    double best = std::numeric_limits<double>::infinity();
-    render::HandPose best_pose = pose;
-    std::vector<Eigen::Vector3d> children(k.outputs.size());
-    for (int m = 0; m < model_.search_.samples; ++m) {
-      render::HandPose candidate = pose;
-      set_partial_pose(node, draw(m, rng), x, candidate);
-      candidate = render::clamp_to_limits(candidate);
-      candidate_outputs(k, candidate, children);
-      const double e = silver_.energy(children, silver_.options().front_m(k.outputs.front()));  // eq. 7.4
-      if (e < best) best = e, best_pose = candidate;
-    }
-    pose = best_pose;
+    score_samples(node, k, x, pose, rng);
+    pose = choose(k, x);
     if (k.children.empty()) return;
     const render::PosedSkeleton posed = render::forward_kinematics(model_.renderers_->skeleton(), pose);
     for (int child : k.children)
       descend(child, posed.joints[hsf_nodes()[child].input_joint], node_frame(child, posed, model_.camera_), pose, rng);
   }
+
+  struct Candidate {
+    render::HandPose pose;
+    double energy = 0;
+    std::array<Eigen::Vector3d, 5> children;  // y_l, k.outputs.size() of them (at most the five roots)
+  };
 
   struct Leaf {
     std::vector<const GaussianComponent*> components;
@@ -186,6 +254,11 @@ class HierarchicalSamplingForest::Search {
   render::SilverEnergy silver_;
   Eigen::Vector3d centroid_;
   std::vector<Leaf> reached_;  // per tree, the leaf of the node being sampled
+  std::vector<Eigen::Vector3d> bone_points_;  // scratch of bone_energy
+  std::vector<Candidate> candidates_;         // the node being sampled's M samples
+  render::CameraIntrinsics coarse_camera_;
+  cv::Mat1f coarse_depth_;
+  FingerGoldenEnergy finger_golden_;
   size_t first_draw_ = 0;
 };
 
@@ -246,9 +319,8 @@ JointEstimate HierarchicalSamplingForest::estimate(const cv::Mat1f& depth_m, con
   Search search(*this, depth_m, *centroid);
   render::HandPose best = search.hypothesis(0);
   if (search_.hypotheses > 1) {  // eq. 7.2 ranks the hypotheses; one needs no ranking
-    const render::CameraIntrinsics coarse = render::downscale_camera(camera, kGoldenStep);
-    const cv::Mat1f coarse_depth = render::downscale_depth(depth_m, kGoldenStep);
-    const render::ObservedDepth observed(coarse_depth);
+    const render::CameraIntrinsics& coarse = search.coarse_camera();
+    const render::ObservedDepth observed(search.coarse_depth());
     std::unique_ptr<render::HandRenderer> renderer = renderers_->acquire();
     double best_energy = golden_energy_of(*renderer, observed, best, shape_, coarse);
     for (int n = 1; n < search_.hypotheses; ++n) {
@@ -272,14 +344,17 @@ JointEstimate HierarchicalSamplingForest::estimate(const cv::Mat1f& depth_m, con
 
 void HierarchicalSamplingForest::save(const std::string& path) const { write_model_file(path, kind(), encode()); }
 
-void apply_hso_overrides(Estimator& estimator, int samples, int hypotheses, const std::string& model_path) {
-  if (samples == 0 && hypotheses == 0) return;
+void apply_hso_overrides(Estimator& estimator, int samples, int hypotheses, const std::string& model_path,
+                         int bone_points, double finger_golden) {
+  if (samples == 0 && hypotheses == 0 && bone_points < 0 && finger_golden < 0) return;
   auto* hsf = dynamic_cast<HierarchicalSamplingForest*>(&estimator);
   if (!hsf)
     throw Error("--samples and --hypotheses apply to hsf models; " + model_path + " is a " + estimator.kind() + " model");
   HsoOptions o = hsf->search();
   if (samples != 0) o.samples = samples;
   if (hypotheses != 0) o.hypotheses = hypotheses;
+  if (bone_points >= 0) o.bone_points = bone_points;
+  if (!(finger_golden < 0)) o.finger_golden = finger_golden;  // NaN too, for validate() to refuse
   hsf->set_search(o);
 }
 

@@ -36,10 +36,21 @@ struct HsoOptions {
   int samples = 8;          // M per node (§7.6.1)
   int hypotheses = 4;       // N full hypotheses ranked by the golden energy
   uint64_t seed = 1;        // hypothesis n draws from its own stream of this seed: estimates are repeatable
+  // Points per bone the silver energy also scores, evenly spaced inside each bone from the node's
+  // input joint to its outputs (and between a finger's last two joints): eq. 7.5-7.6 along the
+  // bones, not only at the joints. 0 = the thesis' eq. 7.4 (joints only). A test-time option
+  // (eval / run / bench --bone-points), not stored in the model.
+  int bone_points = 0;
+  // Weight of the finger-level golden energy (finger_golden_energy.h) added to the silver energy of
+  // a finger node's samples (layers 3 and 4); 0 = the thesis' silver energy alone. A test-time
+  // option (eval / run / bench --finger-golden), not stored in the model.
+  double finger_golden = 0;
   render::SilverEnergyOptions silver;
   void validate() const;    // throws Error naming the field
 
   static constexpr int kMaxSamples = 1000, kMaxHypotheses = 1000;  // Fig. 7.8a runs M = 1 up to N = 1000
+  static constexpr int kMaxBonePoints = 16;
+  static constexpr double kMaxFingerGolden = 100;
 };
 
 struct HsfOptions {
@@ -122,8 +133,10 @@ class HierarchicalSamplingForest final : public Estimator {
 std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& frames, const HsfOptions& options,
                                                       HsfSummary* summary = nullptr);
 
-// Applies --samples / --hypotheses (0 = keep the model's) to a loaded estimator; throws Error
-// naming `model_path` when they are given for a model that is not an hsf.
-void apply_hso_overrides(Estimator& estimator, int samples, int hypotheses, const std::string& model_path);
+// Applies --samples / --hypotheses (0 = keep the model's), --bone-points and --finger-golden (< 0 =
+// keep) to a loaded estimator; throws Error naming `model_path` when they are given for a model
+// that is not an hsf.
+void apply_hso_overrides(Estimator& estimator, int samples, int hypotheses, const std::string& model_path,
+                         int bone_points = -1, double finger_golden = -1);
 
 }  // namespace handforge::estimator

@@ -1,0 +1,93 @@
+// The two optional terms of HSO's per-node ranking against hand-computed cases: the points inside
+// a node's bones the silver energy also scores (bone_points.h), and the finger-level golden energy
+// of capsule bones on the coarse grid (finger_golden_energy.h).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "estimator/hsf/bone_points.h"
+#include "estimator/hsf/finger_golden_energy.h"
+
+namespace handforge::estimator {
+namespace {
+
+using V = Eigen::Vector3d;
+
+void expect_points(const std::vector<V>& got, const std::vector<V>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) EXPECT_LT((got[i] - want[i]).norm(), 1e-12) << i << ": " << got[i].transpose();
+}
+
+TEST(HsfBonePoints, SpaceEachBoneOfTheNodeEvenly) {
+  std::vector<V> out{V(9, 9, 9)};  // replaced, not appended to
+  // Layer 4 (index finger's last two joints): x -> DIP -> tip, two points strictly inside each bone.
+  const std::vector<V> last_two{V(0, 3, 0), V(0, 3, 3)};
+  bone_points(hsf_nodes()[8], V(0, 0, 0), last_two, 2, out);
+  expect_points(out, {V(0, 1, 0), V(0, 2, 0), V(0, 3, 1), V(0, 3, 2)});
+  // Layer 3: the root to its next joint only.
+  const std::vector<V> next{V(4, 0, 0)};
+  bone_points(hsf_nodes()[3], V(0, 0, 0), next, 3, out);
+  expect_points(out, {V(1, 0, 0), V(2, 0, 0), V(3, 0, 0)});
+  // Layer 2: the wrist to each of the five roots (not root to root).
+  const std::vector<V> roots{V(2, 0, 0), V(0, 2, 0), V(0, 0, 2), V(-2, 0, 0), V(0, -2, 0)};
+  bone_points(hsf_nodes()[1], V(0, 0, 0), roots, 1, out);
+  expect_points(out, {V(1, 0, 0), V(0, 1, 0), V(0, 0, 1), V(-1, 0, 0), V(0, -1, 0)});
+  // Layer 1 starts at the centroid, which is no joint: no bone.
+  const std::vector<V> wrist{V(0, 0, 1)};
+  bone_points(hsf_nodes()[0], V(0, 0, 0.5), wrist, 4, out);
+  EXPECT_TRUE(out.empty());
+}
+
+class FingerGoldenEnergyTest : public ::testing::Test {
+ protected:
+  FingerGoldenEnergyTest() {
+    camera_.width = 40, camera_.height = 30, camera_.fx = camera_.fy = 100, camera_.cx = camera_.cy = 0;
+  }
+  // One bone parallel to the image from pixel (10, 10) to (20, 10) at 1 m, radius 1.5 px there
+  // (15 mm): it covers rows 9-11 of u = 10..20 (33 pixels), the end pixels (9, 10) and (21, 10)
+  // (1 px from the segment) and the four corners (9, 9), (9, 11), (21, 9), (21, 11) (sqrt 2 px);
+  // (8, 10) and (10, 8) are 2 px away: 39 pixels.
+  CapsuleBone bone() const { return {camera_.unproject(10, 10, kZ), camera_.unproject(20, 10, kZ), kRadius}; }
+  double energy(const cv::Mat1f& observed, std::vector<CapsuleBone> bones) const {
+    return FingerGoldenEnergy(observed, camera_).energy(bones);
+  }
+  cv::Mat1f observed(float depth) const { return cv::Mat1f(camera_.height, camera_.width, depth); }
+
+  static constexpr double kZ = 1.0, kRadius = 0.015;
+  render::CameraIntrinsics camera_;
+};
+
+TEST_F(FingerGoldenEnergyTest, CoveringBackgroundCostsOnePerPixel) { EXPECT_DOUBLE_EQ(energy(observed(0), {bone()}), 39.0); }
+
+TEST_F(FingerGoldenEnergyTest, CoveringFarHandCostsWhatLeavingItUncoveredCosts) {
+  // Observed 4 m behind the bone: every covered pixel costs tau with the finger and tau without.
+  EXPECT_NEAR(energy(observed(5.0f), {bone()}), 0.0, 1e-12);
+  // Nothing covered: nothing to compare.
+  EXPECT_EQ(energy(observed(0), {}), 0.0);
+}
+
+TEST_F(FingerGoldenEnergyTest, ExplainingTheObservedSurfaceEarnsAlmostMinusOnePerPixel) {
+  // Observed: a wall at the bone's nearest surface, 1 m - 15 mm. A pixel at lateral distance d
+  // (0, 10 mm or 14.1 mm at 1 m) sees the capsule at 1 - sqrt(r^2 - d^2) and costs
+  // (|wall - that| - tau) / tau, tau = 0.1 m.
+  const double wall = static_cast<float>(kZ - kRadius);  // as the observation stores it
+  auto cost = [&](double d) { return (std::abs(wall - (kZ - std::sqrt(kRadius * kRadius - d * d))) - 0.1) / 0.1; };
+  const double expected = 11 * cost(0.0) + 24 * cost(0.01) + 4 * cost(std::sqrt(2.0) * 0.01);
+  EXPECT_NEAR(energy(observed(static_cast<float>(wall)), {bone()}), expected, 1e-9);
+  EXPECT_NEAR(expected, -11 - 24 * 0.961803 - 4 * 0.9, 1e-4);
+}
+
+TEST_F(FingerGoldenEnergyTest, EachPixelSeesTheNearestBone) {
+  // A second, identical bone 30 cm nearer hides the first: the wall at the near bone's surface is
+  // matched as if the far bone were absent; the far bone alone is 30 cm off everywhere (tau).
+  CapsuleBone near = bone();
+  near.from.z() -= 0.3, near.to.z() -= 0.3;
+  near.from.x() *= 0.7, near.to.x() *= 0.7, near.from.y() *= 0.7, near.to.y() *= 0.7;  // same pixels at 0.7 m
+  near.radius = kRadius * 0.7;                                                         // same pixel radius
+  const cv::Mat1f wall = observed(static_cast<float>(0.7 - near.radius));
+  EXPECT_NEAR(energy(wall, {bone(), near}), energy(wall, {near}), 1e-9);
+  EXPECT_NEAR(energy(wall, {bone()}), 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace handforge::estimator
