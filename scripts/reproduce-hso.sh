@@ -8,7 +8,9 @@
 # Environment (defaults in brackets):
 #   HANDFORGE [build/release/handforge]  TRAIN [out/forest/icvl-train]  TEST [out/forest/icvl-test]
 #   OUT [out/hso]   PLOTS [docs/reproduction/hso]
-#   M N [8 4]                     the operating point docs/reproduction/hso.md recommends
+#   M N [20 16]                   the operating point docs/reproduction/hso.md recommends, with
+#   RANKING [--bone-points 2]     its per-node ranking options (empty = the thesis' silver energy);
+#                                 the Fig. 7.8 sweeps always rank as the thesis does
 #   SWEEP_FRAMES [100]            test frames of the Fig. 7.8 sweeps (N up to 1000 costs ~1 s a frame)
 #   M1_NS [100 200 ... 1000]      N of the M = 1 line of Fig. 7.8a;  M30_NS [5 10 15 20] of M = 30
 #   GRID_MS [1 3 6 15 30]  GRID_NS [1 5 10 20 40]   Fig. 7.8b
@@ -23,8 +25,9 @@ TRAIN=${TRAIN:-out/forest/icvl-train}
 TEST=${TEST:-out/forest/icvl-test}
 OUT=${OUT:-out/hso}
 PLOTS=${PLOTS:-docs/reproduction/hso}
-M=${M:-8}
-N=${N:-4}
+M=${M:-20}
+N=${N:-16}
+read -r -a RANKING <<< "${RANKING---bone-points 2}"
 SWEEP_FRAMES=${SWEEP_FRAMES:-100}
 M1_NS=${M1_NS:-"100 200 300 400 500 600 700 800 900 1000"}
 M30_NS=${M30_NS:-"5 10 15 20"}
@@ -44,7 +47,7 @@ cat "$OUT/train.txt"
 
 # 2. Accuracy at the operating point, and without the golden energy (N = 1), by layer.
 evaluate() {  # N FILE: the whole test corpus at M, N (kept: remove OUT to redo)
-  [ -s "$2" ] || "$H" eval --model "$OUT/hsf.model" --data "$TEST" --depth noisy --json --quiet --samples "$M" --hypotheses "$1" > "$2"
+  [ -s "$2" ] || "$H" eval --model "$OUT/hsf.model" --data "$TEST" --depth noisy --json --quiet --samples "$M" --hypotheses "$1" "${RANKING[@]}" > "$2"
 }
 evaluate "$N" "$OUT/hsf.json"
 evaluate 1 "$OUT/hsf-n1.json"
@@ -75,7 +78,7 @@ cp "$OUT/methods/joint_errors.png" "$PLOTS/methods_joint_errors.png"
 
 # 5. Speed at the operating point, depth to 21 joints (goals: 100 frames/s on one core, 200 on two).
 { load
-  "$H" bench estimate --model "$OUT/hsf.model" --data "$TEST" --threads 1 --seconds 5 --samples "$M" --hypotheses "$N"
-  "$H" bench estimate --model "$OUT/hsf.model" --data "$TEST" --threads 2 --seconds 5 --samples "$M" --hypotheses "$N"
+  "$H" bench estimate --model "$OUT/hsf.model" --data "$TEST" --threads 1 --seconds 5 --samples "$M" --hypotheses "$N" "${RANKING[@]}"
+  "$H" bench estimate --model "$OUT/hsf.model" --data "$TEST" --threads 2 --seconds 5 --samples "$M" --hypotheses "$N" "${RANKING[@]}"
   load; } > "$OUT/speed.txt" 2>&1
 cat "$OUT/speed.txt"
