@@ -174,8 +174,8 @@ const Verb eval_verb("eval", [](CLI::App& app) {
       ->capture_default_str();
   eval->add_option("--samples", a->samples, "hsf models: samples M drawn per kinematic node and ranked by the silver energy (1..1000; 0 = the model's)")->capture_default_str();
   eval->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..1000; 0 = the model's)")->capture_default_str();
-  eval->add_option("--bone-points", a->bone_points, "hsf models: silver-energy points scored inside each bone besides the joints (0..16; 0 = the thesis' joints only; -1 = the model's, which is 0)")->capture_default_str();
-  eval->add_option("--finger-golden", a->finger_golden, "hsf models: weight of the finger-level golden energy added to the silver energy of finger samples (0..100; 0 = the thesis' silver energy alone; -1 = the model's, which is 0)")->capture_default_str();
+  eval->add_option("--bone-points", a->bone_points, "hsf models: silver-energy points scored inside each bone besides the joints (0..16; -1 = not given: 0, the thesis' joints only)")->capture_default_str();
+  eval->add_option("--finger-golden", a->finger_golden, "hsf models: weight of the finger-level golden energy added to the silver energy of finger samples (0..100; -1 = not given: 0, the thesis' silver energy alone)")->capture_default_str();
   eval->add_option("--frames", a->frames, "Evaluate only the first N frames (0 = all)")->capture_default_str();
   eval->add_option("--threads", a->threads, "Worker threads (0 = all cores); results do not depend on it")
       ->capture_default_str();

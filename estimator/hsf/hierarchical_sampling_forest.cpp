@@ -346,15 +346,16 @@ void HierarchicalSamplingForest::save(const std::string& path) const { write_mod
 
 void apply_hso_overrides(Estimator& estimator, int samples, int hypotheses, const std::string& model_path,
                          int bone_points, double finger_golden) {
-  if (samples == 0 && hypotheses == 0 && bone_points < 0 && finger_golden < 0) return;
+  if (samples == 0 && hypotheses == 0 && bone_points == kKeepHsoOption && finger_golden == kKeepHsoOption) return;
   auto* hsf = dynamic_cast<HierarchicalSamplingForest*>(&estimator);
   if (!hsf)
-    throw Error("--samples and --hypotheses apply to hsf models; " + model_path + " is a " + estimator.kind() + " model");
+    throw Error("--samples, --hypotheses, --bone-points and --finger-golden apply to hsf models; " + model_path + " is a " +
+                estimator.kind() + " model");
   HsoOptions o = hsf->search();
   if (samples != 0) o.samples = samples;
   if (hypotheses != 0) o.hypotheses = hypotheses;
-  if (bone_points >= 0) o.bone_points = bone_points;
-  if (!(finger_golden < 0)) o.finger_golden = finger_golden;  // NaN too, for validate() to refuse
+  if (bone_points != kKeepHsoOption) o.bone_points = bone_points;  // any other value is validated
+  if (finger_golden != kKeepHsoOption) o.finger_golden = finger_golden;  // NaN too
   hsf->set_search(o);
 }
 

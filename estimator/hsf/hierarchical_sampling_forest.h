@@ -133,10 +133,11 @@ class HierarchicalSamplingForest final : public Estimator {
 std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& frames, const HsfOptions& options,
                                                       HsfSummary* summary = nullptr);
 
-// Applies --samples / --hypotheses (0 = keep the model's), --bone-points and --finger-golden (< 0 =
-// keep) to a loaded estimator; throws Error naming `model_path` when they are given for a model
-// that is not an hsf.
+// Applies --samples / --hypotheses (0 = keep the model's), --bone-points and --finger-golden
+// (kKeepHsoOption = keep) to a loaded estimator; throws Error naming `model_path` when they are given for a model
+// that is not an hsf, and the option's range (HsoOptions::validate) when out of it.
+inline constexpr int kKeepHsoOption = -1;
 void apply_hso_overrides(Estimator& estimator, int samples, int hypotheses, const std::string& model_path,
-                         int bone_points = -1, double finger_golden = -1);
+                         int bone_points = kKeepHsoOption, double finger_golden = kKeepHsoOption);
 
 }  // namespace handforge::estimator

@@ -99,7 +99,7 @@ TEST(HsfCli, RankingTermsChangeEstimatesButNotWithThreads) {
 TEST(HsfCli, RefusesOutOfRangeRankingTermsWithOneLine) {
   const std::string data = testing::tiny_corpus();
   TempDir tmp;
-  for (const std::string args : {"--bone-points 17", "--finger-golden 101", "--finger-golden nan"}) {
+  for (const std::string args : {"--bone-points 17", "--bone-points -2", "--finger-golden 101", "--finger-golden -0.5", "--finger-golden nan"}) {
     const auto r = run_cli("eval --model " + hsf_model() + " --data " + data + " --frames 5 --report " + (tmp / "rep") + " " + args);
     expect_error(r, args.substr(0, args.find(' ')));
     EXPECT_FALSE(std::filesystem::exists(tmp / "rep")) << args;
