@@ -68,5 +68,5 @@ set_tests_properties(SlurmCluster PROPERTIES TIMEOUT 600 LABELS slurm SKIP_RETUR
 # Suites the sanitized run (scripts/run-tests.sh, build/fuzz) leaves out; the release run runs them
 # all. Each only repeats under ASan + UBSan code that smaller sanitized suites already run, at a
 # cost CI's 30 minutes cannot hold (docs/reliability.md, "What the sanitized run leaves out").
-set_property(TEST HsfForest HolisticForest MeshBuilder LatentRegressionForest TrackSequence AnnotateBrowserUi InstallPrefix SlurmCluster
+set_property(TEST MeshBuilder TrackSequence AnnotateBrowserUi InstallPrefix SlurmCluster
              APPEND PROPERTY LABELS release_only)

@@ -144,7 +144,9 @@ TEST(StrForest, EvalScoresItsPartClassification) {
         }
   }
   for (int p = 1; p <= 16; ++p)
-    if (total[p] > 0) EXPECT_NEAR(ev.part_accuracy->class_accuracy(p), right[p] / total[p], 1e-12) << "part " << p;
+    if (total[p] > 0) {
+      EXPECT_NEAR(ev.part_accuracy->class_accuracy(p), right[p] / total[p], 1e-12) << "part " << p;
+    }
   EXPECT_GT(ev.part_accuracy->overall_accuracy(), 2.0 / 16);  // well above chance: the leaves' part histograms are read
   const auto e = run_cli("eval --model " + str_model_file() + " --data " + testing::tiny_corpus() + " --json");
   ASSERT_EQ(e.exit_code, 0) << e.err;
