@@ -6,7 +6,7 @@
 #   3. clang's AddressSanitizer + UndefinedBehaviorSanitizer tree with the libFuzzer harnesses
 #      (scripts/build.sh fuzz) and every test on it but those labelled `release_only`
 #      (docs/reliability.md, "What the sanitized run leaves out");
-#   4. each fuzz harness for 10 s from its committed seeds, with libFuzzer's seed fixed, so that a
+#   4. each fuzz harness for 10 s (as many at once as jobs) from its committed seeds, with libFuzzer's seed fixed, so that a
 #      run of the same code mutates the same inputs: a finding comes with the change that made it,
 #      not at random (scripts/fuzz.sh; docs/reliability.md, "Fuzzing and sanitizers").
 # Usage: scripts/run-tests.sh   (no options; HANDFORGE_JOBS sets the build and ctest parallelism)
@@ -33,4 +33,4 @@ phase "build release" scripts/build.sh release
 phase "ctest release" ctest --test-dir build/release --output-on-failure -j"$jobs"
 phase "build fuzz (ASan + UBSan)" scripts/build.sh fuzz
 phase "ctest fuzz (ASan + UBSan)" ctest --test-dir build/fuzz --output-on-failure -j"$jobs" -LE release_only
-phase "fuzz (10 s a harness)" scripts/fuzz.sh --no-build --seconds 10 --seed 1
+phase "fuzz (10 s a harness)" scripts/fuzz.sh --no-build --seconds 10 --seed 1 --jobs "$jobs"

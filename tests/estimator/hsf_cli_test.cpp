@@ -47,7 +47,8 @@ TEST(HsfCli, TrainsAndEvaluatesWithSearchOptions) {
 TEST(HsfCli, RefusesOutOfRangeSearchAndOtherModelsWithOneLine) {
   const std::string data = testing::tiny_corpus();
   TempDir tmp;
-  for (const std::string args : {"--samples 1001", "--samples -1", "--hypotheses 1001", "--hypotheses -3"}) {
+  for (const std::string args : {"--samples 1001", "--samples -1", "--hypotheses 1001", "--hypotheses -3", "--bone-points 17",
+                                 "--bone-points -2", "--finger-golden 101", "--finger-golden -0.5", "--finger-golden nan"}) {
     const auto r = run_cli("eval --model " + hsf_model() + " --data " + data + " --frames 5 --report " + (tmp / "rep") + " " + args);
     expect_error(r, args.substr(0, args.find(' ')));
     EXPECT_FALSE(std::filesystem::exists(tmp / "rep")) << args;
@@ -55,8 +56,11 @@ TEST(HsfCli, RefusesOutOfRangeSearchAndOtherModelsWithOneLine) {
   const auto m = run_cli("train --kind mean-pose --data " + data + " --frames 20 --quiet --out " + (tmp / "m.model"));
   ASSERT_EQ(m.exit_code, 0) << m.err;
   expect_error(run_cli("eval --model " + (tmp / "m.model") + " --data " + data + " --samples 3"), "is a mean-pose model");
+  expect_error(run_cli("eval --model " + (tmp / "m.model") + " --data " + data + " --bone-points 2"), "is a mean-pose model");
   // bench estimate and run say the same, and run writes no overlays.
   expect_error(run_cli("bench estimate --model " + (tmp / "m.model") + " --data " + data + " --hypotheses 2"),
+               "is a mean-pose model");
+  expect_error(run_cli("bench estimate --model " + (tmp / "m.model") + " --data " + data + " --finger-golden 0.1"),
                "is a mean-pose model");
   expect_error(run_cli("run --model " + (tmp / "m.model") + " --source dir:" + data + " --hypotheses 2 --out " + (tmp / "run")),
                "is a mean-pose model");
@@ -80,7 +84,7 @@ TEST(HsfCli, RefusesFramesOfAnotherCameraAndWritesNothing) {
 }
 
 // The optional ranking terms (--bone-points, --finger-golden) change the estimates but not their
-// dependence on the thread count, and are refused out of range or for other kinds of model.
+// dependence on the thread count (out of range or for other kinds of model: the test above).
 TEST(HsfCli, RankingTermsChangeEstimatesButNotWithThreads) {
   const std::string base = "eval --model " + hsf_model() + " --data " + testing::tiny_corpus() +
                            " --frames 12 --samples 6 --hypotheses 3 --json --quiet";
@@ -94,21 +98,6 @@ TEST(HsfCli, RankingTermsChangeEstimatesButNotWithThreads) {
   EXPECT_EQ(one, joints(terms + " --threads 2"));
   EXPECT_NE(one, joints("--threads 1"));
   EXPECT_EQ(joints("--threads 1"), joints("--bone-points 0 --finger-golden 0 --threads 2"));  // 0 = the thesis' ranking
-}
-
-TEST(HsfCli, RefusesOutOfRangeRankingTermsWithOneLine) {
-  const std::string data = testing::tiny_corpus();
-  TempDir tmp;
-  for (const std::string args : {"--bone-points 17", "--bone-points -2", "--finger-golden 101", "--finger-golden -0.5", "--finger-golden nan"}) {
-    const auto r = run_cli("eval --model " + hsf_model() + " --data " + data + " --frames 5 --report " + (tmp / "rep") + " " + args);
-    expect_error(r, args.substr(0, args.find(' ')));
-    EXPECT_FALSE(std::filesystem::exists(tmp / "rep")) << args;
-  }
-  const auto m = run_cli("train --kind mean-pose --data " + data + " --frames 20 --quiet --out " + (tmp / "m.model"));
-  ASSERT_EQ(m.exit_code, 0) << m.err;
-  expect_error(run_cli("eval --model " + (tmp / "m.model") + " --data " + data + " --bone-points 2"), "is a mean-pose model");
-  expect_error(run_cli("bench estimate --model " + (tmp / "m.model") + " --data " + data + " --finger-golden 0.1"),
-               "is a mean-pose model");
 }
 
 }  // namespace

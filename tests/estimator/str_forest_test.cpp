@@ -26,16 +26,23 @@ using handforge::testing::run_cli;
 using handforge::testing::slurp;
 using handforge::testing::TempDir;
 
-std::string str_model_file() {
+// The suite's model, trained once, and its training summary (`train` without --quiet).
+struct TrainedStr {
+  std::string path, summary;
+};
+const TrainedStr& trained_str() {
   static TempDir dir;
-  static const std::string path = [] {
+  static const TrainedStr trained = [] {
     const std::string out = dir / "str.model";
-    const auto r = run_cli(testing::str_train_args(testing::str_fixture(), out) + " --threads 2");
+    std::string args = testing::str_train_args(testing::str_fixture(), out) + " --threads 2";
+    args.replace(args.find(" --quiet"), 8, "");
+    const auto r = run_cli(args);
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    return out;
+    return TrainedStr{out, r.out};
   }();
-  return path;
+  return trained;
 }
+std::string str_model_file() { return trained_str().path; }
 
 TEST(StrForest, LearnsFromPairsAndBeatsTheMeanPose) {
   const auto model = load_estimator(str_model_file());
@@ -54,14 +61,10 @@ TEST(StrForest, SameBytesAtAnyThreadCount) {
 }
 
 TEST(StrForest, SummaryNamesTheDomainsAndTasks) {
-  TempDir tmp;
-  auto args = testing::str_train_args(testing::str_fixture(), tmp / "s.model");
-  args.replace(args.find(" --quiet"), 8, "");
-  const auto r = run_cli(args);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("trained str forest: 2 trees"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("real-synthetic pairs"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("transductive"), std::string::npos) << r.out;
+  const std::string& out = trained_str().summary;
+  EXPECT_NE(out.find("trained str forest: 2 trees"), std::string::npos) << out;
+  EXPECT_NE(out.find("real-synthetic pairs"), std::string::npos) << out;
+  EXPECT_NE(out.find("transductive"), std::string::npos) << out;
 }
 
 // The 0 % point of the labelled-fraction experiment: no --pairs, every real frame unlabelled.
@@ -71,6 +74,7 @@ TEST(StrForest, TrainsWithoutPairs) {
   const auto f = testing::str_fixture();
   auto args = testing::str_train_args(f, tmp / "u.model");
   args.replace(args.find(" --pairs " + f.pairs), 9 + f.pairs.size(), "");
+  args.replace(args.find(" --trees 2"), 10, " --trees 1");  // one tree shows the node kinds
   args.replace(args.find(" --quiet"), 8, "");
   const auto r = run_cli(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
