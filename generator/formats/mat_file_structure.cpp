@@ -24,7 +24,7 @@ constexpr uint64_t kTagBytes = 8;
 constexpr uint16_t kVersion5 = 0x0100;
 constexpr uint16_t kVersion73 = 0x0200;  // HDF5 inside
 constexpr uint32_t kMiInt8 = 1, kMiInt32 = 5, kMiUint32 = 6, kMiMatrix = 14, kMiCompressed = 15;
-constexpr uint32_t kMiUtf8 = 16, kMiUtf32 = 18;
+constexpr uint32_t kMiUtf8 = 16, kMiUtf16 = 17, kMiUtf32 = 18;
 constexpr uint8_t kCellClass = 1, kStructClass = 2, kObjectClass = 3, kCharClass = 4, kSparseClass = 5,
                   kLastNumericClass = 15;  // 6-15: double, single, int8 ... uint64
 constexpr int kMaxNesting = 32;
@@ -39,6 +39,7 @@ class ByteSource {
   ByteSource(std::string path, bool little) : path_(std::move(path)), little_(little) {}
   virtual ~ByteSource() = default;
   const std::string& path() const { return path_; }
+  bool little() const { return little_; }
   // The `n` bytes at `at`, or false when they are not there.
   virtual bool read(uint64_t at, unsigned char* out, uint64_t n) = 0;
   uint32_t u32(const unsigned char* p) const {
@@ -125,7 +126,7 @@ uint32_t read_u32(ByteSource& src, uint64_t at) {
 uint64_t value_bytes(uint32_t type) {
   switch (type) {
     case 1: case 2: case kMiUtf8: return 1;           // int8, uint8, utf8
-    case 3: case 4: case 17: return 2;                // int16, uint16, utf16
+    case 3: case 4: case kMiUtf16: return 2;          // int16, uint16, utf16
     case 5: case 6: case 7: case kMiUtf32: return 4;  // int32, uint32, single, utf32
     case 9: case 12: case 13: return 8;               // double, int64, uint64
     default: return 0;
@@ -199,7 +200,7 @@ void check_values(ByteSource& src, const ArrayHeader& h, uint64_t end) {
   for (int part = 0; part < (h.complex ? 2 : 1); ++part) {
     const Element data = sub_element(src, at, end, part == 0 ? "real part" : "imaginary part");
     const uint64_t unit = value_bytes(data.type);
-    const bool text = data.type == kMiUtf8 || data.type == 17;
+    const bool text = data.type == kMiUtf8 || data.type == kMiUtf16;
     if (unit == 0 || (text ? data.bytes < h.values * unit : data.bytes != h.values * unit))
       fail(src.path(), "MAT-file array data" + at_byte(at) + ": " + std::to_string(data.bytes) + " bytes of type " +
                            std::to_string(data.type) + ", expected " + std::to_string(h.values) + " values");
@@ -219,11 +220,10 @@ void check_array(ByteSource& src, uint64_t at, uint64_t end, int depth) {
 
 // A compressed array: its first bytes inflated, the array's tag and header checked against what
 // `compressed` bytes can inflate to.
-void check_compressed(const std::string& path, bool little, std::ifstream& in, uint64_t at, uint64_t compressed) {
+void check_compressed(ByteSource& file, uint64_t at, uint64_t compressed) {
+  const std::string& path = file.path();
   std::vector<unsigned char> input(std::min<uint64_t>(compressed, kCompressedHeaderBytes));
-  in.clear();
-  if (!in.seekg(static_cast<std::streamoff>(at)) || !in.read(reinterpret_cast<char*>(input.data()), static_cast<std::streamsize>(input.size())))
-    fail(path, "truncated MAT-file" + at_byte(at));
+  if (!file.read(at, input.data(), input.size())) fail(path, "truncated MAT-file" + at_byte(at));
   std::vector<unsigned char> out(kCompressedHeaderBytes);
   z_stream z{};
   if (inflateInit(&z) != Z_OK) fail(path, "cannot start zlib to read the compressed array" + at_byte(at));
@@ -237,7 +237,7 @@ void check_compressed(const std::string& path, bool little, std::ifstream& in, u
   inflateEnd(&z);
   if (status != Z_OK && status != Z_STREAM_END && status != Z_BUF_ERROR)
     fail(path, "MAT-file compressed array" + at_byte(at) + " is not a zlib stream (" + message + ")");
-  MemoryBytes src(path, little, std::move(out));
+  MemoryBytes src(path, file.little(), std::move(out));
   // The inflated array's tag; the prefix holds its header, not all of its bytes.
   const uint32_t type = src.size() >= kTagBytes ? read_u32(src, 0) : 0;
   if (type != kMiMatrix)
@@ -286,7 +286,7 @@ void check_mat_structure(const std::string& path) {
       fail(path, "truncated MAT-file: the element at byte " + std::to_string(at) + " holds " + std::to_string(bytes) +
                      " bytes, but the file ends " + std::to_string(size - at - kTagBytes) + " bytes after its tag");
     if (type == kMiMatrix) check_array(file, at + kTagBytes, at + kTagBytes + bytes, 0);
-    if (type == kMiCompressed) check_compressed(path, little, in, at + kTagBytes, bytes);
+    if (type == kMiCompressed) check_compressed(file, at + kTagBytes, bytes);
     at += kTagBytes + bytes;
   }
 }
