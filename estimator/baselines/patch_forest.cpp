@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
-#include "estimator/baselines/model_codec.h"
 #include "estimator/forest/class_histogram_leaf.h"
 #include "estimator/forest/concatenated_leaf.h"
 #include "estimator/forest/quality_function.h"
@@ -35,69 +34,29 @@ void PatchOptions::validate() const {
   if (test_stride < 1 || test_stride > 16) throw Error("test stride " + std::to_string(test_stride) + ", expected 1..16");
 }
 
-PatchForest::PatchForest(Forest forest, JointOffsets mean_offsets, OffsetModesOptions leaf, VoteAggregation votes,
-                         int test_stride, std::string training_json)
-    : forest_(std::move(forest)), mean_offsets_(mean_offsets), leaf_(leaf), votes_(votes), test_stride_(test_stride),
-      training_json_(std::move(training_json)) {}
+PatchForest::PatchForest(Forest forest, PixelVoting voting, std::string training_json)
+    : forest_(std::move(forest)), voting_(voting), training_json_(std::move(training_json)) {}
 
 JointEstimate PatchForest::estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const {
   const auto c = hand_centroid(depth_m, camera);
   if (!c) return {};
-  const DepthMatView image(depth_m);
-  const int modes = leaf_.mean_shift.max_modes;
   JointVotes votes;
-  const float fx = static_cast<float>(camera.fx), fy = static_cast<float>(camera.fy);
-  const float cx = static_cast<float>(camera.cx), cy = static_cast<float>(camera.cy);
-  for (int v = 0; v < depth_m.rows; v += test_stride_) {
-    const float* row = depth_m[v];
-    for (int u = 0; u < depth_m.cols; u += test_stride_) {
-      const float z = row[u];
-      if (!(z > 0)) continue;
-      const FeaturePoint p{static_cast<float>(u), static_cast<float>(v), fx / z, fy / z};  // eq. 3.12
-      const Eigen::Vector3f x((u - cx) / fx * z, (v - cy) / fy * z, z);
-      for (const Tree& tree : forest_.trees) {
-        const auto payload = tree.payload(tree.leaf(image, p).payload);
-        const OffsetModesView leaf(payload.subspan(kHandParts), render::kJointCount, modes);
-        for (int k = 0; k < render::kJointCount; ++k)
-          for (int m = 0; m < modes; ++m) {
-            const float* o = leaf.mode(k, m);
-            if (o[3] > 0) votes.add(k, x + Eigen::Vector3f(o[0], o[1], o[2]), o[3]);
-          }
-      }
-    }
-  }
-  JointOffsets fallback;
-  for (int k = 0; k < render::kJointCount; ++k) fallback[k] = c->xyz_m + mean_offsets_[k];
-  return votes.resolve(votes_, fallback);
+  voting_.for_each_leaf(forest_, depth_m, camera, [&](const Eigen::Vector3f& x, std::span<const float> payload) {
+    voting_.for_each_vote(payload, kHandParts, x,
+                          [&](int k, const Eigen::Vector3f& at, float weight) { votes.add(k, at, weight); });
+  });
+  return votes.resolve(voting_.votes, voting_.fallback(c->xyz_m));
 }
 
 cv::Mat1b PatchForest::classify(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const {
-  cv::Mat1b labels(depth_m.size(), uint8_t{0});
-  const DepthMatView image(depth_m);
-  const float fx = static_cast<float>(camera.fx), fy = static_cast<float>(camera.fy);
-  for (int v = 0; v < depth_m.rows; ++v)
-    for (int u = 0; u < depth_m.cols; ++u) {
-      const float z = depth_m(v, u);
-      if (!(z > 0)) continue;
-      const FeaturePoint p{static_cast<float>(u), static_cast<float>(v), fx / z, fy / z};
-      float sum[kHandParts] = {};
-      for (const Tree& tree : forest_.trees) {
-        const auto h = tree.payload(tree.leaf(image, p).payload);
-        for (int c = 0; c < kHandParts; ++c) sum[c] += h[c];
-      }
-      labels(v, u) = static_cast<uint8_t>(1 + (std::max_element(sum, sum + kHandParts) - sum));
-    }
-  return labels;
+  return classify_parts(forest_, depth_m, camera, 0);
 }
 
 std::vector<uint8_t> PatchForest::encode() const {
   BinaryWriter w;
   w.u32(kPatchVersion);
   w.str(training_json_);
-  write_joint_offsets(w, mean_offsets_);
-  write_offset_modes_options(w, leaf_);
-  write_vote_aggregation(w, votes_);
-  w.u32(static_cast<uint32_t>(test_stride_));
+  voting_.write(w);
   write_forest(w, forest_);
   return std::move(w.bytes());
 }
@@ -107,13 +66,10 @@ std::unique_ptr<PatchForest> PatchForest::decode(BinaryReader& r) {
   if (version != kPatchVersion)
     r.fail("patch model version " + std::to_string(version) + ", this build reads " + std::to_string(kPatchVersion));
   std::string training = r.str("training record");
-  const JointOffsets mean = read_joint_offsets(r);
-  const OffsetModesOptions leaf = read_offset_modes_options(r);
-  const VoteAggregation votes = read_vote_aggregation(r);
-  const int stride = static_cast<int>(r.in_range(r.u32("test stride"), 1, 16, "test stride"));
-  Forest forest = read_forest(r, patch_payload_size(leaf.mean_shift.max_modes));
+  const PixelVoting voting = PixelVoting::read(r);
+  Forest forest = read_forest(r, patch_payload_size(voting.leaf.mean_shift.max_modes));
   r.expect_end();
-  return std::make_unique<PatchForest>(std::move(forest), mean, leaf, votes, stride, std::move(training));
+  return std::make_unique<PatchForest>(std::move(forest), voting, std::move(training));
 }
 
 void PatchForest::save(const std::string& path) const { write_model_file(path, kind(), encode()); }
@@ -198,7 +154,7 @@ std::unique_ptr<PatchForest> train_patch(const TrainingFrames& frames, const Pat
     summary->skipped = frames.size() - used;
     summary->read_seconds = read_seconds;
   }
-  return std::make_unique<PatchForest>(std::move(forest), mean, options.leaf, options.votes, options.test_stride,
+  return std::make_unique<PatchForest>(std::move(forest), PixelVoting{mean, options.leaf, options.votes, options.test_stride},
                                        record.dump());
 }
 

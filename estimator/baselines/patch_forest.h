@@ -14,6 +14,7 @@
 
 #include "estimator/baselines/joint_votes.h"
 #include "estimator/baselines/mean_pose.h"
+#include "estimator/baselines/pixel_voting.h"
 #include "estimator/estimator.h"
 #include "estimator/forest/forest.h"
 #include "estimator/forest/forest_trainer.h"
@@ -72,8 +73,7 @@ struct PatchSummary {
 
 class PatchForest final : public Estimator, public PartClassifier {
  public:
-  PatchForest(Forest forest, JointOffsets mean_offsets, OffsetModesOptions leaf, VoteAggregation votes,
-              int test_stride, std::string training_json);
+  PatchForest(Forest forest, PixelVoting voting, std::string training_json);
   std::string kind() const override { return "patch"; }
   // depth_m: the segmented hand (every pixel > 0 is hand), H x W, m.
   JointEstimate estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const override;
@@ -89,10 +89,7 @@ class PatchForest final : public Estimator, public PartClassifier {
 
  private:
   Forest forest_;
-  JointOffsets mean_offsets_;
-  OffsetModesOptions leaf_;
-  VoteAggregation votes_;
-  int test_stride_;
+  PixelVoting voting_;
   std::string training_json_;
 };
 

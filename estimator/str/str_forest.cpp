@@ -5,7 +5,6 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
-#include "estimator/baselines/model_codec.h"
 #include "estimator/baselines/patch_forest.h"
 #include "estimator/hand_centroid.h"
 #include "estimator/model_file/binary_writer.h"
@@ -43,36 +42,20 @@ int StrVotes::viewpoint() const {
   return static_cast<int>(std::max_element(viewpoints.begin(), viewpoints.end()) - viewpoints.begin());
 }
 
-StrForest::StrForest(Forest forest, JointOffsets mean_offsets, OffsetModesOptions leaf, VoteAggregation votes,
-                     int test_stride, std::optional<KinematicModel> refinement, std::string training_json)
-    : forest_(std::move(forest)), mean_offsets_(mean_offsets), leaf_(leaf), votes_(votes), test_stride_(test_stride),
-      refinement_(std::move(refinement)), training_json_(std::move(training_json)) {}
+StrForest::StrForest(Forest forest, PixelVoting voting, std::optional<KinematicModel> refinement,
+                     std::string training_json)
+    : forest_(std::move(forest)), voting_(voting), refinement_(std::move(refinement)),
+      training_json_(std::move(training_json)) {}
 
 StrVotes StrForest::votes(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const {
   StrVotes out;
   out.viewpoints.assign(kViewpoints, 0.0);
-  const DepthMatView image(depth_m);
-  const int modes = leaf_.mean_shift.max_modes;
-  const float fx = static_cast<float>(camera.fx), fy = static_cast<float>(camera.fy);
-  const float cx = static_cast<float>(camera.cx), cy = static_cast<float>(camera.cy);
-  for (int v = 0; v < depth_m.rows; v += test_stride_)
-    for (int u = 0; u < depth_m.cols; u += test_stride_) {
-      const float z = depth_m(v, u);
-      if (!(z > 0)) continue;
-      const FeaturePoint p{static_cast<float>(u), static_cast<float>(v), fx / z, fy / z};  // eq. 3.12
-      const Eigen::Vector3f x((u - cx) / fx * z, (v - cy) / fy * z, z);
-      for (const Tree& tree : forest_.trees) {
-        const auto payload = tree.payload(tree.leaf(image, p).payload);
-        if (refinement_)  // only the refinement reads the viewpoint (its GMMs are per viewpoint)
-          for (int a = 0; a < kViewpoints; ++a) out.viewpoints[a] += payload[a];
-        const OffsetModesView leaf(payload.subspan(StrLeafLayout::votes_offset()), render::kJointCount, modes);
-        for (int k = 0; k < render::kJointCount; ++k)
-          for (int m = 0; m < modes; ++m) {
-            const float* o = leaf.mode(k, m);
-            if (o[3] > 0) out.joints[k].push_back({x + Eigen::Vector3f(o[0], o[1], o[2]), o[3]});
-          }
-      }
-    }
+  voting_.for_each_leaf(forest_, depth_m, camera, [&](const Eigen::Vector3f& x, std::span<const float> payload) {
+    if (refinement_)  // only the refinement reads the viewpoint (its GMMs are per viewpoint)
+      for (int a = 0; a < kViewpoints; ++a) out.viewpoints[a] += payload[a];
+    voting_.for_each_vote(payload, StrLeafLayout::votes_offset(), x,
+                          [&](int k, const Eigen::Vector3f& at, float weight) { out.joints[k].push_back({at, weight}); });
+  });
   return out;
 }
 
@@ -80,54 +63,35 @@ JointEstimate StrForest::estimate(const cv::Mat1f& depth_m, const render::Camera
   const auto c = hand_centroid(depth_m, camera);
   if (!c) return {};
   StrVotes v = votes(depth_m, camera);
-  JointOffsets fallback;
-  for (int k = 0; k < render::kJointCount; ++k) fallback[k] = c->xyz_m + mean_offsets_[k];
+  const JointOffsets fallback = voting_.fallback(c->xyz_m);
   if (!refinement_) {
     JointVotes j;
     for (int k = 0; k < render::kJointCount; ++k)
       for (const WeightedPoint& p : v.joints[k]) j.add(k, p.xyz, p.weight);
-    return j.resolve(votes_, fallback);
+    return j.resolve(voting_.votes, fallback);
   }
   std::array<VoteMixture, render::kJointCount> mixtures;
   for (int k = 0; k < render::kJointCount; ++k) {
     auto& votes = v.joints[k];
-    if (static_cast<int>(votes.size()) > votes_.max_votes) {  // the heaviest, as JointVotes keeps
-      std::nth_element(votes.begin(), votes.begin() + votes_.max_votes, votes.end(),
+    if (static_cast<int>(votes.size()) > voting_.votes.max_votes) {  // the heaviest, as JointVotes keeps
+      std::nth_element(votes.begin(), votes.begin() + voting_.votes.max_votes, votes.end(),
                        [](const WeightedPoint& a, const WeightedPoint& b) { return a.weight > b.weight; });
-      votes.resize(votes_.max_votes);
+      votes.resize(voting_.votes.max_votes);
     }
-    mixtures[k] = fit_vote_mixture(votes, votes_.mean_shift);
+    mixtures[k] = fit_vote_mixture(votes, voting_.votes.mean_shift);
   }
   return refinement_->refine(v.viewpoint(), mixtures, fallback);
 }
 
 cv::Mat1b StrForest::classify(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const {
-  cv::Mat1b labels(depth_m.size(), uint8_t{0});
-  const DepthMatView image(depth_m);
-  const float fx = static_cast<float>(camera.fx), fy = static_cast<float>(camera.fy);
-  for (int v = 0; v < depth_m.rows; ++v)
-    for (int u = 0; u < depth_m.cols; ++u) {
-      const float z = depth_m(v, u);
-      if (!(z > 0)) continue;
-      const FeaturePoint p{static_cast<float>(u), static_cast<float>(v), fx / z, fy / z};
-      float sum[16] = {};
-      for (const Tree& tree : forest_.trees) {
-        const auto h = tree.payload(tree.leaf(image, p).payload).subspan(StrLeafLayout::part_offset(), 16);
-        for (int c = 0; c < 16; ++c) sum[c] += h[c];
-      }
-      labels(v, u) = static_cast<uint8_t>(1 + (std::max_element(sum, sum + 16) - sum));
-    }
-  return labels;
+  return classify_parts(forest_, depth_m, camera, StrLeafLayout::part_offset());
 }
 
 std::vector<uint8_t> StrForest::encode() const {
   BinaryWriter w;
   w.u32(kStrVersion);
   w.str(training_json_);
-  write_joint_offsets(w, mean_offsets_);
-  write_offset_modes_options(w, leaf_);
-  write_vote_aggregation(w, votes_);
-  w.u32(static_cast<uint32_t>(test_stride_));
+  voting_.write(w);
   w.u8(refinement_ ? 1 : 0);
   if (refinement_) refinement_->write(w);
   write_forest(w, forest_);
@@ -139,15 +103,12 @@ std::unique_ptr<StrForest> StrForest::decode(BinaryReader& r) {
   if (version != kStrVersion)
     r.fail("str model version " + std::to_string(version) + ", this build reads " + std::to_string(kStrVersion));
   std::string training = r.str("training record");
-  const JointOffsets mean = read_joint_offsets(r);
-  const OffsetModesOptions leaf = read_offset_modes_options(r);
-  const VoteAggregation votes = read_vote_aggregation(r);
-  const int stride = static_cast<int>(r.in_range(r.u32("test stride"), 1, 16, "test stride"));
+  const PixelVoting voting = PixelVoting::read(r);
   std::optional<KinematicModel> refinement;
   if (r.in_range(r.u8("refinement flag"), 0, 1, "refinement flag")) refinement = KinematicModel::read(r);
-  Forest forest = read_forest(r, StrLeafLayout::size(leaf.mean_shift.max_modes));
+  Forest forest = read_forest(r, StrLeafLayout::size(voting.leaf.mean_shift.max_modes));
   r.expect_end();
-  return std::make_unique<StrForest>(std::move(forest), mean, leaf, votes, stride, std::move(refinement), std::move(training));
+  return std::make_unique<StrForest>(std::move(forest), voting, std::move(refinement), std::move(training));
 }
 
 void StrForest::save(const std::string& path) const { write_model_file(path, kind(), encode()); }
@@ -210,8 +171,9 @@ std::unique_ptr<StrForest> train_str(const std::string& synthetic_dir, const std
   s.refinement = refinement.has_value();
   s.pose_database = database ? database->size() : 0;
   if (summary) *summary = s;
-  return std::make_unique<StrForest>(std::move(forest), mean_vote_offsets(data.data), o.forest.leaf, o.votes,
-                                     o.test_stride, std::move(refinement), record.dump());
+  return std::make_unique<StrForest>(std::move(forest),
+                                     PixelVoting{mean_vote_offsets(data.data), o.forest.leaf, o.votes, o.test_stride},
+                                     std::move(refinement), record.dump());
 }
 
 }  // namespace handforge::estimator

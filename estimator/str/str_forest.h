@@ -13,6 +13,7 @@
 
 #include "estimator/baselines/joint_votes.h"
 #include "estimator/baselines/mean_pose.h"
+#include "estimator/baselines/pixel_voting.h"
 #include "estimator/estimator.h"
 #include "estimator/forest/forest.h"
 #include "estimator/model_file/binary_reader.h"
@@ -52,8 +53,7 @@ struct StrVotes {
 
 class StrForest final : public Estimator, public PartClassifier {
  public:
-  StrForest(Forest forest, JointOffsets mean_offsets, OffsetModesOptions leaf, VoteAggregation votes, int test_stride,
-            std::optional<KinematicModel> refinement, std::string training_json);
+  StrForest(Forest forest, PixelVoting voting, std::optional<KinematicModel> refinement, std::string training_json);
   std::string kind() const override { return "str"; }
   // depth_m: the segmented hand (every pixel > 0 is hand).
   JointEstimate estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const override;
@@ -70,10 +70,7 @@ class StrForest final : public Estimator, public PartClassifier {
 
  private:
   Forest forest_;
-  JointOffsets mean_offsets_;
-  OffsetModesOptions leaf_;
-  VoteAggregation votes_;
-  int test_stride_;
+  PixelVoting voting_;
   std::optional<KinematicModel> refinement_;
   std::string training_json_;
 };
