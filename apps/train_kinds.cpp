@@ -155,7 +155,8 @@ TrainedModel train_holistic_kind(const TrainArgs& a, const TrainingFrameOptions&
   o.validate();
   HolisticSummary s;
   const TrainingFrames frames(a.data, fo);
-  const TrainingFootprint estimate = admit(frames, holistic_frame_cost(), a);
+  const int grown = static_cast<int>(o.forest.shard.end(o.forest.trees) - o.forest.shard.first(o.forest.trees));
+  const TrainingFootprint estimate = admit(frames, holistic_frame_cost(grown), a);
   auto m = train_holistic(frames, o, &s);
   save(*m, m->kind(), o.forest.shard, o.forest.trees, a.out);
   if (!a.quiet) print_forest("holistic forest", s.forest, s.read_seconds, s.frames, s.skipped, memory_note(estimate));
@@ -219,7 +220,9 @@ TrainedModel train_lrf_kind(const TrainArgs& a, const TrainingFrameOptions& fo) 
   const LrfOptions o = lrf_options(a);
   LrfSummary s;
   const TrainingFrames frames(a.data, fo);
-  const TrainingFootprint estimate = admit(frames, lrf_frame_cost(static_cast<int>(part_names(o.parts).size())), a);
+  const int grown = static_cast<int>(o.shard.end(o.trees) - o.shard.first(o.trees));
+  const TrainingFootprint estimate =
+      admit(frames, lrf_frame_cost(static_cast<int>(part_names(o.parts).size()), grown), a);
   auto m = train_lrf(frames, o, &s);
   save(*m, m->kind(), o.shard, o.trees, a.out);
   const std::string picture = a.out + ".ltm.png";

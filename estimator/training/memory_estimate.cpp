@@ -11,10 +11,16 @@ namespace handforge::estimator {
 
 namespace {
 
-// What does not grow with the frames: code, libraries, TBB's and the allocator's arenas, the split
-// searches' per-node sample rows (bounded by the node reservoir) and a forest of the default sizes
-// (fitted to the measured peaks: docs/reproduction/scaling.md).
+// What does not grow with the frames: code, libraries, TBB's and the allocator's arenas and the
+// split searches' per-node sample rows, bounded by the node reservoir (fitted to the measured
+// peaks: docs/reproduction/scaling.md).
 constexpr double kFixedBytes = 300e6;
+// The grown forest per tree and training frame at the default options: the model files' bytes
+// per tree and frame at 80K frames (holistic, lrf) and per tree and sample at 5K (patch), whose
+// leaves hold about as many frames at every size (docs/reproduction/scaling.md, section 4).
+constexpr double kHolisticTreeBytes = 115;
+constexpr double kLrfTreeBytes = 97;
+constexpr double kPatchTreeSampleBytes = 15;
 // One heap block's bookkeeping (glibc malloc: 16 bytes a block).
 constexpr double kBlockBytes = 16;
 // Per sample: the sample, its 3-D point, and per tree growing at once its index into the samples
@@ -24,20 +30,22 @@ constexpr double kIndexBytes = 2 * sizeof(uint32_t);
 
 }  // namespace
 
-FrameCost holistic_frame_cost() {
+FrameCost holistic_frame_cost(int trees) {
   // 16 trees on a few threads: TBB's nested parallelism may start a few trees at once.
-  return {1, kSampleBytes + 4 * kIndexBytes, 21};
+  return {1, kSampleBytes + 4 * kIndexBytes, 21, trees * kHolisticTreeBytes};
 }
 
-FrameCost patch_frame_cost(int pixels, int trees_in_flight) {
-  return {static_cast<size_t>(pixels), kSampleBytes + sizeof(uint16_t) + trees_in_flight * kIndexBytes, 21};
+FrameCost patch_frame_cost(int pixels, int trees) {
+  // The trees' leaves grow with the samples, so their share is a sample's (--pixels bounds it).
+  return {static_cast<size_t>(pixels), kSampleBytes + sizeof(uint16_t) + trees * (kIndexBytes + kPatchTreeSampleBytes),
+          21};
 }
 
-FrameCost lrf_frame_cost(int parts) {
+FrameCost lrf_frame_cost(int parts, int trees) {
   // Trees grow one at a time; a frame has a sample at every vertex of the binary LTM over the
   // centroid and the parts (2 (parts + 1) - 1 vertices), each listed once by the node it reaches.
   const size_t vertices = 2 * (static_cast<size_t>(parts) + 1) - 1;
-  return {vertices, kSampleBytes + sizeof(uint32_t), vertices};
+  return {vertices, kSampleBytes + sizeof(uint32_t), vertices, trees * kLrfTreeBytes};
 }
 
 uint64_t TrainingFootprint::bytes() const {
@@ -72,7 +80,7 @@ TrainingFootprint training_footprint(const TrainingFrames& frames, const FrameCo
   const double record = sizeof(generator::DatasetFrame) + 3 * (32 + kBlockBytes);  // three paths on the heap
   const double copies = 1.0 + frames.augmentation().copies;
   f.frame_bytes = f.crop_bytes + sizeof(DepthCrop) + 2 * kBlockBytes + 3 * sizeof(float) * cost.target_points +
-                  record / copies;
+                  record / copies + cost.forest_bytes;
   f.samples = cost.samples;
   f.sample_bytes = cost.sample_bytes;
   f.fixed_bytes = kFixedBytes;

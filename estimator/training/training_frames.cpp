@@ -55,6 +55,7 @@ TrainingFrames::TrainingFrames(std::string dir, const TrainingFrameOptions& opti
     records_.push_back(std::move(f));
   }
   if (records_.empty()) throw Error(reader.frames_path() + ": no frames");
+  records_.shrink_to_fit();  // the records stay for the whole run: no growth slack (~2 KB a frame)
 }
 
 LoadedFrame TrainingFrames::load(size_t position) const {

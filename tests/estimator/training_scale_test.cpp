@@ -117,12 +117,13 @@ TEST(TrainingMemory, CropReadsWhatTheFrameReads) {
 }
 
 TEST(TrainingMemory, EstimateGrowsWithFramesCopiesAndPixels) {
-  const TrainingFootprint small = training_footprint(augmented(20, 0, 0, 0), holistic_frame_cost());
-  const TrainingFootprint large = training_footprint(augmented(160, 0, 0, 0), holistic_frame_cost());
+  const TrainingFootprint small = training_footprint(augmented(20, 0, 0, 0), holistic_frame_cost(16));
+  const TrainingFootprint large = training_footprint(augmented(160, 0, 0, 0), holistic_frame_cost(16));
   EXPECT_GT(small.crop_bytes, 1000);  // a segmented 320x240 hand is tens of KB
   EXPECT_GT(large.bytes(), small.bytes());
   EXPECT_EQ(large.frames, 160u);
-  EXPECT_EQ(training_footprint(augmented(20, 3, 30, 0), holistic_frame_cost()).frames, 80u);
+  EXPECT_EQ(training_footprint(augmented(20, 3, 30, 0), holistic_frame_cost(16)).frames, 80u);
+  EXPECT_GT(large.bytes_per_frame(), training_footprint(augmented(160, 0, 0, 0), holistic_frame_cost(1)).bytes_per_frame());
   const TrainingFootprint patch = training_footprint(augmented(20, 0, 0, 0), patch_frame_cost(100, 3));
   EXPECT_GT(training_footprint(augmented(20, 0, 0, 0), patch_frame_cost(200, 3)).bytes_per_frame(),
             patch.bytes_per_frame());
@@ -136,7 +137,7 @@ TEST(TrainingMemory, TrainRefusesARunOverMaxMemoryBeforeReadingIt) {
   const std::string data = testing::tiny_corpus();
   TempDir tmp;
   // A limit with room for 100 of the 160 frames: refused, the message names that bound.
-  const TrainingFootprint f = training_footprint(augmented(160, 0, 0, 0), holistic_frame_cost());
+  const TrainingFootprint f = training_footprint(augmented(160, 0, 0, 0), holistic_frame_cost(1));
   const uint64_t limit = static_cast<uint64_t>(f.fixed_bytes + 100.5 * f.bytes_per_frame());
   const auto r = run_cli("train --kind holistic --data " + data + " --frames 160 --trees 1 --max-memory " +
                          std::to_string(limit) + " --out " + (tmp / "h.model"));
