@@ -30,14 +30,23 @@ struct EvalArgs {
   double finger_golden = -1;
   int threads = 0, max_threshold = 80;
   BlobOptions blob;
-  bool json = false, quiet = false;
+  bool json = false, per_frame = false, quiet = false;
 };
+
+// [{frame, mean_error_mm, max_error_mm}] in frame order; null where the estimator found no hand.
+nlohmann::ordered_json frame_scores_json(const std::vector<FrameScore>& scores) {
+  const auto mm = [](const std::optional<double>& v) { return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(); };
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const FrameScore& s : scores)
+    list.push_back({{"frame", s.frame}, {"mean_error_mm", mm(s.mean_mm)}, {"max_error_mm", mm(s.max_mm)}});
+  return list;
+}
 
 void print_report_files(const ReportFiles& f) { std::cout << "report: " << f.markdown << ", " << f.html << "\n"; }
 
 void run_public(const EvalArgs& a) {
-  if (!a.model.empty() || !a.data.empty() || !a.export_pred.empty() || !a.export_gt.empty())
-    throw Error("--gt/--pred score two public-format files; --model, --data and --export-* belong to dataset evaluation");
+  if (!a.model.empty() || !a.data.empty() || !a.export_pred.empty() || !a.export_gt.empty() || a.per_frame)
+    throw Error("--gt/--pred score two public-format files; --model, --data, --export-* and --per-frame belong to dataset evaluation");
   if (a.gt.empty() || a.pred.empty()) throw Error("--gt and --pred go together: ground truth and predictions");
   if (a.format.empty()) throw Error("--format is required with --gt/--pred (icvl, nyu or msra)");
   PublicScoreOptions o;
@@ -88,6 +97,7 @@ void run_dataset(const EvalArgs& a) {
   o.max_frames = a.frames;
   o.threads = a.threads;
   o.progress = !a.quiet && !a.json;
+  o.per_frame = a.per_frame;
   o.export_predictions = a.export_pred;
   o.export_truth = a.export_gt;
   if (!a.export_pred.empty() || !a.export_gt.empty()) {
@@ -124,6 +134,7 @@ void run_dataset(const EvalArgs& a) {
     j["unlabelled_frames"] = ev.unlabelled;
     j["seconds"] = ev.seconds;
     j["threads"] = ev.threads;
+    if (a.per_frame) j["per_frame"] = frame_scores_json(ev.per_frame);
     std::cout << j.dump(2) << "\n";
   } else if (!a.quiet) {
     std::cout << std::fixed << std::setprecision(1);
@@ -153,7 +164,8 @@ const Verb eval_verb("eval", [](CLI::App& app) {
       "  handforge eval --gt FILE --pred FILE --format icvl|nyu|msra [--json] [--report OUT]\n"
       "JSON keys: mean_error_mm (mean joint error, eq. 4.2), max_error_mm (largest joint error per frame, eq. 4.3, "
       "averaged over frames), worst_max_error_mm, fraction_within (threshold mm -> fraction of frames whose largest "
-      "joint error is <= it; frames without an estimate never count), joints (per-joint errors).");
+      "joint error is <= it; frames without an estimate never count), joints (per-joint errors); with --per-frame, "
+      "per_frame ([{frame, mean_error_mm, max_error_mm}] in dataset order, null where no hand was found).");
   eval->add_option("--model", a->model, "Model file written by 'handforge train'");
   eval->add_option("--data", a->data, "Native dataset folder with ground-truth joints");
   eval->add_option("--report", a->report,
@@ -189,7 +201,11 @@ const Verb eval_verb("eval", [](CLI::App& app) {
       ->check(CLI::IsMember({"icvl", "nyu", "msra"}));
   eval->add_option("--export-pred", a->export_pred, "Write the model's predictions in the --format layout");
   eval->add_option("--export-gt", a->export_gt, "Write the dataset's ground truth in the --format layout");
-  eval->add_flag("--json", a->json, "Print the metrics as JSON on stdout");
+  auto* json = eval->add_flag("--json", a->json, "Print the metrics as JSON on stdout");
+  eval->add_flag("--per-frame", a->per_frame,
+                 "With --json: also each frame's mean and largest joint error (eq. 4.2 / 4.3) as per_frame, the error "
+                 "over time of a sequence (thesis Figs. 5.6 / 5.7)")
+      ->needs(json);
   eval->add_flag("--quiet", a->quiet, "No progress bar and no summary (errors still go to stderr)");
   eval->callback([a] {
     if (!a->gt.empty() || !a->pred.empty()) run_public(*a);

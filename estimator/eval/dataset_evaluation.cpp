@@ -129,13 +129,15 @@ struct PublicExports {
 
 // Adds one frame's result to the evaluation, in frame order (the same sums at any thread count).
 void accumulate(DatasetEvaluation& ev, const generator::DatasetFrame& rec, const FrameResult& r, PublicExports& exports,
-                double& worst) {
+                bool per_frame, double& worst) {
   if (!r.labelled) {
     ++ev.unlabelled;
     return;
   }
   if (r.error) ev.errors.add(*r.error);
   else ev.errors.add_failure();
+  if (per_frame)
+    ev.per_frame.push_back(r.error ? FrameScore{rec.id, r.error->mean_mm, r.error->max_mm} : FrameScore{rec.id, {}, {}});
   if (ev.segmentation_accuracy && !r.hand_truth.empty())
     ev.segmentation_accuracy->add(r.hand_truth, r.hand_predicted, r.has_depth);
   if (ev.part_accuracy && !r.part_truth.empty()) ev.part_accuracy->add(r.part_truth, r.part_predicted, r.part_mask);
@@ -217,7 +219,7 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
         }
       });
     });
-    for (size_t i = 0; i < records.size(); ++i) accumulate(ev, records[i], results[i], exports, worst);
+    for (size_t i = 0; i < records.size(); ++i) accumulate(ev, records[i], results[i], exports, o.per_frame, worst);
     done += records.size();
   }
   progress.finish();

@@ -40,7 +40,16 @@ struct DatasetEvalOptions {
   // ("depth/00000042.png").
   std::string export_predictions, export_truth;
   std::string export_format = "icvl";
+  // Keep every labelled frame's FrameScore (DatasetEvaluation::per_frame): the error over time of a
+  // sequence (thesis Figs. 5.6 / 5.7). Memory then grows by one small record per frame.
+  bool per_frame = false;
   void validate() const;              // throws Error naming the field
+};
+
+// One labelled frame's D_avg and D_max (eq. 4.2 / 4.3), in the joint set scored.
+struct FrameScore {
+  std::string frame;                       // the dataset's frame id
+  std::optional<double> mean_mm, max_mm;   // absent: the estimator found no hand (a failure)
 };
 
 struct DatasetEvaluation {
@@ -56,6 +65,7 @@ struct DatasetEvaluation {
   // pixels the estimator saw.
   std::optional<PixelAccuracy> part_accuracy;
   uint64_t unlabelled = 0;   // frames without joints, skipped
+  std::vector<FrameScore> per_frame;  // in frame order; only with DatasetEvalOptions::per_frame
   std::vector<ExampleFrame> examples;
   double seconds = 0;
   double frames_per_second = 0;   // of the whole loop (decoding, segmentation, estimation)

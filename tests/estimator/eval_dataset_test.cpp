@@ -42,6 +42,15 @@ class CentroidEstimator : public Estimator {
   }
 };
 
+// The centroid estimator's hand on the left half of the image only: a failure for the others.
+class LeftHandsOnlyEstimator : public CentroidEstimator {
+ public:
+  JointEstimate estimate(const cv::Mat1f& depth, const render::CameraIntrinsics& camera) const override {
+    const auto c = hand_centroid(depth, camera);
+    return c && c->xyz_m.x() < 0.0 ? CentroidEstimator::estimate(depth, camera) : JointEstimate{};
+  }
+};
+
 // One small corpus for the whole file (generating costs about a second).
 const std::string& corpus() {
   static TempDir dir;
@@ -170,6 +179,38 @@ TEST(EvalDataset, PatchForestPartAccuracyIsEquation41OverItsClassification) {
   EXPECT_EQ(part_class_names()[1], "P");
 }
 
+TEST(EvalDataset, PerFrameScoresAreEachFramesErrorsInFrameOrderWithFailuresEmpty) {
+  LeftHandsOnlyEstimator est;
+  DatasetEvalOptions o;
+  EXPECT_TRUE(evaluate_dataset(est, corpus(), o).per_frame.empty());  // kept only when asked for
+  o.per_frame = true;
+  o.chunk_frames = 5;  // frame order across chunks
+  const DatasetEvaluation ev = evaluate_dataset(est, corpus(), o);
+  ASSERT_GT(ev.errors.failures(), 0u);
+  ASSERT_GT(ev.errors.scored(), 0u);
+  ASSERT_EQ(ev.per_frame.size(), ev.errors.frames());
+  generator::DatasetReader reader(corpus());
+  generator::DatasetFrame f;
+  double sum = 0, sum_max = 0;
+  uint64_t failures = 0;
+  for (size_t i = 0; reader.next(f); ++i) {
+    const FrameScore& s = ev.per_frame[i];
+    EXPECT_EQ(s.frame, f.id);
+    ASSERT_EQ(s.mean_mm.has_value(), s.max_mm.has_value());
+    if (!s.mean_mm) {
+      ++failures;
+      continue;
+    }
+    EXPECT_LE(*s.mean_mm, *s.max_mm);
+    sum += *s.mean_mm;
+    sum_max += *s.max_mm;
+    if (i == ev.errors.worst_frame()) EXPECT_EQ(*s.max_mm, ev.errors.worst_max_error_mm());
+  }
+  EXPECT_EQ(failures, ev.errors.failures());
+  EXPECT_NEAR(sum / ev.errors.scored(), ev.errors.mean_error_mm(), 1e-9);
+  EXPECT_NEAR(sum_max / ev.errors.scored(), ev.errors.mean_max_error_mm(), 1e-9);
+}
+
 TEST(EvalDataset, BadOptionsAreRefused) {
   CentroidEstimator est;
   DatasetEvalOptions o;
@@ -215,6 +256,23 @@ TEST(EvalDataset, CliPrintsJsonWritesAReportAndScoresPublicFiles) {
   const auto p = run_cli("eval --gt " + dir / "gt.txt" + " --pred " + dir / "pred.txt" + " --format icvl --json");
   ASSERT_EQ(p.exit_code, 0) << p.err;
   EXPECT_NEAR(nlohmann::json::parse(p.out)["mean_error_mm"].get<double>(), j["mean_error_mm"].get<double>(), 0.01);
+}
+
+TEST(EvalDataset, CliPerFramePrintsEachFramesErrorsWithJsonOnly) {
+  const auto r = run_cli("eval --model " + mean_pose_model() + " --data " + corpus() + " --json --per-frame");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["per_frame"].size(), 12u);
+  EXPECT_EQ(j["per_frame"][3]["frame"], "00000003");
+  double sum = 0;
+  for (const auto& f : j["per_frame"]) sum += f["mean_error_mm"].get<double>();
+  EXPECT_NEAR(sum / 12, j["mean_error_mm"].get<double>(), 1e-9);
+  EXPECT_FALSE(nlohmann::json::parse(run_cli("eval --model " + mean_pose_model() + " --data " + corpus() + " --json").out)
+                   .contains("per_frame"));
+  const auto no_json = run_cli("eval --model " + mean_pose_model() + " --data " + corpus() + " --per-frame");
+  EXPECT_NE(no_json.exit_code, 0);
+  EXPECT_TRUE(no_json.error_is_one_line()) << no_json.err;
+  EXPECT_NE(no_json.err.find("--per-frame requires --json"), std::string::npos) << no_json.err;
 }
 
 TEST(EvalDataset, CliBadInputsGiveOneLineAndExitOne) {
