@@ -80,6 +80,25 @@ int FitTarget::occluded_count() const {
   return n;
 }
 
+namespace {
+
+// One thread's renderer, with the images its hypotheses are rendered into (reused from one
+// hypothesis to the next: no allocation per hypothesis).
+struct MeshRenderer {
+  explicit MeshRenderer(const render::HandModel& model) : renderer(model) {}
+  render::HandRenderer renderer;
+  render::HandRenderResult result;
+  uint64_t built_for = 0;  // the fit whose reference pose its BVH was built for
+
+  const render::HandRenderResult& render(const render::HandPose& pose, const std::optional<render::HandShape>& shape,
+                                         const render::CameraIntrinsics& camera) {
+    renderer.render(pose, shape, camera, render::HandRenderOptions{}, result);
+    return result;
+  }
+};
+
+}  // namespace
+
 // Per-thread renderers. Each fit starts by rebuilding every renderer's BVH from the fit's best seed
 // (instead of refitting a tree built for another pose, whose bloated bounds slow every ray), so
 // that all renderers hold the same tree during a fit and the hits do not depend on which thread
@@ -101,37 +120,31 @@ class PoseFitter::Impl {
     return fit_ > 0;
   }
 
-  render::HandRenderer& renderer(int worker) {
-    Slot* slot;
+  MeshRenderer& renderer(int worker) {
+    MeshRenderer* r;
     {
       std::lock_guard lock(mutex_);  // guards the slot table only; rendering runs unlocked
       if (worker < 0) worker = 0;
       if (static_cast<int>(slots_.size()) <= worker) slots_.resize(worker + 1);
-      if (!slots_[worker]) slots_[worker] = std::make_unique<Slot>();
-      slot = slots_[worker].get();
-      if (!slot->renderer) slot->renderer = std::make_unique<render::HandRenderer>(model_);
+      if (!slots_[worker]) slots_[worker] = std::make_unique<MeshRenderer>(model_);
+      r = slots_[worker].get();
     }
-    if (slot->built_for != fit_) {
-      render::HandRenderer& r = *slot->renderer;
-      r.ray_caster().set_refit(false);  // same triangles, new vertices: a full rebuild
+    if (r->built_for != fit_) {
+      r->renderer.ray_caster().set_refit(false);  // same triangles, new vertices: a full rebuild
       render::HandRenderOptions ro;
       ro.render.cull_to_bounds = false;
-      r.render(reference_, shape_, camera_, ro);
-      r.ray_caster().set_refit(true);
-      slot->built_for = fit_;
+      r->renderer.render(reference_, shape_, camera_, ro);
+      r->renderer.ray_caster().set_refit(true);
+      r->built_for = fit_;
     }
-    return *slot->renderer;
+    return *r;
   }
 
  private:
-  struct Slot {
-    std::unique_ptr<render::HandRenderer> renderer;
-    uint64_t built_for = 0;
-  };
   const render::HandModel& model_;
   std::mutex mutex_;
-  // Resized under the mutex (the slots themselves never move); each is used by its own thread only.
-  std::vector<std::unique_ptr<Slot>> slots_;
+  // Resized under the mutex (the renderers themselves never move); each is used by its own thread only.
+  std::vector<std::unique_ptr<MeshRenderer>> slots_;
   uint64_t fit_ = 0;
   render::HandPose reference_;
   std::optional<render::HandShape> shape_;
@@ -219,13 +232,13 @@ struct Evaluator {
   const Frame& frame;
 
   // E(q) at `pose` (angles possibly beyond the limits: evaluated clamped, the excess charged).
-  EnergyTerms operator()(render::HandRenderer& renderer, const render::HandPose& pose) const {
+  EnergyTerms operator()(MeshRenderer& renderer, const render::HandPose& pose) const {
     return evaluate(renderer, pose, std::numeric_limits<double>::infinity());
   }
 
   // E(q), or, when the terms that need no rendering already sum to >= `bound` (eq. 7.2 is >= 0),
   // those terms with depth 0 and their sum in `total`: the swarm's bound (particle_swarm.h).
-  EnergyTerms evaluate(render::HandRenderer& renderer, const render::HandPose& pose, double bound) const {
+  EnergyTerms evaluate(MeshRenderer& renderer, const render::HandPose& pose, double bound) const {
     render::LimitOptions limits;
     limits.extra_thumb_dof = o.extra_thumb_dof;
     const render::HandPose q = render::clamp_to_limits(pose, limits);
@@ -234,7 +247,7 @@ struct Evaluator {
     if (o.weights.depth > 0.0) {
       // Rays only in the hypothesis' projected box within the window: no pixel outside it can be
       // hit, so eq. 7.2 is the same as over the whole window (golden_energy.h), at fewer rays.
-      const render::HandRenderResult r = renderer.render(q, shape, frame.camera, render::HandRenderOptions{});
+      const render::HandRenderResult& r = renderer.render(q, shape, frame.camera);
       const double golden = render::golden_energy(*frame.observed, r.image.depth, r.image.region, o.tau_m);
       e.depth = 1000.0 * golden / std::max(frame.observed_pixels, 1);  // eq. 7.2 per observed pixel, mm
     }

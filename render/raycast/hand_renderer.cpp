@@ -95,6 +95,13 @@ void HandRenderer::set_background(const std::optional<double>& depth_m) {
 HandRenderResult HandRenderer::render(const HandPose& pose, const std::optional<HandShape>& shape,
                                       const CameraIntrinsics& camera,
                                       const HandRenderOptions& options) {
+  HandRenderResult result;
+  render(pose, shape, camera, options, result);
+  return result;
+}
+
+void HandRenderer::render(const HandPose& pose, const std::optional<HandShape>& shape, const CameraIntrinsics& camera,
+                          const HandRenderOptions& options, HandRenderResult& result) {
   camera.validate();
   options.render.validate();
   if (!(options.visibility_tolerance_m >= 0.0))
@@ -120,7 +127,6 @@ HandRenderResult HandRenderer::render(const HandPose& pose, const std::optional<
   // pixel centre, the plane (perpendicular to the axis) filled in analytically around them; else
   // rays in the projected box (see HandRenderOptions::noise_queries).
   stage.next(Stage::kCoverage);
-  HandRenderResult result;
   RenderOptions render_options = options.render;
   coverage_.reset(camera);
   const bool exact = options.background_depth_m.has_value() || options.noise_queries;
@@ -132,7 +138,7 @@ HandRenderResult HandRenderer::render(const HandPose& pose, const std::optional<
     coverage_.cover_all();  // unknown to the scene's noise queries
   }
   stage.next(Stage::kPrimaryRays);
-  result.image = render::render(caster_, camera, render_options);
+  render::render(caster_, camera, render_options, result.image);
   stage.next(Stage::kBackground);
   if (render_options.coverage == &coverage_) fill_background(result.image, render_options.normals);
   result.joints = posed.joints;
@@ -143,7 +149,6 @@ HandRenderResult HandRenderer::render(const HandPose& pose, const std::optional<
   }
   result.visible = joint_visibility(result.image.depth, camera, posed.joints, skeleton.radius,
                                     options.visibility_tolerance_m);
-  return result;
 }
 
 }  // namespace handforge::render

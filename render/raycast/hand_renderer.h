@@ -67,6 +67,10 @@ class HandRenderer {
   // Renders `pose` (camera frame) with `shape` (parametric models only; nullopt = the bind shape).
   HandRenderResult render(const HandPose& pose, const std::optional<HandShape>& shape,
                           const CameraIntrinsics& camera, const HandRenderOptions& options = {});
+  // The same into `result`, reusing its images' buffers (render::render into an output: no
+  // allocation per hypothesis of a fit).
+  void render(const HandPose& pose, const std::optional<HandShape>& shape, const CameraIntrinsics& camera,
+              const HandRenderOptions& options, HandRenderResult& result);
 
   const HandModel& model() const { return model_; }
   // The scene of the last render, for noise models' extra rays; knows the occluders' row extents

@@ -83,16 +83,29 @@ uint16_t tile_lanes(int u0, int v0, const cv::Rect& region, const cv::Mat1b* mas
   return lanes;
 }
 
-// The images of the camera's size with no hit anywhere (normals and triangle ids when asked for).
-RenderOutput empty_output(const CameraIntrinsics& camera, const RenderOptions& options) {
-  RenderOutput out;
-  out.depth = cv::Mat1f::zeros(camera.height, camera.width);
-  out.labels = cv::Mat1b::zeros(camera.height, camera.width);
-  out.mask = cv::Mat1b::zeros(camera.height, camera.width);
-  if (options.normals) out.normals = cv::Mat3f(camera.height, camera.width, cv::Vec3f(0, 0, 0));
-  if (options.triangle_ids) out.triangle_ids = cv::Mat1i(camera.height, camera.width, -1);
-  if (options.amodal) out.amodal = cv::Mat_<uint16_t>::zeros(camera.height, camera.width);
-  return out;
+// `image` of the camera's size filled with `value` (its buffer reused when it has that size), or
+// released when not wanted.
+template <typename Image, typename Value>
+void reset_image(Image& image, bool wanted, const CameraIntrinsics& camera, const Value& value) {
+  if (!wanted) {
+    image.release();
+    return;
+  }
+  image.create(camera.height, camera.width);
+  image.setTo(value);
+}
+
+// `out` as the images of the camera's size with no hit anywhere (normals and triangle ids when
+// asked for).
+void reset_output(const CameraIntrinsics& camera, const RenderOptions& options, RenderOutput& out) {
+  reset_image(out.depth, true, camera, 0.0f);
+  reset_image(out.labels, true, camera, 0);
+  reset_image(out.mask, true, camera, 0);
+  reset_image(out.normals, options.normals, camera, cv::Vec3f(0, 0, 0));
+  reset_image(out.triangle_ids, options.triangle_ids, camera, -1);
+  reset_image(out.amodal, options.amodal, camera, 0);
+  out.region = cv::Rect();
+  out.cast_pixels = 0;
 }
 
 // What to cast: every pixel, the projected box of all geometry, or the caller's exact coverage.
@@ -230,11 +243,18 @@ void for_bands(int threads, int bands, int grain, Trace&& trace) {
 
 RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
                     const RenderOptions& options) {
+  RenderOutput out;
+  render(caster, camera, options, out);
+  return out;
+}
+
+void render(const RayCaster& caster, const CameraIntrinsics& camera, const RenderOptions& options,
+            RenderOutput& out) {
   camera.validate();
   options.validate();
-  RenderOutput out = empty_output(camera, options);
+  reset_output(camera, options, out);
   const cv::Mat1b* mask = pixels_to_cast(caster, camera, options, out.region);
-  if (out.region.empty()) return out;
+  if (out.region.empty()) return;
   const PixelRays rays(camera, kTileSize);
   const BandTracer tracer{caster, rays, options.row_mode, out.region, mask, options.normals,
                           options.triangle_ids, out};
@@ -242,7 +262,6 @@ RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
   for_bands(options.threads, tracer.band_count(), options.row_mode ? 4 : 1,
             [&](int band_begin, int band_end) { cast += tracer.trace(band_begin, band_end); });
   out.cast_pixels = cast;
-  return out;
 }
 
 }  // namespace handforge::render

@@ -58,5 +58,11 @@ cv::Rect projected_box(const CameraIntrinsics& camera, const Eigen::AlignedBox3f
 // Renders the committed scene of `caster` through `camera` (validated first).
 RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
                     const RenderOptions& options = {});
+// The same into `out`, reusing its images' buffers: no allocation when they already have the
+// camera's size, as for the thousands of hypotheses a PSO fit renders through one window camera.
+// The images are those render() returns, byte for byte; `out`'s images must not share their
+// buffers with images the caller still reads.
+void render(const RayCaster& caster, const CameraIntrinsics& camera, const RenderOptions& options,
+            RenderOutput& out);
 
 }  // namespace handforge::render

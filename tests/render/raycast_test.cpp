@@ -261,6 +261,36 @@ TEST(RayCaster, IdenticalImagesAtOneAndTwoThreads) {
   }
 }
 
+// Rendering into a reused result (the PSO's hypotheses) gives the images of a fresh render, byte
+// for byte: the previous pose's hits are cleared, another camera size reallocates, and images no
+// longer asked for are released.
+TEST(HandRenderer, RenderingIntoAReusedResultEqualsAFreshRender) {
+  HandRenderer renderer(make_capsule_hand_model({}, 16));
+  HandRenderOptions with_extras;
+  with_extras.render.normals = with_extras.render.triangle_ids = true;
+  HandRenderResult reused;
+  const std::vector<HandPose> poses = test_poses();
+  const CameraIntrinsics cameras[] = {CameraIntrinsics{}, small_camera(), small_camera(), CameraIntrinsics{}};
+  for (size_t i = 0; i < poses.size() * 2; ++i) {
+    const HandPose& pose = poses[i % poses.size()];
+    const CameraIntrinsics& camera = cameras[i % 4];
+    const HandRenderOptions& options = i % 3 == 0 ? with_extras : HandRenderOptions{};
+    renderer.render(pose, std::nullopt, camera, options, reused);
+    const HandRenderResult fresh = renderer.render(pose, std::nullopt, camera, options);
+    EXPECT_GT(cv::countNonZero(fresh.image.depth), 100) << i;
+    EXPECT_TRUE(same_bits(reused.image.depth, fresh.image.depth)) << i;
+    EXPECT_TRUE(same(reused.image.labels, fresh.image.labels)) << i;
+    EXPECT_TRUE(same(reused.image.mask, fresh.image.mask)) << i;
+    EXPECT_EQ(reused.image.normals.empty(), fresh.image.normals.empty()) << i;
+    if (!fresh.image.normals.empty()) EXPECT_TRUE(same(reused.image.normals, fresh.image.normals)) << i;
+    EXPECT_EQ(reused.image.triangle_ids.empty(), fresh.image.triangle_ids.empty()) << i;
+    if (!fresh.image.triangle_ids.empty()) EXPECT_TRUE(same(reused.image.triangle_ids, fresh.image.triangle_ids)) << i;
+    EXPECT_EQ(reused.image.region, fresh.image.region) << i;
+    EXPECT_EQ(reused.image.cast_pixels, fresh.image.cast_pixels) << i;
+    EXPECT_EQ(reused.visible, fresh.visible) << i;
+  }
+}
+
 TEST(RayCaster, BoxCullingAndEveryTraceModeGiveTheSameImage) {
   HandRenderer renderer(make_capsule_hand_model({}, 16));
   for (const HandPose& pose : test_poses()) {
