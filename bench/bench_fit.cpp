@@ -35,6 +35,12 @@ const HandModel& hypothesis_model(bool fitting_mesh) {
   return fitting_mesh ? m : model();
 }
 
+// The coarse generations' mesh: the bundled coarse fitting mesh (true, what annotate fit uses with
+// the fitting mesh), or the hypotheses' own (false).
+std::optional<HandModel> coarse_model(bool coarse_mesh) {
+  return coarse_mesh ? load_coarse_fitting_model(hypothesis_model(true)) : std::nullopt;
+}
+
 HandPose truth_pose() {
   HandPose p = posture("point");
   p.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY()) *
@@ -103,31 +109,33 @@ void report_fit(benchmark::State& state, const PoseFitResult& r, const HandPose&
 }
 
 // range(0): threads; range(1): fitting mesh; range(2): coarse_downscale (2 = one level, 4 = coarse to
-// fine, PoseFitOptions).
+// fine, PoseFitOptions); range(3): the coarse fitting mesh for the coarse generations.
 void BM_PsoFit64x30(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
   PoseFitOptions o;
   o.coarse_downscale = static_cast<int>(state.range(2));
-  const PoseFitter fitter(hypothesis_model(state.range(1) != 0), std::nullopt, o);
+  const PoseFitter fitter(hypothesis_model(state.range(1) != 0), std::nullopt, o, coarse_model(state.range(3) != 0));
   const FitTarget t = target();
   PoseFitResult r;
   for (auto _ : state) r = fitter.fit(t, {perturbed(1), perturbed(2)});
   report_fit(state, r, truth_pose());
 }
 BENCHMARK(BM_PsoFit64x30)
-    ->ArgNames({"threads", "fitting_mesh", "coarse_downscale"})
-    ->Args({1, 0, 2})
-    ->Args({2, 0, 2})
-    ->Args({1, 1, 2})
-    ->Args({2, 1, 2})
-    ->Args({1, 1, 4})
-    ->Args({2, 1, 4})
+    ->ArgNames({"threads", "fitting_mesh", "coarse_downscale", "coarse_mesh"})
+    ->Args({1, 0, 2, 0})
+    ->Args({2, 0, 2, 0})
+    ->Args({1, 1, 2, 0})
+    ->Args({2, 1, 2, 0})
+    ->Args({1, 1, 4, 0})
+    ->Args({2, 1, 4, 0})
+    ->Args({1, 1, 4, 1})
+    ->Args({2, 1, 4, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 // A tracked frame (annotate fit --track, frames without clicks of their own): no click terms, the
 // previous frame's fit as the seed and the temporal term, the tracked frames' 32 x 15 swarm on the
-// fitting mesh. range(0): threads; range(1): coarse_downscale.
+// fitting mesh. range(0): threads; range(1): coarse_downscale; range(2): the coarse fitting mesh.
 void BM_PsoFitTracked32x15(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
   PoseFitOptions o;
@@ -136,7 +144,7 @@ void BM_PsoFitTracked32x15(benchmark::State& state) {
   SwarmOptions tracked = o.swarm;
   tracked.particles = 32;
   tracked.generations = 15;
-  const PoseFitter fitter(hypothesis_model(true), std::nullopt, o);
+  const PoseFitter fitter(hypothesis_model(true), std::nullopt, o, coarse_model(state.range(2) != 0));
   FitTarget t = target();
   t.joints_xyz = {};
   t.joints_uv = {};
@@ -147,11 +155,13 @@ void BM_PsoFitTracked32x15(benchmark::State& state) {
   report_fit(state, r, truth_pose());
 }
 BENCHMARK(BM_PsoFitTracked32x15)
-    ->ArgNames({"threads", "coarse_downscale"})
-    ->Args({1, 2})
-    ->Args({2, 2})
-    ->Args({1, 4})
-    ->Args({2, 4})
+    ->ArgNames({"threads", "coarse_downscale", "coarse_mesh"})
+    ->Args({1, 2, 0})
+    ->Args({2, 2, 0})
+    ->Args({1, 4, 0})
+    ->Args({2, 4, 0})
+    ->Args({1, 4, 1})
+    ->Args({2, 4, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -14,6 +14,7 @@
 #include "annotator/fit/pose_vector.h"
 #include "core/error.h"
 #include "core/units.h"
+#include "generator/posedb/pose_database.h"
 #include "generator/sampling/random.h"
 #include "render/energy/depth_pyramid.h"
 #include "render/energy/golden_energy.h"
@@ -82,8 +83,12 @@ int FitTarget::occluded_count() const {
 
 namespace {
 
-// One thread's renderer, with the images its hypotheses are rendered into (reused from one
-// hypothesis to the next: no allocation per hypothesis).
+// The mesh a level's hypotheses are rendered with: the fitter's model, or its coarse model for the
+// coarse generations.
+enum class Mesh { kFine = 0, kCoarse = 1 };
+
+// One thread's renderer of one mesh, with the images its hypotheses are rendered into (reused from
+// one hypothesis to the next: no allocation per hypothesis).
 struct MeshRenderer {
   explicit MeshRenderer(const render::HandModel& model) : renderer(model) {}
   render::HandRenderer renderer;
@@ -99,13 +104,14 @@ struct MeshRenderer {
 
 }  // namespace
 
-// Per-thread renderers. Each fit starts by rebuilding every renderer's BVH from the fit's best seed
-// (instead of refitting a tree built for another pose, whose bloated bounds slow every ray), so
-// that all renderers hold the same tree during a fit and the hits do not depend on which thread
-// evaluates a particle or on earlier fits.
+// Per-thread renderers, one per mesh. Each fit starts by rebuilding every renderer's BVH from the
+// fit's best seed (instead of refitting a tree built for another pose, whose bloated bounds slow
+// every ray), so that all renderers of a mesh hold the same tree during a fit and the hits do not
+// depend on which thread evaluates a particle or on earlier fits.
 class PoseFitter::Impl {
  public:
-  explicit Impl(const render::HandModel& model) : model_(model) {}
+  // coarse: null when the coarse generations render `model` too (then they share its renderers).
+  Impl(const render::HandModel& model, const render::HandModel* coarse) : models_{&model, coarse} {}
 
   // Starts a fit whose renderers are built for `reference` (camera frame) with `shape`.
   void begin(const render::HandPose& reference, const std::optional<render::HandShape>& shape,
@@ -120,14 +126,17 @@ class PoseFitter::Impl {
     return fit_ > 0;
   }
 
-  MeshRenderer& renderer(int worker) {
+  MeshRenderer& renderer(int worker, Mesh mesh = Mesh::kFine) {
+    const int m = models_[1] != nullptr && mesh == Mesh::kCoarse ? 1 : 0;
     MeshRenderer* r;
     {
       std::lock_guard lock(mutex_);  // guards the slot table only; rendering runs unlocked
       if (worker < 0) worker = 0;
       if (static_cast<int>(slots_.size()) <= worker) slots_.resize(worker + 1);
-      if (!slots_[worker]) slots_[worker] = std::make_unique<MeshRenderer>(model_);
-      r = slots_[worker].get();
+      if (!slots_[worker]) slots_[worker] = std::make_unique<Slot>();
+      std::unique_ptr<MeshRenderer>& slot = (*slots_[worker])[m];
+      if (!slot) slot = std::make_unique<MeshRenderer>(*models_[m]);
+      r = slot.get();
     }
     if (r->built_for != fit_) {
       r->renderer.ray_caster().set_refit(false);  // same triangles, new vertices: a full rebuild
@@ -141,10 +150,11 @@ class PoseFitter::Impl {
   }
 
  private:
-  const render::HandModel& model_;
+  using Slot = std::array<std::unique_ptr<MeshRenderer>, 2>;  // by Mesh
+  std::array<const render::HandModel*, 2> models_;
   std::mutex mutex_;
-  // Resized under the mutex (the renderers themselves never move); each is used by its own thread only.
-  std::vector<std::unique_ptr<MeshRenderer>> slots_;
+  // Resized under the mutex (the slots themselves never move); each is used by its own thread only.
+  std::vector<std::unique_ptr<Slot>> slots_;
   uint64_t fit_ = 0;
   render::HandPose reference_;
   std::optional<render::HandShape> shape_;
@@ -211,13 +221,19 @@ Frame prepare_frame(const FitTarget& target, const PoseFitOptions& o, int downsc
 
 }  // namespace
 
-PoseFitter::PoseFitter(render::HandModel model, std::optional<render::HandShape> shape, PoseFitOptions options)
-    : model_(std::move(model)), shape_(std::move(shape)), options_(std::move(options)) {
+PoseFitter::PoseFitter(render::HandModel model, std::optional<render::HandShape> shape, PoseFitOptions options,
+                       std::optional<render::HandModel> coarse_model)
+    : model_(std::move(model)), coarse_model_(std::move(coarse_model)), shape_(std::move(shape)),
+      options_(std::move(options)) {
   options_.validate();
   if (shape_ && !model_.shape)
     throw Error("fit: a hand shape was given, but the model " + model_.source + " is a rig without shape parameters");
   if (shape_) shape_->validate();
-  impl_ = std::make_unique<Impl>(model_);
+  if (coarse_model_ && generator::skeleton_identity(*coarse_model_) != generator::skeleton_identity(model_))
+    throw Error("fit: the coarse model " + coarse_model_->source + " has the skeleton " +
+                generator::skeleton_identity(*coarse_model_).describe() + ", expected that of " + model_.source + " (" +
+                generator::skeleton_identity(model_).describe() + ")");
+  impl_ = std::make_unique<Impl>(model_, coarse_model_ ? &*coarse_model_ : nullptr);
 }
 
 PoseFitter::~PoseFitter() = default;
@@ -409,16 +425,16 @@ PoseFitResult PoseFitter::fit(const FitTarget& target, const std::vector<render:
 
   const Frame coarse_frame = prepare_frame(target, o, o.coarse_downscale, skeleton);
   const Evaluator coarse_eval{target, o, skeleton, shape_, coarse_frame};
-  auto objective = [&](const Evaluator& e) -> SwarmObjective {
-    return [&, level = &e](const Eigen::VectorXd& x, int worker, double bound) {
-      return level->evaluate(impl_->renderer(worker), space.to_pose(x), bound).total;
+  auto objective = [&](const Evaluator& e, Mesh mesh) -> SwarmObjective {
+    return [&, level = &e, mesh](const Eigen::VectorXd& x, int worker, double bound) {
+      return level->evaluate(impl_->renderer(worker, mesh), space.to_pose(x), bound).total;
     };
   };
   const int coarse_generations = static_cast<int>(std::lround(o.coarse_fraction * o.swarm.generations));
   const SwarmResult swarm = o.coarse_downscale == o.downscale || coarse_generations == 0
-                                ? minimise_swarm(objective(eval), initial, lower, upper, o.swarm)
-                                : coarse_to_fine(objective(coarse_eval), objective(eval), initial, lower, upper, o.swarm,
-                                                 coarse_generations);
+                                ? minimise_swarm(objective(eval, Mesh::kFine), initial, lower, upper, o.swarm)
+                                : coarse_to_fine(objective(coarse_eval, Mesh::kCoarse), objective(eval, Mesh::kFine),
+                                                 initial, lower, upper, o.swarm, coarse_generations);
 
   PoseFitResult result;
   result.pose = render::clamp_to_limits(space.to_pose(swarm.best), limits);

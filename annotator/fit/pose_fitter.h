@@ -13,7 +13,8 @@
 // D is evaluated on a camera downscaled by `downscale` (the observed depth sampled at the same rays,
 // render/energy/depth_pyramid.h) and cropped to a window around the observed hand (roi_margin_px), so a
 // hypothesis costs a fraction of a full-resolution render; click terms use the full camera. The
-// first generations use a coarser camera still (coarse_downscale, coarse to fine).
+// first generations use a coarser camera still (coarse_downscale, coarse to fine), optionally with a
+// coarser mesh (the constructor's coarse_model).
 // The swarm (particle_swarm.h) is seeded with the given candidates (NN matches, the previous frame)
 // and Gaussian perturbations of them; it searches the angle box (limits widened by
 // `limit_slack_deg`, so L acts as a soft wall and the particles keep their momentum), translations
@@ -110,8 +111,11 @@ struct PoseFitResult {
 class PoseFitter {
  public:
   // `model`: the hand model of the observed side (load_model_or_default); `shape`: the subject's
-  // shape (parametric models), nullopt = the model's bind shape.
-  PoseFitter(render::HandModel model, std::optional<render::HandShape> shape, PoseFitOptions options = {});
+  // shape (parametric models), nullopt = the model's bind shape. `coarse_model`: renders the
+  // hypotheses of the coarse generations (coarse_downscale; render::load_coarse_fitting_model), a
+  // mesh of the same skeleton; nullopt = `model` at every level.
+  PoseFitter(render::HandModel model, std::optional<render::HandShape> shape, PoseFitOptions options = {},
+             std::optional<render::HandModel> coarse_model = std::nullopt);
   ~PoseFitter();
   PoseFitter(const PoseFitter&) = delete;
   PoseFitter& operator=(const PoseFitter&) = delete;
@@ -135,6 +139,7 @@ class PoseFitter {
  private:
   class Impl;
   render::HandModel model_;
+  std::optional<render::HandModel> coarse_model_;
   std::optional<render::HandShape> shape_;
   PoseFitOptions options_;
   std::unique_ptr<Impl> impl_;  // per-thread renderers

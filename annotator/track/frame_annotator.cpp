@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "render/hand/default_model.h"
 #include "render/hand/kinematics.h"
 
 namespace handforge::annotator {
@@ -78,7 +79,7 @@ FrameAnnotator::FrameAnnotator(const render::HandModel& model, const render::Han
                 generator::skeleton_identity(fitting_model).describe() + ", expected that of " + model.source +
                 " (" + generator::skeleton_identity(model).describe() + ")");
   fitter_ = std::make_unique<PoseFitter>(fitting_model, model_.shape ? std::optional<render::HandShape>(shape_) : std::nullopt,
-                                         options_.fit);
+                                         options_.fit, render::load_coarse_fitting_model(fitting_model));
   if (options_.labels) renderer_ = std::make_unique<render::HandRenderer>(model_);
 }
 

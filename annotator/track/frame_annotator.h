@@ -81,7 +81,8 @@ class FrameAnnotator {
  public:
   // model: of the hand's side (render::load_model_or_default), for the joints and the label maps;
   // fitting_model: renders the PSO's hypotheses (render::load_fitting_model: the bundled fitting
-  // mesh for the default hand), with the same skeleton; shape: the subject's (starting frame);
+  // mesh for the default hand, whose coarse generations then render the bundled coarse fitting
+  // mesh, render::load_coarse_fitting_model), with the same skeleton; shape: the subject's (starting frame);
   // db: needed for frames with clicks (may be null in joints mode). The database must outlive this.
   FrameAnnotator(const render::HandModel& model, const render::HandModel& fitting_model,
                  const render::HandShape& shape,

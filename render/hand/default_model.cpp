@@ -20,6 +20,8 @@ std::string default_model_path() {
 
 std::string fitting_model_path() { return data_dir() + "/models/fitting_hand.glb"; }
 
+std::string coarse_fitting_model_path() { return data_dir() + "/models/coarse_fitting_hand.glb"; }
+
 bool adopt_parametric_skeleton(HandModel& model, double tolerance_m) {
   if (model.shape) return true;
   HandShape reference;
@@ -58,6 +60,11 @@ HandModel load_fitting_model(const std::string& path_or_empty, Side side, bool f
   const std::string path = path_or_empty.empty() ? default_model_path() : path_or_empty;
   if (full_mesh || path != bundled_default_path()) return load_model_or_default(path_or_empty, side);
   return load_of_side(fitting_model_path(), side, true);
+}
+
+std::optional<HandModel> load_coarse_fitting_model(const HandModel& fitting_model) {
+  if (fitting_model.source != fitting_model_path()) return std::nullopt;
+  return load_of_side(coarse_fitting_model_path(), fitting_model.skeleton.side, true);
 }
 
 }  // namespace handforge::render

@@ -2,6 +2,7 @@
 // Where the project's own hand model lives and how consumers (renderer, generator, annotator) get a
 // model of the side they need (docs/design.md §4 "Mesh": the default model is committed under
 // assets/models/ and installed under share/handforge/models/; any assimp-readable rig can replace it).
+#include <optional>
 #include <string>
 
 #include "render/hand/hand_mesh.h"
@@ -38,5 +39,17 @@ std::string fitting_model_path();
 // load_model_or_default): the bundled fitting mesh when that is the bundled default hand and
 // `full_mesh` is false, else the model itself.
 HandModel load_fitting_model(const std::string& path_or_empty, Side side, bool full_mesh);
+
+// The bundled coarse fitting mesh: the default hand meshed coarser still (`handforge model build
+// --resolution 0.006 --distance-bound 0.001`: 2.6K triangles, the same skeleton and parts), for the
+// PSO's coarse generations, whose camera is 4x smaller than the observed one (a pixel ~7 mm at
+// 0.4 m), so its hypotheses cost less skinning, BVH refit and traversal (docs/PERFORMANCE.md, "PSO
+// fit and tracking"). Its depth at that resolution: tests/render/default_model_test.cpp.
+std::string coarse_fitting_model_path();
+
+// The model to render a fit's coarse generations with when its hypotheses render `fitting_model`:
+// the bundled coarse fitting mesh of its side when `fitting_model` is the bundled fitting mesh, else
+// nullopt (the coarse generations render `fitting_model` itself).
+std::optional<HandModel> load_coarse_fitting_model(const HandModel& fitting_model);
 
 }  // namespace handforge::render

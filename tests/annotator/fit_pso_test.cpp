@@ -15,6 +15,7 @@
 #include "render/hand/default_model.h"
 #include "render/hand/joint_limits.h"
 #include "render/hand/postures.h"
+#include "render/hand/rig_loader.h"
 #include "render/raycast/hand_renderer.h"
 #include "tests/support/error_of.h"
 
@@ -232,6 +233,33 @@ TEST(FitPso, CoarseToFineKeepsTheBudgetAndRecoversThePose) {
   EXPECT_EQ(b.summary.best.total, pyramid.energy(s.target, b.pose).total);
   two.coarse_downscale = 1;
   EXPECT_NE(handforge::testing::error_of([&] { two.validate(); }).find("fit.coarse_downscale = 1"), std::string::npos);
+}
+
+// A coarse model (PoseFitter's coarse_model) renders only the coarse generations: the coarse
+// level's energies change, the budget and the reported (fine) terms do not, the pose is still
+// recovered; the fine model given as the coarse one changes nothing, and another skeleton is refused.
+TEST(FitPso, CoarseModelRendersTheCoarseGenerationsOnly) {
+  const Scene s = scene("open", false);
+  PoseFitOptions o;
+  o.swarm.particles = 32;
+  o.swarm.generations = 30;
+  const HandPose start = perturbed(s.truth, 5);
+  const std::optional<HandModel> coarse = load_coarse_fitting_model(load_fitting_model("", Side::kRight, false));
+  ASSERT_TRUE(coarse.has_value());
+  const PoseFitter plain(model(), std::nullopt, o), same(model(), std::nullopt, o, model()),
+      coarser(model(), std::nullopt, o, coarse);
+  const PoseFitResult a = plain.fit(s.target, {start}), b = coarser.fit(s.target, {start});
+  EXPECT_EQ(b.summary.evaluations, a.summary.evaluations);
+  EXPECT_EQ(b.summary.history.size(), a.summary.history.size());
+  EXPECT_NE(b.summary.history.front(), a.summary.history.front());  // the initial swarm, ranked coarse
+  EXPECT_EQ(b.summary.best.total, plain.energy(s.target, b.pose).total);
+  EXPECT_LT(mean_joint_error(b.pose, s.truth), 0.6 * mean_joint_error(start, s.truth)) << b.summary.brief_report();
+  const PoseFitResult c = same.fit(s.target, {start});
+  EXPECT_EQ(c.pose, a.pose);
+  EXPECT_EQ(c.summary.history, a.summary.history);
+  const HandModel rig = load_hand_model(std::string(HANDFORGE_SOURCE_DIR) + "/assets/third_party/libhand/hand_right.dae");
+  EXPECT_NE(handforge::testing::error_of([&] { PoseFitter(model(), std::nullopt, o, rig); }).find("has the skeleton"),
+            std::string::npos);
 }
 
 TEST(FitPso, TermsMeanWhatTheySay) {

@@ -16,6 +16,7 @@ unset HANDFORGE_MODEL
 
 cmake --install "$build" --prefix "$tmp/prefix" > "$tmp/install.log"
 for f in bin/handforge share/handforge/models/default_hand.glb share/handforge/models/fitting_hand.glb \
+         share/handforge/models/coarse_fitting_hand.glb \
          share/handforge/configs/default.json share/handforge/third_party/libhand/hand_right.dae \
          share/handforge/third_party/libhand/NOTICE.md; do
   [ -f "$tmp/prefix/$f" ] || fail "cmake --install did not install $f"
