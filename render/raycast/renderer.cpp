@@ -84,7 +84,8 @@ uint16_t tile_lanes(int u0, int v0, const cv::Rect& region, const cv::Mat1b* mas
 }
 
 // `image` of the camera's size filled with `value` (its buffer reused when it has that size), or
-// released when not wanted.
+// released when not wanted. Assigning the value (a memset for 0, as Mat::zeros does) rather than
+// setTo(), whose generic masked path costs more on these small images.
 template <typename Image, typename Value>
 void reset_image(Image& image, bool wanted, const CameraIntrinsics& camera, const Value& value) {
   if (!wanted) {
@@ -92,18 +93,18 @@ void reset_image(Image& image, bool wanted, const CameraIntrinsics& camera, cons
     return;
   }
   image.create(camera.height, camera.width);
-  image.setTo(value);
+  image = value;
 }
 
 // `out` as the images of the camera's size with no hit anywhere (normals and triangle ids when
 // asked for).
 void reset_output(const CameraIntrinsics& camera, const RenderOptions& options, RenderOutput& out) {
   reset_image(out.depth, true, camera, 0.0f);
-  reset_image(out.labels, true, camera, 0);
-  reset_image(out.mask, true, camera, 0);
+  reset_image(out.labels, true, camera, uint8_t{0});
+  reset_image(out.mask, true, camera, uint8_t{0});
   reset_image(out.normals, options.normals, camera, cv::Vec3f(0, 0, 0));
   reset_image(out.triangle_ids, options.triangle_ids, camera, -1);
-  reset_image(out.amodal, options.amodal, camera, 0);
+  reset_image(out.amodal, options.amodal, camera, uint16_t{0});
   out.region = cv::Rect();
   out.cast_pixels = 0;
 }
