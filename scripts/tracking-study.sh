@@ -3,7 +3,8 @@
 # (ICVL camera, structured light, forearm and background in every frame) generated with the given
 # seeds and lengths, clicks simulated on every 10th frame, `annotate fit --track` on two threads and
 # `annotate report` against the dataset's joints. Prints one line per sequence: wall time, frames/s,
-# mean error, frames above 15 mm and flag recall.
+# the fit's CPU time (user + system: on a loaded machine the figure to compare), mean error, frames
+# above 15 mm and flag recall.
 #   scripts/tracking-study.sh HANDFORGE OUT SEED:FRAMES...
 #   e.g. scripts/tracking-study.sh build/release/handforge out/track 7:300 31:60 32:60 34:60
 # Inputs already in OUT (sequences, the 65,536-pose database, clicks) are reused; a run's outputs
@@ -46,10 +47,12 @@ JSON
   run=$tag-$seed-$frames
   rm -rf "$run"
   start=$(date +%s.%N)
-  "$H" annotate fit --data "$seq" --clicks "$seq.clicks.jsonl" --posedb posedb65k.hfdb --out "$run/ann.jsonl" \
+  /usr/bin/time -f '%U %S' -o "$run.time" \
+    "$H" annotate fit --data "$seq" --clicks "$seq.clicks.jsonl" --posedb posedb65k.hfdb --out "$run/ann.jsonl" \
     --track --threads 2 > "$run.log" 2>&1
   wall=$(echo "$(date +%s.%N) - $start" | bc)
+  cpu=$(awk '{print $1 + $2}' "$run.time")
   report=$("$H" annotate report --data "$seq" --annotations "$run/ann.jsonl" --out "$run/report" | head -n 1)
-  printf '%s seed %s, %s frames: %.1f s, %.2f frames/s, load %s; %s\n' "$tag" "$seed" "$frames" "$wall" \
-    "$(echo "$frames / $wall" | bc -l)" "$(cut -d' ' -f1 /proc/loadavg)" "${report#*: }"
+  printf '%s seed %s, %s frames: %.1f s, %.2f frames/s, CPU %.1f s, load %s; %s\n' "$tag" "$seed" "$frames" "$wall" \
+    "$(echo "$frames / $wall" | bc -l)" "$cpu" "$(cut -d' ' -f1 /proc/loadavg)" "${report#*: }"
 done
