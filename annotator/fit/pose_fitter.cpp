@@ -81,7 +81,7 @@ int FitTarget::occluded_count() const {
   return n;
 }
 
-namespace {
+// Not in the anonymous namespace: PoseFitter::Impl (declared in the header) holds them.
 
 // The mesh a level's hypotheses are rendered with: the fitter's model, or its coarse model for the
 // coarse generations.
@@ -101,8 +101,6 @@ struct MeshRenderer {
     return result;
   }
 };
-
-}  // namespace
 
 // Per-thread renderers, one per mesh. Each fit starts by rebuilding every renderer's BVH from the
 // fit's best seed (instead of refitting a tree built for another pose, whose bloated bounds slow

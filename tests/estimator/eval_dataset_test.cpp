@@ -204,7 +204,9 @@ TEST(EvalDataset, PerFrameScoresAreEachFramesErrorsInFrameOrderWithFailuresEmpty
     EXPECT_LE(*s.mean_mm, *s.max_mm);
     sum += *s.mean_mm;
     sum_max += *s.max_mm;
-    if (i == ev.errors.worst_frame()) EXPECT_EQ(*s.max_mm, ev.errors.worst_max_error_mm());
+    if (i == ev.errors.worst_frame()) {
+      EXPECT_EQ(*s.max_mm, ev.errors.worst_max_error_mm());
+    }
   }
   EXPECT_EQ(failures, ev.errors.failures());
   EXPECT_NEAR(sum / ev.errors.scored(), ev.errors.mean_error_mm(), 1e-9);

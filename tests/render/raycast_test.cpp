@@ -282,9 +282,13 @@ TEST(HandRenderer, RenderingIntoAReusedResultEqualsAFreshRender) {
     EXPECT_TRUE(same(reused.image.labels, fresh.image.labels)) << i;
     EXPECT_TRUE(same(reused.image.mask, fresh.image.mask)) << i;
     EXPECT_EQ(reused.image.normals.empty(), fresh.image.normals.empty()) << i;
-    if (!fresh.image.normals.empty()) EXPECT_TRUE(same(reused.image.normals, fresh.image.normals)) << i;
+    if (!fresh.image.normals.empty()) {
+      EXPECT_TRUE(same(reused.image.normals, fresh.image.normals)) << i;
+    }
     EXPECT_EQ(reused.image.triangle_ids.empty(), fresh.image.triangle_ids.empty()) << i;
-    if (!fresh.image.triangle_ids.empty()) EXPECT_TRUE(same(reused.image.triangle_ids, fresh.image.triangle_ids)) << i;
+    if (!fresh.image.triangle_ids.empty()) {
+      EXPECT_TRUE(same(reused.image.triangle_ids, fresh.image.triangle_ids)) << i;
+    }
     EXPECT_EQ(reused.image.region, fresh.image.region) << i;
     EXPECT_EQ(reused.image.cast_pixels, fresh.image.cast_pixels) << i;
     EXPECT_EQ(reused.visible, fresh.visible) << i;
