@@ -3,10 +3,13 @@
 // of capsule bones on the coarse grid (finger_golden_energy.h).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "estimator/hsf/bone_points.h"
 #include "estimator/hsf/finger_golden_energy.h"
+#include "generator/sampling/random.h"
 
 namespace handforge::estimator {
 namespace {
@@ -87,6 +90,77 @@ TEST_F(FingerGoldenEnergyTest, EachPixelSeesTheNearestBone) {
   const cv::Mat1f wall = observed(static_cast<float>(0.7 - near.radius));
   EXPECT_NEAR(energy(wall, {bone(), near}), energy(wall, {near}), 1e-9);
   EXPECT_NEAR(energy(wall, {bone()}), 0.0, 1e-9);
+}
+
+
+// The finger-level golden energy as first written: every pixel of the bones' box asks every bone
+// (finger_golden_energy.cpp visits only the columns a bone can cover, which must sum the same).
+double box_wide_energy(std::span<const CapsuleBone> bones, const cv::Mat1f& depth, const render::CameraIntrinsics& camera,
+                       double tau) {
+  struct Projected {
+    Eigen::Vector2d a, b;
+    double za, zb, r;
+  };
+  std::vector<Projected> projected;
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  for (const CapsuleBone& bone : bones) {
+    if (!(bone.from.z() > 1e-3) || !(bone.to.z() > 1e-3)) continue;
+    const Projected p{camera.project(bone.from), camera.project(bone.to), bone.from.z(), bone.to.z(), bone.radius};
+    if (!p.a.allFinite() || !p.b.allFinite()) continue;
+    projected.push_back(p);
+    const double reach = p.r * camera.fx / std::min(p.za, p.zb);
+    lo = lo.cwiseMin(p.a.cwiseMin(p.b) - Eigen::Vector2d(reach, reach));
+    hi = hi.cwiseMax(p.a.cwiseMax(p.b) + Eigen::Vector2d(reach, reach));
+  }
+  auto surface = [&](const Projected& bone, const Eigen::Vector2d& p) {
+    const Eigen::Vector2d ab = bone.b - bone.a;
+    const double length2 = ab.squaredNorm();
+    const double t = length2 > 0 ? std::clamp((p - bone.a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+    const double z = bone.za + t * (bone.zb - bone.za);
+    const double lateral2_m = (p - (bone.a + t * ab)).squaredNorm() * (z * z) / (camera.fx * camera.fx);
+    if (lateral2_m >= bone.r * bone.r) return std::numeric_limits<double>::infinity();
+    return z - std::sqrt(bone.r * bone.r - lateral2_m);
+  };
+  const int u0 = std::max(0, static_cast<int>(std::floor(lo.x()))), v0 = std::max(0, static_cast<int>(std::floor(lo.y())));
+  const int u1 = std::min(depth.cols - 1, static_cast<int>(std::ceil(hi.x())));
+  const int v1 = std::min(depth.rows - 1, static_cast<int>(std::ceil(hi.y())));
+  double e = 0.0;
+  for (int v = v0; v <= v1; ++v)
+    for (int u = u0; u <= u1; ++u) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Projected& bone : projected) nearest = std::min(nearest, surface(bone, Eigen::Vector2d(u, v)));
+      if (!std::isfinite(nearest)) continue;
+      const double observed = depth(v, u);
+      e += observed > 0 ? (std::min(std::abs(observed - nearest), tau) - tau) / tau : 1.0;
+    }
+  return e;
+}
+
+TEST_F(FingerGoldenEnergyTest, EqualsTheBoxWideSumOnRandomFingers) {
+  // A coarse 80 x 60 grid (the HSO golden grid of a 320 x 240 camera) over a random observed hand:
+  // chained bones of every direction, length and depth, some crossing the image border, some
+  // degenerate (one point), some behind the camera; the sum must be the same bit for bit.
+  render::CameraIntrinsics coarse;
+  coarse.width = 80, coarse.height = 60, coarse.fx = coarse.fy = 60, coarse.cx = 40, coarse.cy = 30;
+  generator::Rng rng(11);
+  cv::Mat1f depth(coarse.height, coarse.width);
+  for (float& d : depth) d = rng.uniform01() < 0.4 ? 0.0f : static_cast<float>(rng.uniform(0.3, 0.6));
+  const FingerGoldenEnergy golden(depth, coarse);
+  int covering = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<CapsuleBone> bones(1 + trial % 2);
+    V from(rng.uniform(-0.3, 0.3), rng.uniform(-0.25, 0.25), rng.uniform(trial % 50 == 0 ? -0.1 : 0.2, 0.7));
+    for (CapsuleBone& bone : bones) {
+      const double length = trial % 17 == 0 ? 0.0 : rng.uniform(0.0, trial % 5 == 0 ? 0.3 : 0.05);
+      const V to = from + length * V(rng.normal(), rng.normal(), rng.normal()).normalized();
+      bone = {from, to, rng.uniform(0.004, 0.012)};
+      from = to;
+    }
+    const double want = box_wide_energy(bones, depth, coarse, render::kGoldenTau);
+    EXPECT_EQ(golden.energy(bones), want) << "trial " << trial;
+    covering += want != 0.0;
+  }
+  EXPECT_GT(covering, 1000);  // the cases cover pixels, not only the image's outside
 }
 
 }  // namespace
