@@ -28,6 +28,7 @@ struct EvalArgs {
   int samples = 0, hypotheses = 0;
   int bone_points = -1;
   double finger_golden = -1;
+  int wrist_draws = 0;
   int threads = 0, max_threshold = 80;
   BlobOptions blob;
   bool json = false, quiet = false;
@@ -78,7 +79,7 @@ void run_dataset(const EvalArgs& a) {
       throw Error("--trees " + std::to_string(a.trees) + ": " + a.model + " has " + std::to_string(lrf->forest().trees.size()) + " trees");
     estimator = lrf->first_trees(a.trees);
   }
-  apply_hso_overrides(*estimator, a.samples, a.hypotheses, a.model, a.bone_points, a.finger_golden);
+  apply_hso_overrides(*estimator, a.samples, a.hypotheses, a.model, a.bone_points, a.finger_golden, a.wrist_draws);
   DatasetEvalOptions o;
   if (!a.depth.empty()) o.depth = parse_depth_source(a.depth);
   o.joint_set = a.joints;
@@ -176,6 +177,7 @@ const Verb eval_verb("eval", [](CLI::App& app) {
   eval->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..1000; 0 = the model's)")->capture_default_str();
   eval->add_option("--bone-points", a->bone_points, "hsf models: silver-energy points scored inside each bone besides the joints (0..16; -1 = not given: 0, the thesis' joints only)")->capture_default_str();
   eval->add_option("--finger-golden", a->finger_golden, "hsf models: weight of the finger-level golden energy added to the silver energy of finger samples (0..100; -1 = not given: 0, the thesis' silver energy alone)")->capture_default_str();
+  eval->add_option("--wrist-draws", a->wrist_draws, "hsf models: distinct draws K of the wrist layers among the N hypotheses; hypothesis n >= K reuses hypothesis (n mod K)'s wrist and palm rotation and draws only its fingers (1..N; 0 = N: every hypothesis draws its own, the thesis' search)")->capture_default_str();
   eval->add_option("--frames", a->frames, "Evaluate only the first N frames (0 = all)")->capture_default_str();
   eval->add_option("--threads", a->threads, "Worker threads (0 = all cores); results do not depend on it")
       ->capture_default_str();

@@ -64,12 +64,17 @@ constexpr int kGoldenStep = 4;
 // (M = 30, N = 5) 10 rank as well as all 30 (26.8 mm both), 4 lose most of the gain (27.7 mm).
 constexpr size_t kFingerGoldenCandidates = 10;
 
+// The wrist layers of kinematic_nodes.h (wrist position, then the palm's rotation at it, node 1),
+// which HsoOptions::wrist_draws shares among hypotheses.
+constexpr int kWristLayers = 2, kPalmNode = 1;
+
 }  // namespace
 
 void HsoOptions::validate() const {
   require_in("--samples (HSO samples per node, M)", samples, 1, kMaxSamples);
   require_in("--hypotheses (HSO full hypotheses, N)", hypotheses, 1, kMaxHypotheses);
   require_in("--bone-points (HSO silver points per bone)", bone_points, 0, kMaxBonePoints);
+  require_in("--wrist-draws (HSO wrist draws shared by the hypotheses, at most --hypotheses)", wrist_draws, 0, hypotheses);
   if (!(finger_golden >= 0 && finger_golden <= kMaxFingerGolden))
     throw Error("--finger-golden (HSO finger-level golden weight) " + number_text(finger_golden) + ", expected 0.." +
                 number_text(kMaxFingerGolden));
@@ -122,12 +127,22 @@ class HierarchicalSamplingForest::Search {
         coarse_camera_(render::downscale_camera(model.camera_, kGoldenStep)),
         coarse_depth_(render::downscale_depth(depth, kGoldenStep)), finger_golden_(coarse_depth_, coarse_camera_) {}
 
+  // Hypothesis n; with HsoOptions::wrist_draws = K, hypotheses K, K + 1, ... take the wrist layers
+  // of hypothesis n mod K and draw only their fingers (hypotheses are built in order 0, 1, ...).
   render::HandPose hypothesis(int n) {
     generator::Rng rng(generator::stream_seed(model_.search_.seed, static_cast<uint64_t>(n), 1));
-    render::HandPose pose;
-    pose.translation = centroid_;
     first_draw_ = static_cast<size_t>(n) * static_cast<size_t>(model_.search_.samples);
-    descend(0, centroid_, NodeFrame{}, pose, rng);
+    const size_t draws = model_.search_.wrist_draws == 0 ? static_cast<size_t>(model_.search_.hypotheses)
+                                                          : static_cast<size_t>(model_.search_.wrist_draws);
+    render::HandPose pose;
+    if (static_cast<size_t>(n) < draws) {
+      pose.translation = centroid_;
+      descend(0, centroid_, NodeFrame{}, pose, rng, kWristLayers);
+      wrists_.push_back(pose);
+    } else {
+      pose = wrists_[static_cast<size_t>(n) % draws];
+    }
+    descend_children(kPalmNode, pose, rng);
     return pose;
   }
 
@@ -227,15 +242,23 @@ class HierarchicalSamplingForest::Search {
     return std::min_element(candidates_.begin(), candidates_.begin() + static_cast<long>(kept), by_energy)->pose;
   }
 
-  void descend(int node, const Eigen::Vector3d& x, const NodeFrame& frame, render::HandPose& pose, generator::Rng& rng) {
+  // Algorithm 9's DescendKinematicForest from `node`, through layer `last_layer`.
+  void descend(int node, const Eigen::Vector3d& x, const NodeFrame& frame, render::HandPose& pose, generator::Rng& rng,
+               int last_layer = 4) {
     const KinematicNode& k = hsf_nodes()[node];
     reach_leaves(node, x, frame);
     score_samples(node, k, x, pose, rng);
     pose = choose(k, x);
+    if (k.layer < last_layer) descend_children(node, pose, rng, last_layer);
+  }
+
+  void descend_children(int node, render::HandPose& pose, generator::Rng& rng, int last_layer = 4) {
+    const KinematicNode& k = hsf_nodes()[node];
     if (k.children.empty()) return;
     const render::PosedSkeleton posed = render::forward_kinematics(model_.renderers_->skeleton(), pose);
     for (int child : k.children)
-      descend(child, posed.joints[hsf_nodes()[child].input_joint], node_frame(child, posed, model_.camera_), pose, rng);
+      descend(child, posed.joints[hsf_nodes()[child].input_joint], node_frame(child, posed, model_.camera_), pose, rng,
+              last_layer);
   }
 
   struct Candidate {
@@ -260,6 +283,7 @@ class HierarchicalSamplingForest::Search {
   cv::Mat1f coarse_depth_;
   FingerGoldenEnergy finger_golden_;
   size_t first_draw_ = 0;
+  std::vector<render::HandPose> wrists_;  // hypothesis n's pose after the wrist layers, n < K
 };
 
 HierarchicalSamplingForest::HierarchicalSamplingForest(std::array<Forest, kHsfNodeCount> forests, render::HandShape shape,
@@ -345,17 +369,19 @@ JointEstimate HierarchicalSamplingForest::estimate(const cv::Mat1f& depth_m, con
 void HierarchicalSamplingForest::save(const std::string& path) const { write_model_file(path, kind(), encode()); }
 
 void apply_hso_overrides(Estimator& estimator, int samples, int hypotheses, const std::string& model_path,
-                         int bone_points, double finger_golden) {
-  if (samples == 0 && hypotheses == 0 && bone_points == kKeepHsoOption && finger_golden == kKeepHsoOption) return;
+                         int bone_points, double finger_golden, int wrist_draws) {
+  if (samples == 0 && hypotheses == 0 && bone_points == kKeepHsoOption && finger_golden == kKeepHsoOption && wrist_draws == 0)
+    return;
   auto* hsf = dynamic_cast<HierarchicalSamplingForest*>(&estimator);
   if (!hsf)
-    throw Error("--samples, --hypotheses, --bone-points and --finger-golden apply to hsf models; " + model_path + " is a " +
-                estimator.kind() + " model");
+    throw Error("--samples, --hypotheses, --bone-points, --finger-golden and --wrist-draws apply to hsf models; " + model_path +
+                " is a " + estimator.kind() + " model");
   HsoOptions o = hsf->search();
   if (samples != 0) o.samples = samples;
   if (hypotheses != 0) o.hypotheses = hypotheses;
   if (bone_points != kKeepHsoOption) o.bone_points = bone_points;  // any other value is validated
   if (finger_golden != kKeepHsoOption) o.finger_golden = finger_golden;  // NaN too
+  o.wrist_draws = wrist_draws;
   hsf->set_search(o);
 }
 

@@ -45,6 +45,12 @@ struct HsoOptions {
   // a finger node's samples (layers 3 and 4); 0 = the thesis' silver energy alone. A test-time
   // option (eval / run / bench --finger-golden), not stored in the model.
   double finger_golden = 0;
+  // Distinct draws K of the wrist layers (1 and 2) among the N hypotheses: hypothesis n >= K takes
+  // hypothesis n mod K's wrist and palm rotation and draws only its fingers, so the golden energy
+  // ranks more finger draws per wrist for the same search (docs/reproduction/hso.md, "Sharing the
+  // wrist layers"). 0 = N: every hypothesis draws its own (the thesis' Algorithm 9). A test-time
+  // option (eval / run / bench --wrist-draws), not stored in the model.
+  int wrist_draws = 0;
   render::SilverEnergyOptions silver;
   void validate() const;    // throws Error naming the field
 
@@ -134,10 +140,11 @@ std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& fram
                                                       HsfSummary* summary = nullptr);
 
 // Applies --samples / --hypotheses (0 = keep the model's), --bone-points and --finger-golden
-// (kKeepHsoOption = keep) to a loaded estimator; throws Error naming `model_path` when they are given for a model
-// that is not an hsf, and the option's range (HsoOptions::validate) when out of it.
+// (kKeepHsoOption = keep) and --wrist-draws (0 = every hypothesis its own) to a loaded estimator;
+// throws Error naming `model_path` when they are given for a model that is not an hsf, and the
+// option's range (HsoOptions::validate) when out of it.
 inline constexpr int kKeepHsoOption = -1;
 void apply_hso_overrides(Estimator& estimator, int samples, int hypotheses, const std::string& model_path,
-                         int bone_points = kKeepHsoOption, double finger_golden = kKeepHsoOption);
+                         int bone_points = kKeepHsoOption, double finger_golden = kKeepHsoOption, int wrist_draws = 0);
 
 }  // namespace handforge::estimator

@@ -48,9 +48,10 @@ TEST(HsfCli, RefusesOutOfRangeSearchAndOtherModelsWithOneLine) {
   const std::string data = testing::tiny_corpus();
   TempDir tmp;
   for (const std::string args : {"--samples 1001", "--samples -1", "--hypotheses 1001", "--hypotheses -3", "--bone-points 17",
-                                 "--bone-points -2", "--finger-golden 101", "--finger-golden -0.5", "--finger-golden nan"}) {
+                                 "--bone-points -2", "--finger-golden 101", "--finger-golden -0.5", "--finger-golden nan",
+                                 "--wrist-draws -1", "--hypotheses 3 --wrist-draws 4"}) {
     const auto r = run_cli("eval --model " + hsf_model() + " --data " + data + " --frames 5 --report " + (tmp / "rep") + " " + args);
-    expect_error(r, args.substr(0, args.find(' ')));
+    expect_error(r, args.substr(args.rfind("--"), args.find(' ', args.rfind("--")) - args.rfind("--")));
     EXPECT_FALSE(std::filesystem::exists(tmp / "rep")) << args;
   }
   const auto m = run_cli("train --kind mean-pose --data " + data + " --frames 20 --quiet --out " + (tmp / "m.model"));
@@ -62,6 +63,7 @@ TEST(HsfCli, RefusesOutOfRangeSearchAndOtherModelsWithOneLine) {
                "is a mean-pose model");
   expect_error(run_cli("bench estimate --model " + (tmp / "m.model") + " --data " + data + " --finger-golden 0.1"),
                "is a mean-pose model");
+  expect_error(run_cli("eval --model " + (tmp / "m.model") + " --data " + data + " --wrist-draws 2"), "is a mean-pose model");
   expect_error(run_cli("run --model " + (tmp / "m.model") + " --source dir:" + data + " --hypotheses 2 --out " + (tmp / "run")),
                "is a mean-pose model");
   EXPECT_FALSE(std::filesystem::exists(tmp / "run"));
@@ -98,6 +100,25 @@ TEST(HsfCli, RankingTermsChangeEstimatesButNotWithThreads) {
   EXPECT_EQ(one, joints(terms + " --threads 2"));
   EXPECT_NE(one, joints("--threads 1"));
   EXPECT_EQ(joints("--threads 1"), joints("--bone-points 0 --finger-golden 0 --threads 2"));  // 0 = the thesis' ranking
+}
+
+// --wrist-draws K: hypotheses K, K + 1, ... reuse the first K hypotheses' wrist layers. With K = 1
+// every hypothesis has hypothesis 0's wrist, so the estimate's wrist is the one-hypothesis
+// search's, while its fingers are the best of N draws; K = N is the thesis' search, bit for bit.
+TEST(HsfCli, SharedWristDrawsKeepTheFirstHypothesesWrists) {
+  const std::string base = "eval --model " + hsf_model() + " --data " + testing::tiny_corpus() +
+                           " --frames 12 --samples 6 --json --quiet --threads 2";
+  auto joints = [&](const std::string& args) {
+    const auto r = run_cli(base + " " + args);
+    EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
+    return nlohmann::json::parse(r.out)["joints"];
+  };
+  const auto one = joints("--hypotheses 1"), own = joints("--hypotheses 4"), shared = joints("--hypotheses 4 --wrist-draws 1");
+  ASSERT_EQ(one[0]["name"], "wrist");
+  EXPECT_EQ(shared[0].dump(), one[0].dump());
+  EXPECT_NE(own[0].dump(), one[0].dump());  // else the test would not tell shared from own wrists
+  EXPECT_NE(shared.dump(), one.dump());     // the fingers are still ranked among 4 draws
+  EXPECT_EQ(joints("--hypotheses 4 --wrist-draws 4").dump(), own.dump());
 }
 
 }  // namespace
