@@ -8,8 +8,8 @@
 # Environment (defaults in brackets):
 #   HANDFORGE [build/release/handforge]  TRAIN [out/forest/icvl-train]  TEST [out/forest/icvl-test]
 #   OUT [out/hso]   PLOTS [docs/reproduction/hso]
-#   M N [20 16]                   the operating point docs/reproduction/hso.md recommends, with
-#   RANKING [--bone-points 2]     its per-node ranking options (empty = the thesis' silver energy);
+#   M N [10 14]                   the operating point docs/reproduction/hso.md recommends, with
+#   RANKING [--bone-points 2 --finger-golden 0.1]  its per-node ranking options (empty = the thesis' silver energy);
 #                                 the Fig. 7.8 sweeps always rank as the thesis does
 #   SWEEP_FRAMES [100]            test frames of the Fig. 7.8 sweeps (N up to 1000 costs ~1 s a frame)
 #   M1_NS [100 200 ... 1000]      N of the M = 1 line of Fig. 7.8a;  M30_NS [5 10 15 20] of M = 30
@@ -25,9 +25,9 @@ TRAIN=${TRAIN:-out/forest/icvl-train}
 TEST=${TEST:-out/forest/icvl-test}
 OUT=${OUT:-out/hso}
 PLOTS=${PLOTS:-docs/reproduction/hso}
-M=${M:-20}
-N=${N:-16}
-read -r -a RANKING <<< "${RANKING---bone-points 2}"
+M=${M:-10}
+N=${N:-14}
+read -r -a RANKING <<< "${RANKING---bone-points 2 --finger-golden 0.1}"
 SWEEP_FRAMES=${SWEEP_FRAMES:-100}
 M1_NS=${M1_NS:-"100 200 300 400 500 600 700 800 900 1000"}
 M30_NS=${M30_NS:-"5 10 15 20"}
