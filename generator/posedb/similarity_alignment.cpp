@@ -93,11 +93,11 @@ Alignment align_similarity(const std::vector<Eigen::Vector3d>& observed,
   for (int i = 0; i < n; ++i) mx += observed[i], my += model[i];
   mx /= n, my /= n;
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  double gx = 0.0, gy = 0.0;
+  double gy = 0.0;
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d x = observed[i] - mx, y = model[i] - my;
     H += x * y.transpose();
-    gx += x.squaredNorm(), gy += y.squaredNorm();
+    gy += y.squaredNorm();
   }
   // Umeyama 1991: H = U D V^T, R = U S V^T with S = diag(1, 1, sign(det U det V)).
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);

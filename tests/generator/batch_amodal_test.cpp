@@ -62,8 +62,9 @@ TEST(BatchAmodal, MasksAreNamedHoldTheVisiblePartsAndChangeNoOtherFile) {
     for (int v = 0; v < labels.rows; ++v)
       for (int u = 0; u < labels.cols; ++u) {
         const int label = labels(v, u);
-        if (label >= 1 && label <= render::kAmodalPartCount)
+        if (label >= 1 && label <= render::kAmodalPartCount) {
           ASSERT_NE(amodal(v, u) & render::amodal_bit(label), 0) << a.id << " " << u << "," << v;
+        }
         hidden += std::popcount(static_cast<unsigned>(amodal(v, u))) > 1;
       }
   }

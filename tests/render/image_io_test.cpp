@@ -222,7 +222,6 @@ TEST_F(ImageIo, PreviewHasThreePanelsWithPaletteLabels) {
   EXPECT_TRUE(fs::exists(path("p.png")));
 }
 
-}  // namespace
 // A PNG whose header claims `width` x `height` pixels: a real 4x4 depth PNG with its IHDR rewritten
 // (and its CRC-32 recomputed), so only the header lies.
 void write_png_claiming(const std::string& path, uint32_t width, uint32_t height) {
@@ -260,4 +259,5 @@ TEST_F(ImageIo, HeaderSizesAreCheckedBeforeDecoding) {
   EXPECT_EQ(error_of([&] { read_depth_png(path("zero.png")); }), path("zero.png") + ": a character device, expected a regular file");
 }
 
+}  // namespace
 }  // namespace handforge::render
