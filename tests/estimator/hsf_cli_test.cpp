@@ -31,6 +31,14 @@ std::string hsf_model() {
   return path;
 }
 
+// The per-joint errors `eval --json` prints for the tiny corpus's first 12 frames with `args`.
+nlohmann::json eval_joints(const std::string& args) {
+  const auto r = run_cli("eval --model " + hsf_model() + " --data " + testing::tiny_corpus() +
+                         " --frames 12 --samples 6 --json --quiet " + args);
+  EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
+  return nlohmann::json::parse(r.out)["joints"];
+}
+
 TEST(HsfCli, TrainsAndEvaluatesWithSearchOptions) {
   const std::string data = testing::tiny_corpus();
   const auto r = run_cli("eval --model " + hsf_model() + " --data " + data + " --frames 10 --samples 4 --hypotheses 2 --json");
@@ -88,13 +96,7 @@ TEST(HsfCli, RefusesFramesOfAnotherCameraAndWritesNothing) {
 // The optional ranking terms (--bone-points, --finger-golden) change the estimates but not their
 // dependence on the thread count (out of range or for other kinds of model: the test above).
 TEST(HsfCli, RankingTermsChangeEstimatesButNotWithThreads) {
-  const std::string base = "eval --model " + hsf_model() + " --data " + testing::tiny_corpus() +
-                           " --frames 12 --samples 6 --hypotheses 3 --json --quiet";
-  auto joints = [&](const std::string& args) {
-    const auto r = run_cli(base + " " + args);
-    EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
-    return nlohmann::json::parse(r.out)["joints"].dump();
-  };
+  auto joints = [](const std::string& args) { return eval_joints("--hypotheses 3 " + args).dump(); };
   const std::string terms = "--bone-points 2 --finger-golden 0.5";
   const std::string one = joints(terms + " --threads 1");
   EXPECT_EQ(one, joints(terms + " --threads 2"));
@@ -106,13 +108,7 @@ TEST(HsfCli, RankingTermsChangeEstimatesButNotWithThreads) {
 // every hypothesis has hypothesis 0's wrist, so the estimate's wrist is the one-hypothesis
 // search's, while its fingers are the best of N draws; K = N is the thesis' search, bit for bit.
 TEST(HsfCli, SharedWristDrawsKeepTheFirstHypothesesWrists) {
-  const std::string base = "eval --model " + hsf_model() + " --data " + testing::tiny_corpus() +
-                           " --frames 12 --samples 6 --json --quiet --threads 2";
-  auto joints = [&](const std::string& args) {
-    const auto r = run_cli(base + " " + args);
-    EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
-    return nlohmann::json::parse(r.out)["joints"];
-  };
+  auto joints = [](const std::string& args) { return eval_joints("--threads 2 " + args); };
   const auto one = joints("--hypotheses 1"), own = joints("--hypotheses 4"), shared = joints("--hypotheses 4 --wrist-draws 1");
   ASSERT_EQ(one[0]["name"], "wrist");
   EXPECT_EQ(shared[0].dump(), one[0].dump());
