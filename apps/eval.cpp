@@ -34,12 +34,15 @@ struct EvalArgs {
   bool json = false, per_frame = false, quiet = false;
 };
 
-// [{frame, mean_error_mm, max_error_mm}] in frame order; null where the estimator found no hand.
+// [{frame, mean_error_mm, max_error_mm, joint_errors_mm}] in frame order; null where the estimator found no hand.
 nlohmann::ordered_json frame_scores_json(const std::vector<FrameScore>& scores) {
   const auto mm = [](const std::optional<double>& v) { return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(); };
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const FrameScore& s : scores)
-    list.push_back({{"frame", s.frame}, {"mean_error_mm", mm(s.mean_mm)}, {"max_error_mm", mm(s.max_mm)}});
+    list.push_back({{"frame", s.frame},
+                    {"mean_error_mm", mm(s.mean_mm)},
+                    {"max_error_mm", mm(s.max_mm)},
+                    {"joint_errors_mm", s.joint_mm.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(s.joint_mm)}});
   return list;
 }
 
@@ -166,7 +169,8 @@ const Verb eval_verb("eval", [](CLI::App& app) {
       "JSON keys: mean_error_mm (mean joint error, eq. 4.2), max_error_mm (largest joint error per frame, eq. 4.3, "
       "averaged over frames), worst_max_error_mm, fraction_within (threshold mm -> fraction of frames whose largest "
       "joint error is <= it; frames without an estimate never count), joints (per-joint errors); with --per-frame, "
-      "per_frame ([{frame, mean_error_mm, max_error_mm}] in dataset order, null where no hand was found).");
+      "per_frame ([{frame, mean_error_mm, max_error_mm, joint_errors_mm}] in dataset order, joint_errors_mm in the "
+      "order of joints; null where no hand was found).");
   eval->add_option("--model", a->model, "Model file written by 'handforge train'");
   eval->add_option("--data", a->data, "Native dataset folder with ground-truth joints");
   eval->add_option("--report", a->report,
@@ -205,8 +209,8 @@ const Verb eval_verb("eval", [](CLI::App& app) {
   eval->add_option("--export-gt", a->export_gt, "Write the dataset's ground truth in the --format layout");
   auto* json = eval->add_flag("--json", a->json, "Print the metrics as JSON on stdout");
   eval->add_flag("--per-frame", a->per_frame,
-                 "With --json: also each frame's mean and largest joint error (eq. 4.2 / 4.3) as per_frame, the error "
-                 "over time of a sequence (thesis Figs. 5.6 / 5.7)")
+                 "With --json: also each frame's mean and largest joint error (eq. 4.2 / 4.3) and its joints' errors as "
+                 "per_frame, the error over time of a sequence (thesis Figs. 5.6 / 5.7)")
       ->needs(json);
   eval->add_flag("--quiet", a->quiet, "No progress bar and no summary (errors still go to stderr)");
   eval->callback([a] {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 
 #include "annotator/track/annotation_record.h"
 #include "core/error.h"
@@ -29,6 +30,7 @@ struct FrameRow {
   const AnnotationRecord* record = nullptr;
   const generator::DatasetFrame* frame = nullptr;
   std::optional<double> error_mm, occluded_error_mm;
+  std::vector<double> joint_error_mm;  // per joint in render's joint order; empty without truth
   int occluded = 0;
 };
 
@@ -53,6 +55,7 @@ FrameRow frame_row(const AnnotationRecord& record, const generator::DatasetFrame
   double sum = 0.0, occ = 0.0;
   for (int j = 0; j < render::kJointCount; ++j) {
     const double e = (record.xyz_m[j] - frame.joints->xyz_m[j]).norm() * 1000.0;
+    row.joint_error_mm.push_back(e);
     sum += e;
     if (frame.joints->visible && !(*frame.joints->visible)[j]) occ += e, ++row.occluded;
   }
@@ -177,7 +180,8 @@ void write_metrics(const std::vector<FrameRow>& rows, const ReportSummary& s, co
                          {"residual2d_px", opt(r.record->residual2d_px)},
                          {"flags", r.record->flags},
                          {"error_mm", opt(r.error_mm)},
-                         {"occluded_error_mm", opt(r.occluded_error_mm)}});
+                         {"occluded_error_mm", opt(r.occluded_error_mm)},
+                         {"joint_errors_mm", r.joint_error_mm.empty() ? json(nullptr) : json(r.joint_error_mm)}});
   json metrics = {{"frames", s.frames},
                   {"flagged", s.flagged},
                   {"with_truth", s.with_truth},

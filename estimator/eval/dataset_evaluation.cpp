@@ -137,7 +137,8 @@ void accumulate(DatasetEvaluation& ev, const generator::DatasetFrame& rec, const
   if (r.error) ev.errors.add(*r.error);
   else ev.errors.add_failure();
   if (per_frame)
-    ev.per_frame.push_back(r.error ? FrameScore{rec.id, r.error->mean_mm, r.error->max_mm} : FrameScore{rec.id, {}, {}});
+    ev.per_frame.push_back(r.error ? FrameScore{rec.id, r.error->mean_mm, r.error->max_mm, r.error->joint_mm}
+                                   : FrameScore{rec.id, {}, {}, {}});
   if (ev.segmentation_accuracy && !r.hand_truth.empty())
     ev.segmentation_accuracy->add(r.hand_truth, r.hand_predicted, r.has_depth);
   if (ev.part_accuracy && !r.part_truth.empty()) ev.part_accuracy->add(r.part_truth, r.part_predicted, r.part_mask);

@@ -46,10 +46,11 @@ struct DatasetEvalOptions {
   void validate() const;              // throws Error naming the field
 };
 
-// One labelled frame's D_avg and D_max (eq. 4.2 / 4.3), in the joint set scored.
+// One labelled frame's joint errors, D_avg and D_max (eq. 4.2 / 4.3), in the joint set scored.
 struct FrameScore {
   std::string frame;                       // the dataset's frame id
   std::optional<double> mean_mm, max_mm;   // absent: the estimator found no hand (a failure)
+  std::vector<double> joint_mm;            // per joint, in the joint set's order; empty on a failure
 };
 
 struct DatasetEvaluation {

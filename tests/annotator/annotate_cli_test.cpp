@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <numeric>
 
 #include "annotator/click/click_file.h"
 #include "generator/posedb/pose_database_file.h"
@@ -55,6 +57,14 @@ TEST(AnnotateCli, FitReportAndPairEndToEnd) {
   for (const char* file : {"report.md", "metrics.json", "energy.png", "click_residual.png", "error.png"})
     EXPECT_TRUE(std::filesystem::exists(dir / ("report/" + std::string(file)))) << file;
   EXPECT_NE(slurp(dir / "report/report.md").find("mean error, 21 joints"), std::string::npos);
+  // Each frame's 21 joint errors, whose mean is the frame's error (the per-joint curves of Figs. 5.6 / 5.7).
+  const auto metrics = nlohmann::json::parse(slurp(dir / "report/metrics.json"));
+  ASSERT_EQ(metrics["per_frame"].size(), 3u);
+  for (const auto& frame : metrics["per_frame"]) {
+    const auto joints = frame["joint_errors_mm"].get<std::vector<double>>();
+    ASSERT_EQ(joints.size(), 21u);
+    EXPECT_NEAR(std::accumulate(joints.begin(), joints.end(), 0.0) / 21, frame["error_mm"].get<double>(), 1e-9);
+  }
 
   const auto pair = run_cli("pair --data " + q(f.data) + " --annotations " + q(dir / "ann.jsonl") + " --out " +
                             q(dir / "pairs") + " --include-flagged --preview-frames 3 --quiet");

@@ -3,8 +3,10 @@
 // and the CLI (eval --json, --report, --gt/--pred) prints them or one clear error line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 
 #include <nlohmann/json.hpp>
 
@@ -198,10 +200,14 @@ TEST(EvalDataset, PerFrameScoresAreEachFramesErrorsInFrameOrderWithFailuresEmpty
     EXPECT_EQ(s.frame, f.id);
     ASSERT_EQ(s.mean_mm.has_value(), s.max_mm.has_value());
     if (!s.mean_mm) {
+      EXPECT_TRUE(s.joint_mm.empty());
       ++failures;
       continue;
     }
     EXPECT_LE(*s.mean_mm, *s.max_mm);
+    ASSERT_FALSE(s.joint_mm.empty());
+    EXPECT_NEAR(std::accumulate(s.joint_mm.begin(), s.joint_mm.end(), 0.0) / s.joint_mm.size(), *s.mean_mm, 1e-9);
+    EXPECT_EQ(*std::max_element(s.joint_mm.begin(), s.joint_mm.end()), *s.max_mm);
     sum += *s.mean_mm;
     sum_max += *s.max_mm;
     if (i == ev.errors.worst_frame()) {
