@@ -9,8 +9,12 @@
 # its own frame count. Runs one training at a time, under nice, each wrapped in /usr/bin/time with
 # the load average before and after (the machine may be shared).
 #   SIZES="5000 20000 80000"  training frames (320000 needs a 320K corpus: COUNT=320000)
-#   KINDS="holistic lrf patch"
-#   AUGMENT="45 1"            in-plane augmentation at the largest size: degrees, copies ("" = none)
+#   KINDS="holistic lrf patch"  (hsf too: HSO, evaluated at HSO_OPTIONS)
+#   AUGMENT="45 1"            in-plane augmentation at the largest size: degrees, copies ("" = none;
+#                             holistic, lrf and patch only)
+#   HSO_OPTIONS="--samples 10 --hypotheses 14 --bone-points 2 --finger-golden 0.1"
+#                             the search of an hsf model's evaluation (docs/reproduction/hso.md's
+#                             recommended operating point)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 H=${HANDFORGE:-build/release/handforge}
@@ -19,6 +23,7 @@ SIZES=${SIZES:-5000 20000 80000}
 KINDS=${KINDS:-holistic lrf patch}
 AUGMENT=${AUGMENT-45 1}
 COUNT=${COUNT:-80000}
+read -r -a HSO_OPTIONS <<< "${HSO_OPTIONS:---samples 10 --hypotheses 14 --bone-points 2 --finger-golden 0.1}"
 DATA=${DATA:-$OUT/icvl-$((COUNT / 1000))k}
 TRAIN20=${TRAIN20:-$DATA}
 TEST=${TEST:-out/forest/icvl-test}
@@ -39,8 +44,11 @@ train() {  # train NAME KIND FRAMES [OPTIONS...]: the model, its summary, time a
     echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"; } > "$OUT/$name.train.txt"
   cat "$OUT/$name.train.txt"
 }
-evaluate() {  # evaluate NAME: noisy test frames, JSON metrics in NAME.json
-  [ -f "$OUT/$1.json" ] || nice -n 5 $H eval --model "$OUT/$1.model" --data "$TEST" --depth noisy --json --quiet > "$OUT/$1.json"
+evaluate() {  # evaluate NAME KIND: noisy test frames, JSON metrics in NAME.json
+  local search=()
+  [ "$2" = hsf ] && search=("${HSO_OPTIONS[@]}")
+  [ -f "$OUT/$1.json" ] || nice -n 5 $H eval --model "$OUT/$1.model" --data "$TEST" --depth noisy --json --quiet \
+    "${search[@]}" > "$OUT/$1.json"
 }
 
 largest=0
@@ -49,14 +57,15 @@ for n in $SIZES; do
   largest=$n
   for k in $KINDS; do
     train "$k-$n" "$k" "$n"
-    evaluate "$k-$n"
+    evaluate "$k-$n" "$k"
   done
 done
 if [ -n "$AUGMENT" ] && [ "$largest" -gt 0 ]; then
   read -r deg copies <<< "$AUGMENT"
   for k in $KINDS; do
+    [ "$k" = hsf ] && continue
     train "$k-$largest-aug" "$k" "$largest" --augment-inplane "$deg" --augment-copies "$copies"
-    evaluate "$k-$largest-aug"
+    evaluate "$k-$largest-aug" "$k"
   done
 fi
 

@@ -15,6 +15,7 @@
 #include "core/mix64.h"
 #include "estimator/hsf/hierarchical_sampling_forest.h"
 #include "estimator/training/segmented_hands.h"
+#include "render/hand/default_model.h"
 
 namespace handforge::estimator {
 
@@ -106,6 +107,10 @@ std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& fram
   options.validate();
   check_records(frames);
   if (frames.size() == 0) throw Error(frames.dir() + ": no frames to train an hsf from");
+  // The model renders its hypotheses with the fitting mesh (the golden energy, eq. 7.2): a missing
+  // or unreadable one fails here, before the frames are read and the forests grown, not after.
+  const render::HandShape shape = mean_shape(frames);
+  (void)render::load_fitting_model("", shape.side, false);
   const auto start = std::chrono::steady_clock::now();
   const render::CameraIntrinsics& camera = frames.camera();
 
@@ -161,7 +166,7 @@ std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& fram
                                  {"max_depth", options.forest.tree.max_depth},
                                  {"wrist_max_depth", options.wrist_forest.tree.max_depth},
                                  {"jitters", options.jitters}};  // no times: bytes depend on the seed only
-  return std::make_unique<HierarchicalSamplingForest>(std::move(forests), mean_shape(frames), camera, options.search,
+  return std::make_unique<HierarchicalSamplingForest>(std::move(forests), shape, camera, options.search,
                                                       record.dump());
 }
 

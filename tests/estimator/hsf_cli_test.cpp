@@ -2,6 +2,7 @@
 // search options and frames of another camera are refused with one line and nothing written.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -91,6 +92,21 @@ TEST(HsfCli, RefusesFramesOfAnotherCameraAndWritesNothing) {
   const auto r = run_cli("eval --model " + hsf_model() + " --data " + (tmp / "other") + " --quiet --report " + (tmp / "rep"));
   expect_error(r, "hsf model trained for the camera 320x240");
   EXPECT_FALSE(std::filesystem::exists(tmp / "rep"));
+}
+
+// The model keeps the mesh its golden energy renders with: a missing one is refused before any
+// frame is read (the frame with a corrupt depth image would fail the reading), nothing written.
+TEST(HsfCli, RefusesAMissingHandModelBeforeReadingTheFrames) {
+  TempDir tmp;
+  const std::string data = tmp / "data";
+  std::filesystem::copy(testing::tiny_corpus(), data, std::filesystem::copy_options::recursive);
+  std::ofstream(data + "/depth/00000000.png", std::ios::trunc) << "not a png";
+  const std::string missing = tmp / "missing.glb";
+  ::setenv("HANDFORGE_MODEL", missing.c_str(), 1);
+  const auto r = run_cli("train --kind hsf --data " + data + " --frames 20 --trees 1 --quiet --out " + (tmp / "x.model"));
+  ::unsetenv("HANDFORGE_MODEL");
+  expect_error(r, missing);
+  EXPECT_FALSE(std::filesystem::exists(tmp / "x.model"));
 }
 
 // The optional ranking terms (--bone-points, --finger-golden) change the estimates but not their
