@@ -32,6 +32,7 @@ struct EvalArgs {
   int threads = 0, max_threshold = 80;
   BlobOptions blob;
   bool json = false, per_frame = false, quiet = false;
+  bool true_rotation_cluster = false;
 };
 
 // [{frame, mean_error_mm, max_error_mm}] in frame order; null where the estimator found no hand.
@@ -89,7 +90,11 @@ void run_dataset(const EvalArgs& a) {
     estimator = lrf->first_trees(a.trees);
   }
   apply_hso_overrides(*estimator, a.samples, a.hypotheses, a.model, a.bone_points, a.finger_golden, a.wrist_draws);
+  if (a.true_rotation_cluster && !dynamic_cast<const TruthConditioned*>(estimator.get()))
+    throw Error("--true-rotation-cluster applies to hsf-rotation models (train --kind hsf --rotation-clusters K); " +
+                a.model + " is a " + estimator->kind() + " model");
   DatasetEvalOptions o;
+  o.given_truth = a.true_rotation_cluster;
   if (!a.depth.empty()) o.depth = parse_depth_source(a.depth);
   o.joint_set = a.joints;
   o.segmentation = HandSegmentation::from_name(a.segment, "--segment");
@@ -190,6 +195,11 @@ const Verb eval_verb("eval", [](CLI::App& app) {
   eval->add_option("--bone-points", a->bone_points, "hsf models: silver-energy points scored inside each bone besides the joints (0..16; -1 = not given: 0, the thesis' joints only)")->capture_default_str();
   eval->add_option("--finger-golden", a->finger_golden, "hsf models: weight of the finger-level golden energy added to the silver energy of finger samples (0..100; -1 = not given: 0, the thesis' silver energy alone)")->capture_default_str();
   eval->add_option("--wrist-draws", a->wrist_draws, "hsf models: distinct draws K of the wrist layers among the N hypotheses; hypothesis n >= K reuses hypothesis (n mod K)'s wrist and palm rotation and draws only its fingers (1..N; 0 = N: every hypothesis draws its own, the thesis' search)")->capture_default_str();
+  eval->add_flag("--true-rotation-cluster", a->true_rotation_cluster,
+                 "hsf-rotation models: run all N hypotheses in each frame's true rotation cluster (the cluster of "
+                 "its frames.jsonl rotation) instead of sharing them among the clusters by the rotation classifier's "
+                 "posterior (thesis Fig. 7.11, 'conditioned on ground-truth global rotation'); needs frames with pose "
+                 "parameters (generated datasets)");
   eval->add_option("--frames", a->frames, "Evaluate only the first N frames (0 = all)")->capture_default_str();
   eval->add_option("--threads", a->threads, "Worker threads (0 = all cores); results do not depend on it")
       ->capture_default_str();

@@ -36,7 +36,7 @@ const std::vector<OptionKinds>& option_kinds() {
       {{"--topology", "--topology-seed", "--topology-points", "--parts", "--min-gain", "--error-depth",
         "--no-error-regressor", "--all-frames-every-stage", "--refine-parts"},
        {"lrf"}},
-      {{"--jitters", "--hso-samples", "--hso-hypotheses"}, {"hsf"}},
+      {{"--jitters", "--hso-samples", "--hso-hypotheses", "--rotation-clusters"}, {"hsf"}},
       {{"--real", "--pairs", "--posedb", "--tss-probability", "--t-alpha", "--t-beta", "--omega", "--no-unsupervised",
         "--labelled-share-votes"},
        {"str"}},
@@ -181,6 +181,11 @@ const Verb train_verb("train", [](CLI::App& app) {
                   "hsf: samples M per node stored as the model's default (1..1000; default 8; eval / run / bench --samples override it)");
   cmd->add_option("--hso-hypotheses", a->hso_hypotheses,
                   "hsf: full hypotheses N stored as the model's default (1..1000; default 4; eval / run / bench --hypotheses override it)");
+  cmd->add_option("--rotation-clusters", a->rotation_clusters,
+                  "hsf: K >= 2 quantises the frames' global rotations into K clusters (k-means on the wrist's "
+                  "quaternions), trains a rotation classifier and one set of hsf forests per cluster, and writes an "
+                  "hsf-rotation model (thesis §7.7.2, Fig. 7.11; docs/reproduction/hso.md section 5); each cluster "
+                  "needs >= 10 frames. 1..256, default 1: a plain hsf model");
   cmd->add_option("--stride", a->stride, "patch: test-time pixel stride in u and v (default 2)");
   cmd->add_option("--threads", a->threads, "Worker threads, 0 = all cores (the model does not depend on it)")
       ->capture_default_str();

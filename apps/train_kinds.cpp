@@ -14,6 +14,7 @@
 #include "estimator/baselines/mean_pose.h"
 #include "estimator/baselines/patch_forest.h"
 #include "estimator/hsf/hierarchical_sampling_forest.h"
+#include "estimator/rotation/rotation_clustered_hsf.h"
 #include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/lrf/ltm_picture.h"
 #include "estimator/lrf/part_set.h"
@@ -239,6 +240,27 @@ TrainedModel train_lrf_kind(const TrainArgs& a, const TrainingFrameOptions& fo) 
   return {std::move(m), nullptr};
 }
 
+TrainedModel train_rotation_hsf_kind(const TrainArgs& a, const TrainingFrameOptions& fo, const HsfOptions& o) {
+  RotationHsfSummary s;
+  auto m = train_rotation_hsf(TrainingFrames(a.data, fo), o, a.rotation_clusters, &s);
+  m->save(a.out);
+  if (!a.quiet) {
+    std::string sizes;
+    for (size_t f : s.cluster_frames) sizes += (sizes.empty() ? "" : " ") + std::to_string(f);
+    std::printf("trained %d rotation clusters (frames per cluster: %s), a rotation classifier of %d trees (%llu leaves) "
+                "and 12 hsf nodes x %d trees per cluster (%llu nodes, %llu leaves in all), from %zu frames%s; read %s, "
+                "grown %s on %d threads, %s\n",
+                a.rotation_clusters, sizes.c_str(), s.classifier.trees, static_cast<unsigned long long>(s.classifier.leaves),
+                s.forests.trees, static_cast<unsigned long long>(s.forests.nodes),
+                static_cast<unsigned long long>(s.forests.leaves), s.forests.frames,
+                s.forests.skipped ? (" (" + std::to_string(s.forests.skipped) + " without hand pixels skipped)").c_str() : "",
+                format_duration(s.forests.read_seconds).c_str(),
+                format_duration(s.forests.train_seconds + s.classifier.seconds).c_str(), s.forests.threads,
+                memory_note(std::nullopt).c_str());
+  }
+  return {std::move(m), nullptr};
+}
+
 TrainedModel train_hsf_kind(const TrainArgs& a, const TrainingFrameOptions& fo) {
   HsfOptions o;
   apply(a, o.forest);
@@ -248,6 +270,7 @@ TrainedModel train_hsf_kind(const TrainArgs& a, const TrainingFrameOptions& fo) 
   if (a.hso_samples) o.search.samples = *a.hso_samples;
   if (a.hso_hypotheses) o.search.hypotheses = *a.hso_hypotheses;
   o.validate();
+  if (a.rotation_clusters != 1) return train_rotation_hsf_kind(a, fo, o);
   HsfSummary s;
   auto m = train_hsf(TrainingFrames(a.data, fo), o, &s);
   m->save(a.out);

@@ -30,6 +30,7 @@ struct TrainArgs {
   std::optional<double> min_gain_mm2;
   std::optional<int> error_depth;
   std::optional<int> hso_samples, hso_hypotheses, jitters;
+  int rotation_clusters = 1;  // hsf: >= 2 trains an hsf-rotation model
   bool no_error_regressor = false, all_frames_every_stage = false, refine_parts = false;
   int threads = 0;
   uint64_t seed = 0;

@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "render/camera/camera.h"
+#include "render/hand/pose.h"
 #include "render/hand/skeleton.h"
 
 namespace handforge::estimator {
@@ -39,6 +40,16 @@ class PartClassifier {
   virtual ~PartClassifier() = default;
   // Part labels 1..16 at every pixel with depth > 0 of the segmented hand, 0 elsewhere. H x W.
   virtual cv::Mat1b classify(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const = 0;
+};
+
+// Estimators that can be told a frame's true pose parameters, for ablations that take one stage's
+// answer from the ground truth (HSO in the true rotation cluster, thesis Fig. 7.11:
+// estimator/rotation/rotation_clustered_hsf.h; `handforge eval --true-rotation-cluster`).
+class TruthConditioned {
+ public:
+  virtual ~TruthConditioned() = default;
+  virtual JointEstimate estimate_given_truth(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera,
+                                             const render::HandPose& truth) const = 0;
 };
 
 }  // namespace handforge::estimator

@@ -83,6 +83,23 @@ struct EvalContext {
   // The one estimator interface returns joints only; the part labels of the forests that classify
   // parts (patch, STR) are read through their classify() (costs a second pass over the pixels).
   const PartClassifier* parts;
+  const TruthConditioned* given_truth;  // DatasetEvalOptions::given_truth
+};
+
+// One frame's view of a TruthConditioned estimator as a plain one, told that frame's truth.
+class GivenTruthEstimator final : public Estimator {
+ public:
+  GivenTruthEstimator(const Estimator& base, const TruthConditioned& conditioned, const render::HandPose& truth)
+      : base_(base), conditioned_(conditioned), truth_(truth) {}
+  std::string kind() const override { return base_.kind(); }
+  JointEstimate estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const override {
+    return conditioned_.estimate_given_truth(depth_m, camera, truth_);
+  }
+
+ private:
+  const Estimator& base_;
+  const TruthConditioned& conditioned_;
+  const render::HandPose& truth_;
 };
 
 cv::Mat1b hand_mask(const cv::Mat1b& labels) {
@@ -97,6 +114,8 @@ FrameResult evaluate_frame(const EvalContext& c, const generator::DatasetFrame& 
   FrameResult out;
   out.labelled = rec.joints.has_value();
   if (!out.labelled) return out;
+  if (c.given_truth && !rec.pose)
+    throw Error(where + ": frame " + rec.id + " has no pose parameters, expected frames.jsonl's pose for --true-rotation-cluster");
   const std::string file = c.reader.path(depth_file(rec, c.depth, where));
   const cv::Mat1f depth_m = render::read_depth_png(file, render::image_size(c.camera));
   cv::Mat1b labels;
@@ -104,7 +123,9 @@ FrameResult evaluate_frame(const EvalContext& c, const generator::DatasetFrame& 
     labels = render::read_label_png(c.reader.path(*rec.files.label), render::image_size(c.camera));
   if (c.o.segmentation.needs_labels() && labels.empty())
     throw Error(where + ": frame " + rec.id + " has no label map, expected one for --segment labels");
-  SegmentedEstimate se = c.o.segmentation.segment_and_estimate(c.estimator, depth_m, labels, c.camera);
+  const std::optional<GivenTruthEstimator> told =
+      c.given_truth ? std::optional<GivenTruthEstimator>(std::in_place, c.estimator, *c.given_truth, *rec.pose) : std::nullopt;
+  SegmentedEstimate se = c.o.segmentation.segment_and_estimate(told ? *told : c.estimator, depth_m, labels, c.camera);
   out.segmented = std::move(se.segmented);
   out.estimate = se.estimate;
   if (c.score_segmentation && !labels.empty()) {
@@ -173,7 +194,10 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
                       render::joint_set(o.joint_set),
                       info.camera,
                       o.segmentation.kind == SegmentationKind::kBlob || o.segmentation.kind == SegmentationKind::kCustom,
-                      dynamic_cast<const PartClassifier*>(&estimator)};
+                      dynamic_cast<const PartClassifier*>(&estimator),
+                      o.given_truth ? dynamic_cast<const TruthConditioned*>(&estimator) : nullptr};
+  if (o.given_truth && !c.given_truth)
+    throw Error("--true-rotation-cluster applies to hsf-rotation models, not to a " + estimator.kind() + " model");
 
   DatasetEvaluation ev(PoseErrorAccumulator(joint_names(c.set), o.max_threshold_mm));
   ev.dir = dir;

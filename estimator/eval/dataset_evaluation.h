@@ -43,6 +43,10 @@ struct DatasetEvalOptions {
   // Keep every labelled frame's FrameScore (DatasetEvaluation::per_frame): the error over time of a
   // sequence (thesis Figs. 5.6 / 5.7). Memory then grows by one small record per frame.
   bool per_frame = false;
+  // Give a TruthConditioned estimator each frame's true pose parameters (frames.jsonl's pose): HSO
+  // in the frame's true rotation cluster (thesis Fig. 7.11; eval --true-rotation-cluster). A frame
+  // without them is refused.
+  bool given_truth = false;
   void validate() const;              // throws Error naming the field
 };
 

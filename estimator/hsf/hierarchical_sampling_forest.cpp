@@ -334,20 +334,23 @@ void HierarchicalSamplingForest::set_search(const HsoOptions& search) {
   search_ = search;
 }
 
-JointEstimate HierarchicalSamplingForest::estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const {
+void HierarchicalSamplingForest::require_camera(const render::CameraIntrinsics& camera) const {
   if (!(camera == camera_))
     throw Error("hsf model trained for the camera " + camera_text(camera_) + ", not for this frame's " + camera_text(camera) +
                 "; train one on frames of this camera");
-  const auto centroid = hand_centroid(depth_m, camera);
-  if (!centroid) return {};
-  Search search(*this, depth_m, *centroid);
+}
+
+HsoBest HierarchicalSamplingForest::search_best(const cv::Mat1f& depth_m, const HandCentroid& centroid, int hypotheses,
+                                                bool score_single) const {
+  Search search(*this, depth_m, centroid);
   render::HandPose best = search.hypothesis(0);
-  if (search_.hypotheses > 1) {  // eq. 7.2 ranks the hypotheses; one needs no ranking
+  double best_energy = 0;
+  if (hypotheses > 1 || score_single) {  // eq. 7.2 ranks the hypotheses; one needs no ranking
     const render::CameraIntrinsics& coarse = search.coarse_camera();
     const render::ObservedDepth observed(search.coarse_depth());
     std::unique_ptr<render::HandRenderer> renderer = renderers_->acquire();
-    double best_energy = golden_energy_of(*renderer, observed, best, shape_, coarse);
-    for (int n = 1; n < search_.hypotheses; ++n) {
+    best_energy = golden_energy_of(*renderer, observed, best, shape_, coarse);
+    for (int n = 1; n < hypotheses; ++n) {
       const render::HandPose pose = search.hypothesis(n);
       const double e = golden_energy_of(*renderer, observed, pose, shape_, coarse);
       if (e < best_energy) best_energy = e, best = pose;
@@ -355,15 +358,23 @@ JointEstimate HierarchicalSamplingForest::estimate(const cv::Mat1f& depth_m, con
     renderers_->release(std::move(renderer));
   }
   const render::PosedSkeleton posed = render::forward_kinematics(renderers_->skeleton(), best);
-  JointEstimate out;
-  out.found = true;
+  HsoBest out;
+  out.golden_energy = best_energy;
+  out.joints.found = true;
   for (int j = 0; j < render::kJointCount; ++j) {
-    out.xyz_m[j] = posed.joints[j];
+    out.joints.xyz_m[j] = posed.joints[j];
     // How well the joint sits in the silhouette and the depth safe zone (eq. 7.5, 7.6), 1 = fully.
-    out.confidence[j] = 1.0 - 0.5 * (search.silver().silhouette_term(posed.joints[j]) +
-                                     search.silver().depth_term(posed.joints[j], search_.silver.front_m(j)));
+    out.joints.confidence[j] = 1.0 - 0.5 * (search.silver().silhouette_term(posed.joints[j]) +
+                                            search.silver().depth_term(posed.joints[j], search_.silver.front_m(j)));
   }
   return out;
+}
+
+JointEstimate HierarchicalSamplingForest::estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const {
+  require_camera(camera);
+  const auto centroid = hand_centroid(depth_m, camera);
+  if (!centroid) return {};
+  return search_best(depth_m, *centroid, search_.hypotheses, false).joints;
 }
 
 void HierarchicalSamplingForest::save(const std::string& path) const { write_model_file(path, kind(), encode()); }
@@ -372,9 +383,9 @@ void apply_hso_overrides(Estimator& estimator, int samples, int hypotheses, cons
                          int bone_points, double finger_golden, int wrist_draws) {
   if (samples == 0 && hypotheses == 0 && bone_points == kKeepHsoOption && finger_golden == kKeepHsoOption && wrist_draws == 0)
     return;
-  auto* hsf = dynamic_cast<HierarchicalSamplingForest*>(&estimator);
+  auto* hsf = dynamic_cast<HsoEstimator*>(&estimator);
   if (!hsf)
-    throw Error("--samples, --hypotheses, --bone-points, --finger-golden and --wrist-draws apply to hsf models; " + model_path +
+    throw Error("--samples, --hypotheses, --bone-points, --finger-golden and --wrist-draws apply to hsf and hsf-rotation models; " + model_path +
                 " is a " + estimator.kind() + " model");
   HsoOptions o = hsf->search();
   if (samples != 0) o.samples = samples;

@@ -21,6 +21,7 @@
 #include "estimator/estimator.h"
 #include "estimator/forest/forest.h"
 #include "estimator/forest/forest_trainer.h"
+#include "estimator/hand_centroid.h"
 #include "estimator/hsf/kinematic_nodes.h"
 #include "estimator/hsf/partial_pose_leaf.h"
 #include "estimator/model_file/binary_reader.h"
@@ -99,7 +100,21 @@ struct HsfSummary {
   double read_seconds = 0, train_seconds = 0;
 };
 
-class HierarchicalSamplingForest final : public Estimator {
+// An estimator searched by HSO (this file's model, and one per rotation cluster,
+// estimator/rotation/rotation_clustered_hsf.h): what apply_hso_overrides sets.
+class HsoEstimator : public Estimator {
+ public:
+  virtual const HsoOptions& search() const = 0;
+  virtual void set_search(const HsoOptions& search) = 0;  // validated
+};
+
+// The best of a frame's hypotheses: its joints and its golden energy (eq. 7.2, on HSO's coarse grid).
+struct HsoBest {
+  JointEstimate joints;
+  double golden_energy = 0;
+};
+
+class HierarchicalSamplingForest final : public HsoEstimator {
  public:
   HierarchicalSamplingForest(std::array<Forest, kHsfNodeCount> forests, render::HandShape shape,
                              render::CameraIntrinsics camera, HsoOptions search, std::string training_json);
@@ -108,8 +123,15 @@ class HierarchicalSamplingForest final : public Estimator {
   // depth_m: the segmented hand; camera: must equal camera() (throws Error otherwise).
   JointEstimate estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const override;
 
-  const HsoOptions& search() const { return search_; }
-  void set_search(const HsoOptions& search);  // validated
+  const HsoOptions& search() const override { return search_; }
+  void set_search(const HsoOptions& search) override;  // validated
+
+  // Throws Error naming both cameras unless `camera` is camera().
+  void require_camera(const render::CameraIntrinsics& camera) const;
+  // Algorithm 9's hypotheses 0 .. hypotheses - 1 of a segmented frame (camera()'s), the best by
+  // the golden energy; with one hypothesis its energy is computed only when `score_single`
+  // (estimate() ranks nothing then). Joint confidences: the silver energy's terms.
+  HsoBest search_best(const cv::Mat1f& depth_m, const HandCentroid& centroid, int hypotheses, bool score_single) const;
   const render::HandShape& shape() const { return shape_; }
   const render::CameraIntrinsics& camera() const { return camera_; }
   const std::array<Forest, kHsfNodeCount>& forests() const { return forests_; }
@@ -117,6 +139,8 @@ class HierarchicalSamplingForest final : public Estimator {
   std::vector<uint8_t> encode() const;
   // Throws Error naming the file on any inconsistency (leaf mixtures included).
   static std::unique_ptr<HierarchicalSamplingForest> decode(BinaryReader& r);
+  // One hsf payload from r, which then stands after it (a part of a larger payload).
+  static std::unique_ptr<HierarchicalSamplingForest> decode_part(BinaryReader& r);
   void save(const std::string& path) const;
 
  private:
@@ -141,7 +165,8 @@ std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& fram
 
 // Applies --samples / --hypotheses (0 = keep the model's), --bone-points and --finger-golden
 // (kKeepHsoOption = keep) and --wrist-draws (0 = every hypothesis its own) to a loaded estimator;
-// throws Error naming `model_path` when they are given for a model that is not an hsf, and the
+// throws Error naming `model_path` when they are given for a model that is not searched by HSO
+// (HsoEstimator: hsf, hsf-rotation), and the
 // option's range (HsoOptions::validate) when out of it.
 inline constexpr int kKeepHsoOption = -1;
 void apply_hso_overrides(Estimator& estimator, int samples, int hypotheses, const std::string& model_path,

@@ -84,6 +84,12 @@ std::vector<uint8_t> HierarchicalSamplingForest::encode() const {
 }
 
 std::unique_ptr<HierarchicalSamplingForest> HierarchicalSamplingForest::decode(BinaryReader& r) {
+  std::unique_ptr<HierarchicalSamplingForest> model = decode_part(r);
+  r.expect_end();
+  return model;
+}
+
+std::unique_ptr<HierarchicalSamplingForest> HierarchicalSamplingForest::decode_part(BinaryReader& r) {
   const uint32_t version = r.u32("hsf version");
   if (version != kHsfVersion)
     r.fail("hsf model version " + std::to_string(version) + ", this build reads " + std::to_string(kHsfVersion));
@@ -94,7 +100,6 @@ std::unique_ptr<HierarchicalSamplingForest> HierarchicalSamplingForest::decode(B
   r.in_range(r.u32("hsf node count"), kHsfNodeCount, kHsfNodeCount, "hsf node count");
   std::array<Forest, kHsfNodeCount> forests;
   for (Forest& f : forests) f = read_forest(r);
-  r.expect_end();
   try {  // values, shape, camera and leaf mixtures are checked by the constructor
     return std::make_unique<HierarchicalSamplingForest>(std::move(forests), shape, camera, search, std::move(training));
   } catch (const Error& e) {

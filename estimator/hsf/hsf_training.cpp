@@ -13,19 +13,12 @@
 
 #include "core/error.h"
 #include "core/mix64.h"
-#include "estimator/hsf/hierarchical_sampling_forest.h"
+#include "estimator/hsf/hsf_corpus.h"
 #include "estimator/training/segmented_hands.h"
 
 namespace handforge::estimator {
 
 namespace {
-
-struct HsfFrame {
-  HandCentroid centroid;
-  std::array<Eigen::Vector3d, render::kJointCount> joints;
-  render::HandPose pose;
-  render::PosedSkeleton posed;  // the true pose on the frame's own shape: the nodes' parent frames
-};
 
 // The frames' records must carry what HSF learns from: exact pose and shape, one side, no
 // optional thumb DoF (Algorithm 8 has no node for it).
@@ -101,14 +94,11 @@ std::vector<float> node_samples(int node, const std::vector<HsfFrame>& frames, c
 
 }  // namespace
 
-std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& frames, const HsfOptions& options,
-                                                      HsfSummary* summary) {
+HsfCorpus read_hsf_corpus(const TrainingFrames& frames, const HsfOptions& options) {
   options.validate();
   check_records(frames);
   if (frames.size() == 0) throw Error(frames.dir() + ": no frames to train an hsf from");
   const auto start = std::chrono::steady_clock::now();
-  const render::CameraIntrinsics& camera = frames.camera();
-
   std::vector<std::optional<HsfFrame>> slots(frames.size());
   std::vector<std::optional<DepthCrop>> crops(frames.size());
   for_each_segmented_hand(frames, options.forest.threads,
@@ -119,23 +109,35 @@ std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& fram
                                 render::forward_kinematics(render::make_rest_skeleton(*f.record->shape), pose);
                             slots[i] = HsfFrame{c, f.joints_xyz(), pose, posed};
                           });
-  TrainingSet data;
-  std::vector<HsfFrame> hands;
+  HsfCorpus corpus;
+  corpus.dir = frames.dir();
+  corpus.camera = frames.camera();
+  corpus.depth = frames.depth_source();
   for (size_t i = 0; i < slots.size(); ++i) {
     if (!slots[i]) continue;
-    hands.push_back(*slots[i]);
-    data.images.push_back(std::move(*crops[i]));
+    corpus.hands.push_back(*slots[i]);
+    corpus.crops.push_back(std::move(*crops[i]));
   }
-  if (hands.empty()) throw Error(frames.dir() + ": no frame has hand pixels (labels 1..16) to train from");
-  const double read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (corpus.hands.empty()) throw Error(frames.dir() + ": no frame has hand pixels (labels 1..16) to train from");
+  corpus.shape = mean_shape(frames);
+  corpus.skipped = frames.size() - corpus.hands.size();
+  corpus.read_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return corpus;
+}
 
+std::unique_ptr<HierarchicalSamplingForest> grow_hsf(const std::vector<HsfFrame>& hands, std::vector<DepthCrop> crops,
+                                                     const HsfCorpus& corpus, const HsfOptions& options,
+                                                     HsfSummary* summary) {
+  options.validate();
+  TrainingSet data;
+  data.images = std::move(crops);
   HsfSummary s;
   std::array<Forest, kHsfNodeCount> forests;
   const CovarianceTrace quality;
   for (int node = 0; node < kHsfNodeCount; ++node) {
     const KinematicNode& k = hsf_nodes()[node];
-    const std::vector<float> params = node_samples(node, hands, options, camera, data);
-    if (data.samples.empty()) throw Error(frames.dir() + ": no frame has hsf node " + std::to_string(node) + "'s joint in front of the camera");
+    const std::vector<float> params = node_samples(node, hands, options, corpus.camera, data);
+    if (data.samples.empty()) throw Error(corpus.dir + ": no frame has hsf node " + std::to_string(node) + "'s joint in front of the camera");
     ForestOptions fo = options.forest_of(node);
     fo.threads = options.forest.threads, fo.progress = options.forest.progress;
     fo.seed = mix64(options.forest.seed ^ mix64(static_cast<uint64_t>(node) + 1));
@@ -149,20 +151,27 @@ std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& fram
     s.train_seconds += fs.seconds;
   }
   s.frames = hands.size();
-  s.skipped = frames.size() - hands.size();
-  s.read_seconds = read_seconds;
   if (summary) *summary = s;
 
-  const nlohmann::json record = {{"data", frames.dir()},
-                                 {"depth", depth_source_name(frames.depth_source())},
+  const nlohmann::json record = {{"data", corpus.dir},
+                                 {"depth", depth_source_name(corpus.depth)},
                                  {"frames", hands.size()},
                                  {"seed", options.forest.seed},
                                  {"trees", options.forest.trees},
                                  {"max_depth", options.forest.tree.max_depth},
                                  {"wrist_max_depth", options.wrist_forest.tree.max_depth},
                                  {"jitters", options.jitters}};  // no times: bytes depend on the seed only
-  return std::make_unique<HierarchicalSamplingForest>(std::move(forests), mean_shape(frames), camera, options.search,
+  return std::make_unique<HierarchicalSamplingForest>(std::move(forests), corpus.shape, corpus.camera, options.search,
                                                       record.dump());
+}
+
+std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& frames, const HsfOptions& options,
+                                                      HsfSummary* summary) {
+  HsfCorpus corpus = read_hsf_corpus(frames, options);
+  std::unique_ptr<HierarchicalSamplingForest> model =
+      grow_hsf(corpus.hands, std::move(corpus.crops), corpus, options, summary);
+  if (summary) summary->skipped = corpus.skipped, summary->read_seconds = corpus.read_seconds;
+  return model;
 }
 
 }  // namespace handforge::estimator

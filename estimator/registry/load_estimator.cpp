@@ -9,6 +9,7 @@
 #include "estimator/model_file/binary_reader.h"
 #include "estimator/model_file/model_file.h"
 #include "estimator/model_file/model_shard.h"
+#include "estimator/rotation/rotation_clustered_hsf.h"
 #include "estimator/str/str_forest.h"
 
 namespace handforge::estimator {
@@ -30,6 +31,7 @@ const KindEntry kKinds[] = {
     {"mean-pose", [](BinaryReader& r) -> std::unique_ptr<Estimator> { return MeanPoseEstimator::decode(r); }},
     {"hsf", [](BinaryReader& r) -> std::unique_ptr<Estimator> { return HierarchicalSamplingForest::decode(r); }},
     {"str", [](BinaryReader& r) -> std::unique_ptr<Estimator> { return StrForest::decode(r); }},
+    {"hsf-rotation", [](BinaryReader& r) -> std::unique_ptr<Estimator> { return RotationClusteredHsf::decode(r); }},
 };
 
 }  // namespace

@@ -4,6 +4,7 @@
 //   "holistic"   holistic regression forest (thesis §6.3.1)
 //   "patch"      patch-based classification + voting forest (thesis §6.3.2)
 //   "mean-pose"  the mean-pose reference (training mean of joint offsets from the centroid)
+//   "hsf-rotation" one hsf per global rotation cluster and a rotation classifier (thesis §7.7.2)
 // A "segmentation" model is not a pose estimator: load it with load_segmenter()
 // (estimator/segmentation/segmentation_forest.h). Pose estimators expect a SEGMENTED hand (every
 // pixel > 0 is hand, thesis §6.3): segment first with segment_by_labels() (ground truth,
