@@ -14,11 +14,11 @@
 #include "estimator/baselines/mean_pose.h"
 #include "estimator/baselines/patch_forest.h"
 #include "estimator/hsf/hierarchical_sampling_forest.h"
-#include "estimator/rotation/rotation_clustered_hsf.h"
 #include "estimator/lrf/latent_regression_forest.h"
 #include "estimator/lrf/ltm_picture.h"
 #include "estimator/lrf/part_set.h"
 #include "estimator/model_file/model_shard.h"
+#include "estimator/rotation/rotation_clustered_hsf.h"
 #include "estimator/str/str_forest.h"
 #include "estimator/training/memory_estimate.h"
 

@@ -78,8 +78,14 @@ TEST(RotationCli, RefusesTrueClusterConditioningWithoutClustersOrPoses) {
                        (tmp / "rep")),
                "--true-rotation-cluster applies to hsf-rotation models (train --kind hsf --rotation-clusters K); " +
                    (tmp / "m.model") + " is a mean-pose model");
-  // The tiny corpus exported to the ICVL layout and imported back: frames without pose parameters.
-  const auto x = run_cli("dataset export " + data + " --format icvl --quiet --out " + (tmp / "icvl"));
+  // Three frames of the tiny corpus's camera exported to the ICVL layout and imported back: frames
+  // without pose parameters.
+  const std::string config = tmp / "config.json";
+  std::ofstream(config) << R"({"count": 3, "seed": 5, "camera": {"preset": "icvl"}, "noise": "none",
+      "output": {"format": "native"}, "sampling": {"pose": {"sampler": "bending"}, "shape": {"left_fraction": 0.0}}})";
+  const auto g = run_cli("generate --config " + config + " --threads 1 --quiet --out " + (tmp / "three"));
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  const auto x = run_cli("dataset export " + (tmp / "three") + " --format icvl --quiet --out " + (tmp / "icvl"));
   ASSERT_EQ(x.exit_code, 0) << x.err;
   const auto i = run_cli("dataset import " + (tmp / "icvl") + " --format icvl --quiet --out " + (tmp / "bare"));
   ASSERT_EQ(i.exit_code, 0) << i.err;
