@@ -128,6 +128,14 @@ Tree train_tree(const TrainingSet& data, std::vector<uint32_t> index, const Qual
       payloads[i] = leaf_model.fit(data, {index.data() + leaves[i].begin, leaves[i].end - leaves[i].begin}, rng);
     }
   });
+  // Sized once: the payloads are most of a grown forest's memory, and appending them one by one
+  // would leave up to as much again of spare capacity in every tree (docs/reproduction/scaling.md,
+  // section 2).
+  size_t values = 0;
+  for (const auto& p : payloads) values += p.size();
+  tree.payload_data.reserve(values);
+  tree.payload_offsets.reserve(leaves.size() + 1);
+  tree.nodes.shrink_to_fit();
   for (size_t i = 0; i < leaves.size(); ++i) {
     TreeNode& n = tree.nodes[leaves[i].node];
     n.kind = NodeKind::kLeaf;

@@ -3,6 +3,7 @@
 // estimate grows with the frames and `train` refuses a run over --max-memory before reading it.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -11,10 +12,14 @@
 #include "estimator/baselines/holistic_forest.h"
 #include "estimator/baselines/patch_forest.h"
 #include "estimator/forest/depth_image.h"
+#include "estimator/forest/forest_trainer.h"
+#include "estimator/forest/offset_modes_leaf.h"
+#include "estimator/forest/quality_function.h"
 #include "estimator/training/inplane_rotation.h"
 #include "estimator/training/memory_estimate.h"
 #include "estimator/training/segmented_hands.h"
 #include "tests/estimator/corpus_fixture.h"
+#include "tests/estimator/forest_fixtures.h"
 #include "tests/support/cli.h"
 
 namespace handforge::estimator {
@@ -113,6 +118,75 @@ TEST(TrainingMemory, CropReadsWhatTheFrameReads) {
     EXPECT_LT(crop.bytes(), static_cast<size_t>(cv::countNonZero(hand)) * 4) << "frame " << i;
     for (int v = -3; v < hand.rows + 3; ++v)
       for (int u = -3; u < hand.cols + 3; ++u) ASSERT_EQ(crop.at(u, v), whole.at(u, v)) << u << ", " << v;
+  }
+}
+
+// Counts the split searches in flight: a node's objective lives from before its search to after
+// it (tree_trainer.cpp), so the most objectives alive at once are the most searches.
+class CountingQuality final : public QualityFunction {
+ public:
+  std::string name() const override { return "counting"; }
+  std::unique_ptr<NodeObjective> objective(const TrainingSet& data, std::span<const uint32_t> samples,
+                                           generator::Rng& rng) const override {
+    return std::make_unique<Counted>(inner_.objective(data, samples, rng), *this);
+  }
+  int most() const { return most_; }
+
+ private:
+  class Counted final : public NodeObjective {
+   public:
+    Counted(std::unique_ptr<NodeObjective> inner, const CountingQuality& q) : inner_(std::move(inner)), q_(q) {
+      const int now = ++q_.alive_;
+      for (int m = q_.most_; now > m && !q_.most_.compare_exchange_weak(m, now);) {
+      }
+    }
+    ~Counted() override { --q_.alive_; }
+    int row_size() const override { return inner_->row_size(); }
+    void row(const TrainingSet& d, uint32_t s, double* r) const override { inner_->row(d, s, r); }
+    double gain(const double* p, const double* l, const double* r) const override { return inner_->gain(p, l, r); }
+
+   private:
+    std::unique_ptr<NodeObjective> inner_;
+    const CountingQuality& q_;
+  };
+  CovarianceTrace inner_;
+  mutable std::atomic<int> alive_{0}, most_{0};
+};
+
+// Each search holds a row per sample it evaluates (up to the node reservoir's), and the memory
+// estimate counts one search per thread (memory_estimate.cpp): in no measured run did a thread
+// waiting in a search's parallel loop start another node's or tree's search (docs/reproduction/
+// scaling.md, section 2). This fails if a change lets searches nest.
+TEST(TrainingMemory, AtMostOneSplitSearchPerThreadInFlight) {
+  const TrainingSet data = testing::step_edges(3000, 11);
+  ForestOptions o;
+  o.trees = 8;
+  o.threads = 2;
+  o.tree.max_depth = 6;
+  o.tree.min_samples_leaf = 5;
+  o.tree.node_reservoir = 2000;  // rows in blocks of 1,024: both loops of a search split
+  o.tree.search.candidate_features = 40;
+  o.tree.search.candidate_thresholds = 5;
+  const CountingQuality quality;
+  train_forest(data, quality, OffsetModesLeaf(OffsetModesOptions{}), o);
+  EXPECT_GE(quality.most(), 1);
+  EXPECT_LE(quality.most(), o.threads);
+}
+
+// A grown forest is counted at its bytes (memory_estimate.cpp): its trees hold no spare capacity.
+TEST(TrainingMemory, GrownTreesHoldNoSpareCapacity) {
+  ForestOptions o;
+  o.trees = 3;
+  o.tree.max_depth = 8;
+  o.tree.search.candidate_features = 20;
+  OffsetModesOptions leaf;
+  leaf.mean_shift.max_modes = 2;
+  const Forest forest = train_forest(testing::step_edges(500, 3), CovarianceTrace(), OffsetModesLeaf(leaf), o);
+  for (const Tree& t : forest.trees) {
+    EXPECT_GT(t.nodes.size(), 7u);
+    EXPECT_EQ(t.nodes.capacity(), t.nodes.size());
+    EXPECT_EQ(t.payload_data.capacity(), t.payload_data.size());
+    EXPECT_EQ(t.payload_offsets.capacity(), t.payload_offsets.size());
   }
 }
 
