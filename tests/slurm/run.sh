@@ -4,8 +4,8 @@
 # key, spool and state folders, ports), then
 #   generation: slurm-generate.sbatch as a 4-task array; task 2 is killed (SIGKILL) half way through
 #     its frames and requeued with `scontrol requeue`; merge.sh; every byte compared with one run;
-#   training: slurm-train.sbatch as a 4-task array over that corpus; task 1 is killed (SIGKILL) a
-#     second into its run, before it writes its shard, and requeued; merge-model.sh; the model
+#   training: slurm-train.sbatch as a 4-task array over that corpus; task 1 is killed (SIGKILL) as
+#     soon as it runs, before it writes its shard, and requeued; merge-model.sh; the model
 #     compared with one 8-tree run.
 # Everything is torn down at the end. Exit 77 (ctest: skipped) when the cluster cannot start.
 #
@@ -135,16 +135,26 @@ requeue_task() {
 }
 # The handforge process of one task, found by the output path only it writes.
 task_pid() { pgrep -f -- "$1" | head -1; }
-# Kills task $2 of job $1 with SIGKILL once `$3` (a shell test) holds, and requeues it.
+# Kills task $2 of job $1 with SIGKILL once `$3` (a shell test) holds, and requeues it. The task
+# is stopped (SIGSTOP) while the test runs and continues only in short steps between tests, so
+# however slow this loop is against the task (a loaded machine, another nice level), the task
+# cannot run past the kill point, or finish, unseen.
 kill_and_requeue() {
-  local job=$1 task=$2 ready=$3 pattern=$4 pid=""
+  local job=$1 task=$2 ready=$3 pattern=$4 pid="" reached=""
   for _ in $(seq 2000); do
     pid=$(task_pid "$pattern") || true
-    [ -n "$pid" ] && eval "$ready" && break
+    [ -n "$pid" ] && kill -STOP "$pid" 2> /dev/null && break
     pid=""
     sleep 0.05
   done
-  [ -n "$pid" ] || fail "task $task never reached the kill point"
+  [ -n "$pid" ] || fail "task $task never started"
+  for _ in $(seq 2000); do
+    eval "$ready" && reached=1 && break
+    kill -CONT "$pid" 2> /dev/null || break
+    sleep 0.05
+    kill -STOP "$pid" 2> /dev/null || break
+  done
+  [ -n "$reached" ] || fail "task $task never reached the kill point (ended or too slow)"
   kill -KILL "$pid"
   for _ in $(seq 200); do
     case $(task_state "$job" "$task") in FAILED | CANCELLED | COMPLETED) break ;; esac
@@ -182,10 +192,10 @@ echo "generation: 4 Slurm tasks, task 2 killed after $left of 100 frames and req
 train="--kind holistic --data $out/one --frames 200 --trees 8 --depth-max 10 --features 200 --thresholds 10 --seed 5"
 job=$(sbatch --parsable --array=0-3 --output="$out/train-%A_%a.log" \
   --export=ALL,OUT="$out/forest",SHARD_COUNT=4,TRAIN_ARGS="$train" scripts/distributed/slurm-train.sbatch)
-# Killed a second into its run: its shard is not written yet (models are written atomically, at the end).
-started=""
-kill_and_requeue "$job" 1 '{ [ -n "$started" ] || started=$SECONDS; [ $((SECONDS - started)) -ge 1 ]; }' \
-  "--out $out/forest/shard-1.model"
+# Killed on sight, before it writes its shard: a task's whole training (200 frames read, 2 trees
+# grown) can take less CPU than a second, so no later kill point is sure to come before the
+# write; models are written atomically at the end, so any kill before it leaves the same nothing.
+kill_and_requeue "$job" 1 true "--out $out/forest/shard-1.model"
 [ ! -e "$out/forest/shard-1.model" ] || fail "task 1 had written its shard when it was killed"
 wait_done "$job" 1
 scripts/distributed/merge-model.sh "$out/forest" 4 > "$out/merge-model.log"
