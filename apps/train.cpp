@@ -42,8 +42,9 @@ const std::vector<OptionKinds>& option_kinds() {
        {"str"}},
       // hsf's 12 node forests and str's shared patches train in one run.
       {{"--shard"}, {"holistic", "patch", "lrf", "segmentation"}},
+      {{"--augment-inplane", "--augment-copies"}, {"holistic", "patch", "lrf"}},
       // The trainers whose memory is estimated from the crops (estimator/training/memory_estimate.h).
-      {{"--augment-inplane", "--augment-copies", "--max-memory"}, {"holistic", "patch", "lrf"}},
+      {{"--max-memory"}, {"holistic", "patch", "lrf", "hsf", "segmentation"}},
   };
   return table;
 }
@@ -196,7 +197,7 @@ const Verb train_verb("train", [](CLI::App& app) {
   cmd->add_option("--augment-copies", a->augment_copies,
                   "holistic / patch / lrf: rotated copies per training frame for --augment-inplane, 0..64 (default 0)");
   cmd->add_option("--max-memory", a->max_memory,
-                  "holistic / patch / lrf: refuse, before reading any image, a run whose estimated memory exceeds this size (8G, 512M; default: "
+                  "holistic / patch / lrf / hsf / segmentation: refuse, before reading any image, a run whose estimated memory exceeds this size (8G, 512M; default: "
                   "the machine's available memory, MemAvailable); the message names the --frames (or --pixels) that fits");
   cmd->add_option("--out", a->out, "Model file to write (atomically)")->required();
   cmd->add_option("--validate", a->validate,

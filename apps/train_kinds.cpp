@@ -53,9 +53,9 @@ void save(const Model& m, const std::string& kind, const ShardSpec& shard, int t
 
 // Refuses, before any image is read, a run whose estimated memory exceeds --max-memory or the
 // machine's available memory, naming the option that bounds it (estimator/training/memory_estimate.h).
-TrainingFootprint admit(const TrainingFrames& frames, const FrameCost& cost, const TrainArgs& a,
-                        const std::string& samples_option = "") {
-  const TrainingFootprint f = training_footprint(frames, cost);
+TrainingFootprint admit(const TrainingFrames& frames, const FrameCost& cost, const SearchCost& search,
+                        const TrainArgs& a, const std::string& samples_option = "") {
+  const TrainingFootprint f = training_footprint(frames, cost, search);
   const auto available = available_memory_bytes();
   const std::optional<uint64_t> limit =
       a.max_memory.empty() ? available : std::optional<uint64_t>(parse_memory_size(a.max_memory, "--max-memory"));
@@ -63,13 +63,15 @@ TrainingFootprint admit(const TrainingFrames& frames, const FrameCost& cost, con
   const size_t copies = 1 + static_cast<size_t>(a.augment_copies);
   const size_t fit = f.frames_within(*limit) / copies;
   throw Error("training on " + std::to_string(f.frames) + " frames needs about " + memory_text(f.bytes()) + " (" +
-              fixed_text(f.bytes_per_frame() / 1e3, 1) + " KB a frame, hand crops " + fixed_text(f.crop_bytes / 1e3, 1) +
+              fixed_text(f.bytes_per_frame() / 1e3, 1) + " KB a frame, " + (cost.whole_frame ? "depth" : "hand") + " crops " + fixed_text(f.crop_bytes / 1e3, 1) +
               " KB), more than " + (a.max_memory.empty() ? "the available " : "--max-memory ") + memory_text(*limit) +
               (fit ? "; bound it with --frames " + std::to_string(fit) : "; not even the fixed part fits") +
               (samples_option.empty() || f.samples_within(*limit) == 0
                    ? std::string()
                    : " or " + samples_option + " " + std::to_string(f.samples_within(*limit))));
 }
+
+SearchCost searches(const ForestOptions& f) { return {f.threads, f.tree.node_reservoir}; }
 
 // "peak memory 589 MB (estimated 597 MB)" for a summary line.
 std::string memory_note(const std::optional<TrainingFootprint>& estimate) {
@@ -140,9 +142,13 @@ TrainedModel train_segmentation_kind(const TrainArgs& a, const TrainingFrameOpti
   if (a.pixels) o.pixels_per_frame = *a.pixels;
   o.validate();
   SegmentationTrainingSummary s;
-  auto m = train_segmentation(TrainingFrames(a.data, fo), o, &s);
+  const TrainingFrames frames(a.data, fo);
+  const int grown = static_cast<int>(o.forest.shard.end(o.forest.trees) - o.forest.shard.first(o.forest.trees));
+  const TrainingFootprint estimate =
+      admit(frames, segmentation_frame_cost(o.pixels_per_frame, grown), searches(o.forest), a, "--pixels");
+  auto m = train_segmentation(frames, o, &s);
   save(*m, "segmentation", o.forest.shard, o.forest.trees, a.out);
-  if (!a.quiet) print_forest("segmentation forest", s.forest, s.read_seconds, s.frames, s.skipped, memory_note(std::nullopt));
+  if (!a.quiet) print_forest("segmentation forest", s.forest, s.read_seconds, s.frames, s.skipped, memory_note(estimate));
   return {nullptr, std::move(m)};
 }
 
@@ -156,7 +162,7 @@ TrainedModel train_holistic_kind(const TrainArgs& a, const TrainingFrameOptions&
   HolisticSummary s;
   const TrainingFrames frames(a.data, fo);
   const int grown = static_cast<int>(o.forest.shard.end(o.forest.trees) - o.forest.shard.first(o.forest.trees));
-  const TrainingFootprint estimate = admit(frames, holistic_frame_cost(grown), a);
+  const TrainingFootprint estimate = admit(frames, holistic_frame_cost(grown), searches(o.forest), a);
   auto m = train_holistic(frames, o, &s);
   save(*m, m->kind(), o.forest.shard, o.forest.trees, a.out);
   if (!a.quiet) print_forest("holistic forest", s.forest, s.read_seconds, s.frames, s.skipped, memory_note(estimate));
@@ -177,7 +183,7 @@ TrainedModel train_patch_kind(const TrainArgs& a, const TrainingFrameOptions& fo
   PatchSummary s;
   const TrainingFrames frames(a.data, fo);
   const int in_flight = static_cast<int>(o.forest.shard.end(o.forest.trees) - o.forest.shard.first(o.forest.trees));
-  const TrainingFootprint estimate = admit(frames, patch_frame_cost(o.pixels_per_frame, in_flight), a, "--pixels");
+  const TrainingFootprint estimate = admit(frames, patch_frame_cost(o.pixels_per_frame, in_flight), searches(o.forest), a, "--pixels");
   auto m = train_patch(frames, o, &s);
   save(*m, m->kind(), o.forest.shard, o.forest.trees, a.out);
   if (!a.quiet) print_forest("patch forest", s.forest, s.read_seconds, s.frames, s.skipped, memory_note(estimate));
@@ -222,7 +228,7 @@ TrainedModel train_lrf_kind(const TrainArgs& a, const TrainingFrameOptions& fo) 
   const TrainingFrames frames(a.data, fo);
   const int grown = static_cast<int>(o.shard.end(o.trees) - o.shard.first(o.trees));
   const TrainingFootprint estimate =
-      admit(frames, lrf_frame_cost(static_cast<int>(part_names(o.parts).size()), grown), a);
+      admit(frames, lrf_frame_cost(static_cast<int>(part_names(o.parts).size()), grown), {o.threads, o.node_reservoir}, a);
   auto m = train_lrf(frames, o, &s);
   save(*m, m->kind(), o.shard, o.trees, a.out);
   const std::string picture = a.out + ".ltm.png";
@@ -249,7 +255,9 @@ TrainedModel train_hsf_kind(const TrainArgs& a, const TrainingFrameOptions& fo) 
   if (a.hso_hypotheses) o.search.hypotheses = *a.hso_hypotheses;
   o.validate();
   HsfSummary s;
-  auto m = train_hsf(TrainingFrames(a.data, fo), o, &s);
+  const TrainingFrames frames(a.data, fo);
+  const TrainingFootprint estimate = admit(frames, hsf_frame_cost(o), hsf_search_cost(o), a);
+  auto m = train_hsf(frames, o, &s);
   m->save(a.out);
   if (!a.quiet)
     std::printf("trained hierarchical sampling forests: 12 nodes x %d trees, %llu nodes, %llu leaves, max depth %u, from "
@@ -258,7 +266,7 @@ TrainedModel train_hsf_kind(const TrainArgs& a, const TrainingFrameOptions& fo) 
                 s.max_depth, s.frames,
                 s.skipped ? (" (" + std::to_string(s.skipped) + " without hand pixels skipped)").c_str() : "",
                 static_cast<unsigned long long>(s.samples), format_duration(s.read_seconds).c_str(),
-                format_duration(s.train_seconds).c_str(), s.threads, memory_note(std::nullopt).c_str());
+                format_duration(s.train_seconds).c_str(), s.threads, memory_note(estimate).c_str());
   return {std::move(m), nullptr};
 }
 

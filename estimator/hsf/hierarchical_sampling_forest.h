@@ -24,6 +24,7 @@
 #include "estimator/hsf/kinematic_nodes.h"
 #include "estimator/hsf/partial_pose_leaf.h"
 #include "estimator/model_file/binary_reader.h"
+#include "estimator/training/memory_estimate.h"
 #include "estimator/training/training_frames.h"
 #include "render/energy/silver_energy.h"
 #include "render/hand/shape.h"
@@ -133,6 +134,11 @@ class HierarchicalSamplingForest final : public Estimator {
   std::string training_json_;
   std::unique_ptr<Renderers> renderers_;
 };
+
+// What train_hsf holds per frame and how its split searches run (estimator/training/memory_estimate.h),
+// for `train` to refuse a corpus that would not fit before reading it.
+FrameCost hsf_frame_cost(const HsfOptions& options);
+SearchCost hsf_search_cost(const HsfOptions& options);
 
 // Frames need their exact pose and shape parameters (generated corpora; frames.jsonl), one hand
 // side and no optional thumb DoF; the hands are segmented with their label maps (parts 1..16).

@@ -6,6 +6,7 @@
 // minimise (eq. 3.3), and the partial pose, which the leaves model (partial_pose_leaf.h). Layers 3
 // and 4 read both the offsets and the probes in their parent bone's true frame (NodeFrame,
 // kinematic_nodes.h), as HSO reads them in the frame of the parent's chosen sample.
+#include <algorithm>
 #include <chrono>
 #include <optional>
 
@@ -99,7 +100,39 @@ std::vector<float> node_samples(int node, const std::vector<HsfFrame>& frames, c
   return params;
 }
 
+// The grown forests per tree (of every node) and training frame at the default options: the
+// 20K-frame model's 40.2 MB over 4 trees and 20,000 frames (docs/reproduction/hso.md, "Training");
+// their leaves grow with the data.
+constexpr double kHsfTreeBytes = 503;
+// Node 1's five joints, the most a node regresses (kinematic_nodes.cpp), and the quaternion, the
+// longest partial pose.
+constexpr int kMostNodeOutputs = 5;
+constexpr int kMostPoseDims = 4;
+
 }  // namespace
+
+FrameCost hsf_frame_cost(const HsfOptions& o) {
+  FrameCost c;
+  // Every frame's slot, its copy in the frames kept (grown by doubling: up to twice) and its crop's
+  // emptied slot, beside the crop the training set keeps (its vector also grown by doubling).
+  c.held_bytes = sizeof(std::optional<HsfFrame>) + 2 * sizeof(HsfFrame) + sizeof(std::optional<DepthCrop>) +
+                 sizeof(DepthCrop);
+  // One node's samples at a time, in vectors grown by doubling and kept at the largest node's size:
+  // per jittered sample the sample, its point and its partial pose, twice, and per tree growing at
+  // once its index.
+  c.samples = static_cast<size_t>(o.jitters);
+  c.sample_bytes = 2 * (sizeof(TrainingSample) + 3 * sizeof(float) + kMostPoseDims * sizeof(float)) +
+                   std::max(o.forest.trees, o.wrist_forest.trees) * kTreeIndexBytes;
+  c.target_points = 2 * kMostNodeOutputs;
+  c.forest_bytes = std::max(o.forest.trees, o.wrist_forest.trees) * kHsfTreeBytes;
+  c.search_row = 3 * kMostNodeOutputs + 2;  // CovarianceTrace's row (quality_function.cpp)
+  return c;
+}
+
+SearchCost hsf_search_cost(const HsfOptions& o) {
+  const int fingers = o.forest.tree.node_reservoir, wrist = o.wrist_forest.tree.node_reservoir;
+  return {o.forest.threads, fingers == 0 || wrist == 0 ? 0 : std::max(fingers, wrist)};  // 0: unbounded
+}
 
 std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& frames, const HsfOptions& options,
                                                       HsfSummary* summary) {

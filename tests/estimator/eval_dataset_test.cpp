@@ -149,7 +149,10 @@ TEST(EvalDataset, PatchForestPartAccuracyIsEquation41OverItsClassification) {
   po.forest.threads = 2;
   po.pixels_per_frame = 50;
   const auto patch = train_patch(TrainingFrames(corpus(), TrainingFrameOptions{}), po);
-  const DatasetEvaluation ev = evaluate_dataset(*patch, corpus(), DatasetEvalOptions{});
+  // A named default, not a temporary: GCC 12's -Wmaybe-uninitialized misreads the temporary's
+  // std::string members once evaluate_dataset is inlined.
+  const DatasetEvalOptions defaults;
+  const DatasetEvaluation ev = evaluate_dataset(*patch, corpus(), defaults);
   ASSERT_TRUE(ev.part_accuracy);
   // Brute force: per part, the share of its ground-truth pixels that classify() labels right.
   generator::DatasetReader reader(corpus());

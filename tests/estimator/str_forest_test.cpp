@@ -131,7 +131,10 @@ TEST(StrForest, EvalAndBenchWorkOnItUnchanged) {
 TEST(StrForest, EvalScoresItsPartClassification) {
   const auto model = load_estimator(str_model_file());
   const auto& str = dynamic_cast<const StrForest&>(*model);
-  const DatasetEvaluation ev = evaluate_dataset(str, testing::tiny_corpus(), DatasetEvalOptions{});
+  // A named default, not a temporary: GCC 12's -Wmaybe-uninitialized misreads the temporary's
+  // std::string members once evaluate_dataset is inlined.
+  const DatasetEvalOptions defaults;
+  const DatasetEvaluation ev = evaluate_dataset(str, testing::tiny_corpus(), defaults);
   ASSERT_TRUE(ev.part_accuracy);
   generator::DatasetReader reader(testing::tiny_corpus());
   std::vector<double> right(17, 0), total(17, 0);

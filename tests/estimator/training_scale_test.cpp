@@ -15,6 +15,7 @@
 #include "estimator/forest/forest_trainer.h"
 #include "estimator/forest/offset_modes_leaf.h"
 #include "estimator/forest/quality_function.h"
+#include "estimator/hsf/hierarchical_sampling_forest.h"
 #include "estimator/training/inplane_rotation.h"
 #include "estimator/training/memory_estimate.h"
 #include "estimator/training/segmented_hands.h"
@@ -27,6 +28,9 @@ namespace {
 
 using handforge::testing::run_cli;
 using handforge::testing::TempDir;
+
+// The split searches of `train` at its defaults: all cores, the forests' node reservoir.
+const SearchCost kSearch{0, TreeOptions{}.node_reservoir};
 
 TrainingFrames augmented(size_t frames, int copies, double deg, uint64_t seed) {
   TrainingFrameOptions o;
@@ -191,27 +195,33 @@ TEST(TrainingMemory, GrownTreesHoldNoSpareCapacity) {
 }
 
 TEST(TrainingMemory, EstimateGrowsWithFramesCopiesAndPixels) {
-  const TrainingFootprint small = training_footprint(augmented(20, 0, 0, 0), holistic_frame_cost(16));
-  const TrainingFootprint large = training_footprint(augmented(160, 0, 0, 0), holistic_frame_cost(16));
+  const TrainingFootprint small = training_footprint(augmented(20, 0, 0, 0), holistic_frame_cost(16), kSearch);
+  const TrainingFootprint large = training_footprint(augmented(160, 0, 0, 0), holistic_frame_cost(16), kSearch);
   EXPECT_GT(small.crop_bytes, 1000);  // a segmented 320x240 hand is tens of KB
   EXPECT_GT(large.bytes(), small.bytes());
   EXPECT_EQ(large.frames, 160u);
-  EXPECT_EQ(training_footprint(augmented(20, 3, 30, 0), holistic_frame_cost(16)).frames, 80u);
-  EXPECT_GT(large.bytes_per_frame(), training_footprint(augmented(160, 0, 0, 0), holistic_frame_cost(1)).bytes_per_frame());
-  const TrainingFootprint patch = training_footprint(augmented(20, 0, 0, 0), patch_frame_cost(100, 3));
-  EXPECT_GT(training_footprint(augmented(20, 0, 0, 0), patch_frame_cost(200, 3)).bytes_per_frame(),
+  EXPECT_EQ(training_footprint(augmented(20, 3, 30, 0), holistic_frame_cost(16), kSearch).frames, 80u);
+  EXPECT_GT(large.bytes_per_frame(), training_footprint(augmented(160, 0, 0, 0), holistic_frame_cost(1), kSearch).bytes_per_frame());
+  const TrainingFootprint patch = training_footprint(augmented(20, 0, 0, 0), patch_frame_cost(100, 3), kSearch);
+  EXPECT_GT(training_footprint(augmented(20, 0, 0, 0), patch_frame_cost(200, 3), kSearch).bytes_per_frame(),
             patch.bytes_per_frame());
   EXPECT_EQ(patch.samples_within(patch.bytes() + 1000), 100u);
   EXPECT_GE(large.frames_within(large.bytes()), 159u);
   EXPECT_LE(large.frames_within(large.bytes()), 161u);
   EXPECT_EQ(large.frames_within(static_cast<uint64_t>(large.fixed_bytes / 2)), 0u);
+  // A search per thread, each up to the reservoir's rows (63-D: 65 doubles), or without a
+  // reservoir up to every sample's.
+  const auto holistic = [&](SearchCost s) { return training_footprint(augmented(20, 0, 0, 0), holistic_frame_cost(1), s); };
+  EXPECT_NEAR(holistic({4, 20000}).fixed_bytes - holistic({2, 20000}).fixed_bytes, 2 * 20000 * (65 * 8 + 8), 1);
+  EXPECT_NEAR(holistic({2, 0}).sample_bytes - holistic({1, 0}).sample_bytes, 65 * 8 + 8, 1e-9);
+  EXPECT_LT(holistic({2, 0}).fixed_bytes, holistic({2, 20000}).fixed_bytes);
 }
 
 TEST(TrainingMemory, TrainRefusesARunOverMaxMemoryBeforeReadingIt) {
   const std::string data = testing::tiny_corpus();
   TempDir tmp;
   // A limit with room for 100 of the 160 frames: refused, the message names that bound.
-  const TrainingFootprint f = training_footprint(augmented(160, 0, 0, 0), holistic_frame_cost(1));
+  const TrainingFootprint f = training_footprint(augmented(160, 0, 0, 0), holistic_frame_cost(1), kSearch);
   const uint64_t limit = static_cast<uint64_t>(f.fixed_bytes + 100.5 * f.bytes_per_frame());
   const auto r = run_cli("train --kind holistic --data " + data + " --frames 160 --trees 1 --max-memory " +
                          std::to_string(limit) + " --out " + (tmp / "h.model"));
@@ -222,7 +232,7 @@ TEST(TrainingMemory, TrainRefusesARunOverMaxMemoryBeforeReadingIt) {
   EXPECT_NE(r.err.find("bound it with --frames 100"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(tmp / "h.model"));
   // Patch: room for all frames at half the pixels; the message names both bounds.
-  const TrainingFootprint p = training_footprint(augmented(200, 0, 0, 0), patch_frame_cost(100, 3));
+  const TrainingFootprint p = training_footprint(augmented(200, 0, 0, 0), patch_frame_cost(100, 3), kSearch);
   const uint64_t patch_limit = static_cast<uint64_t>(p.fixed_bytes + 200 * (p.frame_bytes + 50.5 * p.sample_bytes));
   const auto patch = run_cli("train --kind patch --data " + data + " --max-memory " + std::to_string(patch_limit) +
                              " --out " + (tmp / "p.model"));
@@ -230,13 +240,38 @@ TEST(TrainingMemory, TrainRefusesARunOverMaxMemoryBeforeReadingIt) {
   EXPECT_TRUE(patch.error_is_one_line()) << patch.err;
   EXPECT_NE(patch.err.find("bound it with --frames "), std::string::npos) << patch.err;
   EXPECT_NE(patch.err.find(" or --pixels 50"), std::string::npos) << patch.err;
+  // HSF and the segmentation forest: their own per-frame structures, the same refusal.
+  TrainingFrameOptions all;
+  all.max_frames = 160;
+  const TrainingFrames frames(data, all);
+  const HsfOptions hsf;
+  const TrainingFootprint h = training_footprint(frames, hsf_frame_cost(hsf), hsf_search_cost(hsf));
+  EXPECT_GT(h.bytes_per_frame(), f.bytes_per_frame());  // every frame's pose and posed skeleton, kept three times
+  const uint64_t hsf_limit = static_cast<uint64_t>(h.fixed_bytes + 100.5 * h.bytes_per_frame());
+  const auto hr = run_cli("train --kind hsf --data " + data + " --frames 160 --max-memory " + std::to_string(hsf_limit) +
+                          " --out " + (tmp / "hsf.model"));
+  EXPECT_EQ(hr.exit_code, 1);
+  EXPECT_TRUE(hr.error_is_one_line()) << hr.err;
+  EXPECT_NE(hr.err.find("needs about " + memory_text(h.bytes())), std::string::npos) << hr.err;
+  EXPECT_NE(hr.err.find("bound it with --frames 100"), std::string::npos) << hr.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "hsf.model"));
+  const TrainingFootprint sg = training_footprint(frames, segmentation_frame_cost(200, 3), kSearch);
+  EXPECT_GT(sg.crop_bytes, 4 * h.crop_bytes);  // the whole frame's depth, not the hand's
+  const uint64_t seg_limit = static_cast<uint64_t>(sg.fixed_bytes + 160 * (sg.frame_bytes + 100.5 * sg.sample_bytes));
+  const auto sr = run_cli("train --kind segmentation --data " + data + " --frames 160 --max-memory " +
+                          std::to_string(seg_limit) + " --out " + (tmp / "s.model"));
+  EXPECT_EQ(sr.exit_code, 1);
+  EXPECT_TRUE(sr.error_is_one_line()) << sr.err;
+  EXPECT_NE(sr.err.find("bound it with --frames "), std::string::npos) << sr.err;
+  EXPECT_NE(sr.err.find(" or --pixels 100"), std::string::npos) << sr.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "s.model"));
   const auto bad = run_cli("train --kind lrf --data " + data + " --max-memory 8X --out " + (tmp / "l.model"));
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("--max-memory '8X'"), std::string::npos) << bad.err;
   const auto other = run_cli("train --kind mean-pose --data " + data + " --max-memory 1G --out " + (tmp / "m.model"));
   EXPECT_EQ(other.exit_code, 1);
   EXPECT_TRUE(other.error_is_one_line()) << other.err;
-  EXPECT_NE(other.err.find("--max-memory applies to --kind holistic, patch or lrf, not mean-pose"), std::string::npos) << other.err;
+  EXPECT_NE(other.err.find("--max-memory applies to --kind holistic, patch, lrf, hsf or segmentation, not mean-pose"), std::string::npos) << other.err;
   const auto ok = run_cli("train --kind holistic --data " + data + " --frames 40 --trees 1 --depth-max 4 --features 20 "
                           "--max-memory 1G --out " + (tmp / "h.model"));
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
