@@ -7,6 +7,8 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include <array>
+#include <cmath>
 #include <iostream>
 #include <optional>
 
@@ -18,6 +20,7 @@
 #include "render/raycast/coverage.h"
 #include "render/raycast/hand_renderer.h"
 #include "render/raycast/primitive_meshes.h"
+#include "render/raycast/renderer.h"
 
 namespace {
 
@@ -185,6 +188,70 @@ BENCHMARK(BM_RaysOnly)
     ->Args({kTiles, 0})
     ->Args({mode_arg(RowMode::kSingle), 0})
     ->Unit(benchmark::kMicrosecond);
+
+// The Embree limit probe's mesh (shared/tools/embree_probe_roi.cpp, R = 25, S = 26): 16 straight
+// cylinders of radius 9 mm and length 40 mm on a 4 x 4 grid 0.1 m wide at z = 0.4 m, 20,000
+// triangles, one label.
+void probe_cylinders(VerticesF& vertices, TrianglesI& triangles) {
+  constexpr int kAround = 25, kAlong = 26, kCylinders = 16;
+  vertices.resize(kCylinders * kAround * kAlong, 3);
+  triangles.resize(kCylinders * (kAlong - 1) * kAround * 2, 3);
+  int vi = 0, ti = 0;
+  for (int c = 0; c < kCylinders; ++c) {
+    const float cx = -0.05f + 0.1f * static_cast<float>(c % 4) / 3, cy = -0.05f + 0.1f * static_cast<float>(c / 4) / 3;
+    const int first = vi;
+    for (int s = 0; s < kAlong; ++s)
+      for (int r = 0; r < kAround; ++r, ++vi) {
+        const float a = 2.0f * static_cast<float>(M_PI) * static_cast<float>(r) / kAround;
+        vertices.row(vi) << cx + 0.009f * std::cos(a), cy + 0.04f * static_cast<float>(s) / kAlong, 0.40f + 0.009f * std::sin(a);
+      }
+    for (int s = 0; s < kAlong - 1; ++s)
+      for (int r = 0; r < kAround; ++r) {
+        const int a = first + s * kAround + r, b = first + s * kAround + (r + 1) % kAround;
+        triangles.row(ti++) << a, b, a + kAround;
+        triangles.row(ti++) << b, b + kAround, a + kAround;
+      }
+  }
+}
+
+// The rays of the primary render alone, as the limit probe casts them: 4x4 tile packets over the
+// projected box, each hit only counted, no image written. Arg mesh: 0 = the default hand (the pose
+// of BM_RaysOnly), 1 = the probe's cylinders. Separates the mesh's share of a ray's cost from the
+// renderer's per-hit stores (docs/PERFORMANCE.md, "The renderer against the Embree limit probe").
+void BM_TileRays(benchmark::State& state) {
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  VerticesF vertices;
+  TrianglesI triangles;
+  std::vector<uint8_t> labels;
+  if (state.range(0) == 0) {
+    vertices = pose_mesh(model(), poses()[3]);
+    triangles = model().mesh.triangles;
+    labels = model().mesh.triangle_part;
+  } else {
+    probe_cylinders(vertices, triangles);
+    labels.assign(triangles.rows(), 1);
+  }
+  RayCaster caster;
+  caster.set_mesh(GeometryRole::kHand, vertices, triangles, labels);
+  const CameraIntrinsics camera = camera_of(320);
+  const PixelRays rays(camera, kTileSize - 1);
+  const cv::Rect box = projected_box(camera, caster.bounds(), 2);
+  std::array<RayHit, kTileLanes> hits;
+  long cast = 0, hit = 0;
+  for (auto _ : state)
+    for (int v = box.y; v < box.y + box.height; v += kTileSize)
+      for (int u = box.x; u < box.x + box.width; u += kTileSize) {
+        caster.trace_tile(rays, u, v, 0xFFFF, hits);
+        cast += kTileLanes;
+        for (const RayHit& h : hits) hit += h.label != 0;
+      }
+  // Seconds of CPU per ray, printed with an SI prefix (80n = 80 ns).
+  state.counters["s/ray"] = benchmark::Counter(static_cast<double>(cast), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["rays/frame"] = static_cast<double>(cast) / std::max<int64_t>(1, state.iterations());
+  state.counters["hits/frame"] = static_cast<double>(hit) / std::max<int64_t>(1, state.iterations());
+  state.counters["triangles"] = static_cast<double>(triangles.rows());
+}
+BENCHMARK(BM_TileRays)->ArgName("mesh")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // The sensor noise of one generated frame (goal: generation >= 400 frames/s with noise), one
 // core, on the renders of BM_RenderFrame. Args: noise kind (1 = structured light, 2 = time of
