@@ -112,12 +112,7 @@ struct RayCaster::Impl {
     // Embree refits only in a DYNAMIC scene). COMPACT makes the leaves index the shared vertex
     // buffer instead of copying the triangles, so a refit only recomputes bounds: measured 130 us
     // instead of 410 us for a 20K-triangle mesh on one core, at the same ray cost (bench_render).
-    // ROBUST selects Embree's watertight (Pluecker) triangle test: on the hand's connected mesh of
-    // 1-3 px triangles its rays cost ~20 % less than the fast test's, with the same refit (the
-    // limit probe's loop on the default mesh; docs/PERFORMANCE.md, "The renderer against the
-    // Embree limit probe"), and no ray slips between two triangles through their shared edge.
-    rtcSetSceneFlags(scene, static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_COMPACT |
-                                                       RTC_SCENE_FLAG_ROBUST));
+    rtcSetSceneFlags(scene, static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_COMPACT));
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
     check("rtcSetSceneFlags");
   }
