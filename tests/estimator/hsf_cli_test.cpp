@@ -94,16 +94,17 @@ TEST(HsfCli, RefusesFramesOfAnotherCameraAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(tmp / "rep"));
 }
 
-// The model keeps the mesh its golden energy renders with: a missing one is refused before any
-// frame is read (the frame with a corrupt depth image would fail the reading), nothing written.
+// The model keeps the mesh its golden energy renders with: a missing one is refused before the
+// training reads the frames (frame 1's corrupt depth image would fail the reading; the memory
+// estimate's 64 probes of the 200 frames, every 3.125th, pass it by), nothing written.
 TEST(HsfCli, RefusesAMissingHandModelBeforeReadingTheFrames) {
   TempDir tmp;
   const std::string data = tmp / "data";
   std::filesystem::copy(testing::tiny_corpus(), data, std::filesystem::copy_options::recursive);
-  std::ofstream(data + "/depth/00000000.png", std::ios::trunc) << "not a png";
+  std::ofstream(data + "/depth/00000001.png", std::ios::trunc) << "not a png";
   const std::string missing = tmp / "missing.glb";
   ::setenv("HANDFORGE_MODEL", missing.c_str(), 1);
-  const auto r = run_cli("train --kind hsf --data " + data + " --frames 20 --trees 1 --quiet --out " + (tmp / "x.model"));
+  const auto r = run_cli("train --kind hsf --data " + data + " --frames 200 --trees 1 --quiet --out " + (tmp / "x.model"));
   ::unsetenv("HANDFORGE_MODEL");
   expect_error(r, missing);
   EXPECT_FALSE(std::filesystem::exists(tmp / "x.model"));
