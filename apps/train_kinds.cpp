@@ -246,9 +246,10 @@ TrainedModel train_lrf_kind(const TrainArgs& a, const TrainingFrameOptions& fo) 
   return {std::move(m), nullptr};
 }
 
-TrainedModel train_rotation_hsf_kind(const TrainArgs& a, const TrainingFrameOptions& fo, const HsfOptions& o) {
+TrainedModel train_rotation_hsf_kind(const TrainArgs& a, const TrainingFrames& frames, const HsfOptions& o,
+                                     const TrainingFootprint& estimate) {
   RotationHsfSummary s;
-  auto m = train_rotation_hsf(TrainingFrames(a.data, fo), o, a.rotation_clusters, &s);
+  auto m = train_rotation_hsf(frames, o, a.rotation_clusters, &s);
   m->save(a.out);
   if (!a.quiet) {
     std::string sizes;
@@ -262,7 +263,7 @@ TrainedModel train_rotation_hsf_kind(const TrainArgs& a, const TrainingFrameOpti
                 s.forests.skipped ? (" (" + std::to_string(s.forests.skipped) + " without hand pixels skipped)").c_str() : "",
                 format_duration(s.forests.read_seconds).c_str(),
                 format_duration(s.forests.train_seconds + s.classifier.seconds).c_str(), s.forests.threads,
-                memory_note(std::nullopt).c_str());
+                memory_note(estimate).c_str());
   }
   return {std::move(m), nullptr};
 }
@@ -276,10 +277,12 @@ TrainedModel train_hsf_kind(const TrainArgs& a, const TrainingFrameOptions& fo) 
   if (a.hso_samples) o.search.samples = *a.hso_samples;
   if (a.hso_hypotheses) o.search.hypotheses = *a.hso_hypotheses;
   o.validate();
-  if (a.rotation_clusters != 1) return train_rotation_hsf_kind(a, fo, o);
-  HsfSummary s;
   const TrainingFrames frames(a.data, fo);
+  // Rotation clusters hold the same frames, split among the clusters (plus a copy of each frame's
+  // pose record and the classifier, a few KB a frame): the plain hsf's estimate bounds them too.
   const TrainingFootprint estimate = admit(frames, hsf_frame_cost(o), hsf_search_cost(o), a);
+  if (a.rotation_clusters != 1) return train_rotation_hsf_kind(a, frames, o, estimate);
+  HsfSummary s;
   auto m = train_hsf(frames, o, &s);
   m->save(a.out);
   if (!a.quiet)

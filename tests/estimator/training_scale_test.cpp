@@ -255,6 +255,12 @@ TEST(TrainingMemory, TrainRefusesARunOverMaxMemoryBeforeReadingIt) {
   EXPECT_NE(hr.err.find("needs about " + memory_text(h.bytes())), std::string::npos) << hr.err;
   EXPECT_NE(hr.err.find("bound it with --frames 100"), std::string::npos) << hr.err;
   EXPECT_FALSE(std::filesystem::exists(tmp / "hsf.model"));
+  // Rotation clusters train from the same frames: the same bound, not a silent accept.
+  const auto rr = run_cli("train --kind hsf --rotation-clusters 2 --data " + data + " --frames 160 --max-memory " +
+                          std::to_string(hsf_limit) + " --out " + (tmp / "rot.model"));
+  EXPECT_EQ(rr.exit_code, 1);
+  EXPECT_NE(rr.err.find("bound it with --frames 100"), std::string::npos) << rr.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "rot.model"));
   const TrainingFootprint sg = training_footprint(frames, segmentation_frame_cost(200, 3), kSearch);
   EXPECT_GT(sg.crop_bytes, 4 * h.crop_bytes);  // the whole frame's depth, not the hand's
   const uint64_t seg_limit = static_cast<uint64_t>(sg.fixed_bytes + 160 * (sg.frame_bytes + 100.5 * sg.sample_bytes));
