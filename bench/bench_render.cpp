@@ -138,11 +138,14 @@ void BM_BvhUpdate(benchmark::State& state) {
   for (int k = 0; k < 8; ++k) posed.push_back(pose_mesh(model(), poses()[k]));
   RayCaster caster;
   caster.set_refit(state.range(0) != 0);
+  caster.set_amodal_queries(state.range(1) != 0);
   caster.set_mesh(GeometryRole::kHand, posed[0], model().mesh.triangles, model().mesh.triangle_part);
   size_t i = 0;
   for (auto _ : state) caster.update_vertices(GeometryRole::kHand, posed[i++ % posed.size()]);
 }
-BENCHMARK(BM_BvhUpdate)->ArgName("refit")->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+// amodal:1 also commits the amodal masks' scene (RayCaster::set_amodal_queries): what a generated
+// frame with amodal masks pays for the second scene.
+BENCHMARK(BM_BvhUpdate)->ArgNames({"refit", "amodal"})->Args({1, 0})->Args({1, 1})->Args({0, 0})->Unit(benchmark::kMicrosecond);
 
 // Coverage of the posed default mesh (the exact culling of HandRenderer), 320x240, one core.
 void BM_Coverage(benchmark::State& state) {

@@ -108,6 +108,8 @@ void HandRenderer::render(const HandPose& pose, const std::optional<HandShape>& 
     throw Error("render.visibility_tolerance_m: " + std::to_string(options.visibility_tolerance_m) +
                 ", expected >= 0 m");
   if (options.render.amodal) require_amodal_parts(model_.mesh.triangle_part, model_.source);
+  // Before the geometry changes, so that this frame's refit commits the amodal scene too.
+  caster_.set_amodal_queries(options.render.amodal);
   StageScope stage(Stage::kSkinning);
   const RestSkeleton skeleton = model_.skeleton_for(shape);
   const PosedSkeleton posed = forward_kinematics(skeleton, pose);

@@ -93,7 +93,12 @@ void gather_labels(const RTCFilterFunctionNArguments* args) {
 
 struct RayCaster::Impl {
   RTCDevice device = nullptr;
+  // Two scenes over the same geometries (one RTCGeometry attached to both, its vertex buffer shared):
+  // `scene` with Embree's watertight triangle test for every first-hit ray (camera rays, noise
+  // queries), `amodal_scene` with the fast test for the amodal masks' occlusion queries, built only
+  // while set_amodal_queries(true) (docs/rendering.md, "The ray caster's two scenes").
   RTCScene scene = nullptr;
+  RTCScene amodal_scene = nullptr;
   std::array<GeometrySlot, kGeometryRoleCount> slots;
   bool refit = true;
   std::mutex error_mutex;
@@ -105,21 +110,48 @@ struct RayCaster::Impl {
       throw Error(std::string("embree: cannot create a device: ") +
                   embree_error_name(rtcGetDeviceError(nullptr)));
     rtcSetDeviceErrorFunction(device, &Impl::on_error, this);
-    scene = rtcNewScene(device);
+    // ROBUST selects Embree's watertight (Pluecker) triangle test: on the hand's connected mesh of
+    // 1-3 px triangles a camera ray costs 20-30 % less than with the fast test, and no ray slips
+    // between two triangles through their shared edge (docs/PERFORMANCE.md, "The renderer against
+    // the Embree limit probe").
+    scene = new_scene(RTC_SCENE_FLAG_ROBUST);
+  }
+
+  // A dynamic scene with low build quality: the top level over <= 3 geometries is rebuilt at every
+  // commit, so it should be cheap; the geometries below it are refit (RTC_BUILD_QUALITY_REFIT;
+  // Embree refits only in a DYNAMIC scene). COMPACT makes the leaves index the shared vertex
+  // buffer instead of copying the triangles, so a refit only recomputes bounds: measured 130 us
+  // instead of 410 us for a 20K-triangle mesh on one core, at the same ray cost (bench_render).
+  RTCScene new_scene(RTCSceneFlags test) {
+    RTCScene s = rtcNewScene(device);
     check("rtcNewScene");
-    // Dynamic scene with low build quality: the top level over <= 3 geometries is rebuilt at every
-    // commit, so it should be cheap; the hand geometry below it is refit (RTC_BUILD_QUALITY_REFIT;
-    // Embree refits only in a DYNAMIC scene). COMPACT makes the leaves index the shared vertex
-    // buffer instead of copying the triangles, so a refit only recomputes bounds: measured 130 us
-    // instead of 410 us for a 20K-triangle mesh on one core, at the same ray cost (bench_render).
-    rtcSetSceneFlags(scene, static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_COMPACT));
-    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_LOW);
+    rtcSetSceneFlags(s, static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_COMPACT | test));
+    rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_LOW);
     check("rtcSetSceneFlags");
+    return s;
+  }
+
+  // The amodal scene over every geometry there is (also the disabled ones, which a later set_mesh
+  // re-enables), committed; with the fast triangle test: the occlusion queries' filter rejects every
+  // hit, and with the watertight test they took ~45x the CPU (docs/PERFORMANCE.md).
+  void build_amodal_scene() {
+    amodal_scene = new_scene(RTC_SCENE_FLAG_NONE);
+    for (int r = 0; r < kGeometryRoleCount; ++r)
+      if (slots[r].geometry) rtcAttachGeometryByID(amodal_scene, slots[r].geometry, static_cast<unsigned>(r));
+    check("rtcAttachGeometryByID (amodal scene)");
+    rtcCommitScene(amodal_scene);
+    check("rtcCommitScene (amodal scene)");
+  }
+
+  void release_amodal_scene() {
+    if (amodal_scene) rtcReleaseScene(amodal_scene);
+    amodal_scene = nullptr;
   }
 
   ~Impl() {
     for (GeometrySlot& s : slots)
       if (s.geometry) rtcReleaseGeometry(s.geometry);
+    release_amodal_scene();
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
   }
@@ -152,6 +184,7 @@ struct RayCaster::Impl {
     GeometrySlot& s = slots[static_cast<int>(role)];
     if (!s.geometry) return;
     rtcDetachGeometry(scene, static_cast<unsigned>(role));
+    if (amodal_scene) rtcDetachGeometry(amodal_scene, static_cast<unsigned>(role));
     rtcReleaseGeometry(s.geometry);
     s = GeometrySlot{};
   }
@@ -165,8 +198,11 @@ struct RayCaster::Impl {
     for (Eigen::Index i = 0; i < v.rows(); ++i) s.bounds.extend(v.row(i).transpose());
   }
 
+  // Commits both scenes: a geometry attached to two scenes has a BVH in each, and each is refit on
+  // its own scene's commit.
   void commit_scene(const char* what) {
     rtcCommitScene(scene);
+    if (amodal_scene) rtcCommitScene(amodal_scene);
     check(what);
   }
 };
@@ -357,6 +393,7 @@ void RayCaster::set_mesh(GeometryRole role, const VerticesF& vertices, const Tri
   rtcSetGeometryOccludedFilterFunction(g, &gather_labels);
   rtcCommitGeometry(g);
   rtcAttachGeometryByID(impl_->scene, g, static_cast<unsigned>(r));
+  if (impl_->amodal_scene) rtcAttachGeometryByID(impl_->amodal_scene, g, static_cast<unsigned>(r));
   impl_->check("rtcAttachGeometryByID");
   impl_->commit_scene("rtcCommitScene");
 }
@@ -390,6 +427,16 @@ bool RayCaster::has(GeometryRole role) const {
   const GeometrySlot& s = impl_->slots[static_cast<int>(role)];
   return s.geometry != nullptr && s.enabled;
 }
+
+void RayCaster::set_amodal_queries(bool on) {
+  if (on == amodal_queries()) return;
+  if (on)
+    impl_->build_amodal_scene();
+  else
+    impl_->release_amodal_scene();
+}
+
+bool RayCaster::amodal_queries() const { return impl_->amodal_scene != nullptr; }
 
 void RayCaster::set_refit(bool refit) { impl_->refit = refit; }
 bool RayCaster::refit() const { return impl_->refit; }
@@ -437,6 +484,8 @@ void RayCaster::trace_tile(const PixelRays& rays, int u0, int v0, uint16_t lanes
 
 void RayCaster::trace_tile_labels(const PixelRays& rays, int u0, int v0, uint16_t lanes,
                                   std::span<uint32_t, kTileLanes> out) const {
+  if (!impl_->amodal_scene)
+    throw Error("ray caster: amodal query without the amodal scene, expected set_amodal_queries(true) first");
   std::fill(out.begin(), out.end(), 0u);
   LabelGatherContext context;
   rtcInitIntersectContext(&context.base);
@@ -450,7 +499,7 @@ void RayCaster::trace_tile_labels(const PixelRays& rays, int u0, int v0, uint16_
     init_lane(p, lane, static_cast<float>(rays.x(u0 + lane % kTileSize)),
               static_cast<float>(rays.y(v0 + lane / kTileSize)));
   }
-  rtcOccluded16(valid, impl_->scene, &context.base, &p.ray);
+  rtcOccluded16(valid, impl_->amodal_scene, &context.base, &p.ray);
 }
 
 void RayCaster::intersect(const std::vector<Eigen::Vector3f>& origins,

@@ -2,8 +2,9 @@
 // Embree 3 ray caster over the hand and optional static geometry (docs/design.md §5; thesis §4.1.1: "we
 // simply modify the ray casting algorithm [Roth, 1982] to render with z-value for every pixel").
 //
-// Embree is hidden behind a pimpl: no Embree type appears here. One Embree device and scene per
-// RayCaster; make one per worker thread. Changing geometry is not thread-safe; casting rays against a
+// Embree is hidden behind a pimpl: no Embree type appears here. One Embree device per RayCaster, with
+// a scene for first-hit rays and, while amodal queries are on, a second one over the same geometry
+// for them (set_amodal_queries); make one RayCaster per worker thread. Changing geometry is not thread-safe; casting rays against a
 // committed scene (trace_tile, trace_row, intersect) is, from any number of threads.
 //
 // Geometry roles and their labels (docs/design.md §4 "Parts"):
@@ -78,6 +79,14 @@ class RayCaster : public SceneQuery {
   void clear(GeometryRole role);
   bool has(GeometryRole role) const;
 
+  // The amodal masks' occlusion queries (trace_tile_labels) run in a second scene over the same
+  // geometries, with Embree's fast triangle test: the first-hit scene's watertight test made them
+  // ~45x slower (docs/rendering.md, "The ray caster's two scenes"). While on, every change of
+  // geometry commits (refits) both scenes; off (the default) releases the second scene, so callers
+  // that never ask for amodal masks pay nothing for it.
+  void set_amodal_queries(bool on);
+  bool amodal_queries() const;
+
   // When false, every vertex update rebuilds the BVH from scratch instead of refitting it (the
   // naive baseline; images are identical either way). Default true.
   void set_refit(bool refit);
@@ -100,7 +109,8 @@ class RayCaster : public SceneQuery {
   // its first hit or behind it: bit l - 1 of out[k] is set when the ray of lane k meets a triangle
   // of label l (1..32; higher labels are not recorded), 0 for the lanes not cast. The amodal part
   // masks (docs/formats.md, "Amodal part masks"): an occlusion query whose filter records each
-  // hit and rejects it, so that traversal goes on to every triangle along the ray.
+  // hit and rejects it, so that traversal goes on to every triangle along the ray. Throws Error
+  // unless amodal_queries().
   void trace_tile_labels(const PixelRays& rays, int u0, int v0, uint16_t lanes,
                          std::span<uint32_t, kTileLanes> out) const;
 

@@ -26,7 +26,8 @@ struct RenderOptions {
   const Coverage* coverage = nullptr;
   bool normals = false;       // fill RenderOutput::normals
   bool triangle_ids = false;  // fill RenderOutput::triangle_ids
-  bool amodal = false;        // fill RenderOutput::amodal (one occlusion query more per cast pixel)
+  bool amodal = false;        // fill RenderOutput::amodal (one occlusion query more per cast pixel;
+                              // the caster must have amodal_queries(), as HandRenderer sets)
   // Unset: 4x4 tile packets, the fastest on the default mesh (RayCaster::trace_tile,
   // docs/PERFORMANCE.md); else rows traced in this mode (RayCaster::trace_row).
   std::optional<RowMode> row_mode;

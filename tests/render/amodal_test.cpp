@@ -136,9 +136,32 @@ TEST(AmodalMask, StackedPlanesSetBothLabelsAndLabelsAbove32AreNotRecorded) {
   const CameraIntrinsics camera{16, 8, 10.0, 10.0, 8.0, 4.0};
   const PixelRays rays(camera, kTileSize);
   std::array<uint32_t, kTileLanes> labels;
+  // The amodal scene, turned on after the geometry, holds all of it (ray_caster.h).
+  caster.set_amodal_queries(true);
   caster.trace_tile_labels(rays, 4, 4, 0x00ff, labels);
   for (int k = 0; k < kTileLanes; ++k)
     EXPECT_EQ(labels[k], k < 8 ? (1u << 2) | (1u << 31) : 0u) << "lane " << k;
+  caster.set_amodal_queries(false);
+  EXPECT_THROW(caster.trace_tile_labels(rays, 4, 4, 0x00ff, labels), Error);
+}
+
+// The amodal queries have a scene of their own (RayCaster::set_amodal_queries): it must follow each
+// new pose, and be rebuilt over the current geometry when a render asks for masks again.
+TEST(AmodalMask, FollowsEveryPoseAlsoAfterRendersWithoutIt) {
+  HandPose open;
+  open.translation = {0.0, 0.08, 0.45};
+  const HandPose fist = fist_from_behind();
+  HandRenderer fresh(make_capsule_hand_model({}, 12));
+  const cv::Mat_<uint16_t> want = fresh.render(fist, std::nullopt, CameraIntrinsics{}, amodal_options()).image.amodal;
+  HandRenderer renderer(make_capsule_hand_model({}, 12));
+  const cv::Mat_<uint16_t> first = renderer.render(open, std::nullopt, CameraIntrinsics{}, amodal_options()).image.amodal;
+  EXPECT_GT(cv::countNonZero(first != want), 1000);
+  const cv::Mat_<uint16_t> next = renderer.render(fist, std::nullopt, CameraIntrinsics{}, amodal_options()).image.amodal;
+  EXPECT_EQ(cv::norm(next, want, cv::NORM_INF), 0.0);
+  renderer.render(open, std::nullopt, CameraIntrinsics{}, HandRenderOptions{});
+  EXPECT_FALSE(renderer.ray_caster().amodal_queries());
+  const cv::Mat_<uint16_t> again = renderer.render(fist, std::nullopt, CameraIntrinsics{}, amodal_options()).image.amodal;
+  EXPECT_EQ(cv::norm(again, want, cv::NORM_INF), 0.0);
 }
 
 TEST(AmodalMask, RefusesAMeshWithMorePartsThanBits) {

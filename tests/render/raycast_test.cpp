@@ -133,8 +133,10 @@ std::vector<uint8_t> octant_labels(const VerticesF& v, const TrianglesI& f, cons
   return labels;
 }
 
-// Nearest hit of a ray from the origin over all triangles (Moeller-Trumbore in double).
-double brute_force_depth(const VerticesF& v, const TrianglesI& f, const Eigen::Vector3d& d, int* tri) {
+// Nearest hit of a ray from the origin over all triangles (Moeller-Trumbore in double), with the
+// barycentric coordinates allowed `slack` beyond the triangle's edges.
+double brute_force_depth(const VerticesF& v, const TrianglesI& f, const Eigen::Vector3d& d, int* tri,
+                         double slack = 0.0) {
   double best = std::numeric_limits<double>::infinity();
   *tri = -1;
   for (Eigen::Index t = 0; t < f.rows(); ++t) {
@@ -147,7 +149,7 @@ double brute_force_depth(const VerticesF& v, const TrianglesI& f, const Eigen::V
     const double bu = s.dot(p) / det;
     const Eigen::Vector3d q = s.cross(e1);
     const double bv = d.dot(q) / det, tt = e2.dot(q) / det;
-    if (bu < 0 || bv < 0 || bu + bv > 1 || tt <= 0) continue;
+    if (bu < -slack || bv < -slack || bu + bv > 1 + slack || tt <= 0) continue;
     if (tt < best) best = tt, *tri = static_cast<int>(t);
   }
   return best;
@@ -166,11 +168,19 @@ TEST(RayCaster, LabelsAndDepthMatchBruteForceOverAllTriangles) {
   options.triangle_ids = true;
   const RenderOutput out = render(caster, camera, options);
   EXPECT_EQ(cv::countNonZero(out.triangle_ids >= 0), 0);  // ids are of the hand role only
-  int hits = 0;
+  int hits = 0, grazing = 0;
   for (int r = 0; r < camera.height; ++r)
     for (int c = 0; c < camera.width; ++c) {
-      int tri;
+      int tri, tri_slack;
       const double t = brute_force_depth(v, f, camera.ray(c, r), &tri);
+      // A ray within rounding of an edge or vertex (the float vertices are rounded by ~2e-8 m, a
+      // few 1e-6 of this mesh's ~8 mm edges) may hit or miss: Embree's watertight test
+      // (ray_caster.cpp) decides either way, e.g. at vertices on the sphere's silhouette.
+      brute_force_depth(v, f, camera.ray(c, r), &tri_slack, 1e-5);
+      if (tri_slack != tri) {
+        ++grazing;
+        continue;
+      }
       if (tri < 0) {
         ASSERT_EQ(out.depth(r, c), 0.0f) << c << "," << r;
         continue;
@@ -180,6 +190,7 @@ TEST(RayCaster, LabelsAndDepthMatchBruteForceOverAllTriangles) {
       ASSERT_EQ(out.labels(r, c), labels[tri]) << c << "," << r;
     }
   EXPECT_GT(hits, 150);
+  EXPECT_LE(grazing, 4);
 }
 
 TEST(RayCaster, HandLabelsAreThePartOfTheHitTriangle) {
