@@ -2,10 +2,11 @@
 // Embree 3 ray caster over the hand and optional static geometry (docs/design.md §5; thesis §4.1.1: "we
 // simply modify the ray casting algorithm [Roth, 1982] to render with z-value for every pixel").
 //
-// Embree is hidden behind a pimpl: no Embree type appears here. One Embree device per RayCaster, with
-// a scene for first-hit rays and, while amodal queries are on, a second one over the same geometry
-// for them (set_amodal_queries); make one RayCaster per worker thread. Changing geometry is not thread-safe; casting rays against a
-// committed scene (trace_tile, trace_row, intersect) is, from any number of threads.
+// Embree is hidden behind a pimpl: no Embree type appears here. One Embree device per RayCaster,
+// with a scene for first-hit rays and, while amodal queries are on, a second one over the same
+// geometry for them (set_amodal_queries); make one RayCaster per worker thread. Changing geometry
+// is not thread-safe; casting rays against a committed scene (trace_tile, trace_row, intersect)
+// is, from any number of threads.
 //
 // Geometry roles and their labels (docs/design.md §4 "Parts"):
 //   kHand     the skinned hand mesh, labels = the mesh's triangle_part (1..16, 17 for forearm
