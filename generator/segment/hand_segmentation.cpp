@@ -62,6 +62,14 @@ Eigen::Vector3d principal_axis(const std::vector<Eigen::Vector3d>& p) {
   return es.eigenvectors().col(2).normalized();
 }
 
+// Step 3's hand end (hand_segmentation.h): the slab at each end of the axis whose width is compared,
+// about a palm's length, so that the hand end's slab holds the palm, the forearm end's the forearm
+// alone; and how much wider the far end must be to be taken for the hand. A forearm is half as wide
+// as the hand (render/raycast/forearm.h: radius 0.25 hand widths), so a hand end is ~2x as wide; 1.2
+// leaves the nearest end where the two ends look alike (an edge-on palm, a fist).
+constexpr double kEndSlabM = 0.08;
+constexpr double kWiderEnd = 1.2;
+
 bool in_depth_range(float z, const SegmentationOptions& o) { return z >= o.min_depth_m && z <= o.max_depth_m; }
 
 // Step 1: the near edge d0 and the pixels of the hints inside the image.
@@ -116,6 +124,33 @@ int blob_at_hint(const cv::Mat1i& labels, const cv::Point& p) {
   return best;
 }
 
+// The blob of at least min_pixels holding most seeds, ties to the larger (0: none holds a seed).
+// Smaller blobs do not compete: a fragment that holds the nearest pixels (a fingertip pointing at
+// the camera, cut off by the sensor's dropout at grazing angles) is no hand, the blob behind it may be.
+int most_seeded_blob(const std::vector<int>& seeds, const std::vector<int>& sizes, int min_pixels) {
+  int best = 0;
+  for (size_t k = 1; k < seeds.size(); ++k)
+    if (sizes[k] >= min_pixels && seeds[k] > 0 &&
+        (best == 0 || seeds[k] > seeds[best] || (seeds[k] == seeds[best] && sizes[k] > sizes[best])))
+      best = static_cast<int>(k);
+  return best;
+}
+
+// Unhinted: the most seeded blob, or when the seeds all lie in fragments, the blob of at least
+// min_pixels with the nearest pixel (the next object behind the near edge; 0: none).
+int nearest_blob_if_unseeded(const cv::Mat1f& depth_m, const cv::Mat1i& labels, const std::vector<int>& seeds,
+                             const std::vector<int>& sizes, int min_pixels) {
+  if (const int best = most_seeded_blob(seeds, sizes, min_pixels)) return best;
+  std::vector<float> nearest(seeds.size(), std::numeric_limits<float>::infinity());
+  for (int y = 0; y < depth_m.rows; ++y)
+    for (int x = 0; x < depth_m.cols; ++x)
+      if (const int l = labels(y, x)) nearest[l] = std::min(nearest[l], depth_m(y, x));
+  int best = 0;
+  for (size_t k = 1; k < seeds.size(); ++k)
+    if (sizes[k] >= min_pixels && (best == 0 || nearest[k] < nearest[best])) best = static_cast<int>(k);
+  return best;
+}
+
 Blob kept_blob(const cv::Mat1f& depth_m, const SegmentationOptions& o, const NearEdge& edge) {
   const double near = edge.depth, far = near + o.band_m;
   const bool hinted = !edge.hint_pixels.empty();
@@ -136,11 +171,9 @@ Blob kept_blob(const cv::Mat1f& depth_m, const SegmentationOptions& o, const Nea
       }
   for (const auto& p : edge.hint_pixels)
     if (const int l = blob_at_hint(blob.labels, p)) ++seeds[l];
-  int best = 0;
-  for (int k = 1; k <= n; ++k)
-    if (seeds[k] > 0 && (best == 0 || seeds[k] > seeds[best] || (seeds[k] == seeds[best] && sizes[k] > sizes[best])))
-      best = k;
-  if (best == 0 || sizes[best] < o.min_blob_pixels) return blob;
+  const int best = hinted ? most_seeded_blob(seeds, sizes, o.min_blob_pixels)
+                          : nearest_blob_if_unseeded(depth_m, blob.labels, seeds, sizes, o.min_blob_pixels);
+  if (best == 0) return blob;
   blob.label = best;
   blob.pixels = sizes[best];
   return blob;
@@ -168,6 +201,34 @@ struct CutPlane {
   const char* cut;  // SegmentationResult::cut
 };
 
+// Width of the blob's end along a (unit): 4 standard deviations of the points within kEndSlabM of
+// its end, across a (the largest spread perpendicular to the axis).
+double end_width(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& a) {
+  double top = -std::numeric_limits<double>::infinity();
+  for (const auto& p : points) top = std::max(top, p.dot(a));
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d squares = Eigen::Matrix3d::Zero();
+  int n = 0;
+  for (const auto& p : points)
+    if (p.dot(a) >= top - kEndSlabM) {
+      const Eigen::Vector3d q = p - a * p.dot(a);
+      sum += q, squares += q * q.transpose(), ++n;
+    }
+  const Eigen::Vector3d mean = sum / n;
+  const Eigen::Matrix3d cov = squares / n - mean * mean.transpose();
+  return 4.0 * std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues()(2)));
+}
+
+// The axis signed towards the hand end (hand_segmentation.h step 3): the blob's nearest end, unless
+// its far end is clearly the wider one (a forearm pointing at the camera).
+Eigen::Vector3d towards_the_hand(const std::vector<Eigen::Vector3d>& points, Eigen::Vector3d a) {
+  size_t nearest = 0;
+  for (size_t i = 1; i < points.size(); ++i)
+    if (points[i].z() < points[nearest].z()) nearest = i;
+  if ((points[nearest] - centroid(points)).dot(a) < 0.0) a = -a;
+  return end_width(points, -a) > kWiderEnd * end_width(points, a) ? -a : a;
+}
+
 // The plane from the hints' wrist and MCPs, else the blob's principal axis (hand_segmentation.h
 // step 3).
 CutPlane cut_plane(const std::vector<Eigen::Vector3d>& points, const SegmentationHints& hints,
@@ -181,14 +242,9 @@ CutPlane cut_plane(const std::vector<Eigen::Vector3d>& points, const Segmentatio
   }
   if (wrist && mcps > 0 && (mcp / mcps - *wrist).norm() > 1e-3)
     return {*wrist, (mcp / mcps - *wrist).normalized(), "wrist+mcp"};
-  Eigen::Vector3d a = principal_axis(points);
-  // Sign: the blob's nearest point on the hand side.
-  size_t nearest = 0;
-  for (size_t i = 1; i < points.size(); ++i)
-    if (points[i].z() < points[nearest].z()) nearest = i;
-  const Eigen::Vector3d centre = centroid(points);
-  if ((points[nearest] - centre).dot(a) < 0.0) a = -a;
+  const Eigen::Vector3d a = towards_the_hand(points, principal_axis(points));
   if (wrist) return {*wrist, a, "wrist+axis"};
+  const Eigen::Vector3d centre = centroid(points);
   double top = -std::numeric_limits<double>::infinity();
   for (const auto& p : points) top = std::max(top, p.dot(a));
   // The plane point on the axis line through the centre, hand_extent_m below the hand end.

@@ -74,6 +74,44 @@ TEST(SegmentHand, WithoutHintsThePrincipalAxisCutStillRemovesMostForearm) {
   EXPECT_EQ(oa.scene_kept, 0);
 }
 
+// Without hints, the cut's hand end is the blob's wider end, not its nearest: a forearm pointing at
+// the camera (its end 8 cm nearer than the palm) is kept by a cut that takes the nearest end.
+TEST(SegmentHand, WithoutHintsTheCutFindsTheHandBehindAForearmPointingAtTheCamera) {
+  const auto h = render_hand("open", {0, -35, 0}, 0.50, render::ForearmParams{0.15, 0, 0});
+  float hand_near = 1e9f, forearm_near = 1e9f;
+  for (int y = 0; y < h.result.image.labels.rows; ++y)
+    for (int x = 0; x < h.result.image.labels.cols; ++x) {
+      const int l = h.result.image.labels(y, x);
+      const float z = h.result.image.depth(y, x);
+      if (l >= 1 && l <= 16) hand_near = std::min(hand_near, z);
+      if (l == render::kPartForearm) forearm_near = std::min(forearm_near, z);
+    }
+  ASSERT_LT(forearm_near, hand_near - 0.05f);  // the forearm is the blob's near end
+  const SegmentationResult s = segment_hand(h.result.image.depth, testing::icvl_camera());
+  const Overlap o = overlap(h.result, s.mask);
+  EXPECT_EQ(s.cut, "axis");
+  ASSERT_GT(o.forearm, 1000);
+  EXPECT_GT(o.hand_kept, 0.97 * o.hand);
+  EXPECT_LT(o.forearm_kept, 0.5 * o.forearm);
+  // The hand direction points from the forearm to the fingers: away from the camera here.
+  EXPECT_GT(s.direction.z(), 0.3);
+}
+
+// The seeds (the pixels at the near edge) in a fragment too small to be a hand, e.g. a fingertip
+// the sensor's dropout cut off: the hand behind it is kept, not "no hand".
+TEST(SegmentHand, AFragmentHoldingTheNearestPixelsDoesNotHideTheHand) {
+  const auto h = render_hand("open", {0, 0, 0}, 0.50);
+  SegmentationOptions o;
+  o.wrist_cut = WristCut::kOff;
+  cv::Mat1f depth = h.result.image.depth.clone();
+  depth(cv::Rect(2, 2, 6, 6)) = 0.40f;  // 36 pixels: every seed, fewer than min_blob_pixels
+  const SegmentationResult s = segment_hand(depth, testing::icvl_camera(), o);
+  const Overlap kept = overlap(h.result, s.mask);
+  EXPECT_FLOAT_EQ(s.near_depth_m, 0.40);  // the near edge is the fragment's
+  EXPECT_GT(kept.hand_kept, 0.99 * kept.hand);
+  EXPECT_EQ(cv::countNonZero(s.mask(cv::Rect(2, 2, 6, 6))), 0);
+}
+
 TEST(SegmentHand, TheDepthStepSeparatesTheHandFromAWallInsideTheBand) {
   const auto h = render_hand("open", {0, 0, 0}, 0.40, std::nullopt, 0.47);  // wall 7 cm behind the palm
   SegmentationOptions o;
