@@ -11,7 +11,10 @@
 // 2. Blob. Candidates form blobs by 8-connectivity, two neighbours joining only when their depths
 //    differ by at most max_step_m (a depth edge separates a hand from a wall a few cm behind it,
 //    which a band alone would merge). The blob kept holds most seeds: the pixels at or in front of
-//    d0 without hints, the hint joints' pixels with hints; ties go to the larger blob.
+//    d0 without hints, the hint joints' pixels with hints; ties go to the larger blob. Blobs of fewer
+//    than min_blob_pixels do not compete (a fingertip pointing at the camera, cut off by the sensor's
+//    dropout at grazing angles, can hold every seed and is no hand); without hints, when no larger
+//    blob holds a seed, the one with the nearest pixel is kept.
 // 3. Wrist cut (why: the forearm is a large, smooth surface the hand model lacks; left in, it pulls a
 //    model fit towards it and receives hand labels). The blob's 3D points p are cut by the plane
 //    through the wrist W perpendicular to the hand direction a (wrist -> fingers):
@@ -21,8 +24,12 @@
 //      - hints with a wrist and at least one MCP (clicks, or the NN / previous fit estimate of all 21
 //        joints): a = mean(MCPs) - W;
 //      - a wrist hint alone: a = the blob's principal axis (largest PCA eigenvector of its 3D
-//        points), signed so that the blob's nearest point lies on the hand side (the hand in front of
-//        its forearm, the same assumption the nearest blob makes);
+//        points), signed towards the hand end: the end holding the blob's nearest point (the hand in
+//        front of its forearm, the same assumption the nearest blob makes), unless the other end is
+//        more than 1.2x as wide (a forearm pointing at the camera). An end's width is 4 standard
+//        deviations across the axis of the points within 8 cm (about a palm) of it: a forearm is
+//        half as wide as its hand (render/raycast/forearm.h), so a hand end is ~2x as wide, and
+//        where the ends look alike (an edge-on palm, a fist) the nearest end stays;
 //      - no wrist: the principal axis signed the same way, W = the point hand_extent_m behind the
 //        blob's far end on the hand side -- a fallback that keeps ~hand_extent_m of an open hand and
 //        some forearm behind a fist; annotation runs always have a wrist estimate from the NN fit.
