@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <memory>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -14,6 +15,44 @@
 #include "render/hand/default_model.h"
 
 namespace handforge::generator {
+
+namespace {
+
+// The hands a run poses (generator_config.h, "model"): the model as a right hand, and its mirror
+// for left hands, as `render --model` loads them.
+struct Hands {
+  render::HandModel right, left;
+};
+
+Hands load_hands(const std::string& path_or_empty) {
+  Hands hands{render::load_model_or_default(path_or_empty, render::Side::kRight), {}};
+  hands.left = render::mirrored(hands.right);
+  return hands;
+}
+
+// The parametric default hand (assets/models/default_hand.glb, rebound to the parametric skeleton
+// by load_model_or_default) is loaded once per process; a rig once per run, before anything is
+// written, so an unreadable file or a rig with varied shapes leaves the output folder untouched.
+// `source` names the config in errors.
+std::shared_ptr<const Hands> hands_for(const GeneratorConfig& config, const std::string& source) {
+  if (config.default_model()) {
+    static const auto hands = std::make_shared<const Hands>(load_hands(""));
+    return hands;
+  }
+  std::shared_ptr<const Hands> hands;
+  try {
+    hands = std::make_shared<const Hands>(load_hands(config.model));
+  } catch (const Error& e) {
+    fail(source, "model", e.what());
+  }
+  // Shapes pose the parametric skeleton through bone scales; a rig keeps its own (docs/hand_model.md).
+  if (!hands->right.shape && config.sampling.shape.vary)
+    fail(source, "sampling.shape.vary: true with model '" + config.model + "', a rig with its own "
+                 "proportions; expected false (shapes apply to the parametric default hand only)");
+  return hands;
+}
+
+}  // namespace
 
 void GenerateOptions::validate() const {
   if (out.empty()) throw Error("--out: missing, expected an output folder");
@@ -82,6 +121,8 @@ GenerateSummary generate(const GenerateOptions& options) {
   options.validate();
   const GeneratorConfig config = options.resolve();
   const DatasetInfo info = dataset_info_for(config, options.shard);
+  const std::shared_ptr<const Hands> hands =
+      hands_for(config, options.config_path.empty() ? "config" : options.config_path);
   GenerateSummary s;
   s.out = options.out;
   s.count = info.count;
@@ -101,11 +142,6 @@ GenerateSummary generate(const GenerateOptions& options) {
   const render::CameraIntrinsics camera = config.intrinsics_used();
   const render::NoiseModel noise = config.noise_model();
   const FrameSampler sampler(config.sampling, camera);
-  // The parametric default hand (assets/models/default_hand.glb, rebound to the parametric
-  // skeleton by load_model_or_default): sampled shapes, collision tests and placement all use
-  // make_rest_skeleton(shape), so the rendered hand is posed on that skeleton too.
-  static const render::HandModel right = render::load_model_or_default("", render::Side::kRight);
-  static const render::HandModel left = render::mirrored(right);
 
   // Complete frames of an interrupted run are kept: count them first for the progress bar.
   const bool resume = writer.state() == DatasetWriter::State::kResume;
@@ -125,7 +161,7 @@ GenerateSummary generate(const GenerateOptions& options) {
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<uint64_t>(s.first, s.end, 1), [&](const tbb::blocked_range<uint64_t>& r) {
       auto& worker = workers.local();
-      if (!worker) worker = std::make_unique<FrameRenderer>(right, left, camera, noise, config.amodal);
+      if (!worker) worker = std::make_unique<FrameRenderer>(hands->right, hands->left, camera, noise, config.amodal);
       std::optional<StageProfile> profile;
       if (options.profile) profile.emplace(profiles.local());
       FrameImages images;

@@ -11,6 +11,13 @@
 //     another dataset is refused.
 //   - Memory does not grow with the frame count: frames are rendered, written and dropped; the
 //     frame index is the only state, records are streamed from disk at the end.
+//   - The hand (config "model"): the parametric default hand, or a rig (docs/hand_model.md, "Mesh
+//     and rigs"). The sampler always works on the parametric skeleton of the frame's shape (the
+//     reference shape with a rig, which needs sampling.shape.vary false): pose collision tests,
+//     placement (the palm centre, the whole hand inside the image) and the background plane's
+//     depth. A rig is posed with the same pose on its own skeleton: the loader puts its wrist and
+//     palm frame where the reference hand's are, so only its proportions differ; the frame's joints
+//     and labels are the rig's, its palm record the sampled one.
 #include <atomic>
 #include <cstdint>
 #include <optional>

@@ -51,10 +51,6 @@ void GeneratorConfig::validate() const {
   } catch (const Error& e) {
     throw Error(std::string("noise.") + e.what());
   }
-  if (!model.empty() && model != "default")
-    throw Error("model: '" + model + "': the generator renders the parametric default hand only "
-                "(\"\" or \"default\"); an imported rig is not parametric, while sampled shapes, "
-                "collision tests and placement use the parametric skeleton");
   if (frames_per_shard < 1)
     throw Error("output.frames_per_shard: " + std::to_string(frames_per_shard) + ", expected >= 1");
   if (exr && format != DatasetLayout::kNative)

@@ -12,8 +12,13 @@
 //             {"kind": "tof", "tof": {"supersample": 2, ...}, "structured_light": {...}}:
 //                                        the kind (as above) with some parameters replaced
 //                                        (generator/dataset/noise_json.h names them, docs/noise.md)
-//    "model": "",                        "" or "default": the parametric default hand (the only
-//                                        model the generator supports, see generate.h)
+//    "model": "",                        "" or "default": the parametric default hand; or a rig
+//                                        file (glTF / FBX / Collada, as `render --model`; a path
+//                                        as given, relative to the working directory like the
+//                                        pose list's), rendered instead: right hands are the rig
+//                                        as a right hand, left hands its mirror. A rig keeps its
+//                                        own proportions, so it needs sampling.shape.vary false
+//                                        (generate.h)
 //    "output": {"format": "native",      native | webdataset
 //               "exr": false,            also write exr/<id>.exr (native only)
 //               "amodal": false,         also write the amodal part masks, amodal/<id>.png
@@ -40,7 +45,7 @@ struct GeneratorConfig {
   std::string noise = "preset";
   // Noise parameters replacing the kind's: {"tof": {...}, "structured_light": {...}} (object, may be empty).
   nlohmann::json noise_params = nlohmann::json::object();
-  std::string model;
+  std::string model;  // "" / "default" or a rig file; see default_model()
   DatasetLayout format = DatasetLayout::kNative;
   bool exr = false;
   bool amodal = false;
@@ -49,13 +54,14 @@ struct GeneratorConfig {
 
   // Throws Error naming the field: count >= 0, a known camera preset and valid intrinsics, a known
   // noise name with valid parameters, frames_per_shard >= 1, exr only with the native format, a
-  // valid sampling section.
+  // valid sampling section. The model file is read (and checked) by generate().
   void validate() const;
   // The camera preset, intrinsics (with overrides) and the noise model actually used.
   const render::CameraPreset& preset() const;
   render::CameraIntrinsics intrinsics_used() const;
   render::NoiseModel noise_model() const;
   std::string camera_name() const;  // preset name, "+overrides" when intrinsics were overridden
+  bool default_model() const { return model.empty() || model == "default"; }
 };
 
 // `source` names the file in errors: "icvl.json: output.format: ...".
