@@ -4,15 +4,18 @@
 # $OUT (default out/str). What the stand-in is, and what it is not yet:
 #   S (synthetic)  generated ICVL-camera frames of the default mesh, clean depth, no forearm or
 #                  background: what a renderer gives;
-#   R (real)       generated with other seeds, every hand shape varied, the structured-light sensor
-#                  model (dropout, shadows, quantisation; its working range starts at 0.4 m, so both
-#                  sides place the hand at 0.45-0.75 m), a forearm in every frame and a background
-#                  plane in most, then exported to the ICVL layout and imported back as a real
-#                  capture is (depth and joints only: no labels, pose or shape); the joints are used
-#                  for the simulated clicks and for scoring, never for training;
-#   labels         simulated clicks (2 px noise) on every K-th R frame -> annotate fit -> pair.
-# Not yet: the LibHand mesh for R (the generator renders parametric models only), random shapes and
-# clutter, the NYU layout.
+#   R (real)       generated with other seeds and another hand mesh, the LibHand rig
+#                  (assets/third_party/libhand/hand_right.dae: its own proportions, so one shape; with
+#                  R_MESH=default the default mesh with every hand shape varied, the stand-in before
+#                  the rig), the structured-light sensor model (dropout, shadows, quantisation; its
+#                  working range starts at 0.4 m, so both sides place the hand at 0.45-0.75 m), a
+#                  forearm in every frame and a background plane in most, then exported to the ICVL
+#                  layout and imported back as a real capture is (depth and joints only: no labels,
+#                  pose or shape); the joints (the rig's own) are used for the simulated clicks and
+#                  for scoring, never for training;
+#   labels         simulated clicks (2 px noise) on every K-th R frame -> annotate fit -> pair (fits
+#                  and synthetic twins are the default mesh, as with a real capture).
+# Not yet: clutter, the NYU layout.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 H=${HANDFORGE:-build/release/handforge}
@@ -22,14 +25,22 @@ R_FRAMES=${R_FRAMES:-400}
 TEST_FRAMES=${TEST_FRAMES:-200}
 EVERY=${EVERY:-5}   # label every 5th real frame: 20 %
 THREADS=${THREADS:-2}
+R_MESH=${R_MESH:-libhand}   # libhand | default: the hand of the real frames R
+case "$R_MESH" in
+  libhand) real_model='"model": "assets/third_party/libhand/hand_right.dae", '
+           real_shape='"shape": {"vary": false, "left_fraction": 0.0}' ;;
+  default) real_model=''
+           real_shape='"shape": {"vary": true, "left_fraction": 0.0}' ;;
+  *) echo "reproduce-str.sh: R_MESH='$R_MESH', expected libhand or default" >&2; exit 2 ;;
+esac
 mkdir -p "$OUT"
 
 config() {  # config FILE SEED REAL: the stand-in's generator config
   local real=$3
   if [ "$real" = 1 ]; then
-    extra='"noise": "structured-light", "sampling": {"pose": {"sampler": "bending"}, '
+    extra="$real_model"'"noise": "structured-light", "sampling": {"pose": {"sampler": "bending"}, '
     extra+='"view": {"mode": "grid", "roll_deg": [-30, 30], "pitch_deg": [-45, 45], "yaw_deg": [-60, 60], "inplane_deg": [-45, 45]}, '
-    extra+='"placement": {"distance_m": [0.45, 0.75]}, "shape": {"vary": true, "left_fraction": 0.0}, '
+    extra+='"placement": {"distance_m": [0.45, 0.75]}, '"$real_shape"', '
     extra+='"forearm": {"probability": 1.0}, "background": {"probability": 0.7, "gap_m": [0.1, 0.6]}}'
   else
     extra='"noise": "none", "sampling": {"pose": {"sampler": "bending"}, '
