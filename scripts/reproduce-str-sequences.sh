@@ -9,9 +9,10 @@
 #   C  240 frames: the generator starts a new smooth sequence every 40 frames, each from its own
 #      random viewpoints and distances; the ICVL export and import join the six into one sequence,
 #      so the view and the scale jump every 40 frames (one hand shape throughout, see below).
-# Both are the real test frames' config (structured-light sensor, viewpoint grid, 0.45-0.75 m,
-# forearm, background plane in 70 % of the sequences) with seeds of their own, exported to the ICVL
-# layout and imported back: depth and joints only, as the real test frames.
+# Both are the real test frames' config (their hand, the LibHand rig unless reproduce-str.sh ran
+# with R_MESH=default; structured-light sensor, viewpoint grid, 0.45-0.75 m, forearm, background
+# plane in 70 % of the sequences) with seeds of their own, exported to the ICVL layout and imported
+# back: depth and joints only, as the real test frames.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 H=${HANDFORGE:-build/release/handforge}
@@ -30,7 +31,8 @@ config = json.load(open(source))["generator"]
 config.update(seed=seed, count=frames)
 config["sampling"]["sequence"].update(enabled=True, frames=segment)
 # The generator draws one hand shape per sequence: a sequence cut into segments would change the
-# subject at every cut. Each shape range is pinned to its middle (one person, as a capture is).
+# subject at every cut. Each shape range is pinned to its middle (one person, as a capture is; a
+# rig has one shape, and its config does not vary it).
 if segment < frames:
     shape = config["sampling"]["shape"]
     for key in ("hand_length_m", "hand_width_m", "finger_length_delta_m", "palm_delta_m"):
