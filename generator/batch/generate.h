@@ -14,10 +14,11 @@
 //   - The hand (config "model"): the parametric default hand, or a rig (docs/hand_model.md, "Mesh
 //     and rigs"). The sampler always works on the parametric skeleton of the frame's shape (the
 //     reference shape with a rig, which needs sampling.shape.vary false): pose collision tests,
-//     placement (the palm centre, the whole hand inside the image) and the background plane's
+//     placement (the palm centre, the reference hand inside the image) and the background plane's
 //     depth. A rig is posed with the same pose on its own skeleton: the loader puts its wrist and
-//     palm frame where the reference hand's are, so only its proportions differ; the frame's joints
-//     and labels are the rig's, its palm record the sampled one.
+//     palm frame where the reference hand's are, so its proportions and its zero pose (its bind
+//     pose) are what differ; the frame's joints and labels are the rig's, its palm record the
+//     sampled one.
 #include <atomic>
 #include <cstdint>
 #include <optional>
