@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <mutex>
+#include <optional>
 
 #include "core/error.h"
 #include "core/number_text.h"
@@ -90,6 +91,15 @@ void HsfOptions::validate() const {
   if (!(jitter_px >= 0 && jitter_px <= 100)) throw Error("hsf jitter " + std::to_string(jitter_px) + " px, expected 0..100");
 }
 
+// The coarse fitting mesh: eq. 7.2 is ranked on every kGoldenStep-th pixel (~7 mm at 0.4 m), the
+// scale that mesh is made for, and its renders cost 14-19 % less of an estimate than the fitting
+// mesh's at the same accuracy (docs/reproduction/hso.md, "The golden renders on the coarse mesh").
+render::HandModel hso_golden_model(render::Side side) {
+  render::HandModel fitting = render::load_fitting_model("", side, false);
+  std::optional<render::HandModel> coarse = render::load_coarse_fitting_model(fitting);
+  return coarse ? std::move(*coarse) : std::move(fitting);
+}
+
 // Hand renderers for the golden energy, one per concurrent estimate (HandRenderer is not
 // thread-safe); created on demand, returned after each frame. A renderer refits the BVH it built
 // for an earlier frame, which gives the same images as a rebuild (render/raycast/ray_caster.h)
@@ -97,7 +107,7 @@ void HsfOptions::validate() const {
 class HierarchicalSamplingForest::Renderers {
  public:
   explicit Renderers(const render::HandShape& shape)
-      : model_(render::load_fitting_model("", shape.side, false)), skeleton_(model_.skeleton_for(shape)) {}
+      : model_(hso_golden_model(shape.side)), skeleton_(model_.skeleton_for(shape)) {}
   const render::RestSkeleton& skeleton() const { return skeleton_; }
 
   std::unique_ptr<render::HandRenderer> acquire() {

@@ -28,6 +28,7 @@
 #include "estimator/training/memory_estimate.h"
 #include "estimator/training/training_frames.h"
 #include "render/energy/silver_energy.h"
+#include "render/hand/hand_mesh.h"
 #include "render/hand/shape.h"
 
 namespace handforge::estimator {
@@ -100,6 +101,10 @@ struct HsfSummary {
   size_t frames = 0, skipped = 0;               // skipped: frames without hand pixels
   double read_seconds = 0, train_seconds = 0;
 };
+
+// The hand model HSO renders its hypotheses with for the golden energy (eq. 7.2): the bundled
+// coarse fitting mesh of `side` (render/hand/default_model.h). Throws Error when it cannot be loaded.
+render::HandModel hso_golden_model(render::Side side);
 
 // An estimator searched by HSO (this file's model, and one per rotation cluster,
 // estimator/rotation/rotation_clustered_hsf.h): what apply_hso_overrides sets.

@@ -132,10 +132,10 @@ HsfCorpus read_hsf_corpus(const TrainingFrames& frames, const HsfOptions& option
   options.validate();
   check_records(frames);
   if (frames.size() == 0) throw Error(frames.dir() + ": no frames to train an hsf from");
-  // The model renders its hypotheses with the fitting mesh (the golden energy, eq. 7.2): a missing
-  // or unreadable one fails here, before the frames are read and the forests grown, not after.
+  // The model renders its hypotheses with hso_golden_model (the golden energy, eq. 7.2): a missing
+  // or unreadable mesh fails here, before the frames are read and the forests grown, not after.
   const render::HandShape shape = mean_shape(frames);
-  (void)render::load_fitting_model("", shape.side, false);
+  (void)hso_golden_model(shape.side);
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::optional<HsfFrame>> slots(frames.size());
   std::vector<std::optional<DepthCrop>> crops(frames.size());
