@@ -9,7 +9,8 @@
 # its own frame count. Runs one training at a time, under nice, each wrapped in /usr/bin/time with
 # the load average before and after (the machine may be shared).
 #   SIZES="5000 20000 80000"  training frames (320000 needs a 320K corpus: COUNT=320000)
-#   KINDS="holistic lrf patch"  (hsf too: HSO, evaluated at HSO_OPTIONS)
+#   KINDS="holistic lrf patch"  (hsf too: HSO, evaluated at HSO_OPTIONS; lrf-refined: LRF with the
+#                             options of docs/reproduction/lrf.md's "LRF refined")
 #   AUGMENT="45 1"            in-plane augmentation at the largest size: degrees, copies ("" = none;
 #                             holistic, lrf and patch only)
 #   HSO_OPTIONS="--samples 10 --hypotheses 14 --bone-points 2 --finger-golden 0.1"
@@ -34,12 +35,19 @@ mkdir -p "$OUT"
 frames_in() { grep -c '' "$1/frames.jsonl"; }
 corpus_for() { [ "$1" -le "$(frames_in "$TRAIN20")" ] && echo "$TRAIN20" || echo "$DATA"; }
 
+kind_options() {  # kind_options KIND: train's --kind and the options KIND stands for
+  case "$1" in
+    lrf-refined) echo --kind lrf --refine-parts --all-frames-every-stage --features 500 --thresholds 20 ;;
+    *) echo --kind "$1" ;;
+  esac
+}
 train() {  # train NAME KIND FRAMES [OPTIONS...]: the model, its summary, time and load in NAME.train.txt
   local name=$1 kind=$2 n=$3
   shift 3
   [ -f "$OUT/$name.model" ] && return
+  # shellcheck disable=SC2046
   { echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)"
-    /usr/bin/time -f "wall %e s, peak %M KB" nice -n 5 $H train --kind "$kind" --data "$(corpus_for "$n")" \
+    /usr/bin/time -f "wall %e s, peak %M KB" nice -n 5 $H train $(kind_options "$kind") --data "$(corpus_for "$n")" \
       --frames "$n" --depth noisy --threads 2 --out "$OUT/$name.model" "$@" 2>&1 | tr '\r' '\n' | grep -v '^read \|^train '
     echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"; } > "$OUT/$name.train.txt"
   cat "$OUT/$name.train.txt"
