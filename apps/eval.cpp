@@ -32,7 +32,7 @@ struct EvalArgs {
   int threads = 0, max_threshold = 80;
   BlobOptions blob;
   bool json = false, per_frame = false, quiet = false;
-  bool true_rotation_cluster = false;
+  bool true_rotation_cluster = false, temporal = false;
 };
 
 // [{frame, mean_error_mm, max_error_mm, joint_errors_mm}] in frame order; null where the estimator found no hand.
@@ -98,6 +98,7 @@ void run_dataset(const EvalArgs& a) {
                 a.model + " is a " + estimator->kind() + " model");
   DatasetEvalOptions o;
   o.given_truth = a.true_rotation_cluster;
+  o.temporal = a.temporal;
   if (!a.depth.empty()) o.depth = parse_depth_source(a.depth);
   o.joint_set = a.joints;
   o.segmentation = HandSegmentation::from_name(a.segment, "--segment");
@@ -204,6 +205,11 @@ const Verb eval_verb("eval", [](CLI::App& app) {
                  "its frames.jsonl rotation) instead of sharing them among the clusters by the rotation classifier's "
                  "posterior (thesis Fig. 7.11, 'conditioned on ground-truth global rotation'); needs frames with pose "
                  "parameters (generated datasets)");
+  eval->add_flag("--temporal", a->temporal,
+                 "hsf models: the temporal term of HSO (thesis section 7.6.1): estimate each sequence's frames in "
+                 "order, each node also scoring the partial pose chosen for the frame before; needs a dataset of "
+                 "sequences (generated with sampling.sequence); sequences run in parallel, so results do not "
+                 "depend on --threads");
   eval->add_option("--frames", a->frames, "Evaluate only the first N frames (0 = all)")->capture_default_str();
   eval->add_option("--threads", a->threads, "Worker threads (0 = all cores); results do not depend on it")
       ->capture_default_str();

@@ -26,7 +26,7 @@ struct RunArgs {
   int bone_points = -1;
   double finger_golden = -1;
   int wrist_draws = 0;
-  bool json = false, quiet = false;
+  bool json = false, quiet = false, temporal = false;
 };
 
 void run(const RunArgs& a) {
@@ -43,6 +43,7 @@ void run(const RunArgs& a) {
   o.overlay_scale = a.overlay_scale;
   o.max_frames = a.frames;
   o.progress = !a.quiet && !a.json;
+  o.temporal = a.temporal;
   const LiveSummary s = [&] {
     const CancelOnInterrupt interrupt;
     o.cancel = interrupt.flag();
@@ -89,6 +90,9 @@ const Verb run_verb("run", [](CLI::App& app) {
   run_cmd->add_option("--bone-points", a->bone_points, "hsf models: silver-energy points scored inside each bone besides the joints (0..16; -1 = not given: 0, the thesis' joints only)")->capture_default_str();
   run_cmd->add_option("--finger-golden", a->finger_golden, "hsf models: weight of the finger-level golden energy added to the silver energy of finger samples (0..100; -1 = not given: 0, the thesis' silver energy alone)")->capture_default_str();
   run_cmd->add_option("--wrist-draws", a->wrist_draws, "hsf models: distinct draws K of the wrist layers among the N hypotheses; hypothesis n >= K reuses hypothesis (n mod K)'s wrist and palm rotation and draws only its fingers (1..N; 0 = N: every hypothesis draws its own, the thesis' search)")->capture_default_str();
+  run_cmd->add_flag("--temporal", a->temporal,
+                    "hsf models: the temporal term of HSO (thesis section 7.6.1): each node also scores the partial "
+                    "pose chosen for the last estimated frame (none after a frame without a hand)");
   run_cmd->add_option("--frames", a->frames, "Stop after this many source frames (0 = until the source ends)")
       ->capture_default_str();
   run_cmd->add_flag("--json", a->json,

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -19,6 +20,9 @@ struct JointEstimate {
   bool found = false;  // false: no hand in the frame (joints undefined)
   std::array<Eigen::Vector3d, render::kJointCount> xyz_m{};  // camera frame, m
   std::array<double, render::kJointCount> confidence{};      // 0..1, higher = more certain
+  // The pose parameters the joints come from, for estimators that fit a pose (HSO); what a
+  // SequenceEstimator is told of the previous frame.
+  std::optional<render::HandPose> pose;
 };
 
 class Estimator {
@@ -50,6 +54,17 @@ class TruthConditioned {
   virtual ~TruthConditioned() = default;
   virtual JointEstimate estimate_given_truth(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera,
                                              const render::HandPose& truth) const = 0;
+};
+
+// Estimators that can follow a sequence (HSO's temporal term, thesis §7.6.1): told the pose they
+// chose for the previous frame (JointEstimate::pose), they weigh it beside their own samples.
+// `handforge eval --temporal` and `run --temporal` chain the frames of a sequence through it
+// (estimator/following_estimator.h).
+class SequenceEstimator {
+ public:
+  virtual ~SequenceEstimator() = default;
+  virtual JointEstimate estimate_following(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera,
+                                           const render::HandPose& previous) const = 0;
 };
 
 }  // namespace handforge::estimator

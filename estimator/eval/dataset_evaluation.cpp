@@ -14,6 +14,7 @@
 #include "estimator/eval/dataset_depth.h"
 #include "estimator/eval/public_format.h"
 #include "estimator/eval/public_prediction_writer.h"
+#include "estimator/following_estimator.h"
 #include "estimator/training/label_segmentation.h"
 #include "generator/dataset/dataset_reader.h"
 #include "render/hand/joint_sets.h"
@@ -84,6 +85,7 @@ struct EvalContext {
   // parts (patch, STR) are read through their classify() (costs a second pass over the pixels).
   const PartClassifier* parts;
   const TruthConditioned* given_truth;  // DatasetEvalOptions::given_truth
+  const SequenceEstimator* sequence;    // DatasetEvalOptions::temporal
 };
 
 // One frame's view of a TruthConditioned estimator as a plain one, told that frame's truth.
@@ -109,8 +111,10 @@ cv::Mat1b hand_mask(const cv::Mat1b& labels) {
   return mask;
 }
 
-// Estimates one labelled frame and scores it against its record; runs on any thread.
-FrameResult evaluate_frame(const EvalContext& c, const generator::DatasetFrame& rec, const std::string& where) {
+// Estimates one labelled frame and scores it against its record; runs on any thread. `previous`:
+// the pose chosen for the frame before it in its sequence (DatasetEvalOptions::temporal).
+FrameResult evaluate_frame(const EvalContext& c, const generator::DatasetFrame& rec, const std::string& where,
+                           const std::optional<render::HandPose>& previous) {
   FrameResult out;
   out.labelled = rec.joints.has_value();
   if (!out.labelled) return out;
@@ -125,7 +129,11 @@ FrameResult evaluate_frame(const EvalContext& c, const generator::DatasetFrame& 
     throw Error(where + ": frame " + rec.id + " has no label map, expected one for --segment labels");
   const std::optional<GivenTruthEstimator> told =
       c.given_truth ? std::optional<GivenTruthEstimator>(std::in_place, c.estimator, *c.given_truth, *rec.pose) : std::nullopt;
-  SegmentedEstimate se = c.o.segmentation.segment_and_estimate(told ? *told : c.estimator, depth_m, labels, c.camera);
+  const std::optional<FollowingEstimator> following =
+      c.sequence ? std::optional<FollowingEstimator>(std::in_place, c.estimator, *c.sequence, previous) : std::nullopt;
+  const Estimator& estimator = told ? static_cast<const Estimator&>(*told)
+                               : following ? static_cast<const Estimator&>(*following) : c.estimator;
+  SegmentedEstimate se = c.o.segmentation.segment_and_estimate(estimator, depth_m, labels, c.camera);
   out.segmented = std::move(se.segmented);
   out.estimate = se.estimate;
   if (c.score_segmentation && !labels.empty()) {
@@ -181,6 +189,45 @@ void accumulate(DatasetEvaluation& ev, const generator::DatasetFrame& rec, const
   }
 }
 
+bool follows(const generator::DatasetFrame& before, const generator::DatasetFrame& f) {
+  return f.sequence == before.sequence && f.frame_in_sequence == before.frame_in_sequence + 1;
+}
+
+// A frame and the pose chosen for it: what the next chunk's first frame may follow.
+using ChosenPose = std::pair<generator::DatasetFrame, std::optional<render::HandPose>>;
+
+// Estimates a chunk's frames into `results`: in parallel, or with DatasetEvalOptions::temporal
+// in runs of consecutive frames of one sequence, each run in order and told the pose of the frame
+// before (`carried`: the previous chunk's last frame, then this chunk's).
+void evaluate_chunk(const EvalContext& c, tbb::task_arena& arena, const std::vector<generator::DatasetFrame>& records,
+                    const std::vector<std::string>& where, std::vector<FrameResult>& results,
+                    std::optional<ChosenPose>& carried, Progress& progress) {
+  std::vector<std::pair<size_t, size_t>> runs;  // [begin, end): each frame follows the one before
+  for (size_t i = 0; i < records.size(); ++i) {
+    if (c.sequence && records[i].sequence < 0)
+      throw Error(where[i] + ": frame " + records[i].id +
+                  " belongs to no sequence, expected the frames of generated sequences for --temporal");
+    if (c.sequence && i > 0 && follows(records[i - 1], records[i])) runs.back().second = i + 1;
+    else runs.emplace_back(i, i + 1);
+  }
+  const std::optional<render::HandPose> none;
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, runs.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t run = r.begin(); run != r.end(); ++run)
+        for (size_t i = runs[run].first; i < runs[run].second; ++i) {
+          const std::optional<render::HandPose>& previous =
+              !c.sequence                                       ? none
+              : i > runs[run].first                             ? results[i - 1].estimate.pose
+              : carried && follows(carried->first, records[i]) ? carried->second
+                                                                : none;
+          results[i] = evaluate_frame(c, records[i], where[i], previous);
+          progress.add();
+        }
+    });
+  });
+  if (c.sequence && !records.empty()) carried.emplace(records.back(), results.back().estimate.pose);
+}
+
 }  // namespace
 
 DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string& dir, const DatasetEvalOptions& o) {
@@ -196,7 +243,8 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
                       info.camera,
                       o.segmentation.kind == SegmentationKind::kBlob || o.segmentation.kind == SegmentationKind::kCustom,
                       dynamic_cast<const PartClassifier*>(&estimator),
-                      o.given_truth ? dynamic_cast<const TruthConditioned*>(&estimator) : nullptr};
+                      o.given_truth ? dynamic_cast<const TruthConditioned*>(&estimator) : nullptr,
+                      o.temporal ? &sequence_estimator(estimator, "--temporal") : nullptr};
   if (o.given_truth && !c.given_truth)
     throw Error("--true-rotation-cluster applies to hsf-rotation models, not to a " + estimator.kind() + " model");
 
@@ -227,6 +275,7 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
   std::vector<FrameResult> results;
   uint64_t done = 0;
   double worst = -1.0;
+  std::optional<ChosenPose> carried;  // DatasetEvalOptions::temporal
   for (bool more = true; more && done < total;) {
     records.clear();
     where.clear();
@@ -236,14 +285,7 @@ DatasetEvaluation evaluate_dataset(const Estimator& estimator, const std::string
       records.push_back(std::move(f));
     }
     results.assign(records.size(), FrameResult{});
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, records.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t i = r.begin(); i != r.end(); ++i) {
-          results[i] = evaluate_frame(c, records[i], where[i]);
-          progress.add();
-        }
-      });
-    });
+    evaluate_chunk(c, arena, records, where, results, carried, progress);
     for (size_t i = 0; i < records.size(); ++i) accumulate(ev, records[i], results[i], exports, o.per_frame, worst);
     done += records.size();
   }

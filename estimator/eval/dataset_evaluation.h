@@ -47,6 +47,11 @@ struct DatasetEvalOptions {
   // in the frame's true rotation cluster (thesis Fig. 7.11; eval --true-rotation-cluster). A frame
   // without them is refused.
   bool given_truth = false;
+  // Estimate the frames of each sequence in order, each told the pose chosen for the frame before
+  // it (a SequenceEstimator: HSO's temporal term, thesis §7.6.1; eval --temporal). Sequences run
+  // in parallel, their frames one after the other, so results do not depend on the thread count.
+  // A frame outside a sequence is refused.
+  bool temporal = false;
   void validate() const;              // throws Error naming the field
 };
 

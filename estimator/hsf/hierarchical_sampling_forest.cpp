@@ -132,8 +132,9 @@ class HierarchicalSamplingForest::Renderers {
 // One frame's Algorithm 9: DescendKinematicForest from the root, once per hypothesis.
 class HierarchicalSamplingForest::Search {
  public:
-  Search(const HierarchicalSamplingForest& model, const cv::Mat1f& depth, const HandCentroid& centroid)
-      : model_(model), image_(depth), silver_(depth, model.camera_, model.search_.silver), centroid_(centroid.xyz_m),
+  Search(const HierarchicalSamplingForest& model, const cv::Mat1f& depth, const HandCentroid& centroid,
+         const render::HandPose* previous)
+      : model_(model), previous_(previous), image_(depth), silver_(depth, model.camera_, model.search_.silver), centroid_(centroid.xyz_m),
         coarse_camera_(render::downscale_camera(model.camera_, kGoldenStep)),
         coarse_depth_(render::downscale_depth(depth, kGoldenStep)), finger_golden_(coarse_depth_, coarse_camera_) {}
 
@@ -219,15 +220,17 @@ class HierarchicalSamplingForest::Search {
   }
 
   // Draws the node's M samples of q_l into candidates_, each with its silver energy (eq. 7.4, plus
-  // the bone points').
+  // the bone points'); following a sequence, the previous frame's q_l is one more candidate
+  // (§7.6.1's temporal term: "evaluating the best partial pose from the previous frame under E_Ag").
   void score_samples(int node, const KinematicNode& k, const Eigen::Vector3d& x, const render::HandPose& pose,
                      generator::Rng& rng) {
-    candidates_.resize(static_cast<size_t>(model_.search_.samples));
+    const int samples = model_.search_.samples;
+    candidates_.resize(static_cast<size_t>(samples + (previous_ ? 1 : 0)));
     std::vector<Eigen::Vector3d> children(k.outputs.size());
-    for (int m = 0; m < model_.search_.samples; ++m) {
+    for (int m = 0; m < static_cast<int>(candidates_.size()); ++m) {
       Candidate& c = candidates_[static_cast<size_t>(m)];
       c.pose = pose;
-      set_partial_pose(node, draw(m, rng), x, c.pose);
+      set_partial_pose(node, m < samples ? draw(m, rng) : partial_pose(node, *previous_, centroid_), x, c.pose);
       c.pose = render::clamp_to_limits(c.pose);
       candidate_outputs(k, c.pose, children);
       c.energy = silver_.energy(children, silver_.options().front_m(k.outputs.front())) + bone_energy(k, x, children);
@@ -283,6 +286,7 @@ class HierarchicalSamplingForest::Search {
   };
 
   const HierarchicalSamplingForest& model_;
+  const render::HandPose* previous_;  // the pose chosen for the previous frame of a sequence, or null
   DepthMatView image_;
   render::SilverEnergy silver_;
   Eigen::Vector3d centroid_;
@@ -351,8 +355,8 @@ void HierarchicalSamplingForest::require_camera(const render::CameraIntrinsics& 
 }
 
 HsoBest HierarchicalSamplingForest::search_best(const cv::Mat1f& depth_m, const HandCentroid& centroid, int hypotheses,
-                                                bool score_single) const {
-  Search search(*this, depth_m, centroid);
+                                                bool score_single, const render::HandPose* previous) const {
+  Search search(*this, depth_m, centroid, previous);
   render::HandPose best = search.hypothesis(0);
   double best_energy = 0;
   if (hypotheses > 1 || score_single) {  // eq. 7.2 ranks the hypotheses; one needs no ranking
@@ -371,6 +375,7 @@ HsoBest HierarchicalSamplingForest::search_best(const cv::Mat1f& depth_m, const 
   HsoBest out;
   out.golden_energy = best_energy;
   out.joints.found = true;
+  out.joints.pose = best;
   for (int j = 0; j < render::kJointCount; ++j) {
     out.joints.xyz_m[j] = posed.joints[j];
     // How well the joint sits in the silhouette and the depth safe zone (eq. 7.5, 7.6), 1 = fully.
@@ -385,6 +390,14 @@ JointEstimate HierarchicalSamplingForest::estimate(const cv::Mat1f& depth_m, con
   const auto centroid = hand_centroid(depth_m, camera);
   if (!centroid) return {};
   return search_best(depth_m, *centroid, search_.hypotheses, false).joints;
+}
+
+JointEstimate HierarchicalSamplingForest::estimate_following(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera,
+                                                             const render::HandPose& previous) const {
+  require_camera(camera);
+  const auto centroid = hand_centroid(depth_m, camera);
+  if (!centroid) return {};
+  return search_best(depth_m, *centroid, search_.hypotheses, false, &previous).joints;
 }
 
 void HierarchicalSamplingForest::save(const std::string& path) const { write_model_file(path, kind(), encode()); }

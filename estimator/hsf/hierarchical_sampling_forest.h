@@ -120,7 +120,7 @@ struct HsoBest {
   double golden_energy = 0;
 };
 
-class HierarchicalSamplingForest final : public HsoEstimator {
+class HierarchicalSamplingForest final : public HsoEstimator, public SequenceEstimator {
  public:
   HierarchicalSamplingForest(std::array<Forest, kHsfNodeCount> forests, render::HandShape shape,
                              render::CameraIntrinsics camera, HsoOptions search, std::string training_json);
@@ -128,6 +128,9 @@ class HierarchicalSamplingForest final : public HsoEstimator {
   std::string kind() const override { return "hsf"; }
   // depth_m: the segmented hand; camera: must equal camera() (throws Error otherwise).
   JointEstimate estimate(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const override;
+  // The same search with the previous frame's partial poses as one more candidate per node (§7.6.1).
+  JointEstimate estimate_following(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera,
+                                   const render::HandPose& previous) const override;
 
   const HsoOptions& search() const override { return search_; }
   void set_search(const HsoOptions& search) override;  // validated
@@ -136,8 +139,10 @@ class HierarchicalSamplingForest final : public HsoEstimator {
   void require_camera(const render::CameraIntrinsics& camera) const;
   // Algorithm 9's hypotheses 0 .. hypotheses - 1 of a segmented frame (camera()'s), the best by
   // the golden energy; with one hypothesis its energy is computed only when `score_single`
-  // (estimate() ranks nothing then). Joint confidences: the silver energy's terms.
-  HsoBest search_best(const cv::Mat1f& depth_m, const HandCentroid& centroid, int hypotheses, bool score_single) const;
+  // (estimate() ranks nothing then). Joint confidences: the silver energy's terms. `previous`: the
+  // pose chosen for the previous frame of a sequence (estimate_following), or null.
+  HsoBest search_best(const cv::Mat1f& depth_m, const HandCentroid& centroid, int hypotheses, bool score_single,
+                      const render::HandPose* previous = nullptr) const;
   const render::HandShape& shape() const { return shape_; }
   const render::CameraIntrinsics& camera() const { return camera_; }
   const std::array<Forest, kHsfNodeCount>& forests() const { return forests_; }

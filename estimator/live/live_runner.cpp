@@ -11,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "estimator/eval/pose_overlay.h"
+#include "estimator/following_estimator.h"
 #include "estimator/live/frame_mailbox.h"
 #include "estimator/live/latency_histogram.h"
 #include "generator/dataset/dataset_frame.h"
@@ -112,12 +113,19 @@ struct EstimateTimes {
 };
 
 // Segments and estimates one frame, writes its overlay and log line, and counts it in `s`.
+// With LiveOptions::temporal, `previous` is the pose chosen for the last estimated frame (none
+// after a frame without a hand) and becomes this frame's.
 void estimate_frame(const SourceFrame& frame, const Estimator& estimator, const LiveOptions& o,
                     const render::CameraIntrinsics& camera, EstimateLog& log, EstimateTimes& times,
-                    LiveSummary& s) {
+                    LiveSummary& s, std::optional<render::HandPose>& previous) {
   if (s.frames_estimated == 0) times.first = frame.captured;
   const auto start = LiveClock::now();
-  const JointEstimate e = o.segmentation.segment_and_estimate(estimator, frame.depth_m, cv::Mat1b(), camera).estimate;
+  const std::optional<FollowingEstimator> following =
+      o.temporal ? std::optional<FollowingEstimator>(std::in_place, estimator, sequence_estimator(estimator, "--temporal"), previous)
+                 : std::nullopt;
+  const JointEstimate e =
+      o.segmentation.segment_and_estimate(following ? *following : estimator, frame.depth_m, cv::Mat1b(), camera).estimate;
+  previous = e.found ? e.pose : std::nullopt;
   times.last = LiveClock::now();
   const double lat = ms_between(frame.captured, times.last), proc = ms_between(start, times.last);
   times.latency.add(lat / 1e3);
@@ -144,6 +152,7 @@ bool estimate_frames(const Estimator& estimator, const LiveOptions& o, const ren
                      SourceThread& t, EstimateLog& log, EstimateTimes& times, LiveSummary& s) {
   bool interrupted = false;
   LiveClock::time_point last_progress = LiveClock::now();
+  std::optional<render::HandPose> previous;  // LiveOptions::temporal
   for (;;) {
     if (o.cancel && o.cancel->load() && !interrupted) {
       interrupted = true;
@@ -154,7 +163,7 @@ bool estimate_frames(const Estimator& estimator, const LiveOptions& o, const ren
       if (t.mailbox.finished()) break;
       continue;
     }
-    estimate_frame(*frame, estimator, o, camera, log, times, s);
+    estimate_frame(*frame, estimator, o, camera, log, times, s, previous);
     if (o.progress && LiveClock::now() - last_progress >= std::chrono::seconds(1)) {
       last_progress = LiveClock::now();
       print_progress(t, times, s);
@@ -192,6 +201,7 @@ void LiveOptions::validate() const {
 
 LiveSummary run_live(FrameSource& source, const Estimator& estimator, const LiveOptions& o) {
   o.validate();
+  if (o.temporal) (void)sequence_estimator(estimator, "--temporal");  // refused before anything is read
   if (!o.out_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(o.out_dir, ec);

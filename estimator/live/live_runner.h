@@ -31,6 +31,9 @@ struct LiveOptions {
   uint64_t max_frames = 0;      // stop after this many source frames (0 = until the source ends)
   const std::atomic<bool>* cancel = nullptr;  // set (e.g. by Ctrl-C) to end the run early
   bool progress = false;        // a line per second on stderr: frames, fps, dropped
+  // Tell a SequenceEstimator (HSO) the pose it chose for the last estimated frame (thesis §7.6.1's
+  // temporal term; run --temporal). Other estimators are refused.
+  bool temporal = false;
   void validate() const;        // throws Error naming the field
 };
 

@@ -134,5 +134,57 @@ TEST(HsfCli, SharedWristDrawsKeepTheFirstHypothesesWrists) {
   EXPECT_EQ(joints("--hypotheses 4 --wrist-draws 4").dump(), own.dump());
 }
 
+// Two short sequences of the tiny corpus's camera (the sequences' hand must stay in the image at
+// any pose, so they stand farther than the corpus' hands), generated once per test process.
+std::string tiny_sequences() {
+  static TempDir tmp;
+  static const std::string dir = [] {
+    const std::string config = tmp / "config.json", out = tmp / "seq";
+    std::ofstream(config) << R"({"count": 16, "seed": 12, "camera": {"preset": "icvl"}, "noise": "preset",
+      "output": {"format": "native"},
+      "sampling": {"pose": {"sampler": "bending"}, "shape": {"left_fraction": 0.0},
+                   "placement": {"distance_m": [0.35, 0.6]}, "sequence": {"enabled": true, "frames": 8}}})";
+    const auto r = run_cli("generate --config " + config + " --threads 2 --quiet --out " + out);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return out;
+  }();
+  return dir;
+}
+
+// --temporal (thesis §7.6.1): each node also scores the previous frame's chosen partial pose, which
+// changes the estimates of every frame after a sequence's first, and not with the thread count
+// (the sequences run in parallel, their frames in order); the first frame of each sequence has
+// nothing to follow. Other models and frames outside sequences are refused with one line.
+TEST(HsfCli, TemporalTermFollowsEachSequenceAlikeAtAnyThreadCount) {
+  auto per_frame = [](const std::string& args) {
+    const auto r = run_cli("eval --model " + hsf_model() + " --data " + tiny_sequences() +
+                           " --samples 4 --hypotheses 2 --per-frame --json --quiet " + args);
+    EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
+    return nlohmann::json::parse(r.out)["per_frame"];
+  };
+  const auto plain = per_frame("--threads 2"), one = per_frame("--temporal --threads 1");
+  EXPECT_EQ(one.dump(), per_frame("--temporal --threads 2").dump());
+  ASSERT_EQ(one.size(), 16u);
+  int changed = 0;
+  for (size_t i = 0; i < one.size(); ++i) {
+    if (i % 8 == 0) EXPECT_EQ(one[i].dump(), plain[i].dump()) << "frame " << i << " starts a sequence";
+    else changed += one[i].dump() != plain[i].dump();
+  }
+  EXPECT_GE(changed, 3) << "of 14 frames that follow another";
+
+  TempDir tmp;
+  const auto m = run_cli("train --kind mean-pose --data " + testing::tiny_corpus() + " --frames 20 --quiet --out " + (tmp / "m.model"));
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  expect_error(run_cli("eval --model " + (tmp / "m.model") + " --data " + tiny_sequences() + " --temporal --quiet"),
+               "--temporal applies to hsf models");
+  expect_error(run_cli("run --model " + (tmp / "m.model") + " --source dir:" + tiny_sequences() + " --temporal --out " + (tmp / "run")),
+               "--temporal applies to hsf models");
+  EXPECT_FALSE(std::filesystem::exists(tmp / "run"));
+  expect_error(run_cli("eval --model " + hsf_model() + " --data " + testing::tiny_corpus() + " --frames 3 --temporal --quiet --report " +
+                       (tmp / "rep")),
+               "belongs to no sequence, expected the frames of generated sequences for --temporal");
+  EXPECT_FALSE(std::filesystem::exists(tmp / "rep"));
+}
+
 }  // namespace
 }  // namespace handforge::estimator

@@ -73,6 +73,35 @@ TEST(HsfForest, SaveLoadGivesIdenticalBytesAndEstimates) {
   EXPECT_EQ(compared, 8);
 }
 
+// The temporal term (§7.6.1): told the frame's own true pose as the previous frame's, a one-sample,
+// one-hypothesis search scores it beside its draw at every node and keeps it where the silver
+// energy prefers it, so its joints come closer to the labels than the draws' alone (on these
+// frames 31 against 46 mm); the pose it chose comes back.
+TEST(HsfForest, TemporalTermKeepsAPreviousPoseThatFits) {
+  const TrainingFrames test = testing::corpus_frames(false);
+  auto hsf = train_hsf(testing::corpus_frames(true), small_hsf());
+  HsoOptions search = hsf->search();
+  search.samples = 1, search.hypotheses = 1;
+  hsf->set_search(search);
+  double plain_mm = 0, following_mm = 0;
+  int frames = 0;
+  test.for_each([&](size_t i, const LoadedFrame& f) {
+    if (i >= 12) return;
+    const cv::Mat1f hand = segment_by_labels(f.depth_m, f.labels);
+    const JointEstimate plain = hsf->estimate(hand, test.camera());
+    const JointEstimate following = hsf->estimate_following(hand, test.camera(), *f.record->pose);
+    ASSERT_TRUE(plain.found && following.found && plain.pose && following.pose);
+    for (int k = 0; k < render::kJointCount; ++k) {
+      plain_mm += 1000 * (plain.xyz_m[k] - f.joints[k]).norm();
+      following_mm += 1000 * (following.xyz_m[k] - f.joints[k]).norm();
+    }
+    ++frames;
+  });
+  ASSERT_EQ(frames, 12);
+  plain_mm /= frames * render::kJointCount, following_mm /= frames * render::kJointCount;
+  EXPECT_LT(following_mm, 0.8 * plain_mm) << "following " << following_mm << " mm, plain " << plain_mm << " mm";
+}
+
 TEST(HsfForest, ModelBytesDoNotDependOnThreads) {
   TrainingFrameOptions fo;
   fo.max_frames = 60;
