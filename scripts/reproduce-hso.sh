@@ -9,6 +9,7 @@
 #   HANDFORGE [build/release/handforge]  TRAIN [out/forest/icvl-train]  TEST [out/forest/icvl-test]
 #   OUT [out/hso]   PLOTS [docs/reproduction/hso]
 #   M N [10 14]                   the operating point docs/reproduction/hso.md recommends, with
+#   ACCURATE_N [128]              the N of Fig. 7.9's most accurate HSO run (section 4f), besides N
 #   RANKING [--bone-points 2 --finger-golden 0.1]  its per-node ranking options (empty = the thesis' silver energy);
 #                                 the Fig. 7.8 sweeps always rank as the thesis does
 #   SWEEP_FRAMES [100]            test frames of the Fig. 7.8 sweeps (N up to 1000 costs ~1 s a frame)
@@ -16,6 +17,7 @@
 #   GRID_MS [1 3 6 15 30]  GRID_NS [1 5 10 20 40]   Fig. 7.8b
 #   BASELINES [out/lrf]           folder with the LRF page's eval JSONs (lrf-geodesic.json, holistic.json,
 #                                 patch.json, lrf-refined.json); the ones present join Fig. 7.9
+#   SEQUENCES [10]  SEQUENCE_FRAMES [100]  the temporal term's sequences (section 6; seed 4343)
 # Results already in OUT are kept (remove OUT to redo). Timings go to OUT/*.txt with the load
 # average before and after: run it on an idle machine, or say the load when quoting them.
 set -euo pipefail
@@ -27,6 +29,9 @@ OUT=${OUT:-out/hso}
 PLOTS=${PLOTS:-docs/reproduction/hso}
 M=${M:-10}
 N=${N:-14}
+ACCURATE_N=${ACCURATE_N:-128}
+SEQUENCES=${SEQUENCES:-10}
+SEQUENCE_FRAMES=${SEQUENCE_FRAMES:-100}
 read -r -a RANKING <<< "${RANKING---bone-points 2 --finger-golden 0.1}"
 SWEEP_FRAMES=${SWEEP_FRAMES:-100}
 M1_NS=${M1_NS:-"100 200 300 400 500 600 700 800 900 1000"}
@@ -51,6 +56,7 @@ evaluate() {  # N FILE: the whole test corpus at M, N (kept: remove OUT to redo)
 }
 evaluate "$N" "$OUT/hsf.json"
 evaluate 1 "$OUT/hsf-n1.json"
+evaluate "$ACCURATE_N" "$OUT/hsf-n$ACCURATE_N.json"
 python3 scripts/hso-layer-errors.py "HSO M = $M, N = $N=$OUT/hsf.json" "HSO M = $M, N = 1=$OUT/hsf-n1.json"
 
 # 3. Fig. 7.8: error against time (M = 1 and M = 30) and over the M x N grid, one thread.
@@ -68,7 +74,7 @@ cat "$OUT/sweep-load.txt"
 /usr/bin/python3 scripts/hso-sweep-plots.py "$OUT/sweep" "$PLOTS"
 
 # 4. Fig. 7.9: HSO against the LRF page's methods on the fraction-within curves (eq. 4.3, 4.5).
-runs=(--run "HSO=$OUT/hsf.json")
+runs=(--run "HSO N = $N=$OUT/hsf.json" --run "HSO N = $ACCURATE_N=$OUT/hsf-n$ACCURATE_N.json")
 for b in lrf-geodesic:LRF lrf-refined:"LRF refined" holistic:holistic patch:patch; do
   [ -f "$BASELINES/${b%%:*}.json" ] && runs+=(--run "${b#*:}=$BASELINES/${b%%:*}.json")
 done
@@ -82,3 +88,21 @@ cp "$OUT/methods/joint_errors.png" "$PLOTS/methods_joint_errors.png"
   "$H" bench estimate --model "$OUT/hsf.model" --data "$TEST" --threads 2 --seconds 5 --samples "$M" --hypotheses "$N" "${RANKING[@]}"
   load; } > "$OUT/speed.txt" 2>&1
 cat "$OUT/speed.txt"
+
+# 6. The temporal term (§7.6.1): sequences of the benchmark's config (farther away, so that the
+# hand stays in the image at any pose), HSO at the operating point with and without --temporal.
+python3 - "$OUT/icvl-like-sequences.json" "$SEQUENCE_FRAMES" <<'PY'
+import json, sys
+c = json.load(open("assets/configs/icvl-like.json"))
+c["sampling"]["placement"]["distance_m"] = [0.3, 0.6]
+c["sampling"]["sequence"] = {"enabled": True, "frames": int(sys.argv[2])}
+json.dump(c, open(sys.argv[1], "w"), indent=2)
+PY
+"$H" generate --config "$OUT/icvl-like-sequences.json" --count $((SEQUENCES * SEQUENCE_FRAMES)) --seed 4343 \
+  --out "$OUT/sequences" --threads 2 --quiet
+for temporal in "" --temporal; do
+  f="$OUT/sequences-n$N$temporal.json"
+  [ -s "$f" ] || "$H" eval --model "$OUT/hsf.model" --data "$OUT/sequences" --depth noisy --json --quiet \
+    --samples "$M" --hypotheses "$N" "${RANKING[@]}" $temporal > "$f"
+  echo "$f: $(python3 -c "import json, sys; print(round(json.load(open(sys.argv[1]))['mean_error_mm'], 2), 'mm')" "$f")"
+done
