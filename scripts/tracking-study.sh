@@ -8,7 +8,8 @@
 #   scripts/tracking-study.sh HANDFORGE OUT SEED:FRAMES...
 #   e.g. scripts/tracking-study.sh build/release/handforge out/track 7:300 31:60 32:60 34:60
 # Inputs already in OUT (sequences, the 65,536-pose database, clicks) are reused; a run's outputs
-# go to OUT/TAG-SEED-FRAMES where TAG is $TAG (default "run"), so two binaries can be compared.
+# go to OUT/TAG-SEED-FRAMES where TAG is $TAG (default "run"), so two binaries can be compared;
+# $FIT_OPTIONS is passed to `annotate fit` (e.g. "--track-generations 10"), so two settings can.
 # generate refuses a seed whose random hand cannot stay in the image at 0.5 m (33 and 40 do): take
 # another.
 set -euo pipefail
@@ -49,7 +50,7 @@ JSON
   start=$(date +%s.%N)
   /usr/bin/time -f '%U %S' -o "$run.time" \
     "$H" annotate fit --data "$seq" --clicks "$seq.clicks.jsonl" --posedb posedb65k.hfdb --out "$run/ann.jsonl" \
-    --track --threads 2 > "$run.log" 2>&1
+    --track --threads 2 ${FIT_OPTIONS:-} > "$run.log" 2>&1
   wall=$(echo "$(date +%s.%N) - $start" | bc)
   cpu=$(awk '{print $1 + $2}' "$run.time")
   report=$("$H" annotate report --data "$seq" --annotations "$run/ann.jsonl" --out "$run/report" | head -n 1)
