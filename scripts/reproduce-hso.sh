@@ -74,7 +74,7 @@ cat "$OUT/sweep-load.txt"
 /usr/bin/python3 scripts/hso-sweep-plots.py "$OUT/sweep" "$PLOTS"
 
 # 4. Fig. 7.9: HSO against the LRF page's methods on the fraction-within curves (eq. 4.3, 4.5).
-runs=(--run "HSO N = $N=$OUT/hsf.json" --run "HSO N = $ACCURATE_N=$OUT/hsf-n$ACCURATE_N.json")
+runs=(--run "HSO, N $N=$OUT/hsf.json" --run "HSO, N $ACCURATE_N=$OUT/hsf-n$ACCURATE_N.json")
 for b in lrf-geodesic:LRF lrf-refined:"LRF refined" holistic:holistic patch:patch; do
   [ -f "$BASELINES/${b%%:*}.json" ] && runs+=(--run "${b#*:}=$BASELINES/${b%%:*}.json")
 done
