@@ -103,6 +103,6 @@ PY
 for temporal in "" --temporal; do
   f="$OUT/sequences-n$N$temporal.json"
   [ -s "$f" ] || "$H" eval --model "$OUT/hsf.model" --data "$OUT/sequences" --depth noisy --json --quiet \
-    --samples "$M" --hypotheses "$N" "${RANKING[@]}" $temporal > "$f"
+    --samples "$M" --hypotheses "$N" "${RANKING[@]}" ${temporal:+"$temporal"} > "$f"
   echo "$f: $(python3 -c "import json, sys; print(round(json.load(open(sys.argv[1]))['mean_error_mm'], 2), 'mm')" "$f")"
 done

@@ -21,6 +21,7 @@ H=$(realpath "$1")
 out=$2
 shift 2
 tag=${TAG:-run}
+read -r -a fit_options <<< "${FIT_OPTIONS:-}"
 mkdir -p "$out"
 cd "$out"
 [ -f posedb65k.hfdb ] || "$H" posedb build --count 65536 --seed 1 --out posedb65k.hfdb --quiet
@@ -50,7 +51,7 @@ JSON
   start=$(date +%s.%N)
   /usr/bin/time -f '%U %S' -o "$run.time" \
     "$H" annotate fit --data "$seq" --clicks "$seq.clicks.jsonl" --posedb posedb65k.hfdb --out "$run/ann.jsonl" \
-    --track --threads 2 ${FIT_OPTIONS:-} > "$run.log" 2>&1
+    --track --threads 2 "${fit_options[@]}" > "$run.log" 2>&1
   wall=$(echo "$(date +%s.%N) - $start" | bc)
   cpu=$(awk '{print $1 + $2}' "$run.time")
   report=$("$H" annotate report --data "$seq" --annotations "$run/ann.jsonl" --out "$run/report" | head -n 1)
