@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <filesystem>
 #include <memory>
 
 #include "core/error.h"
@@ -50,6 +51,18 @@ std::shared_ptr<const Hands> hands_for(const GeneratorConfig& config, const std:
     fail(source, "sampling.shape.vary: true with model '" + config.model + "', a rig with its own "
                  "proportions; expected false (shapes apply to the parametric default hand only)");
   return hands;
+}
+
+// A fresh run that fails before it completes a frame leaves `out` as it found it (absent, or
+// empty), not a partial dataset that a corrected config would be refused for ("holds a different
+// dataset"); once a frame is complete the run is an interrupted one, kept for resuming.
+void discard_fresh_output(const std::string& out, bool existed) {
+  std::error_code ec;
+  if (!existed) {
+    std::filesystem::remove_all(out, ec);
+    return;
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(out, ec)) std::filesystem::remove_all(entry.path(), ec);
 }
 
 }  // namespace
@@ -131,7 +144,9 @@ GenerateSummary generate(const GenerateOptions& options) {
   s.fingerprint = info.fingerprint();
   s.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
 
+  const bool out_existed = std::filesystem::exists(options.out);
   DatasetWriter writer(options.out, info);
+  const bool fresh = writer.state() == DatasetWriter::State::kFresh;
   if (writer.state() == DatasetWriter::State::kComplete) {
     s.already_complete = s.complete = true;
     s.counts = writer.finish();
@@ -158,33 +173,38 @@ GenerateSummary generate(const GenerateOptions& options) {
   tbb::enumerable_thread_specific<std::unique_ptr<FrameRenderer>> workers;
   tbb::enumerable_thread_specific<StageTimes> profiles;
   tbb::task_arena arena(s.threads);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<uint64_t>(s.first, s.end, 1), [&](const tbb::blocked_range<uint64_t>& r) {
-      auto& worker = workers.local();
-      if (!worker) worker = std::make_unique<FrameRenderer>(hands->right, hands->left, camera, noise, config.amodal);
-      std::optional<StageProfile> profile;
-      if (options.profile) profile.emplace(profiles.local());
-      FrameImages images;
-      DatasetFrame frame;
-      for (uint64_t i = r.begin(); i != r.end(); ++i) {
-        if (options.cancel && options.cancel->load()) {
-          stopped = true;
-          return;
+  try {
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<uint64_t>(s.first, s.end, 1), [&](const tbb::blocked_range<uint64_t>& r) {
+        auto& worker = workers.local();
+        if (!worker) worker = std::make_unique<FrameRenderer>(hands->right, hands->left, camera, noise, config.amodal);
+        std::optional<StageProfile> profile;
+        if (options.profile) profile.emplace(profiles.local());
+        FrameImages images;
+        DatasetFrame frame;
+        for (uint64_t i = r.begin(); i != r.end(); ++i) {
+          if (options.cancel && options.cancel->load()) {
+            stopped = true;
+            return;
+          }
+          if (resume && writer.frame_complete(i)) continue;
+          StageScope stage(Stage::kSampling);
+          const FrameSpec spec = sampler.frame(config.seed, i);
+          stage.next(Stage::kOther);
+          worker->render(spec, i, images, frame);
+          frame.files = writer.paths(i);
+          stage.next(Stage::kWriting);
+          writer.write_frame(frame, images);
+          if (profile) ++profiles.local().frames;
+          rendered.fetch_add(1, std::memory_order_relaxed);
+          progress.add();
         }
-        if (resume && writer.frame_complete(i)) continue;
-        StageScope stage(Stage::kSampling);
-        const FrameSpec spec = sampler.frame(config.seed, i);
-        stage.next(Stage::kOther);
-        worker->render(spec, i, images, frame);
-        frame.files = writer.paths(i);
-        stage.next(Stage::kWriting);
-        writer.write_frame(frame, images);
-        if (profile) ++profiles.local().frames;
-        rendered.fetch_add(1, std::memory_order_relaxed);
-        progress.add();
-      }
+      });
     });
-  });
+  } catch (...) {
+    if (fresh && rendered.load() == 0) discard_fresh_output(options.out, out_existed);
+    throw;
+  }
   if (options.profile) s.profile = profiles.combine([](StageTimes a, const StageTimes& b) { return a += b; });
   const double render_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count();

@@ -42,6 +42,29 @@ TEST(BatchErrors, BadConfigAndOptionsAreOneLineErrors) {
   EXPECT_FALSE(std::filesystem::exists(tmp / "a"));  // nothing written for a bad command
 }
 
+// A sequence whose hand cannot stay inside the image at the configured distances fails when its
+// first frame is sampled (the check needs the sequence's shape): a fresh run that completed no
+// frame leaves no folder behind, or an empty folder it was given empty, and a corrected config
+// then generates into it.
+TEST(BatchErrors, AFreshRunThatFailsBeforeItsFirstFrameLeavesNothing) {
+  TempDir tmp;
+  const std::string near = R"({"count": 4, "camera": {"preset": "icvl"},
+      "sampling": {"placement": {"distance_m": [0.2, 0.3]}, "sequence": {"enabled": true, "frames": 2}}})";
+  std::ofstream(tmp / "near.json") << near;
+  expect_error(run_cli("generate --config " + tmp / "near.json" + " --quiet --out " + tmp / "a"),
+               "to stay inside the 320x240 image at any pose; raise placement.distance_m.max (now 0.3 m)");
+  EXPECT_FALSE(std::filesystem::exists(tmp / "a"));
+  std::filesystem::create_directories(tmp / "empty");
+  expect_error(run_cli("generate --config " + tmp / "near.json" + " --quiet --out " + tmp / "empty"), "raise placement");
+  ASSERT_TRUE(std::filesystem::exists(tmp / "empty"));
+  EXPECT_TRUE(std::filesystem::is_empty(tmp / "empty"));
+  std::ofstream(tmp / "far.json") << R"({"count": 4, "camera": {"preset": "icvl"},
+      "sampling": {"placement": {"distance_m": [0.5, 0.8]}, "shape": {"vary": false},
+                   "sequence": {"enabled": true, "frames": 2}}})";
+  const CliResult r = run_cli("generate --config " + tmp / "far.json" + " --quiet --out " + tmp / "a");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 TEST(BatchErrors, AFolderHoldingAnotherDatasetIsRefusedAndUntouched) {
   TempDir tmp;
   const std::string out = tmp / "d";
