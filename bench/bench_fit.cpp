@@ -109,11 +109,13 @@ void report_fit(benchmark::State& state, const PoseFitResult& r, const HandPose&
 }
 
 // range(0): threads; range(1): fitting mesh; range(2): coarse_downscale (2 = one level, 4 = coarse to
-// fine, PoseFitOptions); range(3): the coarse fitting mesh for the coarse generations.
+// fine, PoseFitOptions); range(3): the coarse fitting mesh for the coarse generations; range(4):
+// hypotheses rasterized (1, the default) or ray cast (0).
 void BM_PsoFit64x30(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
   PoseFitOptions o;
   o.coarse_downscale = static_cast<int>(state.range(2));
+  o.rasterize = state.range(4) != 0;
   const PoseFitter fitter(hypothesis_model(state.range(1) != 0), std::nullopt, o, coarse_model(state.range(3) != 0));
   const FitTarget t = target();
   PoseFitResult r;
@@ -121,25 +123,29 @@ void BM_PsoFit64x30(benchmark::State& state) {
   report_fit(state, r, truth_pose());
 }
 BENCHMARK(BM_PsoFit64x30)
-    ->ArgNames({"threads", "fitting_mesh", "coarse_downscale", "coarse_mesh"})
-    ->Args({1, 0, 2, 0})
-    ->Args({2, 0, 2, 0})
-    ->Args({1, 1, 2, 0})
-    ->Args({2, 1, 2, 0})
-    ->Args({1, 1, 4, 0})
-    ->Args({2, 1, 4, 0})
-    ->Args({1, 1, 4, 1})
-    ->Args({2, 1, 4, 1})
+    ->ArgNames({"threads", "fitting_mesh", "coarse_downscale", "coarse_mesh", "raster"})
+    ->Args({1, 0, 2, 0, 0})
+    ->Args({2, 0, 2, 0, 0})
+    ->Args({1, 1, 2, 0, 0})
+    ->Args({2, 1, 2, 0, 0})
+    ->Args({1, 1, 4, 0, 0})
+    ->Args({2, 1, 4, 0, 0})
+    ->Args({1, 1, 4, 1, 0})
+    ->Args({2, 1, 4, 1, 0})
+    ->Args({1, 1, 4, 1, 1})
+    ->Args({2, 1, 4, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 // A tracked frame (annotate fit --track, frames without clicks of their own): no click terms, the
 // previous frame's fit as the seed and the temporal term, the tracked frames' 32 x 15 swarm on the
-// fitting mesh. range(0): threads; range(1): coarse_downscale; range(2): the coarse fitting mesh.
+// fitting mesh. range(0): threads; range(1): coarse_downscale; range(2): the coarse fitting mesh;
+// range(3): rasterized (1) or ray cast (0).
 void BM_PsoFitTracked32x15(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
   PoseFitOptions o;
   o.coarse_downscale = static_cast<int>(state.range(1));
+  o.rasterize = state.range(3) != 0;
   o.weights.temporal = 0.05;
   SwarmOptions tracked = o.swarm;
   tracked.particles = 32;
@@ -155,13 +161,15 @@ void BM_PsoFitTracked32x15(benchmark::State& state) {
   report_fit(state, r, truth_pose());
 }
 BENCHMARK(BM_PsoFitTracked32x15)
-    ->ArgNames({"threads", "coarse_downscale", "coarse_mesh"})
-    ->Args({1, 2, 0})
-    ->Args({2, 2, 0})
-    ->Args({1, 4, 0})
-    ->Args({2, 4, 0})
-    ->Args({1, 4, 1})
-    ->Args({2, 4, 1})
+    ->ArgNames({"threads", "coarse_downscale", "coarse_mesh", "raster"})
+    ->Args({1, 2, 0, 0})
+    ->Args({2, 2, 0, 0})
+    ->Args({1, 4, 0, 0})
+    ->Args({2, 4, 0, 0})
+    ->Args({1, 4, 1, 0})
+    ->Args({2, 4, 1, 0})
+    ->Args({1, 4, 1, 1})
+    ->Args({2, 4, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -90,14 +90,15 @@ enum class Mesh { kFine = 0, kCoarse = 1 };
 // One thread's renderer of one mesh, with the images its hypotheses are rendered into (reused from
 // one hypothesis to the next: no allocation per hypothesis).
 struct MeshRenderer {
-  explicit MeshRenderer(const render::HandModel& model) : renderer(model) {}
+  MeshRenderer(const render::HandModel& model, bool rasterize) : renderer(model) { options.rasterize = rasterize; }
   render::HandRenderer renderer;
+  render::HandRenderOptions options;
   render::HandRenderResult result;
-  uint64_t built_for = 0;  // the fit whose reference pose its BVH was built for
+  uint64_t built_for = 0;  // the fit whose reference pose its BVH was built for (ray casting)
 
   const render::HandRenderResult& render(const render::HandPose& pose, const std::optional<render::HandShape>& shape,
                                          const render::CameraIntrinsics& camera) {
-    renderer.render(pose, shape, camera, render::HandRenderOptions{}, result);
+    renderer.render(pose, shape, camera, options, result);
     return result;
   }
 };
@@ -109,7 +110,8 @@ struct MeshRenderer {
 class PoseFitter::Impl {
  public:
   // coarse: null when the coarse generations render `model` too (then they share its renderers).
-  Impl(const render::HandModel& model, const render::HandModel* coarse) : models_{&model, coarse} {}
+  Impl(const render::HandModel& model, const render::HandModel* coarse, bool rasterize)
+      : models_{&model, coarse}, rasterize_(rasterize) {}
 
   // Starts a fit whose renderers are built for `reference` (camera frame) with `shape`.
   void begin(const render::HandPose& reference, const std::optional<render::HandShape>& shape,
@@ -133,10 +135,10 @@ class PoseFitter::Impl {
       if (static_cast<int>(slots_.size()) <= worker) slots_.resize(worker + 1);
       if (!slots_[worker]) slots_[worker] = std::make_unique<Slot>();
       std::unique_ptr<MeshRenderer>& slot = (*slots_[worker])[m];
-      if (!slot) slot = std::make_unique<MeshRenderer>(*models_[m]);
+      if (!slot) slot = std::make_unique<MeshRenderer>(*models_[m], rasterize_);
       r = slot.get();
     }
-    if (r->built_for != fit_) {
+    if (!rasterize_ && r->built_for != fit_) {
       r->renderer.ray_caster().set_refit(false);  // same triangles, new vertices: a full rebuild
       render::HandRenderOptions ro;
       ro.render.cull_to_bounds = false;
@@ -150,6 +152,7 @@ class PoseFitter::Impl {
  private:
   using Slot = std::array<std::unique_ptr<MeshRenderer>, 2>;  // by Mesh
   std::array<const render::HandModel*, 2> models_;
+  bool rasterize_;  // no BVH: nothing to rebuild per fit
   std::mutex mutex_;
   // Resized under the mutex (the slots themselves never move); each is used by its own thread only.
   std::vector<std::unique_ptr<Slot>> slots_;
@@ -231,7 +234,7 @@ PoseFitter::PoseFitter(render::HandModel model, std::optional<render::HandShape>
     throw Error("fit: the coarse model " + coarse_model_->source + " has the skeleton " +
                 generator::skeleton_identity(*coarse_model_).describe() + ", expected that of " + model_.source + " (" +
                 generator::skeleton_identity(model_).describe() + ")");
-  impl_ = std::make_unique<Impl>(model_, coarse_model_ ? &*coarse_model_ : nullptr);
+  impl_ = std::make_unique<Impl>(model_, coarse_model_ ? &*coarse_model_ : nullptr, options_.rasterize);
 }
 
 PoseFitter::~PoseFitter() = default;

@@ -70,6 +70,9 @@ struct PoseFitOptions {
   double perturb_angle_deg = 10.0;
   bool extra_thumb_dof = false;       // optimise thumb_mcp_abd too (27 DoF)
   bool collisions = true;             // evaluate S(q) (costs ~10 us per hypothesis)
+  // Draw the hypotheses by rasterizing the mesh (render/raster/depth_rasterizer.h: the camera rays'
+  // image up to rounding, without a BVH); false ray casts them (for comparison, docs/PERFORMANCE.md).
+  bool rasterize = true;
   // With >= 4 visible 3D clicks, add for each of the first 4 seeds the pose IK fits to the clicks
   // from it (ik_fit.h; forward kinematics only, a few ms) as a further seed.
   bool ik_seeds = true;

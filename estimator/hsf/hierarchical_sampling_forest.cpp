@@ -13,6 +13,7 @@
 #include "estimator/model_file/model_file.h"
 #include "render/energy/depth_pyramid.h"
 #include "render/energy/golden_energy.h"
+#include "render/energy/render_compare.h"
 #include "render/hand/default_model.h"
 #include "render/hand/joint_limits.h"
 #include "render/hand/kinematics.h"
@@ -44,14 +45,12 @@ FeaturePoint evaluation_point(const Eigen::Vector3d& x, const NodeFrame& frame, 
   return f;
 }
 
-// Eq. 7.2 over the union of the observed and the rendered silhouettes' boxes: the renderer casts
-// the rays of the posed hand's projected box only (no per-triangle coverage to build, which costs
-// more than the rays it saves for a hand alone: render/raycast/hand_renderer.h), and every observed
-// pixel outside that box costs tau (golden_energy.h's fast path), wherever the hypothesis lies.
+// Eq. 7.2 over the union of the observed and the rendered silhouettes' boxes: the hypothesis is
+// rasterized (render/energy/render_compare.h), and every observed pixel outside its box costs tau
+// (golden_energy.h's fast path), wherever the hypothesis lies.
 double golden_energy_of(render::HandRenderer& renderer, const render::ObservedDepth& observed, const render::HandPose& pose,
                         const render::HandShape& shape, const render::CameraIntrinsics& camera) {
-  const render::HandRenderResult r = renderer.render(pose, shape, camera, render::HandRenderOptions{});
-  return render::golden_energy(observed, r.image.depth, r.image.region);
+  return render::hypothesis_energy(renderer, observed, camera, pose, shape).energy;
 }
 
 // Eq. 7.2 ranks the N hypotheses on every 4th pixel's ray in u and v (render/energy/depth_pyramid.h:

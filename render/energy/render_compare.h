@@ -1,6 +1,6 @@
 #pragma once
 // Render-and-compare: the golden energy (eq. 7.2) of one pose hypothesis against an observed frame,
-// rendering only the hypothesis' projected box at the observed camera. This is the call PSO
+// drawing only the hypothesis' projected box at the observed camera. This is the call PSO
 // fitting and HSO make thousands of times per frame.
 #include <optional>
 
@@ -16,9 +16,12 @@ struct HypothesisEnergy {
   int cast_pixels = 0;  // rays cast
 };
 
-// `observed` must have the camera's image size.
+// `observed` must have the camera's image size. The hypothesis is rasterized (HandRenderOptions::
+// rasterize: the camera rays' image up to rounding, without refitting the BVH); `rasterize` false
+// ray casts it, for comparison.
 HypothesisEnergy hypothesis_energy(HandRenderer& renderer, const ObservedDepth& observed,
                                    const CameraIntrinsics& camera, const HandPose& pose,
-                                   const std::optional<HandShape>& shape, double tau = kGoldenTau);
+                                   const std::optional<HandShape>& shape, bool rasterize = true,
+                                   double tau = kGoldenTau);
 
 }  // namespace handforge::render

@@ -26,6 +26,24 @@ std::array<bool, kJointCount> joint_visibility(const cv::Mat1f& depth, const Cam
   return visible;
 }
 
+namespace {
+
+// The rasterizer draws the hand mesh's depth, labels and mask only (HandRenderOptions::rasterize).
+void check_rasterizable(const HandRenderOptions& o) {
+  const char* field = o.render.normals               ? "render.normals"
+                      : o.render.triangle_ids        ? "render.triangle_ids"
+                      : o.render.amodal              ? "render.amodal"
+                      : o.background_depth_m         ? "background_depth_m"
+                      : o.forearm                    ? "forearm"
+                      : o.noise_queries              ? "noise_queries"
+                      : o.render.coverage != nullptr ? "render.coverage"
+                                                     : nullptr;
+  if (field != nullptr)
+    throw Error(std::string(field) + ": not drawn by the rasterizer, expected rasterize off to ray cast it");
+}
+
+}  // namespace
+
 HandRenderer::HandRenderer(HandModel model) : model_(std::move(model)) {
   if (model_.mesh.triangle_count() == 0)
     throw Error(model_.source + ": hand model has no triangles, expected a triangle mesh");
@@ -33,6 +51,7 @@ HandRenderer::HandRenderer(HandModel model) : model_(std::move(model)) {
     throw Error(model_.source + ": " + std::to_string(model_.mesh.triangle_part.size()) +
                 " triangle part labels for " + std::to_string(model_.mesh.triangle_count()) +
                 " triangles, expected one each");
+  winding_ = mesh_winding(model_.mesh);
 }
 
 bool HandRenderer::Scene::occluder_row_extent(int v, float& lo, float& hi, float& min_depth) const {
@@ -108,12 +127,37 @@ void HandRenderer::render(const HandPose& pose, const std::optional<HandShape>& 
     throw Error("render.visibility_tolerance_m: " + std::to_string(options.visibility_tolerance_m) +
                 ", expected >= 0 m");
   if (options.render.amodal) require_amodal_parts(model_.mesh.triangle_part, model_.source);
+  if (options.rasterize) check_rasterizable(options);
   // Before the geometry changes, so that this frame's refit commits the amodal scene too.
   caster_.set_amodal_queries(options.render.amodal);
   StageScope stage(Stage::kSkinning);
   const RestSkeleton skeleton = model_.skeleton_for(shape);
   const PosedSkeleton posed = forward_kinematics(skeleton, pose);
   skin(model_.mesh, skin_matrices(model_, posed), vertices_);
+  if (options.rasterize) {
+    stage.next(Stage::kPrimaryRays);
+    RenderOutput& image = result.image;
+    reset_render_output(camera, RenderOptions{}, image);
+    const DrawnArea drawn = rasterizer_.draw(vertices_, model_.mesh.triangles, model_.mesh.triangle_part, winding_,
+                                             camera, {image.depth, image.labels, image.mask});
+    image.region = drawn.region;
+    image.cast_pixels = drawn.tested_pixels;
+  } else {
+    ray_cast(pose, shape, camera, options, posed, stage, result.image);
+  }
+  result.joints = posed.joints;
+  for (int j = 0; j < kJointCount; ++j) {
+    const Eigen::Vector3d& p = posed.joints[j];
+    const Eigen::Vector2d uv = p.z() > 0.0 ? camera.project(p) : Eigen::Vector2d(NAN, NAN);
+    result.uvd[j] = {uv.x(), uv.y(), p.z() * 1000.0};
+  }
+  result.visible = joint_visibility(result.image.depth, camera, posed.joints, skeleton.radius,
+                                    options.visibility_tolerance_m);
+}
+
+void HandRenderer::ray_cast(const HandPose& pose, const std::optional<HandShape>& shape,
+                            const CameraIntrinsics& camera, const HandRenderOptions& options,
+                            const PosedSkeleton& posed, StageScope& stage, RenderOutput& image) {
   stage.next(Stage::kRefit);
   if (hand_built_) {
     caster_.update_vertices(GeometryRole::kHand, vertices_);
@@ -140,17 +184,9 @@ void HandRenderer::render(const HandPose& pose, const std::optional<HandShape>& 
     coverage_.cover_all();  // unknown to the scene's noise queries
   }
   stage.next(Stage::kPrimaryRays);
-  render::render(caster_, camera, render_options, result.image);
+  render::render(caster_, camera, render_options, image);
   stage.next(Stage::kBackground);
-  if (render_options.coverage == &coverage_) fill_background(result.image, render_options.normals);
-  result.joints = posed.joints;
-  for (int j = 0; j < kJointCount; ++j) {
-    const Eigen::Vector3d& p = posed.joints[j];
-    const Eigen::Vector2d uv = p.z() > 0.0 ? camera.project(p) : Eigen::Vector2d(NAN, NAN);
-    result.uvd[j] = {uv.x(), uv.y(), p.z() * 1000.0};
-  }
-  result.visible = joint_visibility(result.image.depth, camera, posed.joints, skeleton.radius,
-                                    options.visibility_tolerance_m);
+  if (render_options.coverage == &coverage_) fill_background(image, render_options.normals);
 }
 
 }  // namespace handforge::render

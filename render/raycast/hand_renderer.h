@@ -4,6 +4,7 @@
 #include <array>
 #include <optional>
 
+#include "core/stage_profile.h"
 #include "render/camera/camera.h"
 #include "render/hand/hand_mesh.h"
 #include "render/hand/kinematics.h"
@@ -12,6 +13,7 @@
 #include "render/raycast/coverage.h"
 #include "render/raycast/forearm.h"
 #include "render/raycast/ray_caster.h"
+#include "render/raster/depth_rasterizer.h"
 #include "render/raycast/renderer.h"
 
 namespace handforge::render {
@@ -34,6 +36,11 @@ struct HandRenderOptions {
   // the geometry: for a hand alone that is faster, because building the coverage (~540 us at
   // 320x240) costs more than the rays it saves.
   bool noise_queries = false;
+  // Draw the hand by z-buffering its triangles at the pixel centres (render/raster/depth_rasterizer.h)
+  // instead of casting rays: the same depth, labels and mask up to rounding, with no BVH to refit.
+  // Faster for the golden energy's hypotheses; depth, labels and mask of the hand mesh only (no
+  // normals, triangle ids, amodal masks, forearm, background or noise queries).
+  bool rasterize = false;
 };
 
 struct HandRenderResult {
@@ -96,6 +103,10 @@ class HandRenderer {
     const Coverage& coverage_;
   };
 
+  // Refit, forearm, background, coverage and rays of render(), each charged to its stage.
+  void ray_cast(const HandPose& pose, const std::optional<HandShape>& shape, const CameraIntrinsics& camera,
+                const HandRenderOptions& options, const PosedSkeleton& posed, StageScope& stage,
+                RenderOutput& image);
   void set_background(const std::optional<double>& depth_m);
   void set_forearm(const std::optional<ForearmParams>& forearm, const std::optional<HandShape>& shape,
                    const HandPose& pose, const PosedSkeleton& posed);
@@ -104,6 +115,8 @@ class HandRenderer {
 
   HandModel model_;
   RayCaster caster_;
+  DepthRasterizer rasterizer_;
+  MeshWinding winding_;  // of model_.mesh, for the rasterizer
   VerticesF vertices_;
   bool hand_built_ = false;
   std::optional<double> background_depth_m_;

@@ -96,19 +96,6 @@ void reset_image(Image& image, bool wanted, const CameraIntrinsics& camera, cons
   image = value;
 }
 
-// `out` as the images of the camera's size with no hit anywhere (normals and triangle ids when
-// asked for).
-void reset_output(const CameraIntrinsics& camera, const RenderOptions& options, RenderOutput& out) {
-  reset_image(out.depth, true, camera, 0.0f);
-  reset_image(out.labels, true, camera, uint8_t{0});
-  reset_image(out.mask, true, camera, uint8_t{0});
-  reset_image(out.normals, options.normals, camera, cv::Vec3f(0, 0, 0));
-  reset_image(out.triangle_ids, options.triangle_ids, camera, -1);
-  reset_image(out.amodal, options.amodal, camera, uint16_t{0});
-  out.region = cv::Rect();
-  out.cast_pixels = 0;
-}
-
 // What to cast: every pixel, the projected box of all geometry, or the caller's exact coverage.
 // Sets `region` to its bounds and returns the coverage's mask (null: every pixel of the region).
 const cv::Mat1b* pixels_to_cast(const RayCaster& caster, const CameraIntrinsics& camera,
@@ -242,6 +229,17 @@ void for_bands(int threads, int bands, int grain, Trace&& trace) {
 
 }  // namespace
 
+void reset_render_output(const CameraIntrinsics& camera, const RenderOptions& options, RenderOutput& out) {
+  reset_image(out.depth, true, camera, 0.0f);
+  reset_image(out.labels, true, camera, uint8_t{0});
+  reset_image(out.mask, true, camera, uint8_t{0});
+  reset_image(out.normals, options.normals, camera, cv::Vec3f(0, 0, 0));
+  reset_image(out.triangle_ids, options.triangle_ids, camera, -1);
+  reset_image(out.amodal, options.amodal, camera, uint16_t{0});
+  out.region = cv::Rect();
+  out.cast_pixels = 0;
+}
+
 RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
                     const RenderOptions& options) {
   RenderOutput out;
@@ -253,7 +251,7 @@ void render(const RayCaster& caster, const CameraIntrinsics& camera, const Rende
             RenderOutput& out) {
   camera.validate();
   options.validate();
-  reset_output(camera, options, out);
+  reset_render_output(camera, options, out);
   const cv::Mat1b* mask = pixels_to_cast(caster, camera, options, out.region);
   if (out.region.empty()) return;
   const PixelRays rays(camera, kTileSize);

@@ -56,6 +56,11 @@ struct RenderOutput {
 // unbounded and the whole image is returned; an empty box gives an empty rectangle.
 cv::Rect projected_box(const CameraIntrinsics& camera, const Eigen::AlignedBox3f& box, int margin_px);
 
+// `out` as the camera's images with no return anywhere: depth, labels and mask, and the normals,
+// triangle ids and amodal mask that `options` asks for (the others released); buffers of the right
+// size are reused.
+void reset_render_output(const CameraIntrinsics& camera, const RenderOptions& options, RenderOutput& out);
+
 // Renders the committed scene of `caster` through `camera` (validated first).
 RenderOutput render(const RayCaster& caster, const CameraIntrinsics& camera,
                     const RenderOptions& options = {});

@@ -1,0 +1,210 @@
+#include "render/raster/depth_rasterizer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+#include "render/hand/mesh_checks.h"
+#include "render/hand/skeleton.h"
+
+namespace handforge::render {
+namespace {
+
+// Nearer than this the projection blows up; the coverage and the ray caster's box use the same.
+constexpr double kNearZ = 1e-3;
+
+// floor / ceil to int without a libm call (x86-64 without SSE4.1 has no rounding instruction);
+// values are clamped far outside any image first, so the conversion cannot overflow.
+int floor_index(double x) {
+  x = std::clamp(x, -1e6, 1e6);
+  const int i = static_cast<int>(x);
+  return i - (x < static_cast<double>(i));
+}
+int ceil_index(double x) { return -floor_index(-x); }
+
+inline DepthRasterizer::Projected project(const Eigen::Vector3d& p, const CameraIntrinsics& camera) {
+  DepthRasterizer::Projected q;
+  const double inverse_z = 1.0 / p.z();
+  q.u = camera.fx * p.x() * inverse_z + camera.cx;
+  q.v = camera.fy * p.y() * inverse_z + camera.cy;
+  q.inverse_z = inverse_z;
+  q.column_first = ceil_index(q.u), q.column_last = floor_index(q.u);
+  q.row_first = ceil_index(q.v), q.row_last = floor_index(q.v);
+  return q;
+}
+
+// Pixel box [x0, x1] x [y0, y1] (inclusive) of the pixel centres in a triangle's projected bounding
+// rectangle, clipped to the image.
+struct PixelBox {
+  int x0, x1, y0, y1;
+  bool empty() const { return x0 > x1 || y0 > y1; }
+};
+
+inline PixelBox pixel_box(const DepthRasterizer::Projected& a, const DepthRasterizer::Projected& b,
+                   const DepthRasterizer::Projected& c, int width, int height) {
+  return {std::max(0, std::min(a.column_first, std::min(b.column_first, c.column_first))),
+          std::min(width - 1, std::max(a.column_last, std::max(b.column_last, c.column_last))),
+          std::max(0, std::min(a.row_first, std::min(b.row_first, c.row_first))),
+          std::min(height - 1, std::max(a.row_last, std::max(b.row_last, c.row_last)))};
+}
+
+// The union of pixel boxes (empty at first).
+struct PixelBounds {
+  int x0 = std::numeric_limits<int>::max(), x1 = -1, y0 = std::numeric_limits<int>::max(), y1 = -1;
+  void grow(const PixelBox& b) {
+    x0 = std::min(x0, b.x0), x1 = std::max(x1, b.x1), y0 = std::min(y0, b.y0), y1 = std::max(y1, b.y1);
+  }
+  cv::Rect rect() const { return x1 < x0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1); }
+};
+
+// Writes triangle (a, b, c) into the pixel centres of `box` it contains, as inverse depth in
+// `out.depth`, where nearer than what is there; returns the centres tested. A triangle is drawn only
+// when not edge-on and, on a closed mesh, facing the camera.
+//
+// Facing: with n = (b - a) x (c - a) in the camera frame, n . a = z_a z_b z_c s / (fx fy), s the
+// signed area of the projected triangle; so on a mesh wound counter-clockwise seen from outside a
+// triangle faces the camera (n . a < 0) exactly when s < 0, and on one wound inward when s > 0.
+// Depth: along the rays of a plane's pixel centres 1 / z is affine in (u, v) (the header's
+// z = (n . a) / (n . r) with n . r affine), so it is interpolated from the corners' 1 / z with
+// screen-space barycentrics, and the z-buffer keeps the largest (the nearest), no division a pixel.
+// Edge functions in double, stepped along each row; a centre on an edge counts as in.
+inline double signed_area(const DepthRasterizer::Projected& a, const DepthRasterizer::Projected& b,
+                          const DepthRasterizer::Projected& c) {
+  return (b.u - a.u) * (c.v - a.v) - (b.v - a.v) * (c.u - a.u);
+}
+
+// Whether the triangle of signed area `area` can be seen: not edge-on, and on a closed mesh facing
+// the camera (above).
+inline bool drawable(double area, MeshWinding winding) {
+  return (area != 0.0) & !(winding == MeshWinding::kOutward && area > 0.0) &
+         !(winding == MeshWinding::kInward && area < 0.0);
+}
+
+// For a drawable triangle of signed area `area`.
+int fill(DepthRasterizer::Projected a, DepthRasterizer::Projected b, DepthRasterizer::Projected c, double area,
+         const PixelBox& box, uint8_t part, const DepthImages& out) {
+  if (area < 0.0) std::swap(b, c);
+  const double inverse_area = 1.0 / std::abs(area);
+  // 1 / z = A u + B v + C through the three corners.
+  const double A = ((b.inverse_z - a.inverse_z) * (c.v - a.v) - (c.inverse_z - a.inverse_z) * (b.v - a.v)) * inverse_area;
+  const double B = ((c.inverse_z - a.inverse_z) * (b.u - a.u) - (b.inverse_z - a.inverse_z) * (c.u - a.u)) * inverse_area;
+  const double C = a.inverse_z - A * a.u - B * a.v;
+  const uint8_t mask = part >= 1 && part < kPartForearm ? 255 : 0;
+  // Edge function of (p, q) at (x, y): (q.u - p.u) (y - p.v) - (q.v - p.v) (x - p.u), >= 0 inside;
+  // it changes by -(q.v - p.v) a column.
+  const double dab = -(b.v - a.v), dbc = -(c.v - b.v), dca = -(a.v - c.v);
+  for (int y = box.y0; y <= box.y1; ++y) {
+    const int x = box.x0;
+    double ab = (b.u - a.u) * (y - a.v) + dab * (x - a.u);
+    double bc = (c.u - b.u) * (y - b.v) + dbc * (x - b.u);
+    double ca = (a.u - c.u) * (y - c.v) + dca * (x - c.u);
+    double w = A * x + B * y + C;
+    float* inverse_depth = out.depth[y];
+    uint8_t* labels = out.labels[y];
+    uint8_t* masks = out.mask[y];
+    // Branch-free: whether a centre is inside is as good as random on a fine mesh's small
+    // triangles, so a branch would mispredict on half of them.
+    for (int u = box.x0; u <= box.x1; ++u, ab += dab, bc += dbc, ca += dca, w += A) {
+      const auto wf = static_cast<float>(w);
+      // Inside and nearer than what is there; ties keep the first.
+      const bool nearer = (ab >= 0.0) & (bc >= 0.0) & (ca >= 0.0) & (wf > inverse_depth[u]);
+      inverse_depth[u] = nearer ? wf : inverse_depth[u];
+      labels[u] = nearer ? part : labels[u];
+      masks[u] = nearer ? mask : masks[u];
+    }
+  }
+  return (box.x1 - box.x0 + 1) * (box.y1 - box.y0 + 1);
+}
+
+// The inverse depths of the region as depths (0 stays 0: no return).
+void invert_depths(const cv::Rect& region, cv::Mat1f& depth) {
+  for (int y = region.y; y < region.y + region.height; ++y) {
+    float* d = depth[y];
+    for (int x = region.x; x < region.x + region.width; ++x)
+      if (d[x] > 0.0f) d[x] = 1.0f / d[x];
+  }
+}
+
+// The part of triangle p with z >= kNearZ (Sutherland-Hodgman against one plane): 0, 3 or 4 vertices.
+int clip_to_near_plane(const std::array<Eigen::Vector3d, 3>& p, std::array<Eigen::Vector3d, 4>& out) {
+  int n = 0;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d& s = p[i];
+    const Eigen::Vector3d& e = p[(i + 1) % 3];
+    const bool s_in = s.z() >= kNearZ, e_in = e.z() >= kNearZ;
+    if (s_in) out[n++] = s;
+    if (s_in != e_in) out[n++] = s + (e - s) * ((kNearZ - s.z()) / (e.z() - s.z()));
+  }
+  return n;
+}
+
+}  // namespace
+
+MeshWinding mesh_winding(const HandMesh& mesh) {
+  const MeshTopologyReport r = check_topology(mesh);
+  if (!r.watertight) return MeshWinding::kUnknown;
+  return r.outward_orientation ? MeshWinding::kOutward : MeshWinding::kInward;
+}
+
+DrawnArea DepthRasterizer::draw(const VerticesF& vertices, const TrianglesI& triangles,
+                                const std::vector<uint8_t>& parts, MeshWinding winding,
+                                const CameraIntrinsics& camera, const DepthImages& out) {
+  camera.validate();
+  if (parts.size() != static_cast<size_t>(triangles.rows()))
+    throw Error("rasterizer: " + std::to_string(parts.size()) + " part labels for " +
+                std::to_string(triangles.rows()) + " triangles, expected one each");
+  const cv::Size size(camera.width, camera.height);
+  if (out.depth.size() != size || out.labels.size() != size || out.mask.size() != size)
+    throw Error("rasterizer: images of another size than the camera's " + std::to_string(camera.width) + "x" +
+                std::to_string(camera.height));
+  const Eigen::Index n = vertices.rows();
+  projected_.resize(static_cast<size_t>(n));
+  in_front_.resize(static_cast<size_t>(n));
+  auto vertex = [&](int i) -> Eigen::Vector3d {
+    const float* p = vertices.data() + 3 * static_cast<Eigen::Index>(i);
+    return {p[0], p[1], p[2]};
+  };
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Eigen::Vector3d p = vertex(static_cast<int>(i));
+    in_front_[i] = p.z() > kNearZ;
+    if (!in_front_[i]) p.z() = 1.0;  // projected but never read: a triangle with it is clipped
+    projected_[i] = project(p, camera);
+  }
+  PixelBounds drawn;
+  int cast = 0;
+  const int32_t* corners = triangles.data();
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t, corners += 3) {
+    const int i0 = corners[0], i1 = corners[1], i2 = corners[2];
+    if (in_front_[i0] & in_front_[i1] & in_front_[i2]) {
+      const Projected &a = projected_[i0], &b = projected_[i1], &c = projected_[i2];
+      const PixelBox box = pixel_box(a, b, c, camera.width, camera.height);
+      const double area = signed_area(a, b, c);
+      // One branch for both tests: on a fine mesh about half the boxes hold no pixel centre and half
+      // the triangles face away, each as good as random from one triangle to the next.
+      if (box.empty() | !drawable(area, winding)) continue;
+      drawn.grow(box);
+      cast += fill(a, b, c, area, box, parts[t], out);
+      continue;
+    }
+    // Crossing the near plane: draw what lies beyond it, as a fan of sub-triangles (of the same
+    // plane and winding).
+    std::array<Eigen::Vector3d, 4> clipped;
+    const int m = clip_to_near_plane({vertex(i0), vertex(i1), vertex(i2)}, clipped);
+    std::array<Projected, 4> q;
+    for (int k = 0; k < m; ++k) q[k] = project(clipped[k], camera);
+    for (int k = 1; k + 1 < m; ++k) {
+      const PixelBox box = pixel_box(q[0], q[k], q[k + 1], camera.width, camera.height);
+      const double area = signed_area(q[0], q[k], q[k + 1]);
+      if (box.empty() || !drawable(area, winding)) continue;
+      drawn.grow(box);
+      cast += fill(q[0], q[k], q[k + 1], area, box, parts[t], out);
+    }
+  }
+  const cv::Rect region = drawn.rect();
+  invert_depths(region, out.depth);
+  return {region, cast};
+}
+
+}  // namespace handforge::render
