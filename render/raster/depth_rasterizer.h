@@ -67,8 +67,7 @@ class DepthRasterizer {
 
  private:
   std::vector<Projected> projected_;
-  std::vector<uint8_t> in_front_;    // per vertex: z beyond the near plane
-  std::vector<int32_t> candidates_;  // triangles to draw or clip
+  std::vector<uint8_t> in_front_;  // per vertex: z beyond the near plane
 };
 
 }  // namespace handforge::render
