@@ -17,4 +17,18 @@ inline double round_half_away(double x) {
   return std::copysign(r, x);
 }
 
+// floor and ceil to int without a libm call (the same reason), of x clamped to [-1e6, 1e6] first
+// so that the conversion cannot overflow: for pixel indices, where any value beyond an image is as
+// good as far. NaN is not accepted.
+template <typename Real>
+inline int clamped_floor(Real x) {
+  x = x < Real(-1e6) ? Real(-1e6) : (x > Real(1e6) ? Real(1e6) : x);
+  const int i = static_cast<int>(x);
+  return i - (x < static_cast<Real>(i));
+}
+template <typename Real>
+inline int clamped_ceil(Real x) {
+  return -clamped_floor(-x);
+}
+
 }  // namespace handforge

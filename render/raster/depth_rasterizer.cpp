@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/rounding.h"
 #include "render/hand/mesh_checks.h"
 #include "render/hand/skeleton.h"
 
@@ -15,14 +16,6 @@ namespace {
 // Nearer than this the projection blows up; the coverage and the ray caster's box use the same.
 constexpr double kNearZ = 1e-3;
 
-// floor / ceil to int without a libm call (x86-64 without SSE4.1 has no rounding instruction);
-// values are clamped far outside any image first, so the conversion cannot overflow.
-int floor_index(double x) {
-  x = std::clamp(x, -1e6, 1e6);
-  const int i = static_cast<int>(x);
-  return i - (x < static_cast<double>(i));
-}
-int ceil_index(double x) { return -floor_index(-x); }
 
 inline DepthRasterizer::Projected project(const Eigen::Vector3d& p, const CameraIntrinsics& camera) {
   DepthRasterizer::Projected q;
@@ -30,8 +23,8 @@ inline DepthRasterizer::Projected project(const Eigen::Vector3d& p, const Camera
   q.u = camera.fx * p.x() * inverse_z + camera.cx;
   q.v = camera.fy * p.y() * inverse_z + camera.cy;
   q.inverse_z = inverse_z;
-  q.column_first = ceil_index(q.u), q.column_last = floor_index(q.u);
-  q.row_first = ceil_index(q.v), q.row_last = floor_index(q.v);
+  q.column_first = clamped_ceil(q.u), q.column_last = clamped_floor(q.u);
+  q.row_first = clamped_ceil(q.v), q.row_last = clamped_floor(q.v);
   return q;
 }
 

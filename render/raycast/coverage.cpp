@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/rounding.h"
+
 namespace handforge::render {
 
 namespace {
@@ -14,14 +16,6 @@ constexpr float kMinZ = 1e-3f;
 constexpr float kSlackPx = 1e-3f;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// floor / ceil to int without a libm call (x86-64 without SSE4.1 has no rounding instruction);
-// values are clamped far outside any image first, so the conversion cannot overflow.
-int floor_index(float x) {
-  x = std::clamp(x, -1e6f, 1e6f);
-  const int i = static_cast<int>(x);
-  return i - (x < static_cast<float>(i));
-}
-int ceil_index(float x) { return -floor_index(-x); }
 }  // namespace
 
 void Coverage::reset(const CameraIntrinsics& camera) {
@@ -67,8 +61,8 @@ void Coverage::add(const VerticesF& vertices, const TrianglesI& triangles) {
     min_z = std::min(min_z, z);
     const float inv = 1.0f / z;
     const float u = fx * vertices(i, 0) * inv + cx, v = fy * vertices(i, 1) * inv + cy;
-    projected_[i] = {u, ceil_index(u - kSlackPx), floor_index(u + kSlackPx), ceil_index(v - kSlackPx),
-                     floor_index(v + kSlackPx)};
+    projected_[i] = {u, clamped_ceil(u - kSlackPx), clamped_floor(u + kSlackPx), clamped_ceil(v - kSlackPx),
+                     clamped_floor(v + kSlackPx)};
   }
   if (behind) {
     cover_all();

@@ -26,5 +26,23 @@ TEST(Rounding, EqualsStdRoundBitForBit) {
   EXPECT_TRUE(std::isnan(round_half_away(std::numeric_limits<double>::quiet_NaN())));
 }
 
+// Pixel-index floor / ceil: std::floor / std::ceil within +-1e6 (integers, halves, negatives, just
+// below an integer), clamped beyond it, for float and double.
+TEST(Rounding, ClampedFloorAndCeilEqualStdWithinTheirRange) {
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<double> wide(-2000.0, 2000.0);
+  std::vector<double> xs = {0.0, -0.0, 1.0, -1.0, 0.5, -0.5, 2.0 - 1e-12, -2.0 + 1e-12, 999999.5, -999999.5};
+  for (int i = 0; i < 100000; ++i) xs.push_back(wide(gen));
+  for (double x : xs) {
+    ASSERT_EQ(clamped_floor(x), static_cast<int>(std::floor(x))) << x;
+    ASSERT_EQ(clamped_ceil(x), static_cast<int>(std::ceil(x))) << x;
+    const auto f = static_cast<float>(x);
+    ASSERT_EQ(clamped_floor(f), static_cast<int>(std::floor(f))) << f;
+    ASSERT_EQ(clamped_ceil(f), static_cast<int>(std::ceil(f))) << f;
+  }
+  EXPECT_EQ(clamped_floor(1e30), 1000000);
+  EXPECT_EQ(clamped_ceil(-std::numeric_limits<double>::infinity()), -1000000);
+}
+
 }  // namespace
 }  // namespace handforge
