@@ -153,6 +153,10 @@ DrawnArea DepthRasterizer::draw(const VerticesF& vertices, const TrianglesI& tri
     throw Error("rasterizer: images of another size than the camera's " + std::to_string(camera.width) + "x" +
                 std::to_string(camera.height));
   const Eigen::Index n = vertices.rows();
+  if (!vertices.allFinite())
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (!vertices.row(i).allFinite())
+        throw Error("rasterizer: vertex " + std::to_string(i) + " is not finite, expected finite coordinates in m");
   projected_.resize(static_cast<size_t>(n));
   in_front_.resize(static_cast<size_t>(n));
   auto vertex = [&](int i) -> Eigen::Vector3d {

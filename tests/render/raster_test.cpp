@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 #include "render/hand/default_model.h"
@@ -191,6 +192,14 @@ TEST(DepthRasterizer, RefusesWhatItDoesNotDrawWithOneLine) {
   TrianglesI f(1, 3);
   f << 0, 1, 2;
   EXPECT_THROW(draw_alone(v, f, {}, CameraIntrinsics{}), Error);
+  VerticesF bad = v;
+  bad(1, 0) = std::numeric_limits<float>::quiet_NaN();
+  try {
+    draw_alone(bad, f, {1}, CameraIntrinsics{});
+    FAIL() << "a NaN vertex drawn";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("vertex 1 is not finite"), std::string::npos) << e.what();
+  }
   RenderOutput small;
   reset_render_output(CameraIntrinsics{64, 48, 60.0, 60.0, 32.0, 24.0}, RenderOptions{}, small);
   EXPECT_THROW(DepthRasterizer().draw(v, f, {1}, MeshWinding::kUnknown, CameraIntrinsics{},
