@@ -103,10 +103,11 @@ struct MeshRenderer {
   }
 };
 
-// Per-thread renderers, one per mesh. Each fit starts by rebuilding every renderer's BVH from the
+// Per-thread renderers, one per mesh. Rasterized hypotheses are each drawn on their own. Ray cast
+// (PoseFitOptions::rasterize false), each fit starts by rebuilding every renderer's BVH from the
 // fit's best seed (instead of refitting a tree built for another pose, whose bloated bounds slow
-// every ray), so that all renderers of a mesh hold the same tree during a fit and the hits do not
-// depend on which thread evaluates a particle or on earlier fits.
+// every ray), so that all renderers of a mesh hold the same tree during a fit. Either way the
+// images do not depend on which thread evaluates a particle or on earlier fits.
 class PoseFitter::Impl {
  public:
   // coarse: null when the coarse generations render `model` too (then they share its renderers).

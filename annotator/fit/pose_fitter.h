@@ -136,7 +136,8 @@ class PoseFitter {
   PoseFitResult fit(const FitTarget& target, const std::vector<render::HandPose>& seeds, const SwarmOptions& swarm) const;
 
   // E(q) and its terms at one pose (the objective the swarm minimises, on the same downscaled window
-  // camera), with the renderers' BVH as the last fit left it (the first call builds it for `pose`).
+  // camera); ray cast, with the renderers' BVH as the last fit left it (the first call builds it
+  // for `pose`).
   EnergyTerms energy(const FitTarget& target, const render::HandPose& pose) const;
 
  private:

@@ -100,9 +100,9 @@ render::HandModel hso_golden_model(render::Side side) {
 }
 
 // Hand renderers for the golden energy, one per concurrent estimate (HandRenderer is not
-// thread-safe); created on demand, returned after each frame. A renderer refits the BVH it built
-// for an earlier frame, which gives the same images as a rebuild (render/raycast/ray_caster.h)
-// at half the cost of a render, so estimates do not depend on which renderer served a frame.
+// thread-safe); created on demand, returned after each frame. They rasterize each hypothesis on
+// its own (render/raster/depth_rasterizer.h), so estimates do not depend on which renderer served
+// a frame.
 class HierarchicalSamplingForest::Renderers {
  public:
   explicit Renderers(const render::HandShape& shape)
