@@ -80,8 +80,8 @@ class HandRenderer {
               const HandRenderOptions& options, HandRenderResult& result);
 
   const HandModel& model() const { return model_; }
-  // The scene of the last render, for noise models' extra rays; knows the occluders' row extents
-  // in the last render's image.
+  // The scene of the last ray-cast render (a rasterized one leaves it as it was), for noise models'
+  // extra rays; knows the occluders' row extents in that render's image.
   const SceneQuery& scene() const { return scene_; }
   RayCaster& ray_caster() { return caster_; }
   // Skinned vertices of the last render, #V x 3, m, camera frame.
