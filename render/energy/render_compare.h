@@ -12,8 +12,8 @@ namespace handforge::render {
 
 struct HypothesisEnergy {
   double energy = 0.0;  // m, eq. 7.2
-  cv::Rect region;      // bounding rectangle of the pixels that were ray cast
-  int cast_pixels = 0;  // rays cast
+  cv::Rect region;      // bounding rectangle of the pixels drawn (no return outside it)
+  int cast_pixels = 0;  // pixel centres tested (rays cast, or centres the rasterizer tested)
 };
 
 // `observed` must have the camera's image size. The hypothesis is rasterized (HandRenderOptions::

@@ -48,7 +48,7 @@ struct RenderOutput {
                               // unless RenderOptions::amodal
   cv::Rect region;         // bounding rectangle of the pixels that were cast (the culled box, the
                            // coverage's bounds, or the whole image); no ray outside it hits anything
-  int cast_pixels = 0;     // rays cast
+  int cast_pixels = 0;     // rays cast (HandRenderer's rasterized renders: pixel centres tested)
 };
 
 // Pixel rectangle that contains the projection of `box` (m, camera frame), grown by margin_px and
