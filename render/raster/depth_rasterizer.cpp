@@ -17,15 +17,36 @@ namespace {
 constexpr double kNearZ = 1e-3;
 
 
-inline DepthRasterizer::Projected project(const Eigen::Vector3d& p, const CameraIntrinsics& camera) {
-  DepthRasterizer::Projected q;
+using Corner = DepthRasterizer::Corner;
+using VertexBox = DepthRasterizer::VertexBox;
+
+// floor / ceil of x clamped to [-1, limit]: pixel indices, where one beyond the image is as far as
+// any; branch-free, so that the vertex loop vectorizes.
+inline int16_t floor_within(double x, int limit) {
+  x = std::clamp(x, -1.0, static_cast<double>(limit));
+  const int i = static_cast<int>(x);
+  return static_cast<int16_t>(i - (x < static_cast<double>(i)));
+}
+inline int16_t ceil_within(double x, int limit) {
+  x = std::clamp(x, -1.0, static_cast<double>(limit));
+  const int i = static_cast<int>(x);
+  return static_cast<int16_t>(i + (x > static_cast<double>(i)));
+}
+
+inline Corner project(const Eigen::Vector3d& p, const CameraIntrinsics& camera) {
   const double inverse_z = 1.0 / p.z();
-  q.u = camera.fx * p.x() * inverse_z + camera.cx;
-  q.v = camera.fy * p.y() * inverse_z + camera.cy;
-  q.inverse_z = inverse_z;
-  q.column_first = clamped_ceil(q.u), q.column_last = clamped_floor(q.u);
-  q.row_first = clamped_ceil(q.v), q.row_last = clamped_floor(q.v);
-  return q;
+  return {camera.fx * p.x() * inverse_z + camera.cx, camera.fy * p.y() * inverse_z + camera.cy, inverse_z};
+}
+
+inline VertexBox vertex_box(const Corner& q, const CameraIntrinsics& camera) {
+  return {ceil_within(q.u, camera.width), ceil_within(q.v, camera.height),
+          static_cast<int16_t>(-floor_within(q.u, camera.width)),
+          static_cast<int16_t>(-floor_within(q.v, camera.height))};
+}
+
+inline VertexBox min(const VertexBox& a, const VertexBox& b) {
+  return {std::min(a.first_column, b.first_column), std::min(a.first_row, b.first_row),
+          std::min(a.negated_last_column, b.negated_last_column), std::min(a.negated_last_row, b.negated_last_row)};
 }
 
 // Pixel box [x0, x1] x [y0, y1] (inclusive) of the pixel centres in a triangle's projected bounding
@@ -35,12 +56,10 @@ struct PixelBox {
   bool empty() const { return x0 > x1 || y0 > y1; }
 };
 
-inline PixelBox pixel_box(const DepthRasterizer::Projected& a, const DepthRasterizer::Projected& b,
-                   const DepthRasterizer::Projected& c, int width, int height) {
-  return {std::max(0, std::min(a.column_first, std::min(b.column_first, c.column_first))),
-          std::min(width - 1, std::max(a.column_last, std::max(b.column_last, c.column_last))),
-          std::max(0, std::min(a.row_first, std::min(b.row_first, c.row_first))),
-          std::min(height - 1, std::max(a.row_last, std::max(b.row_last, c.row_last)))};
+// Of the minimum of a triangle's vertex boxes.
+inline PixelBox pixel_box(const VertexBox& m, int width, int height) {
+  return {std::max(0, static_cast<int>(m.first_column)), std::min(width - 1, -static_cast<int>(m.negated_last_column)),
+          std::max(0, static_cast<int>(m.first_row)), std::min(height - 1, -static_cast<int>(m.negated_last_row))};
 }
 
 // The union of pixel boxes (empty at first).
@@ -63,8 +82,7 @@ struct PixelBounds {
 // z = (n . a) / (n . r) with n . r affine), so it is interpolated from the corners' 1 / z with
 // screen-space barycentrics, and the z-buffer keeps the largest (the nearest), no division a pixel.
 // Edge functions in double, stepped along each row; a centre on an edge counts as in.
-inline double signed_area(const DepthRasterizer::Projected& a, const DepthRasterizer::Projected& b,
-                          const DepthRasterizer::Projected& c) {
+inline double signed_area(const Corner& a, const Corner& b, const Corner& c) {
   return (b.u - a.u) * (c.v - a.v) - (b.v - a.v) * (c.u - a.u);
 }
 
@@ -76,7 +94,7 @@ inline bool drawable(double area, MeshWinding winding) {
 }
 
 // For a drawable triangle of signed area `area`.
-int fill(DepthRasterizer::Projected a, DepthRasterizer::Projected b, DepthRasterizer::Projected c, double area,
+int fill(Corner a, Corner b, Corner c, double area,
          const PixelBox& box, uint8_t part, const DepthImages& out) {
   if (area < 0.0) std::swap(b, c);
   const double inverse_area = 1.0 / std::abs(area);
@@ -148,6 +166,9 @@ DrawnArea DepthRasterizer::draw(const VerticesF& vertices, const TrianglesI& tri
   if (parts.size() != static_cast<size_t>(triangles.rows()))
     throw Error("rasterizer: " + std::to_string(parts.size()) + " part labels for " +
                 std::to_string(triangles.rows()) + " triangles, expected one each");
+  if (camera.width >= INT16_MAX || camera.height >= INT16_MAX)
+    throw Error("rasterizer: camera of " + std::to_string(camera.width) + "x" + std::to_string(camera.height) +
+                " pixels, expected fewer than " + std::to_string(INT16_MAX) + " a side");
   const cv::Size size(camera.width, camera.height);
   if (out.depth.size() != size || out.labels.size() != size || out.mask.size() != size)
     throw Error("rasterizer: images of another size than the camera's " + std::to_string(camera.width) + "x" +
@@ -157,26 +178,29 @@ DrawnArea DepthRasterizer::draw(const VerticesF& vertices, const TrianglesI& tri
     for (Eigen::Index i = 0; i < n; ++i)
       if (!vertices.row(i).allFinite())
         throw Error("rasterizer: vertex " + std::to_string(i) + " is not finite, expected finite coordinates in m");
-  projected_.resize(static_cast<size_t>(n));
-  in_front_.resize(static_cast<size_t>(n));
+  corners_.resize(static_cast<size_t>(n));
+  boxes_.resize(static_cast<size_t>(n));
   auto vertex = [&](int i) -> Eigen::Vector3d {
     const float* p = vertices.data() + 3 * static_cast<Eigen::Index>(i);
     return {p[0], p[1], p[2]};
   };
   for (Eigen::Index i = 0; i < n; ++i) {
     Eigen::Vector3d p = vertex(static_cast<int>(i));
-    in_front_[i] = p.z() > kNearZ;
-    if (!in_front_[i]) p.z() = 1.0;  // projected but never read: a triangle with it is clipped
-    projected_[i] = project(p, camera);
+    const bool in_front = p.z() > kNearZ;
+    p.z() = in_front ? p.z() : 1.0;  // projected but never read: its triangles are clipped
+    corners_[i] = project(p, camera);
+    boxes_[i] = vertex_box(corners_[i], camera);
+    boxes_[i].first_column = in_front ? boxes_[i].first_column : kBehind;
   }
   PixelBounds drawn;
   int cast = 0;
-  const int32_t* corners = triangles.data();
-  for (Eigen::Index t = 0; t < triangles.rows(); ++t, corners += 3) {
-    const int i0 = corners[0], i1 = corners[1], i2 = corners[2];
-    if (in_front_[i0] & in_front_[i1] & in_front_[i2]) {
-      const Projected &a = projected_[i0], &b = projected_[i1], &c = projected_[i2];
-      const PixelBox box = pixel_box(a, b, c, camera.width, camera.height);
+  const int32_t* triangle = triangles.data();
+  for (Eigen::Index t = 0; t < triangles.rows(); ++t, triangle += 3) {
+    const int i0 = triangle[0], i1 = triangle[1], i2 = triangle[2];
+    const VertexBox m = min(boxes_[i0], min(boxes_[i1], boxes_[i2]));
+    if (m.first_column != kBehind) {
+      const Corner &a = corners_[i0], &b = corners_[i1], &c = corners_[i2];
+      const PixelBox box = pixel_box(m, camera.width, camera.height);
       const double area = signed_area(a, b, c);
       // One branch for both tests: on a fine mesh about half the boxes hold no pixel centre and half
       // the triangles face away, each as good as random from one triangle to the next.
@@ -188,11 +212,12 @@ DrawnArea DepthRasterizer::draw(const VerticesF& vertices, const TrianglesI& tri
     // Crossing the near plane: draw what lies beyond it, as a fan of sub-triangles (of the same
     // plane and winding).
     std::array<Eigen::Vector3d, 4> clipped;
-    const int m = clip_to_near_plane({vertex(i0), vertex(i1), vertex(i2)}, clipped);
-    std::array<Projected, 4> q;
-    for (int k = 0; k < m; ++k) q[k] = project(clipped[k], camera);
-    for (int k = 1; k + 1 < m; ++k) {
-      const PixelBox box = pixel_box(q[0], q[k], q[k + 1], camera.width, camera.height);
+    const int k_count = clip_to_near_plane({vertex(i0), vertex(i1), vertex(i2)}, clipped);
+    std::array<Corner, 4> q;
+    std::array<VertexBox, 4> q_box;
+    for (int k = 0; k < k_count; ++k) q[k] = project(clipped[k], camera), q_box[k] = vertex_box(q[k], camera);
+    for (int k = 1; k + 1 < k_count; ++k) {
+      const PixelBox box = pixel_box(min(q_box[0], min(q_box[k], q_box[k + 1])), camera.width, camera.height);
       const double area = signed_area(q[0], q[k], q[k + 1]);
       if (box.empty() || !drawable(area, winding)) continue;
       drawn.grow(box);

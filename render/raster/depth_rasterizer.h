@@ -57,17 +57,23 @@ class DepthRasterizer {
   DrawnArea draw(const VerticesF& vertices, const TrianglesI& triangles, const std::vector<uint8_t>& parts,
                  MeshWinding winding, const CameraIntrinsics& camera, const DepthImages& images);
 
-  // The pixel centres a triangle may contain: its projected vertices' columns and rows rounded
-  // inwards, so that a triangle's range is the min / max over its vertices (floor and ceil are
-  // monotonic), computed once per vertex.
-  struct Projected {
+  // A triangle corner as the fill interpolates it: pixel coordinates and 1 / z.
+  struct Corner {
     double u = 0, v = 0, inverse_z = 0;
-    int column_first = 0, column_last = -1, row_first = 0, row_last = -1;
   };
+  // The pixel centres a vertex's triangles may contain, the vertex's column and row rounded
+  // inwards and clamped to one beyond the image (every value beyond it is as good as far), stored
+  // as {first column, first row, -last column, -last row} so that a triangle's range is one minimum
+  // over its vertices (floor and ceil are monotonic), computed once per vertex. A vertex nearer
+  // than the near plane has first_column kBehind: its triangles are clipped.
+  struct VertexBox {
+    int16_t first_column = 0, first_row = 0, negated_last_column = 0, negated_last_row = 0;
+  };
+  static constexpr int16_t kBehind = INT16_MIN;
 
  private:
-  std::vector<Projected> projected_;
-  std::vector<uint8_t> in_front_;  // per vertex: z beyond the near plane
+  std::vector<Corner> corners_;
+  std::vector<VertexBox> boxes_;
 };
 
 }  // namespace handforge::render
