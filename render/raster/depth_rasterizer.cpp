@@ -4,6 +4,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "core/error.h"
 #include "core/rounding.h"
@@ -49,12 +52,41 @@ inline VertexBox min(const VertexBox& a, const VertexBox& b) {
           std::min(a.negated_last_column, b.negated_last_column), std::min(a.negated_last_row, b.negated_last_row)};
 }
 
+// min(a, min(b, c)), in one SSE2 register where there is one (every x86-64 CPU): the triangle loop
+// runs once per triangle of every hypothesis.
+inline VertexBox min(const VertexBox& a, const VertexBox& b, const VertexBox& c) {
+#if defined(__SSE2__)
+  static_assert(sizeof(VertexBox) == 8);
+  const auto load = [](const VertexBox& x) { return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(&x)); };
+  VertexBox m;
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(&m), _mm_min_epi16(load(a), _mm_min_epi16(load(b), load(c))));
+  return m;
+#else
+  return min(a, min(b, c));
+#endif
+}
+
 // Pixel box [x0, x1] x [y0, y1] (inclusive) of the pixel centres in a triangle's projected bounding
 // rectangle, clipped to the image.
 struct PixelBox {
   int x0, x1, y0, y1;
   bool empty() const { return x0 > x1 || y0 > y1; }
 };
+
+// Whether the minimum of a triangle's vertex boxes holds no pixel centre of the image, whose
+// `limits` are {0, 0, 1 - width, 1 - height}: pixel_box(m, width, height).empty().
+inline bool holds_no_centre(const VertexBox& m, const VertexBox& limits) {
+#if defined(__SSE2__)
+  // {x0, y0, -x1, -y1} clipped, then x0 - x1 and y0 - y1 in the first two lanes.
+  const __m128i c = _mm_max_epi16(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(&m)),
+                                  _mm_loadl_epi64(reinterpret_cast<const __m128i*>(&limits)));
+  const __m128i extent = _mm_add_epi16(c, _mm_shufflelo_epi16(c, _MM_SHUFFLE(1, 0, 3, 2)));
+  return (_mm_movemask_epi8(_mm_cmpgt_epi16(extent, _mm_setzero_si128())) & 0xF) != 0;
+#else
+  return (std::max(m.first_column, limits.first_column) > -std::max(m.negated_last_column, limits.negated_last_column)) |
+         (std::max(m.first_row, limits.first_row) > -std::max(m.negated_last_row, limits.negated_last_row));
+#endif
+}
 
 // Of the minimum of a triangle's vertex boxes.
 inline PixelBox pixel_box(const VertexBox& m, int width, int height) {
@@ -83,7 +115,15 @@ struct PixelBounds {
 // screen-space barycentrics, and the z-buffer keeps the largest (the nearest), no division a pixel.
 // Edge functions in double, stepped along each row; a centre on an edge counts as in.
 inline double signed_area(const Corner& a, const Corner& b, const Corner& c) {
+#if defined(__SSE2__)
+  // The same products and difference, (u, v) in one register.
+  const __m128d pa = _mm_loadu_pd(&a.u);
+  const __m128d ab = _mm_sub_pd(_mm_loadu_pd(&b.u), pa), ac = _mm_sub_pd(_mm_loadu_pd(&c.u), pa);
+  const __m128d p = _mm_mul_pd(ab, _mm_shuffle_pd(ac, ac, 1));
+  return _mm_cvtsd_f64(p) - _mm_cvtsd_f64(_mm_unpackhi_pd(p, p));
+#else
   return (b.u - a.u) * (c.v - a.v) - (b.v - a.v) * (c.u - a.u);
+#endif
 }
 
 // Whether the triangle of signed area `area` can be seen: not edge-on, and on a closed mesh facing
@@ -94,9 +134,11 @@ inline bool drawable(double area, MeshWinding winding) {
 }
 
 // For a drawable triangle of signed area `area`.
-int fill(Corner a, Corner b, Corner c, double area,
-         const PixelBox& box, uint8_t part, const DepthImages& out) {
-  if (area < 0.0) std::swap(b, c);
+int fill(const Corner& a, const Corner& b_in, const Corner& c_in, double area, const PixelBox& box, uint8_t part,
+         const DepthImages& out) {
+  // Counter-clockwise on screen, so that inside is where every edge function is >= 0.
+  const Corner& b = area < 0.0 ? c_in : b_in;
+  const Corner& c = area < 0.0 ? b_in : c_in;
   const double inverse_area = 1.0 / std::abs(area);
   // 1 / z = A u + B v + C through the three corners.
   const double A = ((b.inverse_z - a.inverse_z) * (c.v - a.v) - (c.inverse_z - a.inverse_z) * (b.v - a.v)) * inverse_area;
@@ -193,18 +235,19 @@ DrawnArea DepthRasterizer::draw(const VerticesF& vertices, const TrianglesI& tri
     boxes_[i].first_column = in_front ? boxes_[i].first_column : kBehind;
   }
   PixelBounds drawn;
+  const VertexBox limits{0, 0, static_cast<int16_t>(1 - camera.width), static_cast<int16_t>(1 - camera.height)};
   int cast = 0;
   const int32_t* triangle = triangles.data();
   for (Eigen::Index t = 0; t < triangles.rows(); ++t, triangle += 3) {
     const int i0 = triangle[0], i1 = triangle[1], i2 = triangle[2];
-    const VertexBox m = min(boxes_[i0], min(boxes_[i1], boxes_[i2]));
+    const VertexBox m = min(boxes_[i0], boxes_[i1], boxes_[i2]);
     if (m.first_column != kBehind) {
       const Corner &a = corners_[i0], &b = corners_[i1], &c = corners_[i2];
-      const PixelBox box = pixel_box(m, camera.width, camera.height);
       const double area = signed_area(a, b, c);
       // One branch for both tests: on a fine mesh about half the boxes hold no pixel centre and half
       // the triangles face away, each as good as random from one triangle to the next.
-      if (box.empty() | !drawable(area, winding)) continue;
+      if (holds_no_centre(m, limits) | !drawable(area, winding)) continue;
+      const PixelBox box = pixel_box(m, camera.width, camera.height);
       drawn.grow(box);
       cast += fill(a, b, c, area, box, parts[t], out);
       continue;
