@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #if defined(__SSE2__)
@@ -163,9 +164,12 @@ int fill(const Corner& a, const Corner& b_in, const Corner& c_in, double area, c
       const auto wf = static_cast<float>(w);
       // Inside and nearer than what is there; ties keep the first.
       const bool nearer = (ab >= 0.0) & (bc >= 0.0) & (ca >= 0.0) & (wf > inverse_depth[u]);
-      inverse_depth[u] = nearer ? wf : inverse_depth[u];
-      labels[u] = nearer ? part : labels[u];
-      masks[u] = nearer ? mask : masks[u];
+      // As masks: the compiler turns a select of a stored value back into a branch.
+      const uint32_t keep = nearer - 1u;  // all ones where the pixel keeps what it has
+      inverse_depth[u] = std::bit_cast<float>((std::bit_cast<uint32_t>(inverse_depth[u]) & keep) |
+                                              (std::bit_cast<uint32_t>(wf) & ~keep));
+      labels[u] = static_cast<uint8_t>((labels[u] & keep) | (part & ~keep));
+      masks[u] = static_cast<uint8_t>((masks[u] & keep) | (mask & ~keep));
     }
   }
   return (box.x1 - box.x0 + 1) * (box.y1 - box.y0 + 1);
