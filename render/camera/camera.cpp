@@ -11,7 +11,6 @@ namespace handforge::render {
 namespace {
 // The largest image side accepted: larger than any depth sensor, small enough that width * height
 // pixel counts and per-pixel buffers stay far from integer overflow.
-constexpr int kMaxImageSide = 16384;
 // How far outside the image the principal point may lie, in image sizes: a cropped or shifted
 // sensor window moves it off-centre, but a point several images away is a typo (e.g. cx in mm).
 constexpr double kPrincipalPointSlack = 3.0;
@@ -34,12 +33,12 @@ void validate_focal(double f, int side, const char* field, const char* side_name
 }  // namespace
 
 void CameraIntrinsics::validate() const {
-  if (width < 1 || width > kMaxImageSide)
+  if (width < 1 || width > kMaxSide)
     throw Error("camera.width: " + std::to_string(width) + ", expected 1.." +
-                std::to_string(kMaxImageSide) + " pixels");
-  if (height < 1 || height > kMaxImageSide)
+                std::to_string(kMaxSide) + " pixels");
+  if (height < 1 || height > kMaxSide)
     throw Error("camera.height: " + std::to_string(height) + ", expected 1.." +
-                std::to_string(kMaxImageSide) + " pixels");
+                std::to_string(kMaxSide) + " pixels");
   validate_focal(fx, width, "fx", "width");
   validate_focal(fy, height, "fy", "height");
   const double cx_lo = -kPrincipalPointSlack * width, cx_hi = (1.0 + kPrincipalPointSlack) * width;

@@ -14,9 +14,10 @@ struct CameraIntrinsics {
   double fy = 240.96; // pixels
   double cx = 160.0;  // pixels
   double cy = 120.0;  // pixels
+  static constexpr int kMaxSide = 16384;  // pixels, width and height
 
   bool operator==(const CameraIntrinsics&) const = default;
-  // Throws Error naming the field: sizes 1..16384, focal lengths finite and 0.05 to 1000 image
+  // Throws Error naming the field: sizes 1..kMaxSide, focal lengths finite and 0.05 to 1000 image
   // sizes (fx / width, fy / height), principal point finite and within a few image sizes of the image.
   void validate() const;
 

@@ -10,7 +10,6 @@
 #endif
 
 #include "core/error.h"
-#include "core/rounding.h"
 #include "render/hand/mesh_checks.h"
 #include "render/hand/skeleton.h"
 
@@ -23,9 +22,10 @@ constexpr double kNearZ = 1e-3;
 
 using Corner = DepthRasterizer::Corner;
 using VertexBox = DepthRasterizer::VertexBox;
+static_assert(CameraIntrinsics::kMaxSide < INT16_MAX, "pixel ranges are 16-bit (VertexBox)");
 
 // floor / ceil of x clamped to [-1, limit]: pixel indices, where one beyond the image is as far as
-// any; branch-free, so that the vertex loop vectorizes.
+// any, in 16 bits (CameraIntrinsics::kMaxSide); no libm call.
 inline int16_t floor_within(double x, int limit) {
   x = std::clamp(x, -1.0, static_cast<double>(limit));
   const int i = static_cast<int>(x);
@@ -212,9 +212,6 @@ DrawnArea DepthRasterizer::draw(const VerticesF& vertices, const TrianglesI& tri
   if (parts.size() != static_cast<size_t>(triangles.rows()))
     throw Error("rasterizer: " + std::to_string(parts.size()) + " part labels for " +
                 std::to_string(triangles.rows()) + " triangles, expected one each");
-  if (camera.width >= INT16_MAX || camera.height >= INT16_MAX)
-    throw Error("rasterizer: camera of " + std::to_string(camera.width) + "x" + std::to_string(camera.height) +
-                " pixels, expected fewer than " + std::to_string(INT16_MAX) + " a side");
   const cv::Size size(camera.width, camera.height);
   if (out.depth.size() != size || out.labels.size() != size || out.mask.size() != size)
     throw Error("rasterizer: images of another size than the camera's " + std::to_string(camera.width) + "x" +
@@ -264,7 +261,7 @@ DrawnArea DepthRasterizer::draw(const VerticesF& vertices, const TrianglesI& tri
     std::array<VertexBox, 4> q_box;
     for (int k = 0; k < k_count; ++k) q[k] = project(clipped[k], camera), q_box[k] = vertex_box(q[k], camera);
     for (int k = 1; k + 1 < k_count; ++k) {
-      const PixelBox box = pixel_box(min(q_box[0], min(q_box[k], q_box[k + 1])), camera.width, camera.height);
+      const PixelBox box = pixel_box(min(q_box[0], q_box[k], q_box[k + 1]), camera.width, camera.height);
       const double area = signed_area(q[0], q[k], q[k + 1]);
       if (box.empty() || !drawable(area, winding)) continue;
       drawn.grow(box);
