@@ -121,11 +121,12 @@ BENCHMARK(BM_RenderNaive)->ArgName("width")->Arg(320)->Arg(640)->Unit(benchmark:
 // The pieces of one frame, to see where the time goes.
 void BM_PoseAndSkin(benchmark::State& state) {
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const Skinner skinner(model().mesh);
   VerticesF v;
   size_t i = 0;
   for (auto _ : state) {
     const PosedSkeleton posed = forward_kinematics(model().skeleton, poses()[i++ % poses().size()]);
-    skin(model().mesh, skin_matrices(model(), posed), v);
+    skinner.skin(skin_matrices(model(), posed), v);
     benchmark::DoNotOptimize(v.data());
   }
 }

@@ -24,11 +24,12 @@ void BM_PoseAndSkin(benchmark::State& state) {
   const RestSkeleton skeleton = m.skeleton;
   std::vector<HandPose> poses;
   for (const auto& name : posture_names()) poses.push_back(posture(name));
+  const Skinner skinner(m.mesh);
   VerticesF out;
   size_t i = 0;
   for (auto _ : state) {
     const PosedSkeleton posed = forward_kinematics(skeleton, poses[i++ % poses.size()]);
-    skin(m.mesh, skin_matrices(m, posed), out);
+    skinner.skin(skin_matrices(m, posed), out);
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["vertices"] = m.mesh.vertex_count();
@@ -37,14 +38,15 @@ void BM_PoseAndSkin(benchmark::State& state) {
 }
 BENCHMARK(BM_PoseAndSkin)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
-// Skinning alone (matrices precomputed), one core.
+// Skinning alone (matrices precomputed, the Skinner prepared once, as a renderer keeps it), one core.
 void BM_SkinOnly(benchmark::State& state) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
   const HandModel& m = model();
   const SkinMatrices mats = skin_matrices(m, forward_kinematics(m.skeleton, posture("fist")));
+  const Skinner skinner(m.mesh);
   VerticesF out;
   for (auto _ : state) {
-    skin(m.mesh, mats, out);
+    skinner.skin(mats, out);
     benchmark::DoNotOptimize(out.data());
   }
 }

@@ -4,7 +4,6 @@
 
 #include "core/error.h"
 #include "core/stage_profile.h"
-#include "render/hand/skinning.h"
 #include "render/raycast/amodal_mask.h"
 
 namespace handforge::render {
@@ -44,7 +43,7 @@ void check_rasterizable(const HandRenderOptions& o) {
 
 }  // namespace
 
-HandRenderer::HandRenderer(HandModel model) : model_(std::move(model)) {
+HandRenderer::HandRenderer(HandModel model) : model_(std::move(model)), skinner_(model_.mesh) {
   if (model_.mesh.triangle_count() == 0)
     throw Error(model_.source + ": hand model has no triangles, expected a triangle mesh");
   if (model_.mesh.triangle_part.size() != static_cast<size_t>(model_.mesh.triangle_count()))
@@ -133,7 +132,7 @@ void HandRenderer::render(const HandPose& pose, const std::optional<HandShape>& 
   StageScope stage(Stage::kSkinning);
   const RestSkeleton skeleton = model_.skeleton_for(shape);
   const PosedSkeleton posed = forward_kinematics(skeleton, pose);
-  skin(model_.mesh, skin_matrices(model_, posed), vertices_);
+  skinner_.skin(skin_matrices(model_, posed), vertices_);
   if (options.rasterize) {
     stage.next(Stage::kPrimaryRays);
     RenderOutput& image = result.image;

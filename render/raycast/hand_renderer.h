@@ -10,6 +10,7 @@
 #include "render/hand/kinematics.h"
 #include "render/hand/pose.h"
 #include "render/hand/shape.h"
+#include "render/hand/skinning.h"
 #include "render/raycast/coverage.h"
 #include "render/raycast/forearm.h"
 #include "render/raycast/ray_caster.h"
@@ -117,6 +118,7 @@ class HandRenderer {
   RayCaster caster_;
   DepthRasterizer rasterizer_;
   MeshWinding winding_;  // of model_.mesh, for the rasterizer
+  Skinner skinner_;      // of model_.mesh
   VerticesF vertices_;
   bool hand_built_ = false;
   std::optional<double> background_depth_m_;

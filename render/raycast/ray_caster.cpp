@@ -4,6 +4,10 @@
 
 #include <embree3/rtcore.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,12 +15,76 @@
 #include <string>
 
 #include "core/error.h"
+#include "render/raycast/quad_pairing.h"
 
 namespace handforge::render {
 
 namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+// Per coordinate min and max of n vertices (x y z interleaved), of their directions x / z, y / z,
+// and whether every coordinate is finite (the others are then meaningless).
+struct VertexExtent {
+  float lo[3] = {kInfinity, kInfinity, kInfinity}, hi[3] = {-kInfinity, -kInfinity, -kInfinity};
+  float view_lo[2] = {kInfinity, kInfinity}, view_hi[2] = {-kInfinity, -kInfinity};
+  bool finite = true;
+
+  void add(float x, float y, float z) {
+    finite = finite && std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
+    const float p[3] = {x, y, z}, d[2] = {x / z, y / z};
+    for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
+    for (int c = 0; c < 2; ++c) view_lo[c] = std::min(view_lo[c], d[c]), view_hi[c] = std::max(view_hi[c], d[c]);
+  }
+};
+
+#if defined(__SSE2__)
+float lane_min(__m128 v) {
+  v = _mm_min_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
+  return _mm_cvtss_f32(_mm_min_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1))));
+}
+float lane_max(__m128 v) {
+  v = _mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 0, 3, 2)));
+  return _mm_cvtss_f32(_mm_max_ps(v, _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1))));
+}
+#endif
+
+// Four vertices at a time in SSE2 (three loads of x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3 shuffled
+// into x, y and z of four lanes, two divisions for eight directions; a coordinate is not finite
+// when its exponent bits are all set), the rest one at a time. The result does not depend on the
+// grouping: minima and maxima of the same values.
+VertexExtent vertex_extent(const float* xyz, size_t n) {
+  VertexExtent e;
+  size_t i = 0;
+#if defined(__SSE2__)
+  const __m128 inf = _mm_set1_ps(kInfinity), minus_inf = _mm_set1_ps(-kInfinity);
+  __m128 lo[3] = {inf, inf, inf}, hi[3] = {minus_inf, minus_inf, minus_inf};
+  __m128 view_lo[2] = {inf, inf}, view_hi[2] = {minus_inf, minus_inf};
+  const __m128i exponent = _mm_set1_epi32(0x7f800000);
+  __m128i special = _mm_setzero_si128();
+  for (; i + 4 <= n; i += 4) {
+    const __m128 a = _mm_loadu_ps(xyz + 3 * i), b = _mm_loadu_ps(xyz + 3 * i + 4), c = _mm_loadu_ps(xyz + 3 * i + 8);
+    for (const __m128 abc : {a, b, c})
+      special = _mm_or_si128(special, _mm_cmpeq_epi32(_mm_and_si128(_mm_castps_si128(abc), exponent), exponent));
+    const __m128 p = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 3, 0));  // x0 x1 y1 z1
+    const __m128 r = _mm_shuffle_ps(b, c, _MM_SHUFFLE(1, 0, 3, 2));  // x2 y2 z2 x3
+    const __m128 x = _mm_shuffle_ps(p, r, _MM_SHUFFLE(3, 0, 1, 0));
+    const __m128 y = _mm_shuffle_ps(_mm_shuffle_ps(a, p, _MM_SHUFFLE(2, 2, 1, 1)),
+                                    _mm_shuffle_ps(r, c, _MM_SHUFFLE(2, 2, 1, 1)), _MM_SHUFFLE(2, 0, 2, 0));
+    const __m128 z = _mm_shuffle_ps(_mm_shuffle_ps(a, p, _MM_SHUFFLE(3, 3, 2, 2)),
+                                    _mm_shuffle_ps(r, c, _MM_SHUFFLE(3, 3, 2, 2)), _MM_SHUFFLE(2, 0, 2, 0));
+    const __m128 coordinate[3] = {x, y, z}, direction[2] = {_mm_div_ps(x, z), _mm_div_ps(y, z)};
+    for (int k = 0; k < 3; ++k) lo[k] = _mm_min_ps(lo[k], coordinate[k]), hi[k] = _mm_max_ps(hi[k], coordinate[k]);
+    for (int k = 0; k < 2; ++k)
+      view_lo[k] = _mm_min_ps(view_lo[k], direction[k]), view_hi[k] = _mm_max_ps(view_hi[k], direction[k]);
+  }
+  for (int k = 0; k < 3; ++k) e.lo[k] = lane_min(lo[k]), e.hi[k] = lane_max(hi[k]);
+  for (int k = 0; k < 2; ++k) e.view_lo[k] = lane_min(view_lo[k]), e.view_hi[k] = lane_max(view_hi[k]);
+  e.finite = _mm_movemask_epi8(special) == 0;
+#endif
+  for (; i < n; ++i) e.add(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+  return e;
+}
 
 uint8_t default_label(GeometryRole role) {
   return role == GeometryRole::kForearm ? static_cast<uint8_t>(kPartForearm) : kLabelSceneObject;
@@ -55,9 +123,12 @@ struct GeometrySlot {
   // 3 floats per vertex plus one float of padding: Embree reads vertices with 16-byte loads, so
   // the last vertex needs 4 readable bytes after it (rtcSetSharedGeometryBuffer documentation).
   std::vector<float> vertices;
-  std::vector<uint32_t> indices;  // 3 per triangle
+  std::vector<uint32_t> indices;  // 3 per triangle, as set_mesh was given them
   std::vector<uint8_t> labels;    // 1 per triangle
+  QuadMesh quads;                 // what Embree traces: the triangles paired (quad_pairing.h)
   Eigen::AlignedBox3f bounds;
+  Eigen::AlignedBox2f view;  // of the directions (x / z, y / z); valid when in_front
+  bool in_front = false;     // every vertex at z >= RayCaster::kMinViewDepth
   int vertex_count = 0;
   // clear() disables the geometry instead of releasing it: the generator's forearm and background
   // come and go from frame to frame with the same triangles, and re-enabling keeps their BVH to refit.
@@ -83,7 +154,7 @@ void gather_labels(const RTCFilterFunctionNArguments* args) {
     if (args->valid[i] != -1) continue;
     const unsigned lane = RTCRayN_id(args->ray, args->N, i);
     const unsigned geometry = RTCHitN_geomID(args->hit, args->N, i);
-    const uint8_t label = (*context->slots)[geometry].labels[RTCHitN_primID(args->hit, args->N, i)];
+    const uint8_t label = (*context->slots)[geometry].quads.labels[RTCHitN_primID(args->hit, args->N, i)];
     if (label <= 32) context->bits[lane] |= 1u << (label - 1);
     args->valid[i] = 0;
   }
@@ -119,13 +190,13 @@ struct RayCaster::Impl {
 
   // A dynamic scene with low build quality: the top level over <= 3 geometries is rebuilt at every
   // commit, so it should be cheap; the geometries below it are refit (RTC_BUILD_QUALITY_REFIT;
-  // Embree refits only in a DYNAMIC scene). COMPACT makes the leaves index the shared vertex
-  // buffer instead of copying the triangles, so a refit only recomputes bounds: measured 130 us
-  // instead of 410 us for a 20K-triangle mesh on one core, at the same ray cost (bench_render).
+  // Embree refits only in a DYNAMIC scene). Not COMPACT: the leaves copy their quads' corners, which
+  // the refit rewrites, but rays read them without an indirection; with quads (half the primitives
+  // of triangles) that is cheaper per frame than COMPACT's indexed leaves (docs/PERFORMANCE.md).
   RTCScene new_scene(RTCSceneFlags test) {
     RTCScene s = rtcNewScene(device);
     check("rtcNewScene");
-    rtcSetSceneFlags(s, static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_COMPACT | test));
+    rtcSetSceneFlags(s, static_cast<RTCSceneFlags>(RTC_SCENE_FLAG_DYNAMIC | test));
     rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_LOW);
     check("rtcSetSceneFlags");
     return s;
@@ -189,13 +260,21 @@ struct RayCaster::Impl {
     s = GeometrySlot{};
   }
 
-  void copy_vertices(GeometrySlot& s, const VerticesF& v) {
-    s.vertex_count = static_cast<int>(v.rows());
-    s.vertices.resize(3 * static_cast<size_t>(v.rows()) + 1);
-    std::copy(v.data(), v.data() + 3 * v.rows(), s.vertices.begin());
+  // The vertices with their bounds and view bounds (vertex_extent: one pass, a per-frame cost of
+  // the refit stage); false, and `s` unchanged, when a coordinate is not finite.
+  [[nodiscard]] bool copy_vertices(GeometrySlot& s, const VerticesF& v) {
+    const size_t n = static_cast<size_t>(v.rows());
+    const VertexExtent e = vertex_extent(v.data(), n);
+    if (!e.finite) return false;
+    s.vertex_count = static_cast<int>(n);
+    s.vertices.resize(3 * n + 1);
+    std::copy(v.data(), v.data() + 3 * n, s.vertices.begin());
     s.vertices.back() = 0.0f;
     s.bounds.setEmpty();
-    for (Eigen::Index i = 0; i < v.rows(); ++i) s.bounds.extend(v.row(i).transpose());
+    if (n > 0) s.bounds = Eigen::AlignedBox3f(Eigen::Vector3f(e.lo), Eigen::Vector3f(e.hi));
+    s.in_front = n > 0 && e.lo[2] >= RayCaster::kMinViewDepth;
+    s.view = Eigen::AlignedBox2f(Eigen::Vector2f(e.view_lo), Eigen::Vector2f(e.view_hi));
+    return true;
   }
 
   // Commits both scenes: a geometry attached to two scenes has a BVH in each, and each is refit on
@@ -222,10 +301,11 @@ void fill_hit(const RTCRayHit& rh, const std::array<GeometrySlot, kGeometryRoleC
     out = RayHit{};
     return;
   }
+  const QuadMesh& quads = slots[rh.hit.geomID].quads;
   out.t = rh.ray.tfar;
-  out.triangle = static_cast<int32_t>(rh.hit.primID);
+  out.triangle = quads.triangle_at(rh.hit.primID, rh.hit.u, rh.hit.v);
   out.role = static_cast<int8_t>(rh.hit.geomID);
-  out.label = slots[rh.hit.geomID].labels[rh.hit.primID];
+  out.label = quads.labels[rh.hit.primID];
   out.normal = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
 }
 
@@ -254,6 +334,36 @@ void init_lane(Packet& p, int lane, float dx, float dy) {
   init_lane(p, lane, Eigen::Vector3f::Zero(), Eigen::Vector3f(dx, dy, 1.0f), 0.0f, kInfinity);
 }
 
+// The camera rays of the 4x4 tile at (u0, v0) as one packet, lane k = pixel (u0 + k % 4, v0 + k / 4),
+// valid where `lanes` has bit k: the same rays as init_lane's. The packet is the calling thread's,
+// reused from tile to tile: Embree writes only tfar and the hit of a packet, so the fields every
+// camera ray shares are written once per thread, and a tile sets its directions and resets its
+// result (setting all 14 fields lane by lane was ~3 % of a frame).
+RTCRayHit16& camera_tile(int* valid, const PixelRays& rays, int u0, int v0, uint16_t lanes) {
+  struct CameraPacket {
+    alignas(64) RTCRayHit16 p;
+    CameraPacket() {
+      for (int k = 0; k < kTileLanes; ++k) init_lane(p, k, 0.0f, 0.0f);
+    }
+  };
+  thread_local CameraPacket packet;
+  RTCRayHit16& p = packet.p;
+  float dx[kTileSize], dy[kTileSize];
+  for (int i = 0; i < kTileSize; ++i) {
+    dx[i] = static_cast<float>(rays.x(u0 + i));
+    dy[i] = static_cast<float>(rays.y(v0 + i));
+  }
+  for (int k = 0; k < kTileLanes; ++k) {
+    valid[k] = (lanes >> k) & 1u ? -1 : 0;
+    p.ray.dir_x[k] = dx[k % kTileSize];
+    p.ray.dir_y[k] = dy[k / kTileSize];
+    p.ray.tfar[k] = kInfinity;
+    p.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    p.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+  }
+  return p;
+}
+
 template <typename Packet>
 void read_lane(const Packet& p, int lane, const std::array<GeometrySlot, kGeometryRoleCount>& slots, RayHit& o) {
   const unsigned g = p.hit.geomID[lane];
@@ -261,10 +371,12 @@ void read_lane(const Packet& p, int lane, const std::array<GeometrySlot, kGeomet
     o = RayHit{};
     return;
   }
+  const QuadMesh& quads = slots[g].quads;
+  const unsigned quad = p.hit.primID[lane];
   o.t = p.ray.tfar[lane];
-  o.triangle = static_cast<int32_t>(p.hit.primID[lane]);
+  o.triangle = quads.triangle_at(quad, p.hit.u[lane], p.hit.v[lane]);
   o.role = static_cast<int8_t>(g);
-  o.label = slots[g].labels[p.hit.primID[lane]];
+  o.label = quads.labels[quad];
   o.normal = {p.hit.Ng_x[lane], p.hit.Ng_y[lane], p.hit.Ng_z[lane]};
 }
 
@@ -360,13 +472,14 @@ void RayCaster::set_mesh(GeometryRole role, const VerticesF& vertices, const Tri
                 std::to_string(vertices.rows() - 1));
   require_finite(vertices, role);
 
+  std::vector<uint8_t> triangle_labels =
+      labels.empty() ? std::vector<uint8_t>(triangles.rows(), default_label(role)) : labels;
   GeometrySlot& s = impl_->slots[r];
-  // Same topology (also of a cleared mesh): refit (or rebuild) in place.
-  if (s.geometry && s.vertex_count == vertices.rows() &&
+  // Same triangles and labels (also of a cleared mesh), so the same quads: refit (or rebuild) in place.
+  if (s.geometry && s.vertex_count == vertices.rows() && s.labels == triangle_labels &&
       s.indices.size() == 3 * static_cast<size_t>(triangles.rows()) &&
       std::equal(s.indices.begin(), s.indices.end(), triangles.data(),
                  [](uint32_t a, int32_t b) { return a == static_cast<uint32_t>(b); })) {
-    s.labels = labels.empty() ? std::vector<uint8_t>(triangles.rows(), default_label(role)) : labels;
     if (!s.enabled) {
       rtcEnableGeometry(s.geometry);
       s.enabled = true;
@@ -377,18 +490,19 @@ void RayCaster::set_mesh(GeometryRole role, const VerticesF& vertices, const Tri
 
   impl_->release(role);
   GeometrySlot& slot = impl_->slots[r];
-  impl_->copy_vertices(slot, vertices);
+  if (!impl_->copy_vertices(slot, vertices)) require_finite(vertices, role);  // checked before the release
   slot.indices.assign(triangles.data(), triangles.data() + 3 * triangles.rows());
-  slot.labels = labels.empty() ? std::vector<uint8_t>(triangles.rows(), default_label(role)) : labels;
+  slot.labels = std::move(triangle_labels);
+  slot.quads = pair_into_quads(triangles, slot.labels);
 
-  RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_QUAD);
   impl_->check("rtcNewGeometry");
   slot.geometry = g;
   slot.enabled = true;
   rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, slot.vertices.data(), 0,
                              3 * sizeof(float), static_cast<size_t>(slot.vertex_count));
-  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, slot.indices.data(), 0,
-                             3 * sizeof(uint32_t), static_cast<size_t>(triangles.rows()));
+  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, slot.quads.indices.data(), 0,
+                             4 * sizeof(uint32_t), slot.quads.quad_count());
   rtcSetGeometryBuildQuality(g, impl_->quality());
   rtcSetGeometryOccludedFilterFunction(g, &gather_labels);
   rtcCommitGeometry(g);
@@ -405,8 +519,7 @@ void RayCaster::update_vertices(GeometryRole role, const VerticesF& vertices) {
   if (vertices.rows() != s.vertex_count)
     throw Error(what + ": " + std::to_string(vertices.rows()) + " vertices, expected " +
                 std::to_string(s.vertex_count) + " (a new topology needs set_mesh)");
-  require_finite(vertices, role);
-  impl_->copy_vertices(s, vertices);
+  if (!impl_->copy_vertices(s, vertices)) require_finite(vertices, role);  // throws, naming the vertex
   // REFIT quality: Embree keeps the tree topology and only recomputes the node bounds. Other
   // qualities rebuild the BVH of this geometry from scratch on commit.
   rtcSetGeometryBuildQuality(s.geometry, impl_->quality());
@@ -441,6 +554,18 @@ bool RayCaster::amodal_queries() const { return impl_->amodal_scene != nullptr; 
 void RayCaster::set_refit(bool refit) { impl_->refit = refit; }
 bool RayCaster::refit() const { return impl_->refit; }
 
+std::optional<Eigen::AlignedBox2f> RayCaster::view_bounds() const {
+  Eigen::AlignedBox2f box;
+  box.setEmpty();
+  for (const GeometrySlot& s : impl_->slots) {
+    if (!s.geometry || !s.enabled) continue;
+    if (!s.in_front) return std::nullopt;
+    box.extend(s.view);
+  }
+  if (box.isEmpty()) return std::nullopt;
+  return box;
+}
+
 Eigen::AlignedBox3f RayCaster::bounds() const {
   Eigen::AlignedBox3f box;
   box.setEmpty();
@@ -471,13 +596,8 @@ void RayCaster::trace_tile(const PixelRays& rays, int u0, int v0, uint16_t lanes
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) RTCRayHit16 p;
   alignas(64) int valid[kTileLanes];
-  for (int lane = 0; lane < kTileLanes; ++lane) {
-    valid[lane] = (lanes >> lane) & 1u ? -1 : 0;
-    init_lane(p, lane, static_cast<float>(rays.x(u0 + lane % kTileSize)),
-              static_cast<float>(rays.y(v0 + lane / kTileSize)));
-  }
+  RTCRayHit16& p = camera_tile(valid, rays, u0, v0, lanes);
   rtcIntersect16(valid, impl_->scene, &context, &p);
   for (int lane = 0; lane < kTileLanes; ++lane) read_lane(p, lane, impl_->slots, out[lane]);
 }
@@ -492,13 +612,8 @@ void RayCaster::trace_tile_labels(const PixelRays& rays, int u0, int v0, uint16_
   context.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   context.slots = &impl_->slots;
   context.bits = out.data();
-  alignas(64) RTCRayHit16 p;
   alignas(64) int valid[kTileLanes];
-  for (int lane = 0; lane < kTileLanes; ++lane) {
-    valid[lane] = (lanes >> lane) & 1u ? -1 : 0;
-    init_lane(p, lane, static_cast<float>(rays.x(u0 + lane % kTileSize)),
-              static_cast<float>(rays.y(v0 + lane / kTileSize)));
-  }
+  RTCRayHit16& p = camera_tile(valid, rays, u0, v0, lanes);
   rtcOccluded16(valid, impl_->amodal_scene, &context.base, &p.ray);
 }
 
@@ -534,7 +649,7 @@ void RayCaster::intersect(const std::vector<Eigen::Vector3f>& origins,
       const unsigned g = p.hit.geomID[lane];
       if (g == RTC_INVALID_GEOMETRY_ID) continue;
       t[k + lane] = p.ray.tfar[lane];
-      label[k + lane] = impl_->slots[g].labels[p.hit.primID[lane]];
+      label[k + lane] = impl_->slots[g].quads.labels[p.hit.primID[lane]];
     }
   }
 }

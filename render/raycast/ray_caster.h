@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -95,6 +96,12 @@ class RayCaster : public SceneQuery {
 
   // Axis-aligned bounds of all geometry (m, camera frame); empty when there is none.
   Eigen::AlignedBox3f bounds() const;
+  // The box of the directions (x / z, y / z) of all geometry's vertices: every camera ray that can
+  // hit a triangle has its direction in it (a triangle in front of the camera projects inside its
+  // corners' hull). Unset when there is no geometry or a vertex is less than kMinViewDepth in front
+  // of the camera (its direction is unbounded).
+  std::optional<Eigen::AlignedBox2f> view_bounds() const;
+  static constexpr float kMinViewDepth = 1e-3f;  // m
 
   // Traces the camera rays through the pixel centres (u, v) = (u0 + k, v), k = 0..out.size()-1
   // (camera.h convention), direction (rays.x(u), rays.y(v), 1) so that t = depth: hit k into out[k].

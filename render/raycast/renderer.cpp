@@ -24,6 +24,23 @@ void RenderOptions::validate() const {
     throw Error("render.margin_px: " + std::to_string(margin_px) + ", expected >= 0");
 }
 
+namespace {
+
+// The pixels whose centres lie in [u_lo, u_hi] x [v_lo, v_hi], grown by margin_px, clipped to the image.
+cv::Rect pixel_box(const CameraIntrinsics& camera, double u_lo, double u_hi, double v_lo, double v_hi,
+                   int margin_px) {
+  const double lo_u = std::floor(u_lo) - margin_px, hi_u = std::ceil(u_hi) + margin_px;
+  const double lo_v = std::floor(v_lo) - margin_px, hi_v = std::ceil(v_hi) + margin_px;
+  const int x0 = static_cast<int>(std::clamp(lo_u, 0.0, static_cast<double>(camera.width)));
+  const int x1 = static_cast<int>(std::clamp(hi_u + 1.0, 0.0, static_cast<double>(camera.width)));
+  const int y0 = static_cast<int>(std::clamp(lo_v, 0.0, static_cast<double>(camera.height)));
+  const int y1 = static_cast<int>(std::clamp(hi_v + 1.0, 0.0, static_cast<double>(camera.height)));
+  if (x1 <= x0 || y1 <= y0) return {};
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+}  // namespace
+
 cv::Rect projected_box(const CameraIntrinsics& camera, const Eigen::AlignedBox3f& box, int margin_px) {
   const cv::Rect image(0, 0, camera.width, camera.height);
   if (box.isEmpty()) return {};
@@ -42,14 +59,16 @@ cv::Rect projected_box(const CameraIntrinsics& camera, const Eigen::AlignedBox3f
   }
   // The projection of a box in front of the camera is the convex hull of its projected corners, so
   // every pixel centre whose ray meets the geometry lies in [u_lo, u_hi] x [v_lo, v_hi].
-  const double lo_u = std::floor(u_lo) - margin_px, hi_u = std::ceil(u_hi) + margin_px;
-  const double lo_v = std::floor(v_lo) - margin_px, hi_v = std::ceil(v_hi) + margin_px;
-  const int x0 = static_cast<int>(std::clamp(lo_u, 0.0, static_cast<double>(camera.width)));
-  const int x1 = static_cast<int>(std::clamp(hi_u + 1.0, 0.0, static_cast<double>(camera.width)));
-  const int y0 = static_cast<int>(std::clamp(lo_v, 0.0, static_cast<double>(camera.height)));
-  const int y1 = static_cast<int>(std::clamp(hi_v + 1.0, 0.0, static_cast<double>(camera.height)));
-  if (x1 <= x0 || y1 <= y0) return {};
-  return {x0, y0, x1 - x0, y1 - y0};
+  return pixel_box(camera, u_lo, u_hi, v_lo, v_hi, margin_px);
+}
+
+cv::Rect projected_box(const CameraIntrinsics& camera, const Eigen::AlignedBox2f& view, int margin_px) {
+  if (view.isEmpty()) return {};
+  // u = fx x / z + cx is increasing in x / z (fx > 0, CameraIntrinsics::validate); the margin
+  // covers the float rounding of the directions (~1e-5 px).
+  const Eigen::Vector2d lo = view.min().cast<double>(), hi = view.max().cast<double>();
+  return pixel_box(camera, camera.fx * lo.x() + camera.cx, camera.fx * hi.x() + camera.cx,
+                   camera.fy * lo.y() + camera.cy, camera.fy * hi.y() + camera.cy, margin_px);
 }
 
 namespace {
@@ -105,7 +124,9 @@ const cv::Mat1b* pixels_to_cast(const RayCaster& caster, const CameraIntrinsics&
     return nullptr;
   }
   if (options.coverage == nullptr) {
-    region = projected_box(camera, caster.bounds(), options.margin_px);
+    const std::optional<Eigen::AlignedBox2f> view = caster.view_bounds();
+    region = view ? projected_box(camera, *view, options.margin_px)
+                  : projected_box(camera, caster.bounds(), options.margin_px);
     return nullptr;
   }
   if (options.coverage->mask().cols != camera.width || options.coverage->mask().rows != camera.height)

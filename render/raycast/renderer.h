@@ -19,7 +19,7 @@ struct RenderOptions {
   // Cast only the pixels inside the projected bounding box of the geometry (plus margin); others
   // cannot be hit. false casts every pixel (for tests and the naive baseline).
   bool cull_to_bounds = true;
-  int margin_px = 2;  // added on each side of the projected box, covers rounding
+  int margin_px = 1;  // added on each side of the culled box: covers the rounding of its corners (~1e-5 px)
   // Exact culling (with cull_to_bounds): cast only the pixels this coverage covers. It must hold
   // every triangle of the scene (HandRenderer builds it from the posed hand and forearm); pixels it
   // leaves out stay empty. Null = the projected box of all geometry.
@@ -55,6 +55,9 @@ struct RenderOutput {
 // clipped to the image. Projects the 8 corners: when any corner has z <= 0 the projection is
 // unbounded and the whole image is returned; an empty box gives an empty rectangle.
 cv::Rect projected_box(const CameraIntrinsics& camera, const Eigen::AlignedBox3f& box, int margin_px);
+// The same for a box of ray directions (x / z, y / z) (RayCaster::view_bounds): the pixel centres
+// whose rays point into it, grown by margin_px and clipped; tighter than the 3-D box's corners.
+cv::Rect projected_box(const CameraIntrinsics& camera, const Eigen::AlignedBox2f& view, int margin_px);
 
 // `out` as the camera's images with no return anywhere: depth, labels and mask, and the normals,
 // triangle ids and amodal mask that `options` asks for (the others released); buffers of the right

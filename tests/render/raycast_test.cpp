@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <unistd.h>
 #include <set>
 
@@ -191,6 +192,35 @@ TEST(RayCaster, LabelsAndDepthMatchBruteForceOverAllTriangles) {
     }
   EXPECT_GT(hits, 150);
   EXPECT_LE(grazing, 4);
+}
+
+// The hand's triangle ids come back from Embree's quads (quad_pairing.h): the hit half of a quad.
+TEST(RayCaster, TriangleIdsAreTheBruteForceTriangle) {
+  const Eigen::Vector3f centre(-0.005f, 0.01f, 0.28f);
+  VerticesF v;
+  TrianglesI f;
+  make_icosphere(centre, 0.04f, 2, v, f);
+  RayCaster caster;
+  caster.set_mesh(GeometryRole::kHand, v, f, octant_labels(v, f, centre));
+  CameraIntrinsics camera{80, 60, 60.0, 60.0, 40.0, 30.0};
+  RenderOptions options;
+  options.triangle_ids = true;
+  const RenderOutput out = render(caster, camera, options);
+  int hits = 0, near_edge = 0;
+  for (int r = 0; r < camera.height; ++r)
+    for (int c = 0; c < camera.width; ++c) {
+      int tri, tri_slack;
+      brute_force_depth(v, f, camera.ray(c, r), &tri);
+      brute_force_depth(v, f, camera.ray(c, r), &tri_slack, 1e-5);
+      if (tri_slack != tri) {  // on a shared edge either triangle holds the point
+        ++near_edge;
+        continue;
+      }
+      ASSERT_EQ(out.triangle_ids(r, c), tri) << c << "," << r;
+      hits += tri >= 0;
+    }
+  EXPECT_GT(hits, 150);
+  EXPECT_LE(near_edge, 4);
 }
 
 TEST(RayCaster, HandLabelsAreThePartOfTheHitTriangle) {
@@ -401,6 +431,37 @@ TEST(ProjectedBox, ContainsTheGeometryAndFallsBackBehindTheCamera) {
   EXPECT_TRUE(projected_box(camera, empty, 2).empty());
 }
 
+TEST(RayCaster, ViewBoundsAreTheExtremeDirectionsOfTheVertices) {
+  VerticesF v;
+  TrianglesI f;
+  make_icosphere(Eigen::Vector3f(0.03f, -0.02f, 0.4f), 0.05f, 2, v, f);
+  v.conservativeResize(v.rows() - 3, 3);  // a count that is not a multiple of four
+  f.resize(1, 3);
+  f << 0, 1, 2;
+  RayCaster caster;
+  EXPECT_FALSE(caster.view_bounds());
+  caster.set_mesh(GeometryRole::kScene, v, f);
+  Eigen::AlignedBox2f expected;
+  expected.setEmpty();
+  for (int i = 0; i < v.rows(); ++i) expected.extend(Eigen::Vector2f(v(i, 0) / v(i, 2), v(i, 1) / v(i, 2)));
+  const std::optional<Eigen::AlignedBox2f> view = caster.view_bounds();
+  ASSERT_TRUE(view);
+  EXPECT_EQ(view->min(), expected.min());
+  EXPECT_EQ(view->max(), expected.max());
+  EXPECT_EQ(caster.bounds().min(), v.colwise().minCoeff().transpose());
+  EXPECT_EQ(caster.bounds().max(), v.colwise().maxCoeff().transpose());
+  // The pixels of those directions hold every pixel centre the mesh covers.
+  const CameraIntrinsics camera = small_camera();
+  const cv::Rect box = projected_box(camera, *view, 0);
+  for (int i = 0; i < v.rows(); ++i) {
+    const Eigen::Vector2d uv = camera.project(v.row(i).transpose().cast<double>());
+    EXPECT_TRUE(box.contains(cv::Point(static_cast<int>(std::round(uv.x())), static_cast<int>(std::round(uv.y())))));
+  }
+  v(5, 2) = 0.0005f;  // a vertex nearer than 1 mm: directions unbounded
+  caster.update_vertices(GeometryRole::kScene, v);
+  EXPECT_FALSE(caster.view_bounds());
+}
+
 TEST(RayCaster, BoxCullingIsExactWhenTheHandCrossesTheImageBorder) {
   HandRenderer renderer(make_capsule_hand_model({}, 12));
   HandPose pose;
@@ -474,6 +535,21 @@ TEST(RayCaster, RejectsBadMeshes) {
   caster.set_mesh(GeometryRole::kForearm, v, f);
   EXPECT_TRUE(caster.has(GeometryRole::kForearm));
   EXPECT_THROW(caster.update_vertices(GeometryRole::kForearm, v.topRows(5)), Error);
+  // A non-finite coordinate in the vectorised part or the tail of the update: refused with its
+  // vertex, and the caster keeps the mesh it had.
+  const RenderOutput before = render(caster, small_camera());
+  for (const Eigen::Index i : {Eigen::Index{5}, v.rows() - 1}) {
+    VerticesF moved = v;
+    moved.col(2).array() += 0.1f;
+    moved(i, 2) = INFINITY;
+    try {
+      caster.update_vertices(GeometryRole::kForearm, moved);
+      ADD_FAILURE() << "vertex " << i << " accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("vertex " + std::to_string(i) + " is not finite"), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(same_bits(render(caster, small_camera()).depth, before.depth));
+  }
   caster.clear(GeometryRole::kForearm);
   EXPECT_FALSE(caster.has(GeometryRole::kForearm));
   EXPECT_TRUE(caster.bounds().isEmpty());

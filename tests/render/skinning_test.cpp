@@ -6,6 +6,7 @@
 
 #include <tbb/global_control.h>
 
+#include <cstring>
 #include <random>
 
 #include "core/error.h"
@@ -105,6 +106,53 @@ TEST(Skinning, ParallelResultIsIdenticalToSerial) {
     skin(m.mesh, mats, b);
   }
   EXPECT_TRUE(a == b);
+}
+
+// The blend written one vertex at a time, as the definition reads: sum over the used influences in
+// index order of w * (M v).
+VerticesF skin_vertex_by_vertex(const HandMesh& mesh, const SkinMatrices& matrices) {
+  VerticesF out(mesh.vertices.rows(), 3);
+  for (Eigen::Index i = 0; i < mesh.vertices.rows(); ++i) {
+    const float x = mesh.vertices(i, 0), y = mesh.vertices(i, 1), z = mesh.vertices(i, 2);
+    float o[3] = {0.0f, 0.0f, 0.0f};
+    for (int k = 0; k < kMaxInfluences; ++k) {
+      const float w = mesh.bone_weight(i, k);
+      if (w == 0.0f) continue;
+      const Eigen::Matrix<float, 3, 4>& m = matrices[mesh.bone_index(i, k)];
+      for (int r = 0; r < 3; ++r) o[r] += w * (m(r, 0) * x + m(r, 1) * y + m(r, 2) * z + m(r, 3));
+    }
+    out.row(i) << o[0], o[1], o[2];
+  }
+  return out;
+}
+
+TEST(Skinning, BitIdenticalToTheBlendOneVertexAtATime) {
+  HandModel m = fixture_model();
+  // Influence counts 1 to 4, in a mixed order, and one vertex whose bones share a group with others.
+  for (int v = 0; v < m.mesh.vertex_count(); v += 7) {
+    m.mesh.bone_index(v, 2) = static_cast<uint8_t>((v / 7) % kBoneCount);
+    m.mesh.bone_weight(v, 2) = 0.125f;
+    if (v % 3 == 0) {
+      m.mesh.bone_index(v, 3) = 1;
+      m.mesh.bone_weight(v, 3) = 0.0625f;
+    }
+  }
+  for (int v = 1; v < m.mesh.vertex_count(); v += 11) {
+    m.mesh.bone_weight(v, 0) = 1.0f;
+    m.mesh.bone_weight(v, 1) = 0.0f;
+  }
+  const Skinner skinner(m.mesh);
+  for (const char* name : {"ok", "fist", "victory"}) {
+    HandPose pose = posture(name);
+    pose.translation = Eigen::Vector3d(0.03, -0.01, 0.45);
+    pose.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.3, 1.0, -0.2).normalized()));
+    const SkinMatrices mats = skin_matrices(m, forward_kinematics(m.skeleton, pose));
+    VerticesF out;
+    skinner.skin(mats, out);
+    const VerticesF expected = skin_vertex_by_vertex(m.mesh, mats);
+    ASSERT_EQ(out.rows(), expected.rows());
+    EXPECT_EQ(std::memcmp(out.data(), expected.data(), sizeof(float) * out.size()), 0) << name;
+  }
 }
 
 }  // namespace
