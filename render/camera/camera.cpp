@@ -9,8 +9,6 @@
 namespace handforge::render {
 
 namespace {
-// The largest image side accepted: larger than any depth sensor, small enough that width * height
-// pixel counts and per-pixel buffers stay far from integer overflow.
 // How far outside the image the principal point may lie, in image sizes: a cropped or shifted
 // sensor window moves it off-centre, but a point several images away is a typo (e.g. cx in mm).
 constexpr double kPrincipalPointSlack = 3.0;

@@ -14,7 +14,10 @@ struct CameraIntrinsics {
   double fy = 240.96; // pixels
   double cx = 160.0;  // pixels
   double cy = 120.0;  // pixels
-  static constexpr int kMaxSide = 16384;  // pixels, width and height
+  // The largest width and height accepted (pixels): larger than any depth sensor, small enough that
+  // pixel counts and per-pixel buffers stay far from integer overflow, and that pixel indices fit
+  // the rasterizer's 16 bits.
+  static constexpr int kMaxSide = 16384;
 
   bool operator==(const CameraIntrinsics&) const = default;
   // Throws Error naming the field: sizes 1..kMaxSide, focal lengths finite and 0.05 to 1000 image

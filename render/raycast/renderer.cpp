@@ -45,8 +45,8 @@ cv::Rect projected_box(const CameraIntrinsics& camera, const Eigen::AlignedBox3f
   const cv::Rect image(0, 0, camera.width, camera.height);
   if (box.isEmpty()) return {};
   // A corner at or behind the camera plane projects to infinity (or flips side): the geometry may
-  // then cover any pixel. 1 mm keeps the division well away from zero.
-  constexpr double kMinZ = 1e-3;
+  // then cover any pixel. 1 mm (as for the view bounds) keeps the division well away from zero.
+  constexpr double kMinZ = RayCaster::kMinViewDepth;
   double u_lo = INFINITY, u_hi = -INFINITY, v_lo = INFINITY, v_hi = -INFINITY;
   for (int c = 0; c < 8; ++c) {
     const Eigen::Vector3d p = box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(c)).cast<double>();
