@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/blob_options.h"
+#include "apps/hso_options.h"
 #include "apps/verb.h"
 #include "estimator/eval/estimate_benchmark.h"
 #include "estimator/hsf/hierarchical_sampling_forest.h"
@@ -18,10 +19,7 @@ struct BenchEstimateArgs {
   std::string model, data, depth, segment = "labels";
   EstimateBenchmarkOptions options;
   BlobOptions blob;
-  int samples = 0, hypotheses = 0;
-  int bone_points = -1;
-  double finger_golden = -1;
-  int wrist_draws = 0;
+  HsoFlags hso;
   bool json = false;
 };
 
@@ -31,7 +29,7 @@ void run_estimate(const BenchEstimateArgs& a) {
   o.segmentation = HandSegmentation::from_name(a.segment, "--segment");
   a.blob.apply_to(o.segmentation);
   const auto estimator = load_estimator(a.model);
-  apply_hso_overrides(*estimator, a.samples, a.hypotheses, a.model, a.bone_points, a.finger_golden, a.wrist_draws);
+  a.hso.apply_to(*estimator, a.model);
   const EstimateBenchmarkResult r = run_estimate_benchmark(*estimator, a.data, o);
   if (a.json) {
     const nlohmann::ordered_json j = {{"benchmark", "estimate"}, {"estimator", r.estimator}, {"model", a.model},
@@ -61,11 +59,7 @@ const Verb bench_estimate_verb("bench estimate", [](CLI::App& bench) {
   cmd->add_option("--segment", a->segment, "Segmentation before timing (not timed): labels (ground truth), blob, none or a segmentation model file")
       ->capture_default_str();
   a->blob.add_to(*cmd);
-  cmd->add_option("--samples", a->samples, "hsf models: samples M drawn per kinematic node and ranked by the silver energy (1..1000; 0 = the model's)")->capture_default_str();
-  cmd->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..1000; 0 = the model's)")->capture_default_str();
-  cmd->add_option("--bone-points", a->bone_points, "hsf models: silver-energy points scored inside each bone besides the joints (0..16; -1 = not given: 0, the thesis' joints only)")->capture_default_str();
-  cmd->add_option("--finger-golden", a->finger_golden, "hsf models: weight of the finger-level golden energy added to the silver energy of finger samples (0..100; -1 = not given: 0, the thesis' silver energy alone)")->capture_default_str();
-  cmd->add_option("--wrist-draws", a->wrist_draws, "hsf models: distinct draws K of the wrist layers among the N hypotheses; hypothesis n >= K reuses hypothesis (n mod K)'s wrist and palm rotation and draws only its fingers (1..N; 0 = N: every hypothesis draws its own, the thesis' search)")->capture_default_str();
+  a->hso.add_to(*cmd);
   cmd->add_option("--frames", a->options.max_frames, "Frames loaded (first N of the dataset; 0 = all)")
       ->capture_default_str();
   cmd->add_option("--threads", a->options.threads, "Threads, each estimating whole frames (the thesis' figures: 1)")

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "apps/blob_options.h"
+#include "apps/hso_options.h"
 #include "apps/verb.h"
 #include "core/error.h"
 #include "core/progress.h"
@@ -25,10 +26,7 @@ struct EvalArgs {
   std::string gt, pred, format, export_pred, export_gt;
   uint64_t frames = 0;
   int trees = 0;
-  int samples = 0, hypotheses = 0;
-  int bone_points = -1;
-  double finger_golden = -1;
-  int wrist_draws = 0;
+  HsoFlags hso;
   int threads = 0, max_threshold = 80;
   BlobOptions blob;
   bool json = false, per_frame = false, quiet = false;
@@ -92,7 +90,7 @@ void run_dataset(const EvalArgs& a) {
       throw Error("--trees " + std::to_string(a.trees) + ": " + a.model + " has " + std::to_string(lrf->forest().trees.size()) + " trees");
     estimator = lrf->first_trees(a.trees);
   }
-  apply_hso_overrides(*estimator, a.samples, a.hypotheses, a.model, a.bone_points, a.finger_golden, a.wrist_draws);
+  a.hso.apply_to(*estimator, a.model);
   if (a.true_rotation_cluster && !dynamic_cast<const TruthConditioned*>(estimator.get()))
     throw Error("--true-rotation-cluster applies to hsf-rotation models (train --kind hsf --rotation-clusters K); " +
                 a.model + " is a " + estimator->kind() + " model");
@@ -195,11 +193,7 @@ const Verb eval_verb("eval", [](CLI::App& app) {
   a->blob.add_to(*eval);
   eval->add_option("--trees", a->trees, "lrf models: use only the first N trees (the error-vs-trees study, thesis Fig. 6.12); 0 = all")
       ->capture_default_str();
-  eval->add_option("--samples", a->samples, "hsf models: samples M drawn per kinematic node and ranked by the silver energy (1..1000; 0 = the model's)")->capture_default_str();
-  eval->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..1000; 0 = the model's)")->capture_default_str();
-  eval->add_option("--bone-points", a->bone_points, "hsf models: silver-energy points scored inside each bone besides the joints (0..16; -1 = not given: 0, the thesis' joints only)")->capture_default_str();
-  eval->add_option("--finger-golden", a->finger_golden, "hsf models: weight of the finger-level golden energy added to the silver energy of finger samples (0..100; -1 = not given: 0, the thesis' silver energy alone)")->capture_default_str();
-  eval->add_option("--wrist-draws", a->wrist_draws, "hsf models: distinct draws K of the wrist layers among the N hypotheses; hypothesis n >= K reuses hypothesis (n mod K)'s wrist and palm rotation and draws only its fingers (1..N; 0 = N: every hypothesis draws its own, the thesis' search)")->capture_default_str();
+  a->hso.add_to(*eval);
   eval->add_flag("--true-rotation-cluster", a->true_rotation_cluster,
                  "hsf-rotation models: run all N hypotheses in each frame's true rotation cluster (the cluster of "
                  "its frames.jsonl rotation) instead of sharing them among the clusters by the rotation classifier's "

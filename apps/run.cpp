@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "apps/blob_options.h"
+#include "apps/hso_options.h"
 #include "apps/cancel_on_interrupt.h"
 #include "apps/verb.h"
 #include "estimator/hsf/hierarchical_sampling_forest.h"
@@ -22,10 +23,7 @@ struct RunArgs {
   BlobOptions blob;
   uint64_t frames = 0;
   int overlay_scale = 2;
-  int samples = 0, hypotheses = 0;
-  int bone_points = -1;
-  double finger_golden = -1;
-  int wrist_draws = 0;
+  HsoFlags hso;
   bool json = false, quiet = false, temporal = false;
 };
 
@@ -34,7 +32,7 @@ void run(const RunArgs& a) {
   if (!a.camera.empty()) so.camera = render::camera_preset(a.camera).intrinsics;
   if (!a.depth.empty()) so.depth = parse_depth_source(a.depth);
   const auto estimator = load_estimator(a.model);
-  apply_hso_overrides(*estimator, a.samples, a.hypotheses, a.model, a.bone_points, a.finger_golden, a.wrist_draws);
+  a.hso.apply_to(*estimator, a.model);
   const auto source = open_frame_source(a.source, so);
   LiveOptions o;
   o.segmentation = HandSegmentation::from_name(a.segment, "--segment");
@@ -85,11 +83,7 @@ const Verb run_verb("run", [](CLI::App& app) {
   run_cmd->add_option("--out", a->out,
                       "Write an overlay PNG per estimated frame (<index>.png) and estimates.jsonl (joints, latency)");
   run_cmd->add_option("--overlay-scale", a->overlay_scale, "Magnification of the overlays (1..8)")->capture_default_str();
-  run_cmd->add_option("--samples", a->samples, "hsf models: samples M drawn per kinematic node and ranked by the silver energy (1..1000; 0 = the model's)")->capture_default_str();
-  run_cmd->add_option("--hypotheses", a->hypotheses, "hsf models: full pose hypotheses N ranked by the golden energy (1..1000; 0 = the model's)")->capture_default_str();
-  run_cmd->add_option("--bone-points", a->bone_points, "hsf models: silver-energy points scored inside each bone besides the joints (0..16; -1 = not given: 0, the thesis' joints only)")->capture_default_str();
-  run_cmd->add_option("--finger-golden", a->finger_golden, "hsf models: weight of the finger-level golden energy added to the silver energy of finger samples (0..100; -1 = not given: 0, the thesis' silver energy alone)")->capture_default_str();
-  run_cmd->add_option("--wrist-draws", a->wrist_draws, "hsf models: distinct draws K of the wrist layers among the N hypotheses; hypothesis n >= K reuses hypothesis (n mod K)'s wrist and palm rotation and draws only its fingers (1..N; 0 = N: every hypothesis draws its own, the thesis' search)")->capture_default_str();
+  a->hso.add_to(*run_cmd);
   run_cmd->add_flag("--temporal", a->temporal,
                     "hsf models: the temporal term of HSO (thesis section 7.6.1): each node also scores the partial "
                     "pose chosen for the last estimated frame (none after a frame without a hand)");

@@ -119,7 +119,8 @@ void BM_Hso(benchmark::State& state) {
   const Fixture& f = fixture();
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
   auto model = load_estimator(f.models + "/hsf.model");
-  apply_hso_overrides(*model, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), "hsf.model");
+  apply_hso_overrides(*model, {.samples = static_cast<int>(state.range(0)), .hypotheses = static_cast<int>(state.range(1))},
+                      "hsf.model");
   size_t i = 0;
   for (auto _ : state) {
     const JointEstimate e = model->estimate(f.frames[i++ % f.frames.size()].hand, f.camera);

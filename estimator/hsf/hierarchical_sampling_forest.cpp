@@ -1,6 +1,7 @@
 #include "estimator/hsf/hierarchical_sampling_forest.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -10,6 +11,7 @@
 #include "estimator/hand_centroid.h"
 #include "estimator/hsf/bone_points.h"
 #include "estimator/hsf/finger_golden_energy.h"
+#include "estimator/hsf/hypothesis_blend.h"
 #include "estimator/model_file/model_file.h"
 #include "render/energy/depth_pyramid.h"
 #include "render/energy/golden_energy.h"
@@ -78,6 +80,9 @@ void HsoOptions::validate() const {
   if (!(finger_golden >= 0 && finger_golden <= kMaxFingerGolden))
     throw Error("--finger-golden (HSO finger-level golden weight) " + number_text(finger_golden) + ", expected 0.." +
                 number_text(kMaxFingerGolden));
+  if (!(blend >= 0 && blend <= kMaxBlend))
+    throw Error("--blend (HSO hypotheses' weight scale, a fraction of the best golden energy) " + number_text(blend) +
+                ", expected 0.." + number_text(kMaxBlend));
   silver.validate();
 }
 
@@ -358,28 +363,33 @@ HsoBest HierarchicalSamplingForest::search_best(const cv::Mat1f& depth_m, const 
   Search search(*this, depth_m, centroid, previous);
   render::HandPose best = search.hypothesis(0);
   double best_energy = 0;
+  std::vector<ScoredHypothesis> scored;  // every hypothesis, for HsoOptions::blend
   if (hypotheses > 1 || score_single) {  // eq. 7.2 ranks the hypotheses; one needs no ranking
     const render::CameraIntrinsics& coarse = search.coarse_camera();
     const render::ObservedDepth observed(search.coarse_depth());
     std::unique_ptr<render::HandRenderer> renderer = renderers_->acquire();
     best_energy = golden_energy_of(*renderer, observed, best, shape_, coarse);
+    if (search_.blend > 0) scored.push_back({best_energy, best});
     for (int n = 1; n < hypotheses; ++n) {
       const render::HandPose pose = search.hypothesis(n);
       const double e = golden_energy_of(*renderer, observed, pose, shape_, coarse);
+      if (search_.blend > 0) scored.push_back({e, pose});
       if (e < best_energy) best_energy = e, best = pose;
     }
     renderers_->release(std::move(renderer));
   }
-  const render::PosedSkeleton posed = render::forward_kinematics(renderers_->skeleton(), best);
+  const std::array<Eigen::Vector3d, render::kJointCount> joints =
+      scored.size() > 1 ? blended_joints(scored, search_.blend, renderers_->skeleton())
+                        : render::forward_kinematics(renderers_->skeleton(), best).joints;
   HsoBest out;
   out.golden_energy = best_energy;
   out.joints.found = true;
   out.joints.pose = best;
   for (int j = 0; j < render::kJointCount; ++j) {
-    out.joints.xyz_m[j] = posed.joints[j];
+    out.joints.xyz_m[j] = joints[j];
     // How well the joint sits in the silhouette and the depth safe zone (eq. 7.5, 7.6), 1 = fully.
-    out.joints.confidence[j] = 1.0 - 0.5 * (search.silver().silhouette_term(posed.joints[j]) +
-                                            search.silver().depth_term(posed.joints[j], search_.silver.front_m(j)));
+    out.joints.confidence[j] = 1.0 - 0.5 * (search.silver().silhouette_term(joints[j]) +
+                                            search.silver().depth_term(joints[j], search_.silver.front_m(j)));
   }
   return out;
 }
@@ -401,20 +411,21 @@ JointEstimate HierarchicalSamplingForest::estimate_following(const cv::Mat1f& de
 
 void HierarchicalSamplingForest::save(const std::string& path) const { write_model_file(path, kind(), encode()); }
 
-void apply_hso_overrides(Estimator& estimator, int samples, int hypotheses, const std::string& model_path,
-                         int bone_points, double finger_golden, int wrist_draws) {
-  if (samples == 0 && hypotheses == 0 && bone_points == kKeepHsoOption && finger_golden == kKeepHsoOption && wrist_draws == 0)
+void apply_hso_overrides(Estimator& estimator, const HsoOverrides& v, const std::string& model_path) {
+  if (v.samples == 0 && v.hypotheses == 0 && v.bone_points == kKeepHsoOption && v.finger_golden == kKeepHsoOption &&
+      v.wrist_draws == 0 && v.blend == kKeepHsoOption)
     return;
   auto* hsf = dynamic_cast<HsoEstimator*>(&estimator);
   if (!hsf)
-    throw Error("--samples, --hypotheses, --bone-points, --finger-golden and --wrist-draws apply to hsf and hsf-rotation models; " + model_path +
-                " is a " + estimator.kind() + " model");
+    throw Error("--samples, --hypotheses, --bone-points, --finger-golden, --wrist-draws and --blend apply to hsf and "
+                "hsf-rotation models; " + model_path + " is a " + estimator.kind() + " model");
   HsoOptions o = hsf->search();
-  if (samples != 0) o.samples = samples;
-  if (hypotheses != 0) o.hypotheses = hypotheses;
-  if (bone_points != kKeepHsoOption) o.bone_points = bone_points;  // any other value is validated
-  if (finger_golden != kKeepHsoOption) o.finger_golden = finger_golden;  // NaN too
-  o.wrist_draws = wrist_draws;
+  if (v.samples != 0) o.samples = v.samples;
+  if (v.hypotheses != 0) o.hypotheses = v.hypotheses;
+  if (v.bone_points != kKeepHsoOption) o.bone_points = v.bone_points;  // any other value is validated
+  if (v.finger_golden != kKeepHsoOption) o.finger_golden = v.finger_golden;  // NaN too
+  if (v.blend != kKeepHsoOption) o.blend = v.blend;
+  o.wrist_draws = v.wrist_draws;
   hsf->set_search(o);
 }
 

@@ -54,12 +54,21 @@ struct HsoOptions {
   // wrist layers"). 0 = N: every hypothesis draws its own (the thesis' Algorithm 9). A test-time
   // option (eval / run / bench --wrist-draws), not stored in the model.
   int wrist_draws = 0;
+  // With blend R > 0 the estimate's joints are the mean of the N hypotheses' joints weighted by
+  // exp(-(E_n - E_min) / (R E_min)), E the golden energy (eq. 7.2): a soft version of Algorithm 9's
+  // argmin, which averages out the independent errors of hypotheses that explain the image almost
+  // as well as the best (docs/reproduction/hso.md, "Blending the best hypotheses"). The weights'
+  // scale follows E_min, which grows with the hand's size in the image and the sensor's noise. The
+  // estimate's pose stays the best hypothesis'. 0 = the thesis' best hypothesis. A test-time
+  // option (eval / run / bench --blend), not stored in the model.
+  double blend = 0;
   render::SilverEnergyOptions silver;
   void validate() const;    // throws Error naming the field
 
   static constexpr int kMaxSamples = 1000, kMaxHypotheses = 1000;  // Fig. 7.8a runs M = 1 up to N = 1000
   static constexpr int kMaxBonePoints = 16;
   static constexpr double kMaxFingerGolden = 100;
+  static constexpr double kMaxBlend = 10;
 };
 
 struct HsfOptions {
@@ -179,13 +188,20 @@ SearchCost hsf_search_cost(const HsfOptions& options);
 std::unique_ptr<HierarchicalSamplingForest> train_hsf(const TrainingFrames& frames, const HsfOptions& options,
                                                       HsfSummary* summary = nullptr);
 
-// Applies --samples / --hypotheses (0 = keep the model's), --bone-points and --finger-golden
-// (kKeepHsoOption = keep) and --wrist-draws (0 = every hypothesis its own) to a loaded estimator;
-// throws Error naming `model_path` when they are given for a model that is not searched by HSO
-// (HsoEstimator: hsf, hsf-rotation), and the
-// option's range (HsoOptions::validate) when out of it.
+// The test-time search options of eval / run / bench estimate (HsoOptions), each kept as the
+// model has it when not given.
 inline constexpr int kKeepHsoOption = -1;
-void apply_hso_overrides(Estimator& estimator, int samples, int hypotheses, const std::string& model_path,
-                         int bone_points = kKeepHsoOption, double finger_golden = kKeepHsoOption, int wrist_draws = 0);
+struct HsoOverrides {
+  int samples = 0, hypotheses = 0;  // 0 = keep
+  int bone_points = kKeepHsoOption;
+  double finger_golden = kKeepHsoOption;
+  int wrist_draws = 0;              // 0 = every hypothesis its own
+  double blend = kKeepHsoOption;
+};
+
+// Applies `overrides` to a loaded estimator; throws Error naming `model_path` when one is given for
+// a model that is not searched by HSO (HsoEstimator: hsf, hsf-rotation), and the option's range
+// (HsoOptions::validate) when out of it.
+void apply_hso_overrides(Estimator& estimator, const HsoOverrides& overrides, const std::string& model_path);
 
 }  // namespace handforge::estimator

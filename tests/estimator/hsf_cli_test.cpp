@@ -58,7 +58,8 @@ TEST(HsfCli, RefusesOutOfRangeSearchAndOtherModelsWithOneLine) {
   TempDir tmp;
   for (const std::string args : {"--samples 1001", "--samples -1", "--hypotheses 1001", "--hypotheses -3", "--bone-points 17",
                                  "--bone-points -2", "--finger-golden 101", "--finger-golden -0.5", "--finger-golden nan",
-                                 "--wrist-draws -1", "--hypotheses 3 --wrist-draws 4"}) {
+                                 "--wrist-draws -1", "--hypotheses 3 --wrist-draws 4", "--blend -0.5", "--blend 11",
+                                 "--blend nan"}) {
     const auto r = run_cli("eval --model " + hsf_model() + " --data " + data + " --frames 5 --report " + (tmp / "rep") + " " + args);
     expect_error(r, args.substr(args.rfind("--"), args.find(' ', args.rfind("--")) - args.rfind("--")));
     EXPECT_FALSE(std::filesystem::exists(tmp / "rep")) << args;
@@ -73,6 +74,7 @@ TEST(HsfCli, RefusesOutOfRangeSearchAndOtherModelsWithOneLine) {
   expect_error(run_cli("bench estimate --model " + (tmp / "m.model") + " --data " + data + " --finger-golden 0.1"),
                "is a mean-pose model");
   expect_error(run_cli("eval --model " + (tmp / "m.model") + " --data " + data + " --wrist-draws 2"), "is a mean-pose model");
+  expect_error(run_cli("eval --model " + (tmp / "m.model") + " --data " + data + " --blend 0.1"), "is a mean-pose model");
   expect_error(run_cli("run --model " + (tmp / "m.model") + " --source dir:" + data + " --hypotheses 2 --out " + (tmp / "run")),
                "is a mean-pose model");
   EXPECT_FALSE(std::filesystem::exists(tmp / "run"));
@@ -119,6 +121,19 @@ TEST(HsfCli, RankingTermsChangeEstimatesButNotWithThreads) {
   EXPECT_EQ(one, joints(terms + " --threads 2"));
   EXPECT_NE(one, joints("--threads 1"));
   EXPECT_EQ(joints("--threads 1"), joints("--bone-points 0 --finger-golden 0 --threads 2"));  // 0 = the thesis' ranking
+}
+
+// --blend R: the joints are a weighted mean of the N hypotheses' joints, which moves them off the
+// best hypothesis' but not with the thread count; R = 0 is the thesis' best hypothesis, bit for
+// bit, and so is a scale so small that every other hypothesis weighs under 1e-9.
+TEST(HsfCli, BlendedHypothesesChangeEstimatesButNotWithThreads) {
+  auto joints = [](const std::string& args) { return eval_joints("--hypotheses 4 " + args).dump(); };
+  const std::string thesis = joints("--threads 1");
+  const std::string blended = joints("--blend 0.5 --threads 1");
+  EXPECT_EQ(blended, joints("--blend 0.5 --threads 2"));
+  EXPECT_NE(blended, thesis);
+  EXPECT_EQ(joints("--blend 0 --threads 2"), thesis);
+  EXPECT_EQ(joints("--blend 1e-9 --threads 2"), thesis);
 }
 
 // --wrist-draws K: hypotheses K, K + 1, ... reuse the first K hypotheses' wrist layers. With K = 1

@@ -172,15 +172,15 @@ TEST(HsfForest, RefusesAnotherCameraAndOutOfRangeSearch) {
   }());
   const HsoOptions before = model->search();
   for (auto [m, n] : {std::pair{-1, 0}, {1001, 0}, {0, -2}, {0, 1001}}) {
-    const std::string r = error_of([&, m = m, n = n] { apply_hso_overrides(*model, m, n, "x.model"); });
+    const std::string r = error_of([&, m = m, n = n] { apply_hso_overrides(*model, {.samples = m, .hypotheses = n}, "x.model"); });
     EXPECT_NE(r.find(m ? "--samples" : "--hypotheses"), std::string::npos) << r;
   }
   EXPECT_EQ(model->search().samples, before.samples);
-  apply_hso_overrides(*model, 3, 2, "x.model");
+  apply_hso_overrides(*model, {.samples = 3, .hypotheses = 2}, "x.model");
   EXPECT_EQ(model->search().samples, 3);
   EXPECT_EQ(model->search().hypotheses, 2);
   const auto mean = train_mean_pose(testing::corpus_frames(true));
-  EXPECT_NE(error_of([&] { apply_hso_overrides(*mean, 3, 0, "m.model"); }).find("m.model is a mean-pose model"),
+  EXPECT_NE(error_of([&] { apply_hso_overrides(*mean, {.samples = 3}, "m.model"); }).find("m.model is a mean-pose model"),
             std::string::npos);
 }
 

@@ -1,6 +1,6 @@
-// The two optional terms of HSO's per-node ranking against hand-computed cases: the points inside
-// a node's bones the silver energy also scores (bone_points.h), and the finger-level golden energy
-// of capsule bones on the coarse grid (finger_golden_energy.h).
+// The optional terms of HSO's search against hand-computed cases: the points inside a node's bones
+// the silver energy also scores (bone_points.h), the finger-level golden energy of capsule bones on
+// the coarse grid (finger_golden_energy.h), and the blend of the hypotheses (hypothesis_blend.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +9,9 @@
 
 #include "estimator/hsf/bone_points.h"
 #include "estimator/hsf/finger_golden_energy.h"
+#include "estimator/hsf/hypothesis_blend.h"
 #include "generator/sampling/random.h"
+#include "render/hand/shape.h"
 
 namespace handforge::estimator {
 namespace {
@@ -161,6 +163,28 @@ TEST_F(FingerGoldenEnergyTest, EqualsTheBoxWideSumOnRandomFingers) {
     covering += want != 0.0;
   }
   EXPECT_GT(covering, 1000);  // the cases cover pixels, not only the image's outside
+}
+
+// Weights exp(-(E - E_min) / (blend E_min)): at E_min = 10 and blend 0.1 an excess of ln 2 weighs
+// 1/2, so two hypotheses 1 : 1/2 put every joint at 2/3 of the first's and 1/3 of the second's; a
+// hypothesis 40 scales above the best weighs e^-40 < 1e-9 and is left out; a tie at E_min = 0
+// weighs 1 each and everything above it 0.
+TEST(HsoBlend, WeighsHypothesesByTheirGoldenEnergyAboveTheBest) {
+  const render::RestSkeleton skeleton = render::make_rest_skeleton(render::HandShape{});
+  render::HandPose a, b, far;
+  a.translation = V(0, 0, 0.4), b.translation = V(0.03, -0.01, 0.45), far.translation = V(1, 1, 1);
+  b.angles[3] = 0.6, b.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.5, V(0, 1, 0)));
+  const auto ja = render::forward_kinematics(skeleton, a).joints, jb = render::forward_kinematics(skeleton, b).joints;
+  const double best = 10, scale = 0.1 * best;
+  const std::vector<ScoredHypothesis> two{{best + scale * std::log(2.0), b}, {best, a}, {best + 40 * scale, far}};
+  const auto blended = blended_joints(two, 0.1, skeleton);
+  for (int j = 0; j < render::kJointCount; ++j)
+    EXPECT_LT((blended[j] - (2 * ja[j] + jb[j]) / 3).norm(), 1e-12) << j;
+  const std::vector<ScoredHypothesis> ties{{0, a}, {0, b}, {1e-6, far}};
+  const auto tied = blended_joints(ties, 0.1, skeleton);
+  for (int j = 0; j < render::kJointCount; ++j) EXPECT_LT((tied[j] - (ja[j] + jb[j]) / 2).norm(), 1e-12) << j;
+  const std::vector<ScoredHypothesis> one{{5, b}};
+  EXPECT_EQ(blended_joints(one, 10, skeleton)[7], jb[7]);
 }
 
 }  // namespace
