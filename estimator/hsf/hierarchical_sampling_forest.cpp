@@ -1,7 +1,6 @@
 #include "estimator/hsf/hierarchical_sampling_forest.h"
 
 #include <algorithm>
-#include <cmath>
 #include <limits>
 #include <mutex>
 #include <optional>

@@ -9,7 +9,8 @@
 // from the mixtures of its trees' leaves, keeps the one whose child positions score the lowest
 // silver energy (eq. 7.4-7.6, render/energy/silver_energy.h) and passes those positions to its
 // children. N hypotheses are built so and the one with the lowest golden energy (eq. 7.2, the
-// renderer's render-and-compare over both silhouettes' boxes, render/energy/) is the estimate.
+// renderer's render-and-compare over both silhouettes' boxes, render/energy/) is the estimate;
+// with HsoOptions::blend, the estimate's joints are the hypotheses' mean weighted by that energy.
 //
 // The model keeps the camera it was trained for (a frame from another camera is refused: the
 // forest learnt that sensor's image sizes and noise) and the hand shape the silver energy's

@@ -246,8 +246,9 @@ DrawnArea DepthRasterizer::draw(const VerticesF& vertices, const TrianglesI& tri
       const Corner &a = corners_[i0], &b = corners_[i1], &c = corners_[i2];
       const double area = signed_area(a, b, c);
       // One branch for both tests: on a fine mesh about half the boxes hold no pixel centre and half
-      // the triangles face away, each as good as random from one triangle to the next.
-      if (holds_no_centre(m, limits) | !drawable(area, winding)) continue;
+      // the triangles face away, each as good as random from one triangle to the next (the bools
+      // as ints: a bitwise or of both, no short circuit).
+      if (static_cast<int>(holds_no_centre(m, limits)) | static_cast<int>(!drawable(area, winding))) continue;
       const PixelBox box = pixel_box(m, camera.width, camera.height);
       drawn.grow(box);
       cast += fill(a, b, c, area, box, parts[t], out);
