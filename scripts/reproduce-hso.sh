@@ -35,7 +35,6 @@ SEQUENCES=${SEQUENCES:-10}
 SEQUENCE_FRAMES=${SEQUENCE_FRAMES:-100}
 read -r -a RANKING <<< "${RANKING---bone-points 2 --finger-golden 0.1}"
 BLEND=${BLEND:-0.08}
-SEARCH=("${RANKING[@]}" --blend "$BLEND")
 SWEEP_FRAMES=${SWEEP_FRAMES:-100}
 M1_NS=${M1_NS:-"100 200 300 400 500 600 700 800 900 1000"}
 M30_NS=${M30_NS:-"5 10 15 20"}
@@ -92,8 +91,8 @@ cp "$OUT/methods/joint_errors.png" "$PLOTS/methods_joint_errors.png"
 
 # 5. Speed at the operating point, depth to 21 joints (goals: 100 frames/s on one core, 200 on two).
 { load
-  "$H" bench estimate --model "$OUT/hsf.model" --data "$TEST" --threads 1 --seconds 5 --samples "$M" --hypotheses "$N" "${SEARCH[@]}"
-  "$H" bench estimate --model "$OUT/hsf.model" --data "$TEST" --threads 2 --seconds 5 --samples "$M" --hypotheses "$N" "${SEARCH[@]}"
+  "$H" bench estimate --model "$OUT/hsf.model" --data "$TEST" --threads 1 --seconds 5 --samples "$M" --hypotheses "$N" "${RANKING[@]}" --blend "$BLEND"
+  "$H" bench estimate --model "$OUT/hsf.model" --data "$TEST" --threads 2 --seconds 5 --samples "$M" --hypotheses "$N" "${RANKING[@]}" --blend "$BLEND"
   load; } > "$OUT/speed.txt" 2>&1
 cat "$OUT/speed.txt"
 
@@ -111,6 +110,6 @@ PY
 for temporal in "" --temporal; do
   f="$OUT/sequences-n$N$temporal.json"
   [ -s "$f" ] || "$H" eval --model "$OUT/hsf.model" --data "$OUT/sequences" --depth noisy --json --quiet \
-    --samples "$M" --hypotheses "$N" "${SEARCH[@]}" ${temporal:+"$temporal"} > "$f"
+    --samples "$M" --hypotheses "$N" "${RANKING[@]}" --blend "$BLEND" ${temporal:+"$temporal"} > "$f"
   echo "$f: $(python3 -c "import json, sys; print(round(json.load(open(sys.argv[1]))['mean_error_mm'], 2), 'mm')" "$f")"
 done
