@@ -38,7 +38,7 @@ const std::vector<OptionKinds>& option_kinds() {
        {"lrf"}},
       {{"--jitters", "--hso-samples", "--hso-hypotheses", "--rotation-clusters"}, {"hsf"}},
       {{"--real", "--pairs", "--posedb", "--tss-probability", "--t-alpha", "--t-beta", "--omega", "--no-unsupervised",
-        "--labelled-share-votes"},
+        "--labelled-share-votes", "--real-weight"},
        {"str"}},
       // hsf's 12 node forests and str's shared patches train in one run.
       {{"--shard"}, {"holistic", "patch", "lrf", "segmentation"}},
@@ -122,6 +122,10 @@ const Verb train_verb("train", [](CLI::App& app) {
   cmd->add_flag("--labelled-share-votes", a->labelled_share_votes,
                 "str: weight each leaf's votes by the share of labelled patches in the leaf, so leaves of mostly unlabelled "
                 "real patches vote weakly (not in the thesis, whose leaves vote by their labelled patches alone; default off)");
+  cmd->add_option("--real-weight", a->real_weight,
+                  "str: weight of a labelled real patch (a --pairs frame) against a synthetic one in every term and leaf, "
+                  "so that a few labelled real frames are not outvoted by many synthetic ones (not in the thesis; "
+                  "default 1; docs/reproduction/str.md uses 10)");
   cmd->add_option("--depth", a->depth, "Train on clean depth (files.depth) or noisy depth (files.depth_noisy)")
       ->check(CLI::IsMember({"clean", "noisy"}))
       ->capture_default_str();

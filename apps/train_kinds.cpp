@@ -110,6 +110,7 @@ TrainedModel train_str_kind(const TrainArgs& a, const TrainingFrameOptions& fo) 
   if (a.omega) o.forest.quality.omega = *a.omega;
   o.forest.quality.unsupervised = !a.no_unsupervised;
   o.forest.labelled_share_votes = a.labelled_share_votes;
+  if (a.real_weight) o.data.real_weight = *a.real_weight;
   o.data.synthetic_depth = fo.depth;
   o.data.synthetic_frames = fo.max_frames;
   o.data.progress = fo.progress;

@@ -38,6 +38,7 @@ struct TrainArgs {
   std::string real, pairs, posedb;  // str
   std::optional<double> tss_probability, t_alpha, t_beta, omega;
   bool no_unsupervised = false, labelled_share_votes = false;
+  std::optional<double> real_weight;
   double augment_deg = 0;
   int augment_copies = 0;
   std::string max_memory;  // empty: the machine's available memory

@@ -163,6 +163,7 @@ std::unique_ptr<StrForest> train_str(const std::string& synthetic_dir, const std
                                  {"omega", o.forest.quality.omega},
                                  {"unsupervised", o.forest.quality.unsupervised},
                                  {"labelled_share_votes", o.forest.labelled_share_votes},
+                                 {"real_weight", o.data.real_weight},
                                  {"posedb", o.posedb},
                                  {"seed", fo.forest.seed},
                                  {"trees", fo.forest.trees},

@@ -101,13 +101,14 @@ StrDecision str_decide(const StrTrainingSet& d, std::vector<uint32_t>& index, co
 std::vector<float> str_leaf(const StrTrainingSet& d, std::span<const uint32_t> samples, const OffsetModesLeaf& votes,
                             bool labelled_share_votes, generator::Rng& rng) {
   std::vector<float> payload(kViewpoints, 0.0f);
-  double labelled = 0;
+  double weight = 0, labelled = 0;
   for (uint32_t s : samples) {
     payload[d.viewpoint[s]] += d.set.weight(s);
-    labelled += d.set.weight(s);
+    weight += d.set.weight(s);
+    labelled += d.labelled(s);
   }
-  if (labelled > 0)
-    for (float& x : payload) x = static_cast<float>(x / labelled);
+  if (weight > 0)
+    for (float& x : payload) x = static_cast<float>(x / weight);
   const std::vector<float> parts = ClassHistogramLeaf().fit(d.set, samples, rng);
   std::vector<float> modes = votes.fit(d.set, samples, rng);
   if (labelled_share_votes && !samples.empty())  // layout x, y, z, weight per mode (offset_modes_leaf.h)

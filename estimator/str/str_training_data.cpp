@@ -25,6 +25,8 @@ namespace handforge::estimator {
 
 void StrDataOptions::validate() const {
   if (pixels_per_frame < 1) throw Error("pixels per frame " + std::to_string(pixels_per_frame) + ", expected >= 1");
+  if (!(real_weight > 0 && real_weight <= kMaxRealWeight))
+    throw Error("real weight " + std::to_string(real_weight) + ", expected > 0 and <= " + std::to_string(kMaxRealWeight));
 }
 
 namespace {
@@ -109,7 +111,7 @@ std::vector<StrPixel> pick_pixels(const cv::Mat1f& hand, const cv::Mat1b& labels
 // Appends images and patches; one StrTrainingSet grows in a fixed order (S, pairs, R_u).
 class StrSetBuilder {
  public:
-  explicit StrSetBuilder(const render::CameraIntrinsics& camera) : camera_(camera) {
+  StrSetBuilder(const render::CameraIntrinsics& camera, double real_weight) : camera_(camera), real_weight_(real_weight) {
     out_.set.label_count = 16;
     out_.set.target_points = render::kJointCount;
   }
@@ -125,7 +127,7 @@ class StrSetBuilder {
     const FeaturePoint point = feature_point(p.u, p.v, p.z, camera_);
     out_.set.samples.push_back({image, point});
     out_.set.labels.push_back(static_cast<uint16_t>(p.part > 0 ? p.part - 1 : 0));
-    out_.set.weights.push_back(domain == StrDomain::kRealUnlabelled ? 0.0f : 1.0f);
+    out_.set.weights.push_back(domain == StrDomain::kSynthetic ? 1.0f : domain == StrDomain::kRealLabelled ? real_weight_ : 0.0f);
     const Eigen::Vector3d x = camera_.unproject(p.u, p.v, p.z);
     for (int d = 0; d < 3; ++d) out_.set.sample_xyz.push_back(static_cast<float>(x[d]));
     out_.domain.push_back(domain);
@@ -150,6 +152,7 @@ class StrSetBuilder {
 
  private:
   render::CameraIntrinsics camera_;
+  float real_weight_;
   StrTrainingSet out_;
 };
 
@@ -273,7 +276,7 @@ StrData read_str_data(const std::string& synthetic_dir, const std::string& real_
   const auto paired = pairs ? read_pair_frames(pairs_dir, real, real_dir, all_records(pairs_dir + "/real").size(),
                                                all_records(pairs_dir + "/synthetic").size())
                             : std::vector<std::string>();
-  StrSetBuilder b(out.camera);
+  StrSetBuilder b(out.camera, static_cast<float>(o.real_weight));
   StrDataSummary& s = out.summary;
   s.synthetic_patches = add_synthetic(b, synthetic_dir, o, s);
   if (pairs) add_pairs(b, pairs_dir, paired.size(), o, s);

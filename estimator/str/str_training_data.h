@@ -28,6 +28,8 @@
 
 namespace handforge::estimator {
 
+inline constexpr double kMaxRealWeight = 1000;
+
 struct StrDataOptions {
   DepthSource synthetic_depth = DepthSource::kClean;  // S: clean or noisy depth
   int pixels_per_frame = 100;   // patches per frame (a pair: per half)
@@ -35,6 +37,11 @@ struct StrDataOptions {
   uint64_t seed = 0;
   int threads = 0;              // 0 = all cores (the data do not depend on it)
   bool progress = false;
+  // Weight of a labelled real patch against a synthetic one's 1, in every term and leaf (not in
+  // the thesis, whose L counts each patch once): with a few hundred labelled real frames beside
+  // thousands of synthetic ones, R_l is ~4 % of L, and a leaf's votes are mostly synthetic even
+  // where the test frames' real appearance leads (docs/reproduction/str.md, "Weighting R_l").
+  double real_weight = 1.0;
   void validate() const;        // throws Error naming the field
 };
 

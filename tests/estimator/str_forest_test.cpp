@@ -231,6 +231,7 @@ TEST(StrForest, BadInputIsOneLineAndWritesNothing) {
   expect_refused("train --kind str --data " + f.corpus + " --out " + out, out, "--kind str needs --real");
   expect_refused("train --kind patch --data " + f.corpus + " --pairs " + f.pairs + " --out " + out, out,
                  "--pairs applies to --kind str, not patch");
+  expect_refused(testing::str_train_args(f, out) + " --real-weight 0", out, "real weight 0.000000, expected > 0");
 }
 
 }  // namespace
