@@ -20,11 +20,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 H=${HANDFORGE:-build/release/handforge}
 OUT=${OUT:-out/str}
-S_FRAMES=${S_FRAMES:-2000}
-R_FRAMES=${R_FRAMES:-400}
+S_FRAMES=${S_FRAMES:-10000}
+R_FRAMES=${R_FRAMES:-2000}
 TEST_FRAMES=${TEST_FRAMES:-200}
 EVERY=${EVERY:-5}   # label every 5th real frame: 20 %
 THREADS=${THREADS:-2}
+REAL_WEIGHT=${REAL_WEIGHT:-10}   # --real-weight of the STR forests, chosen on real-val (WEIGHTS below)
+WEIGHTS=${WEIGHTS:-1 3 5 25}     # the other weights tried on real-val ("" skips the sweep)
 R_MESH=${R_MESH:-libhand}   # libhand | default: the hand of the real frames R
 case "$R_MESH" in
   libhand) real_model='"model": "assets/third_party/libhand/hand_right.dae", '
@@ -67,6 +69,7 @@ if [ ! -f "$OUT/synthetic/dataset.json" ]; then
 fi
 real_capture real 7 "$R_FRAMES"
 real_capture real-test 4242 "$TEST_FRAMES"
+real_capture real-val 777 "$TEST_FRAMES"   # a validation set: --real-weight is chosen on it, never on real-test
 
 # A person's labels on every EVERY-th real frame: simulated clicks -> annotate fit -> pair. And the
 # same frames fitted by IK to their true joints (annotate fit --from-joints): an annotator whose
@@ -111,7 +114,8 @@ parts() {  # parts NAME: Fig. 5.5's per-part accuracy, on the test frames as ren
 # The same forest (3 trees, depth 20, 100 x 10 candidates, 100 pixels per frame), most telling first.
 # STR's leaves weight their votes by their labelled share (--labelled-share-votes, docs/reproduction/str.md):
 # with the thesis' votes alone a leaf of mostly unlabelled real patches votes as surely as a labelled one.
-STR=(--kind str --synthetic "$OUT/synthetic" --real "$OUT/real" --labelled-share-votes)
+# Each labelled real patch weighs REAL_WEIGHT synthetic ones (--real-weight, docs/reproduction/str.md).
+STR=(--kind str --synthetic "$OUT/synthetic" --real "$OUT/real" --labelled-share-votes --real-weight "$REAL_WEIGHT")
 model patch-synthetic --kind patch --data "$OUT/synthetic"
 model str-ik-refined "${STR[@]}" --pairs "$OUT/pairs-ik" --posedb "$OUT/posedb.hfdb"
 model str-ik "${STR[@]}" --pairs "$OUT/pairs-ik"
@@ -133,6 +137,19 @@ model patch-real --kind patch --data "$OUT/pairs-ik/real"
 model patch-real-synthetic --kind str --synthetic "$OUT/synthetic" --real "$OUT/real" --pairs "$OUT/pairs-ik" \
   --t-alpha 0 --t-beta 1 --tss-probability 0 --no-unsupervised
 for m in patch-real patch-synthetic patch-real-synthetic str-ik-transductive-only str-ik; do parts "$m"; done
+
+# The weight of a labelled real patch, chosen on the validation set; each also scored on the test set.
+validate() {  # validate NAME: joint errors on real-val
+  [ -f "$OUT/$1.val.json" ] || $H eval --model "$OUT/$1.model" --data "$OUT/real-val" --segment blob --json --quiet \
+    > "$OUT/$1.val.json"
+}
+validate patch-synthetic
+validate str-ik-refined
+for w in $WEIGHTS; do
+  model "str-ik-refined-w$w" --kind str --synthetic "$OUT/synthetic" --real "$OUT/real" --labelled-share-votes \
+    --real-weight "$w" --pairs "$OUT/pairs-ik" --posedb "$OUT/posedb.hfdb"
+  validate "str-ik-refined-w$w"
+done
 
 runs=()
 for m in patch-synthetic str-ik-refined str-ik str-clicks-refined str-ik-transductive-only str-none-refined \
