@@ -40,8 +40,8 @@ const std::vector<OptionKinds>& option_kinds() {
       {{"--real", "--pairs", "--posedb", "--tss-probability", "--t-alpha", "--t-beta", "--omega", "--no-unsupervised",
         "--labelled-share-votes", "--real-weight"},
        {"str"}},
-      // hsf's 12 node forests and str's shared patches train in one run.
-      {{"--shard"}, {"holistic", "patch", "lrf", "segmentation"}},
+      // hsf's 12 node forests train in one run.
+      {{"--shard"}, {"holistic", "patch", "lrf", "segmentation", "str"}},
       {{"--augment-inplane", "--augment-copies"}, {"holistic", "patch", "lrf"}},
       // The trainers whose memory is estimated from the crops (estimator/training/memory_estimate.h).
       {{"--max-memory"}, {"holistic", "patch", "lrf", "hsf", "segmentation"}},

@@ -118,7 +118,7 @@ TrainedModel train_str_kind(const TrainArgs& a, const TrainingFrameOptions& fo) 
   o.validate();
   StrSummary s;
   auto m = train_str(a.data, a.real, a.pairs, o, &s);
-  m->save(a.out);
+  save(*m, m->kind(), o.forest.forest.shard, o.forest.forest.trees, a.out);
   if (!a.quiet) {
     const auto& d = s.data;
     print_forest("str forest", s.forest, d.read_seconds, d.synthetic_frames + 2 * d.pairs + d.unlabelled_frames, d.skipped,

@@ -27,7 +27,6 @@ size_t StrLeafLayout::size(int modes) { return votes_offset() + offset_modes_pay
 
 void StrForestOptions::validate() const {
   forest.validate();
-  if (!forest.shard.whole()) throw Error("STR forests train in one run (no tree shards)");
   quality.validate();
   leaf.validate();
 }
@@ -185,13 +184,15 @@ Forest train_str_forest(const StrTrainingSet& data, const StrForestOptions& o, F
   if (n == 0) throw Error("STR training set: no patches");
   const size_t per_tree = o.forest.samples_per_tree == 0 || o.forest.samples_per_tree >= n ? n : o.forest.samples_per_tree;
   const uint64_t levels = static_cast<uint64_t>(o.forest.tree.max_depth) + 1;
-  Progress progress(o.forest.progress_label, levels * o.forest.trees, 0, o.forest.progress);
+  // Trees [first, end) of the T-tree run (a --shard task's); tree t is the same in every split.
+  const int first = static_cast<int>(o.forest.shard.first(o.forest.trees)), end = static_cast<int>(o.forest.shard.end(o.forest.trees));
+  Progress progress(o.forest.progress_label, levels * (end - first), 0, o.forest.progress);
   Forest forest;
-  forest.trees.resize(o.forest.trees);
-  std::vector<StrTreeTaskCounts> counts(o.forest.trees);
+  forest.trees.resize(end - first);
+  std::vector<StrTreeTaskCounts> counts(end - first);
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, o.forest.trees, 1), [&](const tbb::blocked_range<int>& r) {
+    tbb::parallel_for(tbb::blocked_range<int>(first, end, 1), [&](const tbb::blocked_range<int>& r) {
       for (int t = r.begin(); t != r.end(); ++t) {
         const uint64_t tree_seed = generator::frame_seed(o.forest.seed, static_cast<uint64_t>(t), 3);
         std::vector<uint32_t> mine(n);
@@ -202,7 +203,7 @@ Forest train_str_forest(const StrTrainingSet& data, const StrForestOptions& o, F
           std::sort(mine.begin(), mine.end());
         }
         uint64_t reported = 0;
-        forest.trees[t] = train_str_tree(data, std::move(mine), o, tree_seed, counts[t], [&] {
+        forest.trees[t - first] = train_str_tree(data, std::move(mine), o, tree_seed, counts[t - first], [&] {
           progress.add();
           ++reported;
         });
@@ -216,7 +217,7 @@ Forest train_str_forest(const StrTrainingSet& data, const StrForestOptions& o, F
       for (int k = 0; k < 4; ++k) tasks->nodes[k] += c.nodes[k];
   if (summary) {
     const Forest::Shape s = forest.shape();
-    *summary = {o.forest.trees, threads, n, per_tree, s.nodes, s.leaves, s.max_depth,
+    *summary = {end - first, threads, n, per_tree, s.nodes, s.leaves, s.max_depth,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
   }
   return forest;

@@ -38,7 +38,7 @@ struct StrLeafLayout {
 };
 
 struct StrForestOptions {
-  ForestOptions forest;         // trees, seed, threads, samples per tree, tree growth (shard: whole only)
+  ForestOptions forest;         // trees, seed, threads, samples per tree, tree growth, tree shard
   StrQualityOptions quality;
   OffsetModesOptions leaf;
   // Leaf votes (a choice the thesis does not make): false, the thesis' Hough votes of L, each mode

@@ -111,7 +111,7 @@ std::vector<StrPixel> pick_pixels(const cv::Mat1f& hand, const cv::Mat1b& labels
 // Appends images and patches; one StrTrainingSet grows in a fixed order (S, pairs, R_u).
 class StrSetBuilder {
  public:
-  StrSetBuilder(const render::CameraIntrinsics& camera, double real_weight) : camera_(camera), real_weight_(real_weight) {
+  StrSetBuilder(const render::CameraIntrinsics& camera, float real_weight) : camera_(camera), real_weight_(real_weight) {
     out_.set.label_count = 16;
     out_.set.target_points = render::kJointCount;
   }

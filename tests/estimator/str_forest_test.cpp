@@ -60,6 +60,23 @@ TEST(StrForest, SameBytesAtAnyThreadCount) {
   EXPECT_EQ(slurp(tmp / "one.model"), slurp(str_model_file()));
 }
 
+// Trees grown as independent tasks (docs/distributed.md): each reads all of D, grows its trees,
+// and `model merge` gives the one run's file.
+TEST(StrForest, TreeShardsMergeToTheWholeModel) {
+  TempDir tmp;
+  for (int k = 0; k < 2; ++k) {
+    const auto r = run_cli(testing::str_train_args(testing::str_fixture(), tmp / std::to_string(k)) + " --shard " +
+                           std::to_string(k) + "/2 --threads 1");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const auto merged = run_cli("model merge " + (tmp / "merged.model") + " " + (tmp / "1") + " " + (tmp / "0"));
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_NE(merged.out.find("merged 2 str shards into"), std::string::npos) << merged.out;
+  EXPECT_EQ(slurp(tmp / "merged.model"), slurp(str_model_file()));
+  const auto e = run_cli("eval --model " + (tmp / "0") + " --data " + testing::tiny_corpus());
+  EXPECT_NE(e.exit_code, 0);
+}
+
 TEST(StrForest, SummaryNamesTheDomainsAndTasks) {
   const std::string& out = trained_str().summary;
   EXPECT_NE(out.find("trained str forest: 2 trees"), std::string::npos) << out;
