@@ -123,7 +123,7 @@ const Verb train_verb("train", [](CLI::App& app) {
                 "str: weight each leaf's votes by the share of labelled patches in the leaf, so leaves of mostly unlabelled "
                 "real patches vote weakly (not in the thesis, whose leaves vote by their labelled patches alone; default off)");
   cmd->add_option("--real-weight", a->real_weight,
-                  "str: weight of a labelled real patch (a --pairs frame) against a synthetic one in every term and leaf, "
+                  "str: weight of a labelled real patch (a --pairs frame) against a synthetic one in Q_a, Q_p, Q_j and the leaves, "
                   "so that a few labelled real frames are not outvoted by many synthetic ones (not in the thesis; "
                   "default 1; docs/reproduction/str.md uses 10)");
   cmd->add_option("--depth", a->depth, "Train on clean depth (files.depth) or noisy depth (files.depth_noisy)")

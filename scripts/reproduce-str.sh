@@ -115,7 +115,8 @@ parts() {  # parts NAME: Fig. 5.5's per-part accuracy, on the test frames as ren
 # STR's leaves weight their votes by their labelled share (--labelled-share-votes, docs/reproduction/str.md):
 # with the thesis' votes alone a leaf of mostly unlabelled real patches votes as surely as a labelled one.
 # Each labelled real patch weighs REAL_WEIGHT synthetic ones (--real-weight, docs/reproduction/str.md).
-STR=(--kind str --synthetic "$OUT/synthetic" --real "$OUT/real" --labelled-share-votes --real-weight "$REAL_WEIGHT")
+STR_ANY_WEIGHT=(--kind str --synthetic "$OUT/synthetic" --real "$OUT/real" --labelled-share-votes)
+STR=("${STR_ANY_WEIGHT[@]}" --real-weight "$REAL_WEIGHT")
 model patch-synthetic --kind patch --data "$OUT/synthetic"
 model str-ik-refined "${STR[@]}" --pairs "$OUT/pairs-ik" --posedb "$OUT/posedb.hfdb"
 model str-ik "${STR[@]}" --pairs "$OUT/pairs-ik"
@@ -146,8 +147,7 @@ validate() {  # validate NAME: joint errors on real-val
 validate patch-synthetic
 validate str-ik-refined
 for w in $WEIGHTS; do
-  model "str-ik-refined-w$w" --kind str --synthetic "$OUT/synthetic" --real "$OUT/real" --labelled-share-votes \
-    --real-weight "$w" --pairs "$OUT/pairs-ik" --posedb "$OUT/posedb.hfdb"
+  model "str-ik-refined-w$w" "${STR_ANY_WEIGHT[@]}" --real-weight "$w" --pairs "$OUT/pairs-ik" --posedb "$OUT/posedb.hfdb"
   validate "str-ik-refined-w$w"
 done
 

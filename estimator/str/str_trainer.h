@@ -14,7 +14,7 @@
 // Leaves (StrLeafLayout): the viewpoint histogram and the part histogram of the labelled patches
 // (eq. 3.2) and per joint the densest mean-shift mode of their offset votes (Girshick et al. 2011),
 // optionally down-weighted by the leaf's labelled share (StrForestOptions::labelled_share_votes).
-// The same seed gives the same trees at any thread count.
+// The same seed gives the same trees at any thread count and tree shard split.
 #include <cstddef>
 
 #include "estimator/forest/forest.h"

@@ -37,7 +37,7 @@ struct StrDataOptions {
   uint64_t seed = 0;
   int threads = 0;              // 0 = all cores (the data do not depend on it)
   bool progress = false;
-  // Weight of a labelled real patch against a synthetic one's 1, in every term and leaf (not in
+  // Weight of a labelled real patch against a synthetic one's 1, in Q_a, Q_p, Q_j and the leaves (not in
   // the thesis, whose L counts each patch once): with a few hundred labelled real frames beside
   // thousands of synthetic ones, R_l is ~4 % of L, and a leaf's votes are mostly synthetic even
   // where the test frames' real appearance leads (docs/reproduction/str.md, "Weighting R_l").
