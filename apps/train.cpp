@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "apps/refinement_options.h"
 #include "apps/train_kinds.h"
 #include "apps/verb.h"
 #include "core/error.h"
@@ -38,7 +39,8 @@ const std::vector<OptionKinds>& option_kinds() {
        {"lrf"}},
       {{"--jitters", "--hso-samples", "--hso-hypotheses", "--rotation-clusters"}, {"hsf"}},
       {{"--real", "--pairs", "--posedb", "--tss-probability", "--t-alpha", "--t-beta", "--omega", "--no-unsupervised",
-        "--labelled-share-votes", "--real-weight"},
+        "--labelled-share-votes", "--real-weight", "--gmm-components", "--confident-distance", "--reject-sigma",
+        "--bone-tolerance"},
        {"str"}},
       // hsf's 12 node forests train in one run.
       {{"--shard"}, {"holistic", "patch", "lrf", "segmentation", "str"}},
@@ -126,6 +128,7 @@ const Verb train_verb("train", [](CLI::App& app) {
                   "str: weight of a labelled real patch (a --pairs frame) against a synthetic one in Q_a, Q_p, Q_j and the leaves, "
                   "so that a few labelled real frames are not outvoted by many synthetic ones (not in the thesis; "
                   "default 1; docs/reproduction/str.md uses 10)");
+  add_refinement_options(*cmd, a->refinement, "str, with --posedb: ");
   cmd->add_option("--depth", a->depth, "Train on clean depth (files.depth) or noisy depth (files.depth_noisy)")
       ->check(CLI::IsMember({"clean", "noisy"}))
       ->capture_default_str();

@@ -115,6 +115,9 @@ TrainedModel train_str_kind(const TrainArgs& a, const TrainingFrameOptions& fo) 
   o.data.synthetic_frames = fo.max_frames;
   o.data.progress = fo.progress;
   o.posedb = a.posedb;
+  if (a.posedb.empty() && !(a.refinement == RefinementOptions{}))
+    throw Error("--gmm-components, --confident-distance, --reject-sigma and --bone-tolerance set the refinement: they need --posedb");
+  o.refinement = a.refinement;
   o.validate();
   StrSummary s;
   auto m = train_str(a.data, a.real, a.pairs, o, &s);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "estimator/str/kinematic_refinement.h"
 #include "estimator/estimator.h"
 #include "estimator/segmentation/segmentation_forest.h"
 #include "estimator/training/training_frames.h"
@@ -39,6 +40,7 @@ struct TrainArgs {
   std::optional<double> tss_probability, t_alpha, t_beta, omega;
   bool no_unsupervised = false, labelled_share_votes = false;
   std::optional<double> real_weight;
+  estimator::RefinementOptions refinement;  // str with --posedb
   double augment_deg = 0;
   int augment_copies = 0;
   std::string max_memory;  // empty: the machine's available memory

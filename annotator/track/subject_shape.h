@@ -27,4 +27,10 @@ IkTarget shape_target_of_clicks(const FrameClicks& clicks, const cv::Mat1f& dept
 // Joints a target holds.
 int target_joint_count(const IkTarget& target);
 
+// The subject's shape from a file: a shape JSON (render/hand/pose_io.h form, as `render --shape`
+// takes) or annotations (.jsonl, `annotate fit`), whose frames share the one shape the fit measured
+// for the capture. Throws Error naming the file (and line) when it is neither, holds no frame or its
+// frames disagree.
+render::HandShape read_subject_shape(const std::string& path);
+
 }  // namespace handforge::annotator

@@ -83,6 +83,14 @@ JointEstimate StrForest::estimate(const cv::Mat1f& depth_m, const render::Camera
   return refinement_->refine(v.viewpoint(), mixtures, fallback);
 }
 
+void StrForest::set_refinement(std::optional<KinematicModel> refinement, const std::string& posedb) {
+  nlohmann::json record = nlohmann::json::parse(training_json_, nullptr, false);
+  if (!record.is_object()) throw Error("str model: its training record is not a JSON object, expected the one train writes");
+  record["posedb"] = posedb;
+  training_json_ = record.dump();
+  refinement_ = std::move(refinement);
+}
+
 cv::Mat1b StrForest::classify(const cv::Mat1f& depth_m, const render::CameraIntrinsics& camera) const {
   return classify_parts(forest_, depth_m, camera, StrLeafLayout::part_offset());
 }

@@ -64,6 +64,10 @@ class StrForest final : public Estimator, public PartClassifier {
   const Forest& forest() const { return forest_; }
   bool refines() const { return refinement_.has_value(); }
   const std::string& training_json() const { return training_json_; }
+  // Replaces the kinematic refinement (std::nullopt: the densest vote mode again) without touching
+  // the trees; the training record's "posedb" becomes `posedb`. A forest trained with --posedb DB and
+  // one trained without it and refined by DB here are the same bytes.
+  void set_refinement(std::optional<KinematicModel> refinement, const std::string& posedb);
   std::vector<uint8_t> encode() const;
   static std::unique_ptr<StrForest> decode(BinaryReader& r);
   void save(const std::string& path) const;

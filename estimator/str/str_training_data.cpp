@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/json_lines.h"
+#include "core/progress.h"
 #include "estimator/eval/hand_segmenter.h"
 #include "estimator/forest/reservoir.h"
 #include "estimator/hand_centroid.h"
@@ -137,6 +138,17 @@ class StrSetBuilder {
     patch_appearance(out_.set.images[image], point, p.z, out_.appearance.data() + out_.appearance.size() - kAppearanceDims);
     return s;
   }
+  // Capacity for at most `images` images of `per_image` patches each: a set of tens of millions of
+  // patches is filled without the copies (and the doubled peak) of vector growth.
+  void reserve(size_t images, size_t per_image) {
+    const size_t samples = images * per_image;
+    out_.set.reserve(images, samples);
+    out_.set.weights.reserve(samples);
+    out_.domain.reserve(samples);
+    out_.viewpoint.reserve(samples);
+    out_.partner.reserve(samples);
+    out_.appearance.reserve(samples * kAppearanceDims);
+  }
   void pair(uint32_t a, uint32_t b) {
     out_.partner[a] = static_cast<int32_t>(b);
     out_.partner[b] = static_cast<int32_t>(a);
@@ -156,72 +168,93 @@ class StrSetBuilder {
   StrTrainingSet out_;
 };
 
+// make(i) for i in [0, n) on `threads` workers, one block of kStreamBlock frames at a time, then
+// take(result) for the block in order on the calling thread: a reader never holds more than one
+// block of decoded frames (a pair's two full frames and label maps are 0.8 MB at 320 x 240) next
+// to the crops it keeps.
+template <class T, class Make, class Take>
+void in_frame_blocks(size_t n, int threads, const std::string& label, bool progress_on, Make make, Take take) {
+  Progress progress(label, n, 0, progress_on);
+  std::vector<std::optional<T>> block(std::min(kStreamBlock, n));
+  tbb::task_arena arena(threads > 0 ? threads : tbb::info::default_concurrency());
+  for (size_t begin = 0; begin < n; begin += block.size()) {
+    const size_t end = std::min(n, begin + block.size());
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(begin, end, 4), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+          block[i - begin] = make(i);
+          progress.add();
+        }
+      });
+    });
+    for (size_t i = begin; i < end; ++i) {
+      take(block[i - begin]);
+      block[i - begin].reset();
+    }
+  }
+  progress.finish();
+}
+
 StrFrame labelled_frame(const LoadedFrame& f, const cv::Mat1f& hand, int k, uint64_t seed) {
   return {DepthCrop::from_depth(hand), pick_pixels(hand, f.labels, k, seed, [](int, int) { return true; }), f.joints_xyz()};
 }
 
-size_t add_synthetic(StrSetBuilder& b, const std::string& dir, const StrDataOptions& o, StrDataSummary& s) {
-  TrainingFrameOptions fo;
-  fo.depth = o.synthetic_depth;
-  fo.max_frames = o.synthetic_frames;
-  fo.progress = o.progress;
-  const TrainingFrames frames(dir, fo);
-  std::vector<std::optional<StrFrame>> slots(frames.size());
-  for_each_segmented_hand(frames, o.threads, [&](size_t i, const LoadedFrame& f, const cv::Mat1f& hand, const HandCentroid&) {
-    slots[i] = labelled_frame(f, hand, o.pixels_per_frame, generator::frame_seed(o.seed, f.record->index, kSyntheticStream));
-  });
+size_t add_synthetic(StrSetBuilder& b, const TrainingFrames& frames, const StrDataOptions& o, StrDataSummary& s) {
   size_t patches = 0;
-  for (auto& f : slots)
-    if (f) {
-      patches += b.add_frame(*f, StrDomain::kSynthetic);
-      ++s.synthetic_frames;
-    } else {
-      ++s.skipped;
-    }
+  in_frame_blocks<StrFrame>(
+      frames.size(), o.threads, "read " + frames.dir(), o.progress,
+      [&](size_t i) -> std::optional<StrFrame> {
+        const LoadedFrame f = frames.load(i);
+        cv::Mat1f hand;
+        if (!segmented_hand(f, frames.camera(), hand)) return std::nullopt;
+        return labelled_frame(f, hand, o.pixels_per_frame, generator::frame_seed(o.seed, f.record->index, kSyntheticStream));
+      },
+      [&](std::optional<StrFrame>& f) {
+        if (!f) return void(++s.skipped);
+        patches += b.add_frame(*f, StrDomain::kSynthetic);
+        ++s.synthetic_frames;
+      });
   return patches;
 }
 
-struct HalfFrame {
-  cv::Mat1f hand;
-  cv::Mat1b labels;
-  generator::JointArray joints;
+// A pair's two halves: synthetic.pixels[i] is the twin of real.pixels[i].
+struct PairFrame {
+  StrFrame real, synthetic;
 };
 
-std::vector<std::optional<HalfFrame>> read_half(const std::string& dir, int threads, bool progress) {
-  TrainingFrameOptions fo;  // a pair's halves store the depth they pair in files.depth
-  fo.progress = progress;
-  const TrainingFrames frames(dir, fo);
-  std::vector<std::optional<HalfFrame>> out(frames.size());
-  for_each_segmented_hand(frames, threads, [&](size_t i, const LoadedFrame& f, const cv::Mat1f& hand, const HandCentroid&) {
-    out[i] = HalfFrame{hand, f.labels.clone(), f.joints_xyz()};
-  });
-  return out;
+// Pair i: patches at pixels that are hand in both halves with one part label, paired in Psi.
+std::optional<PairFrame> pair_frame(const LoadedFrame& rf, const LoadedFrame& yf, const render::CameraIntrinsics& camera,
+                                    int k, uint64_t seed) {
+  cv::Mat1f r, y;
+  if (!segmented_hand(rf, camera, r) || !segmented_hand(yf, camera, y)) return std::nullopt;
+  const auto same_part = [&](int u, int v) { return y(v, u) > 0 && yf.labels(v, u) == rf.labels(v, u); };
+  PairFrame p{{DepthCrop::from_depth(r), pick_pixels(r, rf.labels, k, seed, same_part), rf.joints_xyz()},
+              {DepthCrop::from_depth(y), {}, yf.joints_xyz()}};
+  for (const StrPixel& x : p.real.pixels) p.synthetic.pixels.push_back({x.u, x.v, y(x.v, x.u), x.part});
+  return p;
 }
 
-// Pair i: patches at pixels that are hand in both halves with one part label, paired in Psi.
 void add_pairs(StrSetBuilder& b, const std::string& pairs_dir, size_t pairs, const StrDataOptions& o,
                StrDataSummary& s) {
-  auto real = read_half(pairs_dir + "/real", o.threads, o.progress);
-  auto synthetic = read_half(pairs_dir + "/synthetic", o.threads, o.progress);
-  for (size_t i = 0; i < pairs; ++i) {
-    if (!real[i] || !synthetic[i]) {
-      ++s.skipped;
-      continue;
-    }
-    const HalfFrame &r = *real[i], &y = *synthetic[i];
-    const auto same_part = [&](int u, int v) { return y.hand(v, u) > 0 && y.labels(v, u) == r.labels(v, u); };
-    const auto pixels = pick_pixels(r.hand, r.labels, o.pixels_per_frame, generator::frame_seed(o.seed, i, kPairStream), same_part);
-    const uint32_t ri = b.add_image(DepthCrop::from_depth(r.hand), r.joints);
-    const uint32_t yi = b.add_image(DepthCrop::from_depth(y.hand), y.joints);
-    const int rv = viewpoint_of_joints(r.joints), yv = viewpoint_of_joints(y.joints);
-    for (const StrPixel& p : pixels) {
-      const StrPixel twin{p.u, p.v, y.hand(p.v, p.u), p.part};
-      b.pair(b.add_patch(ri, p, StrDomain::kRealLabelled, rv), b.add_patch(yi, twin, StrDomain::kSynthetic, yv));
-    }
-    s.labelled_patches += pixels.size();
-    s.synthetic_patches += pixels.size();
-    ++s.pairs;
-  }
+  const TrainingFrames real(pairs_dir + "/real", {}), synthetic(pairs_dir + "/synthetic", {});  // each half's files.depth
+  in_frame_blocks<PairFrame>(
+      pairs, o.threads, "read " + pairs_dir, o.progress,
+      [&](size_t i) {
+        return pair_frame(real.load(i), synthetic.load(i), real.camera(), o.pixels_per_frame,
+                          generator::frame_seed(o.seed, i, kPairStream));
+      },
+      [&](std::optional<PairFrame>& p) {
+        if (!p) return void(++s.skipped);
+        const uint32_t ri = b.add_image(std::move(p->real.crop), p->real.joints);
+        const uint32_t yi = b.add_image(std::move(p->synthetic.crop), p->synthetic.joints);
+        const int rv = viewpoint_of_joints(*p->real.joints), yv = viewpoint_of_joints(*p->synthetic.joints);
+        for (size_t j = 0; j < p->real.pixels.size(); ++j)
+          b.pair(b.add_patch(ri, p->real.pixels[j], StrDomain::kRealLabelled, rv),
+                 b.add_patch(yi, p->synthetic.pixels[j], StrDomain::kSynthetic, yv));
+        s.labelled_patches += p->real.pixels.size();
+        s.synthetic_patches += p->real.pixels.size();
+        ++s.pairs;
+      });
 }
 
 // R_u: the real frames no pair names, segmented from depth alone.
@@ -235,30 +268,24 @@ void add_unlabelled(StrSetBuilder& b, const std::string& real_dir, const std::ve
     if (!named.count(r.id)) unpaired.push_back(&r);
   HandSegmentation blob;
   blob.kind = SegmentationKind::kBlob;
-  std::vector<std::optional<StrFrame>> slots(unpaired.size());
-  tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::info::default_concurrency());
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, unpaired.size(), 4), [&](const tbb::blocked_range<size_t>& range) {
-      for (size_t i = range.begin(); i != range.end(); ++i) {
+  in_frame_blocks<StrFrame>(
+      unpaired.size(), o.threads, "read " + real_dir, o.progress,
+      [&](size_t i) -> std::optional<StrFrame> {
         const generator::DatasetFrame& r = *unpaired[i];
         const cv::Mat1f depth = render::read_depth_png(real_dir + "/" + (r.files.depth_noisy ? *r.files.depth_noisy : r.files.depth),
                                                        render::image_size(camera));
         const cv::Mat1f hand = blob.apply(depth, cv::Mat1b(), camera);
-        if (!hand_centroid(hand, camera)) continue;
-        slots[i] = StrFrame{DepthCrop::from_depth(hand),
-                            pick_pixels(hand, cv::Mat1b(), o.pixels_per_frame,
-                                        generator::frame_seed(o.seed, r.index, kUnlabelledStream), [](int, int) { return true; }),
-                            std::nullopt};
-      }
-    });
-  });
-  for (auto& f : slots)
-    if (f) {
-      s.unlabelled_patches += b.add_frame(*f, StrDomain::kRealUnlabelled);
-      ++s.unlabelled_frames;
-    } else {
-      ++s.skipped;
-    }
+        if (!hand_centroid(hand, camera)) return std::nullopt;
+        return StrFrame{DepthCrop::from_depth(hand),
+                        pick_pixels(hand, cv::Mat1b(), o.pixels_per_frame,
+                                    generator::frame_seed(o.seed, r.index, kUnlabelledStream), [](int, int) { return true; }),
+                        std::nullopt};
+      },
+      [&](std::optional<StrFrame>& f) {
+        if (!f) return void(++s.skipped);
+        s.unlabelled_patches += b.add_frame(*f, StrDomain::kRealUnlabelled);
+        ++s.unlabelled_frames;
+      });
 }
 
 }  // namespace
@@ -276,9 +303,14 @@ StrData read_str_data(const std::string& synthetic_dir, const std::string& real_
   const auto paired = pairs ? read_pair_frames(pairs_dir, real, real_dir, all_records(pairs_dir + "/real").size(),
                                                all_records(pairs_dir + "/synthetic").size())
                             : std::vector<std::string>();
+  TrainingFrameOptions fo;
+  fo.depth = o.synthetic_depth;
+  fo.max_frames = o.synthetic_frames;
+  const TrainingFrames synthetic(synthetic_dir, fo);
   StrSetBuilder b(out.camera, static_cast<float>(o.real_weight));
+  b.reserve(synthetic.size() + paired.size() + real.size(), static_cast<size_t>(o.pixels_per_frame));  // a pair: two images
   StrDataSummary& s = out.summary;
-  s.synthetic_patches = add_synthetic(b, synthetic_dir, o, s);
+  s.synthetic_patches = add_synthetic(b, synthetic, o, s);
   if (pairs) add_pairs(b, pairs_dir, paired.size(), o, s);
   add_unlabelled(b, real_dir, real, paired, out.camera, o, s);
   out.data = b.take();

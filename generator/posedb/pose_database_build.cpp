@@ -19,6 +19,9 @@ void PoseDatabaseOptions::validate() const {
     throw Error("posedb.count = " + std::to_string(count) + ": expected 1..16777216");
   pose.validate();
   if (vary_shape) shape.validate();
+  fixed_shape.validate();
+  if (vary_shape && !(fixed_shape == render::HandShape{}))
+    throw Error("posedb: a fixed shape and varied shapes exclude each other");
 }
 
 std::string PoseDatabaseSummary::brief_report() const {
@@ -38,15 +41,16 @@ PoseDatabase build_pose_database(const PoseDatabaseOptions& options, PoseDatabas
     render::HandModel model = render::load_model_or_default(options.model, render::Side::kRight);
     identity = skeleton_identity(model);
     if (!model.shape) {
-      if (options.vary_shape)
-        throw Error("posedb: --vary-shape needs a parametric model, but " + options.model +
+      if (options.vary_shape || !(options.fixed_shape == render::HandShape{}))
+        throw Error("posedb: a hand shape (--vary-shape, --shape) needs a parametric model, but " + options.model +
                     " is a rig with its own skeleton");
       rig = std::move(model);
     }
   }
   const std::unique_ptr<PoseSampler> sampler = make_pose_sampler(options.pose);
-  const render::RestSkeleton reference =
-      rig ? rig->skeleton : render::make_rest_skeleton(render::HandShape{});
+  render::HandShape fixed = options.fixed_shape;
+  fixed.side = render::Side::kRight;  // left hands are mirrored into the right-hand canonical frame
+  const render::RestSkeleton reference = rig ? rig->skeleton : render::make_rest_skeleton(fixed);
 
   std::vector<PoseEntry> entries(static_cast<size_t>(options.count));
   Progress progress("posedb", static_cast<uint64_t>(options.count), 0, options.progress);
@@ -54,7 +58,7 @@ PoseDatabase build_pose_database(const PoseDatabaseOptions& options, PoseDatabas
   tbb::parallel_for(tbb::blocked_range<int>(0, options.count, 256), [&](const tbb::blocked_range<int>& r) {
     for (int i = r.begin(); i != r.end(); ++i) {
       PoseEntry& e = entries[static_cast<size_t>(i)];
-      render::HandShape shape;
+      render::HandShape shape = rig ? render::HandShape{} : fixed;
       if (options.vary_shape) {
         shape = sample_shape(options.shape, options.seed, static_cast<uint64_t>(i));
         shape.side = render::Side::kRight;
@@ -77,7 +81,8 @@ PoseDatabase build_pose_database(const PoseDatabaseOptions& options, PoseDatabas
     summary->count = options.count;
     summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     summary->sampler = options.pose.sampler + ", seed " + std::to_string(options.seed) +
-                       (options.vary_shape ? ", varied shapes" : ", reference shape");
+                       (options.vary_shape ? ", varied shapes"
+                                            : fixed == render::HandShape{} ? ", reference shape" : ", subject's shape");
     summary->identity = identity;
   }
   return db;

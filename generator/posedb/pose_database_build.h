@@ -17,10 +17,12 @@ struct PoseDatabaseOptions {
   int count = 65536;           // poses, 1 .. 16,777,216 (the thesis used 65K)
   uint64_t seed = 1;           // run seed: pose i draws from stream_seed(seed, i, kStreamPose, k)
   PoseSamplerOptions pose;     // the sampler: "bending" (default) | "uniform" | "postures" | FILE.jsonl
-  // false: every pose has the reference shape (render::HandShape{}), as thesis §4.1.1 step 2 scales
-  // the database to the subject's hand; true: each pose draws its own shape from `shape`
-  // (a right hand; parametric skeleton only).
+  // false: every pose has `fixed_shape` -- the reference hand (render::HandShape{}), as thesis §4.1.1
+  // step 2 scales the database to the subject's hand, or the subject's shape, whose proportions a
+  // similarity transform cannot give the reference (the STR refinement, docs/reproduction/str.md);
+  // true: each pose draws its own shape from `shape`. Right hands, parametric skeleton only.
   bool vary_shape = false;
+  render::HandShape fixed_shape;
   ShapeSamplerOptions shape;
   // Hand model whose skeleton poses the joints: "" = the parametric skeleton (no mesh is loaded);
   // a rig file makes a "rig" database, refused by fits with other skeletons.
