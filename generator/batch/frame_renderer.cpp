@@ -24,6 +24,7 @@ void FrameRenderer::render(const FrameSpec& spec, uint64_t index, FrameImages& i
   HandRenderOptions options = options_;
   options.background_depth_m = spec.background_depth_m;
   if (spec.forearm) options.forearm = spec.forearm_params;
+  options.clutter = spec.clutter;
   const std::optional<HandShape> shape =
       renderer.model().shape ? std::optional<HandShape>(spec.shape) : std::nullopt;
   HandRenderResult r = renderer.render(spec.pose, shape, camera_, options);

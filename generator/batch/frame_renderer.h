@@ -2,8 +2,9 @@
 // One worker's frame pipeline (docs/design.md §6: sample -> skin -> render -> noise): a FrameSpec to
 // its clean depth, labels, mask, noisy depth, optional amodal part mask and the frames.jsonl record. Each worker thread owns
 // one FrameRenderer (two HandRenderers: the right-hand model and its mirror for left hands), so no
-// state is shared; every pixel is a function of the FrameSpec and the frame index only. The forearm
-// and the background plane are drawn by the HandRenderer (render/raycast/forearm.h).
+// state is shared; every pixel is a function of the FrameSpec and the frame index only. The forearm,
+// the background plane and the clutter are drawn by the HandRenderer (render/raycast/forearm.h,
+// render/raycast/clutter.h).
 #include <memory>
 
 #include "generator/dataset/dataset_frame.h"

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "generator/sampling/hand_keepout.h"
 #include "render/hand/kinematics.h"
 
 namespace handforge::generator {
@@ -11,8 +12,9 @@ using Eigen::Vector3d;
 
 namespace {
 
-// Conservative radius of the forearm stub around its axis (the default mesh's is under 3.5 cm).
-constexpr double kForearmRadius = 0.04;
+std::optional<ForearmParams> forearm_of(const FrameSpec& f) {
+  return f.forearm ? std::optional<ForearmParams>(f.forearm_params) : std::nullopt;
+}
 
 }  // namespace
 
@@ -64,9 +66,17 @@ FrameSpec FrameSampler::independent_frame(uint64_t seed, uint64_t i) const {
       const Vector3d end = posed.joints[kWrist] + f.pose.rotation * (forearm_direction(
                                                        f.forearm_params, f.shape.side) *
                                                    f.forearm_params.length_m);
-      far = std::max(far, end.z() + kForearmRadius);
+      far = std::max(far, end.z() + kForearmBoundRadiusM);
     }
     f.background_depth_m = far + *parts.background_gap_m;
+  }
+  if (config_.clutter.probability > 0.0) {
+    // Its own stream, drawn after the background plane it must stay in front of.
+    const PosedSkeleton posed = forward_kinematics(skeleton, f.pose);
+    const ClutterScene scene{hand_keepout(skeleton, posed, f.pose, f.shape.side, forearm_of(f)),
+                             palm_centre(posed), f.background_depth_m};
+    Rng clutter_rng(stream_seed(seed, i, kStreamClutter));
+    f.clutter = draw_clutter(config_.clutter, camera_, scene, clutter_rng);
   }
   f.noise_seed = frame_seed(seed, i, kStreamNoise);
   return f;
@@ -101,8 +111,15 @@ FrameSpec FrameSampler::sequence_frame(uint64_t seed, uint64_t i) const {
   if (parts.background_gap_m) {
     const PositionBox box = sequence_position_box(config_.placement, camera_, skeleton);
     const double reach = box.hand_radius_m +
-                         (f.forearm ? f.forearm_params.length_m + kForearmRadius : 0.0);
+                         (f.forearm ? f.forearm_params.length_m + kForearmBoundRadiusM : 0.0);
     f.background_depth_m = box.hi.z() + reach + *parts.background_gap_m;
+  }
+  if (config_.clutter.probability > 0.0) {
+    // Static for the whole sequence: clear of everywhere its hand can reach.
+    const PositionBox box = sequence_position_box(config_.placement, camera_, skeleton);
+    const ClutterScene scene{{sequence_keepout(box, forearm_of(f))}, 0.5 * (box.lo + box.hi), f.background_depth_m};
+    Rng clutter_rng(stream_seed(seed, static_cast<uint64_t>(s.sequence_id), kStreamSequenceClutter));
+    f.clutter = draw_clutter(config_.clutter, camera_, scene, clutter_rng);
   }
   f.noise_seed = frame_seed(seed, i, kStreamNoise);
   return f;

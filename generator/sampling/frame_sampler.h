@@ -6,10 +6,12 @@
 // Independent frames: shape, articulation (collision-free for that shape), viewpoint, placement
 // (whole hand inside the image) and scene parts are drawn from separate streams of
 // frame_seed(seed, i, stream) (random.h). Sequences (config.sequence.enabled): frame i is frame
-// i % frames of sequence i / frames (sequence.h); shape, forearm and background are per sequence.
+// i % frames of sequence i / frames (sequence.h); shape, forearm, background and clutter are per
+// sequence.
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "generator/sampling/sampling_config.h"
 #include "render/camera/camera.h"
@@ -29,6 +31,7 @@ struct FrameSpec {
   bool forearm = false;
   ForearmParams forearm_params;     // scene_sampler.h; all 0 without a forearm
   std::optional<double> background_depth_m;  // m, camera z of a fronto-parallel background plane
+  std::vector<ClutterObject> clutter;        // clutter_sampler.h; empty without clutter
   uint64_t noise_seed = 0;          // seed for the sensor noise model of this frame
   int64_t sequence_id = -1;         // -1 unless config.sequence.enabled
   int64_t frame_in_sequence = -1;

@@ -25,6 +25,8 @@ enum Stream : uint64_t {
   kStreamSequenceView = 8,      // view / position keyframes of a sequence
   kStreamSequencePose = 9,      // articulation keyframes of a sequence
   kStreamSequenceScene = 10,    // forearm / background of a sequence
+  kStreamClutter = 11,          // clutter objects of a frame (clutter_sampler.h)
+  kStreamSequenceClutter = 12,  // clutter objects of a sequence
 };
 
 // Seed of attempt `attempt` of a stream (attempt 0 is frame_seed(run, index, stream) itself).

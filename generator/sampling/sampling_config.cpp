@@ -100,13 +100,14 @@ void SamplingConfig::validate() const {
   shape.validate();
   forearm.validate();
   background.validate();
+  clutter.validate();
   sequence.validate();
 }
 
 SamplingConfig sampling_config_from_json(const json& j, const std::string& source) {
   SamplingConfig c;
   const Section root(j, "", source,
-                     {"pose", "view", "placement", "shape", "forearm", "background", "sequence"});
+                     {"pose", "view", "placement", "shape", "forearm", "background", "clutter", "sequence"});
   {
     const Section s(root.sub("pose"), "pose", source,
                     {"sampler", "extra_thumb_dof", "dip_coupling", "bending_jitter_deg",
@@ -177,6 +178,19 @@ SamplingConfig sampling_config_from_json(const json& j, const std::string& sourc
     s.get("gap_m", c.background.gap_m);
   }
   {
+    const Section s(root.sub("clutter"), "clutter", source,
+                    {"probability", "count", "size_m", "shapes", "depth_offset_m", "clearance_m",
+                     "max_attempts"});
+    auto& o = c.clutter;
+    s.get("probability", o.probability);
+    s.get("count", o.count);
+    s.get("size_m", o.size_m);
+    s.get("shapes", o.shapes);
+    s.get("depth_offset_m", o.depth_offset_m);
+    s.get("clearance_m", o.clearance_m);
+    s.get("max_attempts", o.max_attempts);
+  }
+  {
     const Section s(root.sub("sequence"), "sequence", source,
                     {"enabled", "frames", "fps", "keyframe_interval_s", "pose_keyframe_interval_s",
                      "max_wrist_speed_m_s", "max_angular_speed_deg_s", "max_joint_speed_deg_s"});
@@ -237,6 +251,16 @@ json sampling_config_to_json(const SamplingConfig& c) {
                   {"deviation_deg", range_json(c.forearm.deviation_deg)}};
   j["background"] = {{"probability", c.background.probability},
                      {"gap_m", range_json(c.background.gap_m)}};
+  if (c.clutter.probability > 0.0) {
+    const auto& o = c.clutter;
+    j["clutter"] = {{"probability", o.probability},
+                    {"count", json::array({static_cast<int>(o.count.min), static_cast<int>(o.count.max)})},
+                    {"size_m", range_json(o.size_m)},
+                    {"shapes", o.shapes},
+                    {"depth_offset_m", range_json(o.depth_offset_m)},
+                    {"clearance_m", o.clearance_m},
+                    {"max_attempts", o.max_attempts}};
+  }
   const auto& s = c.sequence;
   j["sequence"] = {{"enabled", s.enabled},
                    {"frames", s.frames},

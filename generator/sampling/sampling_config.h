@@ -18,14 +18,18 @@
 //    "forearm":   {"probability": 0.5, "length_m": [0.05, 0.2], "flexion_deg": [-30, 30],
 //                  "deviation_deg": [-15, 15]},
 //    "background": {"probability": 0, "gap_m": [0.05, 0.5]},
+//    "clutter":   {"probability": 0, "count": [1, 3], "size_m": [0.04, 0.2],
+//                  "shapes": ["box", "sphere", "cylinder"], "depth_offset_m": [-0.15, 0.35],
+//                  "clearance_m": 0.01, "max_attempts": 32},
 //    "sequence":  {"enabled": false, "frames": 300, "fps": 30, "keyframe_interval_s": 1,
 //                  "pose_keyframe_interval_s": 0.8, "max_wrist_speed_m_s": 5,
 //                  "max_angular_speed_deg_s": 300, "max_joint_speed_deg_s": 600}}
 // The meaning of each field is documented at its option struct (pose_sampler.h, collision.h,
-// viewpoint.h, placement.h, shape_sampler.h, scene_sampler.h, sequence.h).
+// viewpoint.h, placement.h, shape_sampler.h, scene_sampler.h, clutter_sampler.h, sequence.h).
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "generator/sampling/clutter_sampler.h"
 #include "generator/sampling/collision.h"
 #include "generator/sampling/placement.h"
 #include "generator/sampling/pose_sampler.h"
@@ -43,6 +47,7 @@ struct SamplingConfig {
   ShapeSamplerOptions shape;        // hand shape ranges and left / right ratio
   ForearmOptions forearm;           // forearm on / off and its parameters
   BackgroundOptions background;     // background plane on / off and its gap behind the hand
+  ClutterOptions clutter;           // objects near the hand (boxes, spheres, cylinders)
   SequenceOptions sequence;         // smooth sequences instead of independent frames
 
   bool operator==(const SamplingConfig&) const = default;
@@ -53,7 +58,10 @@ struct SamplingConfig {
 // Parses (and validates) a sampling config; `source` (a file name, or "config.sampling") prefixes
 // every error: "<source>: view.mode = 'grd': expected grid or uniform".
 SamplingConfig sampling_config_from_json(const nlohmann::json& j, const std::string& source);
-// Every field written; sampling_config_from_json(sampling_config_to_json(c), s) == c.
+// Every field written, except the clutter section while its probability is 0 (it then draws
+// nothing, and a run without clutter keeps the config bytes it had before clutter existed);
+// sampling_config_from_json(sampling_config_to_json(c), s) == c for every config whose clutter
+// probability is > 0 or whose clutter section is the default.
 nlohmann::json sampling_config_to_json(const SamplingConfig& config);
 
 }  // namespace handforge::generator

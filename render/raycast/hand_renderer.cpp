@@ -34,6 +34,7 @@ void check_rasterizable(const HandRenderOptions& o) {
                       : o.render.amodal              ? "render.amodal"
                       : o.background_depth_m         ? "background_depth_m"
                       : o.forearm                    ? "forearm"
+                      : !o.clutter.empty()           ? "clutter"
                       : o.noise_queries              ? "noise_queries"
                       : o.render.coverage != nullptr ? "render.coverage"
                                                      : nullptr;
@@ -77,14 +78,26 @@ void HandRenderer::set_forearm(const std::optional<ForearmParams>& forearm,
     caster_.clear(GeometryRole::kForearm);
 }
 
+void HandRenderer::set_clutter(const std::vector<ClutterObject>& clutter) {
+  clutter_mesh(clutter, clutter_vertices_, clutter_triangles_);
+  if (clutter_triangles_.rows() > 0)
+    caster_.set_mesh(GeometryRole::kClutter, clutter_vertices_, clutter_triangles_);
+  else if (caster_.has(GeometryRole::kClutter))
+    caster_.clear(GeometryRole::kClutter);
+}
+
 void HandRenderer::fill_background(RenderOutput& image, bool normals) const {
   if (!background_depth_m_) return;
   const auto z = static_cast<float>(*background_depth_m_);
+  // Clutter shares the plane's label; its hits lie in front of the plane, the plane's own hits
+  // agree with z to ~1e-6 m (HandRenderOptions::clutter).
+  const float clutter_below = z - 1e-3f;
   for (int v = 0; v < image.depth.rows; ++v) {
     float* depth = image.depth[v];
     uint8_t* labels = image.labels[v];
     for (int u = 0; u < image.depth.cols; ++u) {
       if (labels[u] != 0 && labels[u] != kLabelSceneObject) continue;
+      if (labels[u] == kLabelSceneObject && depth[u] < clutter_below) continue;
       // The plane is perpendicular to the optical axis: every pixel ray (z = 1) meets it at t = z.
       // Pixels the rays did reach get the same exact value, so both agree to the bit.
       depth[u] = z;
@@ -167,8 +180,9 @@ void HandRenderer::ray_cast(const HandPose& pose, const std::optional<HandShape>
   stage.next(Stage::kForearm);
   set_background(options.background_depth_m);
   set_forearm(options.forearm, shape, pose, posed);
+  set_clutter(options.clutter);
 
-  // With a background plane or noise queries, rays only where a hand or forearm triangle may cover the
+  // With a background plane or noise queries, rays only where a hand, forearm or clutter triangle may cover the
   // pixel centre, the plane (perpendicular to the axis) filled in analytically around them; else
   // rays in the projected box (see HandRenderOptions::noise_queries).
   stage.next(Stage::kCoverage);
@@ -178,6 +192,7 @@ void HandRenderer::ray_cast(const HandPose& pose, const std::optional<HandShape>
   if (render_options.cull_to_bounds && render_options.coverage == nullptr && exact) {
     coverage_.add(vertices_, model_.mesh.triangles);
     coverage_.add(forearm_vertices_, forearm_triangles_);
+    coverage_.add(clutter_vertices_, clutter_triangles_);
     render_options.coverage = &coverage_;
   } else {
     coverage_.cover_all();  // unknown to the scene's noise queries

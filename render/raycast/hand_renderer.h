@@ -11,6 +11,7 @@
 #include "render/hand/pose.h"
 #include "render/hand/shape.h"
 #include "render/hand/skinning.h"
+#include "render/raycast/clutter.h"
 #include "render/raycast/coverage.h"
 #include "render/raycast/forearm.h"
 #include "render/raycast/ray_caster.h"
@@ -30,6 +31,9 @@ struct HandRenderOptions {
   std::optional<double> background_depth_m;
   // Optional forearm capsule beyond the mesh's stub (render/raycast/forearm.h), label 17.
   std::optional<ForearmParams> forearm;
+  // Objects near the hand (render/raycast/clutter.h), label kLabelSceneObject (18); empty = none.
+  // They must lie in front of the background plane: a surface within 1 mm of it is drawn as the plane.
+  std::vector<ClutterObject> clutter;
   // The caller will apply a noise model that asks scene() where the occluders lie on an image row
   // (NoiseInputs::occluder_extents: structured light's shadow rays). Rays are then cast by the
   // exact per-triangle coverage, which also yields those extents, as they are with a background
@@ -89,7 +93,7 @@ class HandRenderer {
   const VerticesF& posed_vertices() const { return vertices_; }
 
  private:
-  // The caster plus the coverage of the last render (hand and forearm).
+  // The caster plus the coverage of the last render (hand, forearm and clutter).
   class Scene : public SceneQuery {
    public:
     Scene(const RayCaster& caster, const Coverage& coverage) : caster_(caster), coverage_(coverage) {}
@@ -104,13 +108,14 @@ class HandRenderer {
     const Coverage& coverage_;
   };
 
-  // Refit, forearm, background, coverage and rays of render(), each charged to its stage.
+  // Refit, forearm, background, clutter, coverage and rays of render(), each charged to its stage.
   void ray_cast(const HandPose& pose, const std::optional<HandShape>& shape, const CameraIntrinsics& camera,
                 const HandRenderOptions& options, const PosedSkeleton& posed, StageScope& stage,
                 RenderOutput& image);
   void set_background(const std::optional<double>& depth_m);
   void set_forearm(const std::optional<ForearmParams>& forearm, const std::optional<HandShape>& shape,
                    const HandPose& pose, const PosedSkeleton& posed);
+  void set_clutter(const std::vector<ClutterObject>& clutter);
   // Pixels the rays cannot reach show the background plane: the renderer only casts the coverage.
   void fill_background(RenderOutput& image, bool normals) const;
 
@@ -124,6 +129,8 @@ class HandRenderer {
   std::optional<double> background_depth_m_;
   VerticesF forearm_vertices_;
   TrianglesI forearm_triangles_;
+  VerticesF clutter_vertices_;
+  TrianglesI clutter_triangles_;
   Coverage coverage_{CameraIntrinsics{}};
   Scene scene_{caster_, coverage_};
 };

@@ -1,5 +1,6 @@
 #include "render/raycast/primitive_meshes.h"
 
+#include <array>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -103,6 +104,77 @@ int append_capsule(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float rad
   const int t0 = static_cast<int>(triangles.rows());
   triangles.conservativeResize(t0 + static_cast<Eigen::Index>(f.size()), 3);
   for (size_t k = 0; k < f.size(); ++k) triangles.row(t0 + static_cast<Eigen::Index>(k)) << f[k][0], f[k][1], f[k][2];
+  return first;
+}
+
+namespace {
+
+// Appends the triangles `f` (indices relative to `first`), each turned to face away from `centre`:
+// the outside of a convex solid is where its centre is not.
+void append_convex_faces(const std::vector<std::array<int, 3>>& f, int first, const Eigen::Vector3f& centre,
+                         VerticesF& vertices, TrianglesI& triangles) {
+  const int t0 = static_cast<int>(triangles.rows());
+  triangles.conservativeResize(t0 + static_cast<Eigen::Index>(f.size()), 3);
+  for (size_t k = 0; k < f.size(); ++k) {
+    const int a = first + f[k][0], b = first + f[k][1], c = first + f[k][2];
+    const Eigen::Vector3f pa = vertices.row(a).transpose(), pb = vertices.row(b).transpose(),
+                          pc = vertices.row(c).transpose();
+    const bool outward = (pb - pa).cross(pc - pa).dot((pa + pb + pc) / 3.0f - centre) >= 0.0f;
+    triangles.row(t0 + static_cast<Eigen::Index>(k)) << a, outward ? b : c, outward ? c : b;
+  }
+}
+
+}  // namespace
+
+int append_box(const Eigen::Vector3f& centre, const Eigen::Matrix3f& rotation, const Eigen::Vector3f& half_edges,
+               VerticesF& vertices, TrianglesI& triangles) {
+  if (!(half_edges.minCoeff() > 0.0f)) throw Error("box: half edges > 0 expected");
+  const int first = static_cast<int>(vertices.rows());
+  vertices.conservativeResize(first + 8, 3);
+  // Corner k has the sign of bit 0 along x, bit 1 along y, bit 2 along z.
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3f local((k & 1) ? half_edges.x() : -half_edges.x(), (k & 2) ? half_edges.y() : -half_edges.y(),
+                                (k & 4) ? half_edges.z() : -half_edges.z());
+    vertices.row(first + k) = (centre + rotation * local).transpose();
+  }
+  std::vector<std::array<int, 3>> f;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      // The face's four corners in cyclic order: the other two axes' bits as (0,0) (1,0) (1,1) (0,1).
+      const int a = 1 << ((axis + 1) % 3), b = 1 << ((axis + 2) % 3), s = side << axis;
+      f.push_back({s, s | a, s | a | b});
+      f.push_back({s, s | a | b, s | b});
+    }
+  append_convex_faces(f, first, centre, vertices, triangles);
+  return first;
+}
+
+int append_cylinder(const Eigen::Vector3f& centre, const Eigen::Matrix3f& rotation, float radius, float half_height,
+                    int segments, VerticesF& vertices, TrianglesI& triangles) {
+  if (segments < 3 || !(radius > 0.0f) || !(half_height > 0.0f))
+    throw Error("cylinder: segments >= 3, radius > 0 and half height > 0 expected");
+  const int first = static_cast<int>(vertices.rows());
+  // Vertex 0 and 1: the cap centres; then segments vertices of the bottom ring, then the top ring.
+  vertices.conservativeResize(first + 2 + 2 * segments, 3);
+  const Eigen::Vector3f axis = rotation.col(2) * half_height;
+  vertices.row(first) = (centre - axis).transpose();
+  vertices.row(first + 1) = (centre + axis).transpose();
+  for (int j = 0; j < segments; ++j) {
+    const double th = 2.0 * std::numbers::pi * j / segments;
+    const Eigen::Vector3f out = rotation * Eigen::Vector3f(static_cast<float>(radius * std::cos(th)),
+                                                           static_cast<float>(radius * std::sin(th)), 0.0f);
+    vertices.row(first + 2 + j) = (centre + out - axis).transpose();
+    vertices.row(first + 2 + segments + j) = (centre + out + axis).transpose();
+  }
+  std::vector<std::array<int, 3>> f;
+  for (int j = 0; j < segments; ++j) {
+    const int b0 = 2 + j, b1 = 2 + (j + 1) % segments, t0 = b0 + segments, t1 = b1 + segments;
+    f.push_back({0, b1, b0});
+    f.push_back({1, t0, t1});
+    f.push_back({b0, b1, t1});
+    f.push_back({b0, t1, t0});
+  }
+  append_convex_faces(f, first, centre, vertices, triangles);
   return first;
 }
 

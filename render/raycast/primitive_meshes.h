@@ -21,6 +21,19 @@ void make_icosphere(const Eigen::Vector3f& centre, float radius, int subdivision
 int append_capsule(const Eigen::Vector3f& a, const Eigen::Vector3f& b, float radius, int segments,
                    int cap_rings, int bands, VerticesF& vertices, TrianglesI& triangles);
 
+// Closed box of the given half edges (m) about `centre`, its edges along the columns of `rotation`
+// (a rotation matrix): 8 vertices, 12 triangles, counter-clockwise seen from outside. Appends to
+// vertices / triangles; returns the index of the first appended vertex.
+int append_box(const Eigen::Vector3f& centre, const Eigen::Matrix3f& rotation, const Eigen::Vector3f& half_edges,
+               VerticesF& vertices, TrianglesI& triangles);
+
+// Closed cylinder of `radius` (m) about `centre`, its axis the third column of `rotation`, from
+// -half_height to +half_height along it: `segments` vertices around each cap (inscribed in the
+// circle), 4 x segments triangles, counter-clockwise seen from outside. Appends; returns the index
+// of the first appended vertex.
+int append_cylinder(const Eigen::Vector3f& centre, const Eigen::Matrix3f& rotation, float radius, float half_height,
+                    int segments, VerticesF& vertices, TrianglesI& triangles);
+
 // A hand model of 16 capsules around the bones of make_rest_skeleton(shape) at the zero pose: bone b
 // gets a capsule from its joint to its child joint (the palm bone: wrist to middle MCP, palm-thick)
 // with weight 1 on bone b and part label b + 1. `segments` controls the tessellation; the default

@@ -95,6 +95,7 @@ const char* role_name(GeometryRole role) {
     case GeometryRole::kHand: return "hand";
     case GeometryRole::kForearm: return "forearm";
     case GeometryRole::kScene: return "scene";
+    case GeometryRole::kClutter: return "clutter";
   }
   return "?";
 }
@@ -188,7 +189,7 @@ struct RayCaster::Impl {
     scene = new_scene(RTC_SCENE_FLAG_ROBUST);
   }
 
-  // A dynamic scene with low build quality: the top level over <= 3 geometries is rebuilt at every
+  // A dynamic scene with low build quality: the top level over <= 4 geometries is rebuilt at every
   // commit, so it should be cheap; the geometries below it are refit (RTC_BUILD_QUALITY_REFIT;
   // Embree refits only in a DYNAMIC scene). Not COMPACT: the leaves copy their quads' corners, which
   // the refit rewrites, but rays read them without an indirection; with quads (half the primitives

@@ -13,6 +13,7 @@
 //             triangles of the mesh).
 //   kForearm  an optional separate forearm mesh, label 17 (kPartForearm) on every triangle.
 //   kScene    optional scene objects (e.g. a background plane), label kLabelSceneObject.
+//   kClutter  optional objects near the hand (render/raycast/clutter.h), label kLabelSceneObject.
 // Every role is dynamic: when only its vertices change, its BVH is refit.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -32,8 +33,8 @@ namespace handforge::render {
 // Label of scene objects (the first id above the hand's parts, docs/design.md §4).
 inline constexpr uint8_t kLabelSceneObject = kPartCount + 1;  // 18
 
-enum class GeometryRole : int { kHand = 0, kForearm = 1, kScene = 2 };
-inline constexpr int kGeometryRoleCount = 3;
+enum class GeometryRole : int { kHand = 0, kForearm = 1, kScene = 2, kClutter = 3 };
+inline constexpr int kGeometryRoleCount = 4;
 
 // How camera rays are handed to Embree: rtcIntersect16 packets over 4x4 pixel tiles (trace_tile, the
 // renderer's default), or along an image row (trace_row) in one of the RowModes. Square tiles keep a

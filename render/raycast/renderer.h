@@ -21,8 +21,8 @@ struct RenderOptions {
   bool cull_to_bounds = true;
   int margin_px = 1;  // added on each side of the culled box: covers the rounding of its corners (~1e-5 px)
   // Exact culling (with cull_to_bounds): cast only the pixels this coverage covers. It must hold
-  // every triangle of the scene (HandRenderer builds it from the posed hand and forearm); pixels it
-  // leaves out stay empty. Null = the projected box of all geometry.
+  // every triangle of the scene (HandRenderer builds it from the posed hand, forearm and
+  // clutter); pixels it leaves out stay empty. Null = the projected box of all geometry.
   const Coverage* coverage = nullptr;
   bool normals = false;       // fill RenderOutput::normals
   bool triangle_ids = false;  // fill RenderOutput::triangle_ids
