@@ -97,15 +97,22 @@ PY
 }
 [ -f "$OUT/pairs-ik/pairs.jsonl" ] || ik_pairs "$EVERY" pairs-ik
 
-model() {  # model NAME TRAIN-OPTIONS...: trained (output, wall time and peak memory in NAME.train.txt), evaluated, timed
+evaluate() {  # evaluate NAME: joint errors on the test frames, and the speed
+  [ -f "$OUT/$1.eval.json" ] || $H eval --model "$OUT/$1.model" --data "$OUT/real-test" --segment blob --json --quiet \
+    > "$OUT/$1.eval.json"
+  [ -f "$OUT/$1.bench.txt" ] || $H bench estimate --model "$OUT/$1.model" --data "$OUT/real-test" --segment blob \
+    --frames 200 --seconds 5 --threads 1 > "$OUT/$1.bench.txt"
+}
+model() {  # model NAME TRAIN-OPTIONS...: trained (output, wall time and peak memory in NAME.train.txt), evaluated
   local name=$1
   shift
   [ -f "$OUT/$name.model" ] || { /usr/bin/time -f "wall %e s, peak %M KB" $H train "$@" --out "$OUT/$name.model" \
     --threads "$THREADS" 2>&1 | tr '\r' '\n' | grep -v '^read \|^train ' | tee "$OUT/$name.train.txt"; }
-  [ -f "$OUT/$name.eval.json" ] || $H eval --model "$OUT/$name.model" --data "$OUT/real-test" --segment blob --json --quiet \
-    > "$OUT/$name.eval.json"
-  [ -f "$OUT/$name.bench.txt" ] || $H bench estimate --model "$OUT/$name.model" --data "$OUT/real-test" --segment blob \
-    --frames 200 --seconds 5 --threads 1 > "$OUT/$name.bench.txt"
+  evaluate "$name"
+}
+refined() {  # refined NAME MODEL POSEDB: MODEL's trees with the kinematic refinement fitted to POSEDB, evaluated
+  [ -f "$OUT/$1.model" ] || $H model refine "$OUT/$2.model" --posedb "$3" --out "$OUT/$1.model"
+  evaluate "$1"
 }
 parts() {  # parts NAME: Fig. 5.5's per-part accuracy, on the test frames as rendered (their label maps), blob-segmented
   [ -f "$OUT/$1.parts.json" ] || $H eval --model "$OUT/$1.model" --data "$OUT/real-test-rendered" --segment blob --json --quiet \
@@ -118,17 +125,20 @@ parts() {  # parts NAME: Fig. 5.5's per-part accuracy, on the test frames as ren
 STR_ANY_WEIGHT=(--kind str --synthetic "$OUT/synthetic" --real "$OUT/real" --labelled-share-votes)
 STR=("${STR_ANY_WEIGHT[@]}" --real-weight "$REAL_WEIGHT")
 model patch-synthetic --kind patch --data "$OUT/synthetic"
-model str-ik-refined "${STR[@]}" --pairs "$OUT/pairs-ik" --posedb "$OUT/posedb.hfdb"
 model str-ik "${STR[@]}" --pairs "$OUT/pairs-ik"
-model str-clicks-refined "${STR[@]}" --pairs "$OUT/pairs-clicks" --posedb "$OUT/posedb.hfdb"
+refined str-ik-refined str-ik "$OUT/posedb.hfdb"
+model str-clicks "${STR[@]}" --pairs "$OUT/pairs-clicks"
+refined str-clicks-refined str-clicks "$OUT/posedb.hfdb"
 model str-ik-transductive-only "${STR[@]}" --pairs "$OUT/pairs-ik" --no-unsupervised
 
 # How much each real-data ingredient buys: 0, 5, 20 (above) and 50 % of the real frames labelled.
-model str-none-refined "${STR[@]}" --posedb "$OUT/posedb.hfdb"
-ik_pairs 20 pairs-ik-5pc
-model str-ik-5pc-refined "${STR[@]}" --pairs "$OUT/pairs-ik-5pc" --posedb "$OUT/posedb.hfdb"
-ik_pairs 2 pairs-ik-50pc
-model str-ik-50pc-refined "${STR[@]}" --pairs "$OUT/pairs-ik-50pc" --posedb "$OUT/posedb.hfdb"
+model str-none "${STR[@]}"
+refined str-none-refined str-none "$OUT/posedb.hfdb"
+for pc in 5 50; do
+  ik_pairs $((100 / pc)) "pairs-ik-${pc}pc"
+  model "str-ik-${pc}pc" "${STR[@]}" --pairs "$OUT/pairs-ik-${pc}pc"
+  refined "str-ik-${pc}pc-refined" "str-ik-${pc}pc" "$OUT/posedb.hfdb"
+done
 
 # Fig. 5.5: part classification of the baseline on real only (the labelled real frames, PAIRS/real),
 # synthetic only, real + synthetic (the patch trainer reads one dataset: an STR forest that learns
@@ -147,7 +157,8 @@ validate() {  # validate NAME: joint errors on real-val
 validate patch-synthetic
 validate str-ik-refined
 for w in $WEIGHTS; do
-  model "str-ik-refined-w$w" "${STR_ANY_WEIGHT[@]}" --real-weight "$w" --pairs "$OUT/pairs-ik" --posedb "$OUT/posedb.hfdb"
+  model "str-ik-w$w" "${STR_ANY_WEIGHT[@]}" --real-weight "$w" --pairs "$OUT/pairs-ik"
+  refined "str-ik-refined-w$w" "str-ik-w$w" "$OUT/posedb.hfdb"
   validate "str-ik-refined-w$w"
 done
 
