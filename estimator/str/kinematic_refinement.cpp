@@ -204,24 +204,11 @@ KinematicModel KinematicModel::fit(const generator::PoseDatabase& db, const Refi
     m.clusters_[c].mean = centres[c];
     m.clusters_[c].covariance.fill(Eigen::Matrix3d::Zero());
   }
-  // Each pose's spread about its cluster's mean after the best similarity transform onto it, the
-  // alignment a frame's match applies (refine, step 15): in the canonical frame itself the wrist
-  // would have no spread at all (it is the origin of every pose), and the floor alone would pin
-  // every frame's wrist to the matched pose's.
-  std::vector<CanonicalPose> aligned(poses.size());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, poses.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t i = r.begin(); i != r.end(); ++i) {
-      const CanonicalPose& mean = centres[owner[i]];
-      const generator::Alignment a = generator::align_similarity({mean.begin(), mean.end()}, {poses[i].begin(), poses[i].end()},
-                                                                 generator::ScaleMode::kFree);
-      for (int j = 0; j < render::kJointCount; ++j) aligned[i][j] = a.transform.apply(poses[i][j]);
-    }
-  });
   for (size_t i = 0; i < poses.size(); ++i) {
     Cluster& k = m.clusters_[owner[i]];
     ++counts[owner[i]];
     for (int j = 0; j < render::kJointCount; ++j) {
-      const Eigen::Vector3d d = aligned[i][j] - k.mean[j];
+      const Eigen::Vector3d d = poses[i][j] - k.mean[j];
       k.covariance[j] += d * d.transpose();
     }
   }

@@ -7,9 +7,7 @@
 // (k-means over the 63-D canonical poses) seen from each of the 135 viewpoints (viewpoint.h):
 // component c of G_a has the joint means R_a mu_c and the axis-aligned variances
 // diag(R_a Sigma_cj R_a^T) of the cluster's per-joint covariances, R_a the rotation at the centre
-// of viewpoint a. Sigma_cj is the spread of the cluster's poses after each is aligned onto mu_c by
-// its best similarity transform, as a frame's joints are matched (step 15), not in the canonical
-// frame, where the wrist, its origin, would not vary at all. (The thesis fits each K_a separately; seen through one rotation per viewpoint,
+// of viewpoint a. (The thesis fits each K_a separately; seen through one rotation per viewpoint,
 // the groups' clusters are these.)
 //
 // Refinement of one frame's votes:
