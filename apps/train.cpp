@@ -103,7 +103,7 @@ const Verb train_verb("train", [](CLI::App& app) {
       "per node ranked by the silver energy, N hypotheses by the golden energy) needs generated frames (exact pose "
       "and shape parameters). str (Ch. 5: semi-supervised transductive regression forest) learns from the synthetic "
       "frames of --data (alias --synthetic), the real frames of --real and the real-synthetic pairs of --pairs "
-      "(handforge pair); with --posedb its joints are refined by the pose database (eq. 5.10-5.15). The same --seed gives the same model bytes at any --threads.");
+      "(handforge pair); with --posedb its joints are refined by the pose database (eq. 5.10-5.15; handforge model refine fits that to a trained model). The same --seed gives the same model bytes at any --threads.");
   cmd->add_option("--kind,--method", a->kind, or_list(train_kinds()))->required()->check(CLI::IsMember(train_kinds()));
   cmd->add_option("--data,--synthetic", a->data, "Training dataset folder (native format); str: the synthetic frames S")->required();
   cmd->add_option("--real", a->real,
