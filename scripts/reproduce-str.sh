@@ -25,6 +25,7 @@ R_FRAMES=${R_FRAMES:-2000}
 TEST_FRAMES=${TEST_FRAMES:-200}
 EVERY=${EVERY:-5}   # label every 5th real frame: 20 %
 THREADS=${THREADS:-2}
+SAMPLES=${SAMPLES:-0}   # patches per tree, a reservoir sample of all (train --samples, §5.4.2.1); 0 = all
 REAL_WEIGHT=${REAL_WEIGHT:-10}   # --real-weight of the STR forests, chosen on real-val (WEIGHTS below)
 WEIGHTS=${WEIGHTS:-1 3 5 25}     # the other weights tried on real-val ("" skips the sweep)
 R_MESH=${R_MESH:-libhand}   # libhand | default: the hand of the real frames R
@@ -106,7 +107,7 @@ evaluate() {  # evaluate NAME: joint errors on the test frames, and the speed
 model() {  # model NAME TRAIN-OPTIONS...: trained (output, wall time and peak memory in NAME.train.txt), evaluated
   local name=$1
   shift
-  [ -f "$OUT/$name.model" ] || { /usr/bin/time -f "wall %e s, peak %M KB" $H train "$@" --out "$OUT/$name.model" \
+  [ -f "$OUT/$name.model" ] || { /usr/bin/time -f "wall %e s, peak %M KB" $H train "$@" --samples "$SAMPLES" --out "$OUT/$name.model" \
     --threads "$THREADS" 2>&1 | tr '\r' '\n' | grep -v '^read \|^train ' | tee "$OUT/$name.train.txt"; }
   evaluate "$name"
 }
