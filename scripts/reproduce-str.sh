@@ -15,7 +15,7 @@
 #                  for scoring, never for training;
 #   labels         simulated clicks (2 px noise) on every K-th R frame -> annotate fit -> pair (fits
 #                  and synthetic twins are the default mesh, as with a real capture).
-# Not yet: clutter, the NYU layout.
+# Not yet: clutter in R (the generator places objects, sampling.clutter; these corpora predate it), the NYU layout.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 H=${HANDFORGE:-build/release/handforge}
