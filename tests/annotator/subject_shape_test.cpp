@@ -32,6 +32,8 @@ void write_annotations(const std::string& path, const std::vector<render::HandSh
   std::ofstream out(path);
   for (size_t i = 0; i < shapes.size(); ++i) {
     AnnotationRecord r;
+    r.xyz_m.fill(Eigen::Vector3d::Zero());  // Eigen leaves a default-constructed vector unset
+    r.uvd.fill(Eigen::Vector3d::Zero());
     r.frame = "0000000" + std::to_string(i);
     r.index = i;
     r.shape = shapes[i];

@@ -43,14 +43,15 @@ TEST(StrModelRefine, IsTrainingWithThePoseDatabase) {
 TEST(StrModelRefine, BadInputIsOneLineAndWritesNothing) {
   TempDir tmp;
   const auto f = testing::str_fixture();
-  const std::string plain = train_small(f, tmp / "plain.model", "");
+  // The options and the database are checked before the model is read: no STR model is needed.
+  const std::string plain = tmp / "never-read.model";
   ASSERT_EQ(run_cli("train --kind mean-pose --data " + f.corpus + " --quiet --out " + (tmp / "mean.model")).exit_code, 0);
   const std::string out = tmp / "out.model";
   expect_error(run_cli("model refine " + (tmp / "mean.model") + " --posedb " + f.posedb + " --out " + out),
                "a mean-pose model, expected an str model");
   expect_error(run_cli("model refine " + plain + " --posedb " + f.posedb + " --reject-sigma 0 --out " + out),
                "rejection threshold");
-  expect_error(run_cli("model refine " + plain + " --posedb " + plain + " --out " + out), plain);
+  expect_error(run_cli("model refine " + plain + " --posedb " + (tmp / "mean.model") + " --out " + out), "mean.model");
   expect_error(run_cli("model refine " + (tmp / "missing.model") + " --posedb " + f.posedb + " --out " + out), "missing.model");
   EXPECT_FALSE(std::filesystem::exists(out));
   // Refinement options need a pose database to refine with.
