@@ -201,19 +201,16 @@ StrFrame labelled_frame(const LoadedFrame& f, const cv::Mat1f& hand, int k, uint
 
 size_t add_synthetic(StrSetBuilder& b, const TrainingFrames& frames, const StrDataOptions& o, StrDataSummary& s) {
   size_t patches = 0;
-  in_frame_blocks<StrFrame>(
-      frames.size(), o.threads, "read " + frames.dir(), o.progress,
-      [&](size_t i) -> std::optional<StrFrame> {
-        const LoadedFrame f = frames.load(i);
-        cv::Mat1f hand;
-        if (!segmented_hand(f, frames.camera(), hand)) return std::nullopt;
+  stream_segmented_hands<StrFrame>(
+      frames, o.threads,
+      [&](const LoadedFrame& f, const cv::Mat1f& hand, const HandCentroid&) {
         return labelled_frame(f, hand, o.pixels_per_frame, generator::frame_seed(o.seed, f.record->index, kSyntheticStream));
       },
-      [&](std::optional<StrFrame>& f) {
-        if (!f) return void(++s.skipped);
-        patches += b.add_frame(*f, StrDomain::kSynthetic);
+      [&](StrFrame&& f) {
+        patches += b.add_frame(f, StrDomain::kSynthetic);
         ++s.synthetic_frames;
       });
+  s.skipped += frames.size() - s.synthetic_frames;  // frames without hand pixels
   return patches;
 }
 
@@ -306,6 +303,7 @@ StrData read_str_data(const std::string& synthetic_dir, const std::string& real_
   TrainingFrameOptions fo;
   fo.depth = o.synthetic_depth;
   fo.max_frames = o.synthetic_frames;
+  fo.progress = o.progress;
   const TrainingFrames synthetic(synthetic_dir, fo);
   StrSetBuilder b(out.camera, static_cast<float>(o.real_weight));
   b.reserve(synthetic.size() + paired.size() + real.size(), static_cast<size_t>(o.pixels_per_frame));  // a pair: two images
