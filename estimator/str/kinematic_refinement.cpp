@@ -34,9 +34,13 @@ constexpr double kMinVoteVariance = 1e-6;  // (1 mm)^2
 
 using CanonicalPose = std::array<Eigen::Vector3d, render::kJointCount>;
 
+// The k-means' inner loop: the 21 joints as 63 contiguous doubles (Eigen's per-joint expressions
+// are not inlined in the sanitizers' -O1 build, where they took most of a refinement fit).
 double pose_distance2(const CanonicalPose& a, const CanonicalPose& b) {
+  static_assert(sizeof(CanonicalPose) == 3 * render::kJointCount * sizeof(double));
+  const double *x = a[0].data(), *y = b[0].data();
   double d = 0;
-  for (int j = 0; j < render::kJointCount; ++j) d += (a[j] - b[j]).squaredNorm();
+  for (int i = 0; i < 3 * render::kJointCount; ++i) d += (x[i] - y[i]) * (x[i] - y[i]);
   return d;
 }
 
@@ -180,8 +184,11 @@ KinematicModel KinematicModel::fit(const generator::PoseDatabase& db, const Refi
     tbb::parallel_for(tbb::blocked_range<size_t>(0, poses.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t i = r.begin(); i != r.end(); ++i) {
         int best = 0;
-        for (int c = 1; c < n; ++c)
-          if (pose_distance2(poses[i], centres[c]) < pose_distance2(poses[i], centres[best])) best = c;
+        double best_d = pose_distance2(poses[i], centres[0]);
+        for (int c = 1; c < n; ++c) {
+          const double d = pose_distance2(poses[i], centres[c]);
+          if (d < best_d) best = c, best_d = d;
+        }
         owner[i] = best;
       }
     });

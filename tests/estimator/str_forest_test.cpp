@@ -53,16 +53,10 @@ TEST(StrForest, LearnsFromPairsAndBeatsTheMeanPose) {
   EXPECT_LT(f.mean_mm, 0.85 * m.mean_mm) << "str " << brief(f) << " vs mean pose " << brief(m);
 }
 
-TEST(StrForest, SameBytesAtAnyThreadCount) {
-  TempDir tmp;
-  const auto r = run_cli(testing::str_train_args(testing::str_fixture(), tmp / "one.model") + " --threads 1");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(slurp(tmp / "one.model"), slurp(str_model_file()));
-}
-
 // Trees grown as independent tasks (docs/distributed.md): each reads all of D, grows its trees,
-// and `model merge` gives the one run's file.
-TEST(StrForest, TreeShardsMergeToTheWholeModel) {
+// and `model merge` gives the one run's file. The shards grow on one thread, the whole model on
+// two: the same bytes also at any thread count.
+TEST(StrForest, TreeShardsOnOneThreadMergeToTheTwoThreadModel) {
   TempDir tmp;
   for (int k = 0; k < 2; ++k) {
     const auto r = run_cli(testing::str_train_args(testing::str_fixture(), tmp / std::to_string(k)) + " --shard " +
@@ -100,8 +94,8 @@ TEST(StrForest, TrainsWithoutPairs) {
   const auto q = run_cli(args.replace(args.find("u.model"), 7, "q.model") + " --no-unsupervised");
   ASSERT_EQ(q.exit_code, 0) << q.err;
   EXPECT_NE(q.out.find(" 0 transductive"), std::string::npos) << q.out;
-  EXPECT_NE(run_cli("eval --model " + (tmp / "u.model") + " --data " + f.corpus + " --json").out.find("mean_error_mm"),
-            std::string::npos);
+  const auto e = run_cli("eval --model " + (tmp / "u.model") + " --data " + f.corpus + " --frames 40 --json");
+  EXPECT_NE(e.out.find("mean_error_mm"), std::string::npos) << e.err;
 }
 
 // --labelled-share-votes changes the leaves' vote weights only: the same trees, every mode weight
@@ -136,9 +130,10 @@ TEST(StrForest, LabelledShareVotesOnlyScaleTheLeafVotes) {
 
 TEST(StrForest, EvalAndBenchWorkOnItUnchanged) {
   const std::string data = testing::tiny_corpus();
-  const auto e = run_cli("eval --model " + str_model_file() + " --data " + data + " --json");
+  const auto e = run_cli("eval --model " + str_model_file() + " --data " + data + " --frames 40 --json");
   ASSERT_EQ(e.exit_code, 0) << e.err;
   EXPECT_NE(e.out.find("mean_error_mm"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("\"part_accuracy\""), std::string::npos) << e.out;  // Fig. 5.5's scores
   const auto b = run_cli("bench estimate --model " + str_model_file() + " --data " + data + " --frames 10 --seconds 0.1");
   ASSERT_EQ(b.exit_code, 0) << b.err;
 }
@@ -148,15 +143,14 @@ TEST(StrForest, EvalAndBenchWorkOnItUnchanged) {
 TEST(StrForest, EvalScoresItsPartClassification) {
   const auto model = load_estimator(str_model_file());
   const auto& str = dynamic_cast<const StrForest&>(*model);
-  // A named default, not a temporary: GCC 12's -Wmaybe-uninitialized misreads the temporary's
-  // std::string members once evaluate_dataset is inlined.
-  const DatasetEvalOptions defaults;
-  const DatasetEvaluation ev = evaluate_dataset(str, testing::tiny_corpus(), defaults);
+  DatasetEvalOptions first;
+  first.max_frames = 40;
+  const DatasetEvaluation ev = evaluate_dataset(str, testing::tiny_corpus(), first);
   ASSERT_TRUE(ev.part_accuracy);
   generator::DatasetReader reader(testing::tiny_corpus());
   std::vector<double> right(17, 0), total(17, 0);
   generator::DatasetFrame f;
-  while (reader.next(f)) {
+  for (uint64_t n = 0; n < first.max_frames && reader.next(f); ++n) {
     const cv::Mat1b labels = render::read_label_png(reader.path(*f.files.label));
     const cv::Mat1f hand = segment_by_labels(render::read_depth_png(reader.path(*f.files.depth_noisy)), labels);
     const cv::Mat1b parts = str.classify(hand, reader.info().camera);
@@ -172,9 +166,6 @@ TEST(StrForest, EvalScoresItsPartClassification) {
       EXPECT_NEAR(ev.part_accuracy->class_accuracy(p), right[p] / total[p], 1e-12) << "part " << p;
     }
   EXPECT_GT(ev.part_accuracy->overall_accuracy(), 2.0 / 16);  // well above chance: the leaves' part histograms are read
-  const auto e = run_cli("eval --model " + str_model_file() + " --data " + testing::tiny_corpus() + " --json");
-  ASSERT_EQ(e.exit_code, 0) << e.err;
-  EXPECT_NE(e.out.find("\"part_accuracy\""), std::string::npos) << e.out;
 }
 
 TEST(StrForest, CorruptAndTruncatedModelsAreRefusedWithOneLine) {
@@ -225,24 +216,24 @@ TEST(StrForest, BadInputIsOneLineAndWritesNothing) {
     testing::StrFixture g = f;
     g.pairs = p;
     auto args = testing::str_train_args(g, out);
-    return args.replace(args.find("--real " + f.corpus), 7 + f.corpus.size(), "--real " + real);
+    return args.replace(args.find("--real " + f.real), 7 + f.real.size(), "--real " + real);
   };
-  expect_refused(with(f.corpus, pairs), out, "frame \"99999999\" is not in the real dataset");
+  expect_refused(with(f.real, pairs), out, "frame \"99999999\" is not in the real dataset");
   // A pair missing from the pairs' halves.
   std::ofstream(pairs + "/pairs.jsonl") << slurp(f.pairs + "/pairs.jsonl")
                                         << "{\"pair\":" << std::count(list.begin(), list.end(), '\n')
                                         << ",\"frame\":\"00000003\",\"index\":3,\"flags\":[]}\n";
-  expect_refused(with(f.corpus, pairs), out, "is missing from");
+  expect_refused(with(f.real, pairs), out, "is missing from");
   // A real set seen by another camera.
   const std::string other = tmp / "other-camera";
-  copy_records(f.corpus, other, [](std::string& info, std::string&) {
+  copy_records(f.real, other, [](std::string& info, std::string&) {
     const auto fx = info.find("\"fx\": ");
     info.replace(fx, 6, "\"fx\": 1");  // fx 2xx.x -> 12xx.x
   });
   expect_refused(with(other, f.pairs), out, "expected the camera of");
   // An empty real set.
   const std::string empty = tmp / "empty";
-  copy_records(f.corpus, empty, [](std::string&, std::string& frames) { frames.clear(); });
+  copy_records(f.real, empty, [](std::string&, std::string& frames) { frames.clear(); });
   expect_refused(with(empty, f.pairs), out, "frames.jsonl: 0 frames");
   // --kind str without its inputs, and str's options on another kind.
   expect_refused("train --kind str --data " + f.corpus + " --out " + out, out, "--kind str needs --real");

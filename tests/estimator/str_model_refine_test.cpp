@@ -36,7 +36,7 @@ TEST(StrModelRefine, IsTrainingWithThePoseDatabase) {
   // Other options give another refinement of the same trees.
   ASSERT_EQ(run_cli("model refine " + plain + " --posedb " + f.posedb + " --out " + (tmp / "default.model")).exit_code, 0);
   EXPECT_NE(slurp(tmp / "default.model"), slurp(trained));
-  const auto e = run_cli("eval --model " + (tmp / "default.model") + " --data " + f.corpus + " --json");
+  const auto e = run_cli("eval --model " + (tmp / "default.model") + " --data " + f.corpus + " --frames 40 --json");
   EXPECT_EQ(e.exit_code, 0) << e.err;
 }
 

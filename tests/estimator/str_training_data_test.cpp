@@ -17,7 +17,7 @@ StrData read_fixture(double real_weight) {
   o.synthetic_frames = 40;
   o.real_weight = real_weight;
   o.seed = 3;
-  return read_str_data(f.corpus, f.corpus, f.pairs, o);
+  return read_str_data(f.corpus, f.real, f.pairs, o);
 }
 
 TEST(StrTrainingData, EachDomainWeighsAsConfigured) {
