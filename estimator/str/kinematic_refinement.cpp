@@ -44,26 +44,28 @@ double pose_distance2(const CanonicalPose& a, const CanonicalPose& b) {
   return d;
 }
 
-// One weighted EM step of two isotropic 3-D Gaussians, in one pass over the votes: the spread
-// around the new mean is sum r |x|^2 - w |mu|^2.
+// One weighted EM step of two isotropic 3-D Gaussians whose means stay at the votes' modes: only
+// the weights and variances move. Free means drift toward outlying votes (an isotropic Gaussian has
+// no tail to explain them) and off the mode the forest alone reports: on the thesis-scale stand-in
+// every joint kept as high-confidence scored 33.4 mm with free means against the modes' 32.4 mm
+// (docs/reproduction/str.md, "The vote mixtures").
 void mixture_step(const std::vector<WeightedPoint>& votes, VoteMixture& m) {
   const int k = m.weight[1] > 0 ? 2 : 1;
-  std::array<double, 2> w{0, 0}, sq{0, 0};
-  std::array<Eigen::Vector3d, 2> sum{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  std::array<double, 2> w{0, 0}, spread{0, 0};
   std::array<double, 2> norm{};
   for (int c = 0; c < k; ++c) norm[c] = m.weight[c] / std::pow(m.variance[c], 1.5);
   for (const WeightedPoint& p : votes) {
     const Eigen::Vector3d x = p.xyz.cast<double>();
+    std::array<double, 2> d2{(x - m.mean[0]).squaredNorm(), (x - m.mean[1]).squaredNorm()};
     std::array<double, 2> r{1, 0};
     if (k == 2) {
-      for (int c = 0; c < 2; ++c) r[c] = norm[c] * std::exp(-0.5 * (x - m.mean[c]).squaredNorm() / m.variance[c]);
+      for (int c = 0; c < 2; ++c) r[c] = norm[c] * std::exp(-0.5 * d2[c] / m.variance[c]);
       const double t = r[0] + r[1];
       r = t > 0 ? std::array<double, 2>{r[0] / t, r[1] / t} : std::array<double, 2>{0.5, 0.5};
     }
     for (int c = 0; c < k; ++c) {
       w[c] += p.weight * r[c];
-      sum[c] += p.weight * r[c] * x;
-      sq[c] += p.weight * r[c] * x.squaredNorm();
+      spread[c] += p.weight * r[c] * d2[c];
     }
   }
   const double total = w[0] + w[1];
@@ -72,8 +74,7 @@ void mixture_step(const std::vector<WeightedPoint>& votes, VoteMixture& m) {
       m.weight[c] = 0;
       continue;
     }
-    m.mean[c] = sum[c] / w[c];
-    m.variance[c] = std::max(kMinVoteVariance, (sq[c] / w[c] - m.mean[c].squaredNorm()) / 3);
+    m.variance[c] = std::max(kMinVoteVariance, spread[c] / w[c] / 3);
     m.weight[c] = w[c] / total;
   }
 }

@@ -11,8 +11,9 @@
 // the groups' clusters are these.)
 //
 // Refinement of one frame's votes:
-//   eq. 5.12  per joint a 2-component Gaussian mixture of its votes (seeded by mean shift, a few
-//             weighted EM steps, isotropic components);
+//   eq. 5.12  per joint a 2-component Gaussian mixture of its votes: isotropic components at the
+//             two densest mean-shift modes (the forest's own estimate is the first), their weights
+//             and variances fitted by a few weighted EM steps with the means held;
 //   eq. 5.13  a joint is high-confidence when its two means are closer than t_q: it takes the
 //             heavier mean; the others are undefined;
 //   step 15   the high-confidence joints are matched to every component of G_a (a = the forest's

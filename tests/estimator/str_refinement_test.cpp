@@ -58,6 +58,24 @@ TEST(StrRefinement, VoteMixtureFindsBothClusters) {
   EXPECT_NEAR(m.mean[1].x(), 0.052, 0.001);
 }
 
+// Outlying votes widen a component, they do not move it: its mean stays at the votes' mode, the
+// joint the forest alone reports (free EM means drift toward the outliers).
+TEST(StrRefinement, VoteMixtureMeansStayAtTheModes) {
+  std::vector<WeightedPoint> votes;
+  for (int i = 0; i < 70; ++i) votes.push_back({Eigen::Vector3f(0.001f * (i % 5), 0, 0.3f), 1});
+  for (int i = 0; i < 30; ++i) votes.push_back({Eigen::Vector3f(0.08f + 0.001f * (i % 5), 0, 0.3f), 1});
+  for (int i = 0; i < 20; ++i) votes.push_back({Eigen::Vector3f(0.02f + 0.001f * i, 0.001f * (i % 3), 0.3f), 1});
+  MeanShiftOptions seeds;
+  seeds.bandwidth_m = 0.01f;
+  std::vector<Mode> modes = mean_shift_modes(votes, seeds);
+  ASSERT_EQ(modes.size(), 2u);
+  const VoteMixture m = fit_vote_mixture(votes, seeds);
+  EXPECT_LT((m.mean[0] - modes[0].xyz.cast<double>()).norm(), 1e-9);
+  EXPECT_LT((m.mean[1] - modes[1].xyz.cast<double>()).norm(), 1e-9);
+  EXPECT_GT(m.weight[0], m.weight[1]);
+  EXPECT_GT(std::sqrt(m.variance[0]), 0.004);  // the outliers between the modes widen them
+}
+
 TEST(StrRefinement, GmmsAreTheDatabaseSeenFromEachViewpoint) {
   const Eigen::Matrix3d R = viewpoint_rotation(17);
   const auto frontal = kinematic_model().component(kFrontal, 3), turned = kinematic_model().component(17, 3);
