@@ -15,7 +15,11 @@
 #                  for scoring, never for training;
 #   labels         simulated clicks (2 px noise) on every K-th R frame -> annotate fit -> pair (fits
 #                  and synthetic twins are the default mesh, as with a real capture).
-# Not yet: clutter in R (the generator places objects, sampling.clutter; these corpora predate it), the NYU layout.
+# The page's run is the defaults: ICVL's camera and layout, no clutter. LAYOUT=nyu makes both sides
+# NYU's camera (640 x 480) and imports R through the NYU layout (depth_1_*.png + joint_data.mat);
+# CLUTTER=P puts boxes, spheres and cylinders around R's hand in a fraction P of its frames
+# (sampling.clutter, docs/formats.md). GOAL_ONLY=1 makes only the goal's models (patch-synthetic,
+# str-ik, str-ik-refined; no clicked pairs): what the thesis-scale run of the page used.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 H=${HANDFORGE:-build/release/handforge}
@@ -29,6 +33,16 @@ SAMPLES=${SAMPLES:-0}   # patches per tree, a reservoir sample of all (train --s
 REAL_WEIGHT=${REAL_WEIGHT:-10}   # --real-weight of the STR forests, chosen on real-val (WEIGHTS below)
 WEIGHTS=${WEIGHTS:-1 3 5 25}     # the other weights tried on real-val ("" skips the sweep)
 R_MESH=${R_MESH:-libhand}   # libhand | default: the hand of the real frames R
+LAYOUT=${LAYOUT:-icvl}      # icvl | nyu: the camera of both sides, and the layout R is imported through
+CLUTTER=${CLUTTER:-0}       # fraction of R's frames with clutter objects around the hand
+GOAL_ONLY=${GOAL_ONLY:-0}   # 1: only the goal's three models
+case "$LAYOUT" in
+  icvl) distance='[0.45, 0.75]' ;;
+  nyu)  distance='[0.55, 0.85]' ;;  # NYU's sensor range starts at 0.5 m
+  *) echo "reproduce-str.sh: LAYOUT='$LAYOUT', expected icvl or nyu" >&2; exit 2 ;;
+esac
+clutter=''
+[ "$CLUTTER" = 0 ] || clutter=', "clutter": {"probability": '"$CLUTTER"'}'
 case "$R_MESH" in
   libhand) real_model='"model": "assets/third_party/libhand/hand_right.dae", '
            real_shape='"shape": {"vary": false, "left_fraction": 0.0}' ;;
@@ -43,24 +57,24 @@ config() {  # config FILE SEED REAL: the stand-in's generator config
   if [ "$real" = 1 ]; then
     extra="$real_model"'"noise": "structured-light", "sampling": {"pose": {"sampler": "bending"}, '
     extra+='"view": {"mode": "grid", "roll_deg": [-30, 30], "pitch_deg": [-45, 45], "yaw_deg": [-60, 60], "inplane_deg": [-45, 45]}, '
-    extra+='"placement": {"distance_m": [0.45, 0.75]}, '"$real_shape"', '
-    extra+='"forearm": {"probability": 1.0}, "background": {"probability": 0.7, "gap_m": [0.1, 0.6]}}'
+    extra+='"placement": {"distance_m": '"$distance"'}, '"$real_shape"', '
+    extra+='"forearm": {"probability": 1.0}, "background": {"probability": 0.7, "gap_m": [0.1, 0.6]}'"$clutter"'}'
   else
     extra='"noise": "none", "sampling": {"pose": {"sampler": "bending"}, '
     extra+='"view": {"mode": "grid", "roll_deg": [-30, 30], "pitch_deg": [-45, 45], "yaw_deg": [-60, 60], "inplane_deg": [-45, 45]}, '
-    extra+='"placement": {"distance_m": [0.45, 0.75]}, "shape": {"left_fraction": 0.0}, '
+    extra+='"placement": {"distance_m": '"$distance"'}, "shape": {"left_fraction": 0.0}, '
     extra+='"forearm": {"probability": 0.0}, "background": {"probability": 0.0}}'
   fi
-  echo "{\"seed\": $2, \"camera\": {\"preset\": \"icvl\"}, \"output\": {\"format\": \"native\"}, $extra}" > "$1"
+  echo "{\"seed\": $2, \"camera\": {\"preset\": \"$LAYOUT\"}, \"output\": {\"format\": \"native\"}, $extra}" > "$1"
 }
 
-real_capture() {  # real_capture NAME SEED COUNT: rendered, exported to the ICVL layout, imported back
+real_capture() {  # real_capture NAME SEED COUNT: rendered, exported to the LAYOUT, imported back
   local name=$1
   [ -f "$OUT/$name/dataset.json" ] && return
   config "$OUT/$name.json" "$2" 1
   $H generate --config "$OUT/$name.json" --count "$3" --threads "$THREADS" --out "$OUT/$name-rendered" --quiet
-  $H dataset export "$OUT/$name-rendered" --format icvl --out "$OUT/$name-icvl"
-  $H dataset import "$OUT/$name-icvl" --format icvl --out "$OUT/$name"
+  $H dataset export "$OUT/$name-rendered" --format "$LAYOUT" --out "$OUT/$name-$LAYOUT"
+  $H dataset import "$OUT/$name-$LAYOUT" --format "$LAYOUT" --out "$OUT/$name"
 }
 
 [ -f "$OUT/posedb.hfdb" ] || $H posedb build --count 65536 --quiet --out "$OUT/posedb.hfdb"
@@ -75,7 +89,7 @@ real_capture real-val 777 "$TEST_FRAMES"   # a validation set: --real-weight is 
 # A person's labels on every EVERY-th real frame: simulated clicks -> annotate fit -> pair. And the
 # same frames fitted by IK to their true joints (annotate fit --from-joints): an annotator whose
 # clicks are exact and whose fits do not fail, to see what STR does with good pairs.
-if [ ! -f "$OUT/pairs-clicks/pairs.jsonl" ]; then
+if [ "$GOAL_ONLY" != 1 ] && [ ! -f "$OUT/pairs-clicks/pairs.jsonl" ]; then
   $H annotate simulate-clicks --data "$OUT/real" --every "$EVERY" --out "$OUT/clicks.jsonl"
   $H annotate fit --data "$OUT/real" --clicks "$OUT/clicks.jsonl" --posedb "$OUT/posedb.hfdb" --out "$OUT/ann-clicks.jsonl" \
     --threads "$THREADS" --quiet
@@ -111,6 +125,15 @@ model() {  # model NAME TRAIN-OPTIONS...: trained (output, wall time and peak me
     --threads "$THREADS" 2>&1 | tr '\r' '\n' | grep -v '^read \|^train ' | tee "$OUT/$name.train.txt"; }
   evaluate "$name"
 }
+validate() {  # validate NAME: joint errors on real-val
+  [ -f "$OUT/$1.val.json" ] || $H eval --model "$OUT/$1.model" --data "$OUT/real-val" --segment blob --json --quiet \
+    > "$OUT/$1.val.json"
+}
+compare() {  # compare NAME...: one table and the fraction-within curves of the runs that exist, in $OUT/compare
+  local runs=()
+  for m in "$@"; do [ -f "$OUT/$m.eval.json" ] && runs+=(--run "$m=$OUT/$m.eval.json"); done
+  $H compare --title "STR stand-in: real test frames, blob segmentation" --out "$OUT/compare" "${runs[@]}"
+}
 refined() {  # refined NAME MODEL POSEDB: MODEL's trees with the kinematic refinement fitted to POSEDB, evaluated
   [ -f "$OUT/$1.model" ] || $H model refine "$OUT/$2.model" --posedb "$3" --out "$OUT/$1.model"
   evaluate "$1"
@@ -128,6 +151,11 @@ STR=("${STR_ANY_WEIGHT[@]}" --real-weight "$REAL_WEIGHT")
 model patch-synthetic --kind patch --data "$OUT/synthetic"
 model str-ik "${STR[@]}" --pairs "$OUT/pairs-ik"
 refined str-ik-refined str-ik "$OUT/posedb.hfdb"
+if [ "$GOAL_ONLY" = 1 ]; then
+  for m in patch-synthetic str-ik str-ik-refined; do validate "$m"; done
+  compare patch-synthetic str-ik-refined str-ik
+  exit 0
+fi
 model str-clicks "${STR[@]}" --pairs "$OUT/pairs-clicks"
 refined str-clicks-refined str-clicks "$OUT/posedb.hfdb"
 model str-ik-transductive-only "${STR[@]}" --pairs "$OUT/pairs-ik" --no-unsupervised
@@ -151,10 +179,6 @@ model patch-real-synthetic --kind str --synthetic "$OUT/synthetic" --real "$OUT/
 for m in patch-real patch-synthetic patch-real-synthetic str-ik-transductive-only str-ik; do parts "$m"; done
 
 # The weight of a labelled real patch, chosen on the validation set; each also scored on the test set.
-validate() {  # validate NAME: joint errors on real-val
-  [ -f "$OUT/$1.val.json" ] || $H eval --model "$OUT/$1.model" --data "$OUT/real-val" --segment blob --json --quiet \
-    > "$OUT/$1.val.json"
-}
 validate patch-synthetic
 validate str-ik-refined
 for w in $WEIGHTS; do
@@ -163,9 +187,5 @@ for w in $WEIGHTS; do
   validate "str-ik-refined-w$w"
 done
 
-runs=()
-for m in patch-synthetic str-ik-refined str-ik str-clicks-refined str-ik-transductive-only str-none-refined \
-  str-ik-5pc-refined str-ik-50pc-refined patch-real patch-real-synthetic; do
-  [ -f "$OUT/$m.eval.json" ] && runs+=(--run "$m=$OUT/$m.eval.json")
-done
-$H compare --title "STR stand-in: real test frames, blob segmentation" --out "$OUT/compare" "${runs[@]}"
+compare patch-synthetic str-ik-refined str-ik str-clicks-refined str-ik-transductive-only str-none-refined \
+  str-ik-5pc-refined str-ik-50pc-refined patch-real patch-real-synthetic
