@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include "render/camera/camera.h"
+#include "render/hand/joint_positions.h"
 #include "render/hand/pose.h"
 #include "render/hand/skeleton.h"
 
@@ -18,7 +19,7 @@ namespace handforge::estimator {
 
 struct JointEstimate {
   bool found = false;  // false: no hand in the frame (joints undefined)
-  std::array<Eigen::Vector3d, render::kJointCount> xyz_m{};  // camera frame, m
+  std::array<Eigen::Vector3d, render::kJointCount> xyz_m = render::zero_joints();  // camera frame, m
   std::array<double, render::kJointCount> confidence{};      // 0..1, higher = more certain
   // The pose parameters the joints come from, for estimators that fit a pose (HSO); what a
   // SequenceEstimator is told of the previous frame.

@@ -24,6 +24,7 @@
 #include "annotator/click/click_observation.h"
 #include "generator/posedb/pose_database.h"
 #include "render/camera/camera.h"
+#include "render/hand/joint_positions.h"
 #include "render/hand/pose.h"
 #include "render/hand/shape.h"
 
@@ -46,7 +47,7 @@ struct NnCandidate {
   generator::PoseMatch match;
   double occluded_px = 0.0;  // mean |project(aligned joint) - click| over occluded clicks (0: none)
   bool tie = false;          // within tie_margin_m of the best RMS
-  std::array<Eigen::Vector3d, render::kJointCount> joints{};  // aligned database joints, m, camera frame
+  std::array<Eigen::Vector3d, render::kJointCount> joints = render::zero_joints();  // aligned database joints, m, camera frame
   render::HandPose pose;     // database articulation placed by the match (camera frame)
   render::HandShape shape;   // database shape scaled by the match, with options.side
 };
@@ -54,7 +55,7 @@ struct NnCandidate {
 struct NnFitResult {
   std::vector<NnCandidate> candidates;  // best first (step 4 order)
   // Step 5: visible joints = the clicks' 3D points, all others from candidates.front(), m.
-  std::array<Eigen::Vector3d, render::kJointCount> joints{};
+  std::array<Eigen::Vector3d, render::kJointCount> joints = render::zero_joints();
   // The clicks as matched: `clicks` with the demoted outliers turned into occluded clicks.
   ClickObservations clicks;
   std::vector<int> demoted;  // joints whose visible click was an outlier, in demotion order

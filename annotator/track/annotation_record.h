@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "annotator/fit/pose_fitter.h"
+#include "render/hand/joint_positions.h"
 #include "render/hand/pose.h"
 #include "render/hand/shape.h"
 #include "render/hand/skeleton.h"
@@ -57,8 +58,8 @@ struct AnnotationRecord {
   std::string source = "clicks";  // clicks | tracked | joints
   std::string track;              // tracked frames: "forward" | "backward" | "blend"; else ""
   std::optional<double> tracks_disagree_mm;
-  std::array<Eigen::Vector3d, render::kJointCount> xyz_m{};
-  std::array<Eigen::Vector3d, render::kJointCount> uvd{};
+  std::array<Eigen::Vector3d, render::kJointCount> xyz_m = render::zero_joints();
+  std::array<Eigen::Vector3d, render::kJointCount> uvd = render::zero_joints();
   render::HandPose pose;
   render::HandShape shape;
   EnergyTerms energy;

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "estimator/estimator.h"
+#include "render/hand/joint_positions.h"
 
 namespace handforge::estimator {
 
@@ -17,7 +18,7 @@ struct ExampleFrame {
   double max_error_mm = 0;   // D_max of the frame (NaN: no estimate)
   cv::Mat1f depth_m;         // H x W, m: the depth the estimator saw (segmented)
   JointEstimate estimate;
-  std::array<Eigen::Vector3d, render::kJointCount> truth_xyz_m{};  // camera frame, m
+  std::array<Eigen::Vector3d, render::kJointCount> truth_xyz_m = render::zero_joints();  // camera frame, m
 };
 
 }  // namespace handforge::estimator

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "render/hand/joint_positions.h"
 #include "render/hand/pose.h"
 #include "render/hand/shape.h"
 #include "render/hand/skeleton.h"
@@ -43,8 +44,8 @@ struct FrameForearm {
 
 // The 21 canonical joints of a frame.
 struct FrameJoints {
-  std::array<Eigen::Vector3d, render::kJointCount> xyz_m{};  // m, camera frame
-  std::array<Eigen::Vector3d, render::kJointCount> uvd{};    // px, px, mm (NaN u, v if z <= 0)
+  std::array<Eigen::Vector3d, render::kJointCount> xyz_m = render::zero_joints();  // m, camera frame
+  std::array<Eigen::Vector3d, render::kJointCount> uvd = render::zero_joints();    // px, px, mm (NaN u, v if z <= 0)
   // Nothing in front of the joint's own surface; absent when unknown (imported frames).
   std::optional<std::array<bool, render::kJointCount>> visible;
 };
