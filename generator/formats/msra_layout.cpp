@@ -279,7 +279,7 @@ class MsraReader : public LayoutReader {
       const std::string where = joint + ":1";
       if (fields.size() != 1) throw Error(where + ": expected the frame count alone on the first line");
       const double n = parse_number(fields[0], where);
-      if (n != std::floor(n) || n < 0 || static_cast<size_t>(n) != f.files.size())
+      if (n != std::floor(n) || n < 0 || n != static_cast<double>(f.files.size()))  // compared as doubles: a huge n does not fit size_t
         throw Error(where + ": frame count " + std::string(fields[0]) + ", but the folder has " +
                     std::to_string(f.files.size()) + " *_depth.bin files");
     }
