@@ -79,6 +79,8 @@ TEST(FormatsErrors, MsraTruncatedBinAndJointLines) {
   expect_error(run_cli(import_cmd(tmp / "e", "msra", out)), "joint.txt:4: 64 values, expected 63");
   write(joint, "4\n" + joint_bytes.substr(2));
   expect_error(run_cli(import_cmd(tmp / "e", "msra", out)), "joint.txt:1: frame count 4, but the folder has 3");
+  write(joint, "1e30\n" + joint_bytes.substr(2));  // a float, but no size_t holds it (a fuzz finding under UBSan)
+  expect_error(run_cli(import_cmd(tmp / "e", "msra", out)), "joint.txt:1: frame count 1e30, but the folder has 3");
   EXPECT_FALSE(fs::exists(out));
   write(joint, joint_bytes);
   EXPECT_EQ(run_cli(import_cmd(tmp / "e", "msra", out)).exit_code, 0);
