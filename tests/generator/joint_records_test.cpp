@@ -2,23 +2,19 @@
 // (render/hand/joint_positions.h: an array of Eigen vectors written `x{}` is not zeroed).
 #include <gtest/gtest.h>
 
-#include <cstring>
-#include <new>
-
 #include "generator/dataset/dataset_frame.h"
+#include "tests/support/dirty_memory.h"
 
 namespace handforge::generator {
 namespace {
 
 TEST(JointRecords, FrameJointsStartAtZeroInDirtyMemory) {
-  alignas(FrameJoints) unsigned char memory[sizeof(FrameJoints)];
-  std::memset(memory, 0xff, sizeof memory);  // NaN in every double
-  const FrameJoints* joints = new (memory) FrameJoints;  // default-initialised, as a local `FrameJoints j;`
-  for (int j = 0; j < render::kJointCount; ++j) {
-    EXPECT_EQ(joints->xyz_m[j], Eigen::Vector3d::Zero()) << "joint " << j;
-    EXPECT_EQ(joints->uvd[j], Eigen::Vector3d::Zero()) << "joint " << j;
-  }
-  joints->~FrameJoints();
+  handforge::testing::check_in_dirty_memory<FrameJoints>([](const FrameJoints& joints) {
+    for (int j = 0; j < render::kJointCount; ++j) {
+      EXPECT_EQ(joints.xyz_m[j], Eigen::Vector3d::Zero()) << "joint " << j;
+      EXPECT_EQ(joints.uvd[j], Eigen::Vector3d::Zero()) << "joint " << j;
+    }
+  });
 }
 
 }  // namespace
